@@ -1,0 +1,48 @@
+// passplan: the command. It parses flags and hands the work to the libraries.
+// Exit status: 0 success, 2 bad input or usage (with a message), 1 internal failure.
+
+#include "cli/commands.hpp"
+#include "support/diagnostic.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+int main(int argc, char** argv) {
+    CLI::App app{"passplan: compile shading expressions into fixed-function rendering passes,\n"
+                 "run them on an exact 8-bit fragment pipeline and report the precision they keep.",
+                 "passplan"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", PASSPLAN_VERSION);
+    app.footer("Run 'passplan <command> --help' for the flags of a command.");
+
+    passplan::cli::add_parse_command(app);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return 0;
+    } catch (const CLI::CallForAllHelp&) {
+        std::cout << app.help("", CLI::AppFormatMode::All);
+        return 0;
+    } catch (const CLI::CallForVersion&) {
+        std::cout << PASSPLAN_VERSION << '\n';
+        return 0;
+    } catch (const CLI::ParseError& error) {
+        // Help requested on a subcommand arrives here as a success code.
+        if (error.get_exit_code() == 0) return app.exit(error);
+        std::cerr << "passplan: " << error.what() << "\n";
+        std::cerr << "Run 'passplan --help' for the commands and their flags.\n";
+        return 2;
+    } catch (const passplan::InputError& error) {
+        std::cout.flush();
+        std::cerr << error.diagnostic().render();
+        return 2;
+    } catch (const std::exception& error) {
+        std::cout.flush();
+        std::cerr << "passplan: internal error: " << error.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,190 @@
+#pragma once
+// A plan: the ordered steps that evaluate an expression on fixed-function hardware.
+//
+// The framebuffer is the accumulator, textures are read-only registers and a copy to a
+// temporary texture is a spill. Every field mirrors a piece of GL ES 1.1 state, with GL's
+// defaults, so that a plan reads like the calls that set it up (the C emitter issues exactly
+// those calls). Plans serialise to versioned JSON (docs/plan-format.md), the contract that
+// other tools read.
+
+#include "compiler/gl_enums.hpp"
+#include "compiler/pixel_format.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace passplan::plan {
+
+// An 8-bit RGBA value; k stands for k/255.
+using Rgba8 = std::array<std::uint8_t, 4>;
+
+inline constexpr int format_version = 1;
+
+// One argument of a combiner: SRCn_* and OPERANDn_*.
+struct CombineArgument {
+    CombineSource source = CombineSource::Texture;
+    int unit = 0; // the k of TEXTUREk, when source is TextureUnit
+    CombineOperand operand = CombineOperand::SrcColor;
+
+    friend bool operator==(const CombineArgument&, const CombineArgument&) = default;
+};
+
+// One half of a GL_COMBINE stage, RGB or alpha: F(arg0, arg1, arg2), times scale, clamped to
+// [0,1] and rounded once at the unit's output. Defaults are GL's (§3.7.12).
+struct Combiner {
+    CombineFunction function = CombineFunction::Modulate;
+    std::array<CombineArgument, 3> arguments{
+        CombineArgument{CombineSource::Texture, 0, CombineOperand::SrcColor},
+        CombineArgument{CombineSource::Previous, 0, CombineOperand::SrcColor},
+        CombineArgument{CombineSource::Constant, 0, CombineOperand::SrcAlpha}};
+    int scale = 1; // RGB_SCALE or ALPHA_SCALE: 1, 2 or 4
+
+    friend bool operator==(const Combiner&, const Combiner&) = default;
+};
+
+// GL's default alpha combiner: every operand SRC_ALPHA.
+inline Combiner default_alpha_combiner() {
+    Combiner combiner;
+    for (auto& argument : combiner.arguments) argument.operand = CombineOperand::SrcAlpha;
+    return combiner;
+}
+
+// One texture unit of a pass.
+struct TextureStage {
+    std::string texture;                    // bound input or temporary; empty: no texture read
+    TexEnvMode mode = TexEnvMode::Modulate; // classic mode, or Combine to use rgb/alpha
+    Combiner rgb;
+    Combiner alpha = default_alpha_combiner();
+    Rgba8 constant{0, 0, 0, 0}; // TEXTURE_ENV_COLOR
+
+    friend bool operator==(const TextureStage&, const TextureStage&) = default;
+};
+
+// result = equation(source·S, destination·D), per channel; RGB and alpha may differ.
+struct BlendState {
+    bool enabled = false;
+    BlendFactor source_rgb = BlendFactor::One;
+    BlendFactor destination_rgb = BlendFactor::Zero;
+    BlendFactor source_alpha = BlendFactor::One;
+    BlendFactor destination_alpha = BlendFactor::Zero;
+    BlendEquation equation_rgb = BlendEquation::Add;
+    BlendEquation equation_alpha = BlendEquation::Add;
+    Rgba8 constant{0, 0, 0, 0}; // BLEND_COLOR (GL 1.4 targets)
+
+    friend bool operator==(const BlendState&, const BlendState&) = default;
+};
+
+struct AlphaTest {
+    bool enabled = false;
+    CompareFunction function = CompareFunction::Always;
+    std::uint8_t reference = 0; // k/255
+
+    friend bool operator==(const AlphaTest&, const AlphaTest&) = default;
+};
+
+struct StencilState {
+    bool enabled = false;
+    CompareFunction function = CompareFunction::Always;
+    std::uint32_t reference = 0;
+    std::uint32_t value_mask = 0xFFFFFFFFu;
+    std::uint32_t write_mask = 0xFFFFFFFFu;
+    StencilOp fail = StencilOp::Keep;       // stencil test failed
+    StencilOp depth_fail = StencilOp::Keep; // stencil passed, depth failed
+    StencilOp depth_pass = StencilOp::Keep; // both passed (or no depth test)
+
+    friend bool operator==(const StencilState&, const StencilState&) = default;
+};
+
+struct DepthState {
+    bool enabled = false;
+    CompareFunction function = CompareFunction::Less;
+    bool write = true;           // DepthMask
+    double offset_factor = 0.0;  // polygon offset: d' = d + m·factor + r·units
+    double offset_units = 0.0;
+    double quad_depth = 0.0;     // window z of a full-screen pass, in [0,1]
+
+    friend bool operator==(const DepthState&, const DepthState&) = default;
+};
+
+struct Scissor {
+    int x = 0, y = 0, width = 0, height = 0; // window coordinates, origin bottom-left
+
+    friend bool operator==(const Scissor&, const Scissor&) = default;
+};
+
+// One full-screen multitextured pass through the per-fragment pipeline.
+struct Pass {
+    std::vector<TextureStage> stages;         // unit 0 first
+    std::optional<Rgba8> primary_color;       // glColor4ub for this pass; empty: the bound `color`
+    BlendState blend;
+    AlphaTest alpha_test;
+    StencilState stencil;
+    DepthState depth;
+    std::optional<Scissor> scissor;
+    bool dither = false;
+    std::optional<LogicOp> logic_op;          // replaces blending when set
+    std::array<bool, 4> color_mask{true, true, true, true};
+    std::string result;                       // what the framebuffer holds afterwards (exact meaning)
+
+    friend bool operator==(const Pass&, const Pass&) = default;
+};
+
+// Copies the whole framebuffer into a temporary texture (CopyTexSubImage2D): the spill.
+struct Copy {
+    std::string temporary;
+    TextureFormat format = TextureFormat::Rgba;
+    std::string result; // what the temporary holds
+
+    friend bool operator==(const Copy&, const Copy&) = default;
+};
+
+// Clears buffers (only scissor, dithering and the masks apply, §4.2.3).
+struct Clear {
+    std::optional<Rgba8> color;
+    std::optional<double> depth;
+    std::optional<std::uint32_t> stencil;
+
+    friend bool operator==(const Clear&, const Clear&) = default;
+};
+
+using Step = std::variant<Pass, Copy, Clear>;
+
+struct Plan {
+    int version = format_version;
+    std::string target;                         // the target's name
+    std::string expression;                     // canonical text of what the plan computes
+    PixelFormat framebuffer = PixelFormat::Rgba8888;
+    RoundingModel rounding = RoundingModel::Exact;
+    int depth_bits = 0;                         // 0: no depth buffer
+    int stencil_bits = 0;                       // 0: no stencil buffer
+    std::vector<std::string> textures;          // inputs the caller binds, by name
+    bool uses_primary_color = false;            // whether `color` must be bound
+    std::vector<Step> steps;
+
+    friend bool operator==(const Plan&, const Plan&) = default;
+};
+
+struct PlanSummary {
+    int passes = 0;
+    int copies = 0;
+    int stages = 0; // texture stages over all passes
+};
+
+inline PlanSummary summarize(const Plan& plan) {
+    PlanSummary summary;
+    for (const auto& step : plan.steps) {
+        if (const auto* pass = std::get_if<Pass>(&step)) {
+            ++summary.passes;
+            summary.stages += int(pass->stages.size());
+        } else if (std::holds_alternative<Copy>(step)) {
+            ++summary.copies;
+        }
+    }
+    return summary;
+}
+
+} // namespace passplan::plan

@@ -1,0 +1,46 @@
+# One GoogleTest program per library folder: tests/<folder>/*_test.cpp, each file testing the
+# library file of the same name. tests/common/ holds helpers shared by all of them.
+include(GoogleTest)
+
+file(GLOB common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+add_library(passplan_test_common STATIC ${common_sources})
+target_include_directories(passplan_test_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(passplan_test_common PUBLIC passplan_support GTest::gtest GTest::gmock)
+target_compile_definitions(passplan_test_common PUBLIC
+  PASSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PASSPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  PASSPLAN_EXECUTABLE="$<TARGET_FILE:passplan>")
+passplan_warnings(passplan_test_common)
+
+# Each program links only the library it tests, so one library can be built and tested alone.
+set(library_of_support passplan_support)
+set(library_of_grammar passplan_grammar)
+set(library_of_compiler passplan_compiler)
+set(library_of_runtime passplan_runtime)
+set(library_of_cli passplan_runtime)
+foreach(folder support grammar compiler runtime cli)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(${folder}_tests ${sources})
+  target_link_libraries(${folder}_tests PRIVATE passplan_test_common ${library_of_${folder}} GTest::gtest_main)
+  passplan_warnings(${folder}_tests)
+  gtest_discover_tests(${folder}_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS ${folder})
+endforeach()
+# The command-line tests run bin/passplan.
+if(TARGET cli_tests)
+  add_dependencies(cli_tests passplan)
+endif()
+
+# find_package(passplan) works for a consumer: install into a scratch prefix, then configure,
+# build and run examples/consumer against it.
+add_test(NAME consumer_builds_against_installed_tree
+  COMMAND ${CMAKE_COMMAND}
+    -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DSANITIZE=${PASSPLAN_SANITIZE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(consumer_builds_against_installed_tree PROPERTIES LABELS install TIMEOUT 600)
