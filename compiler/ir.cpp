@@ -1,0 +1,142 @@
+#include "compiler/ir.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <functional>
+
+namespace passplan::ir {
+
+int arity(Op op) {
+    switch (op) {
+    case Op::Texture:
+    case Op::PrimaryColor:
+    case Op::Constant: return 0;
+    case Op::Swizzle: return 1;
+    case Op::Lerp: return 3;
+    default: return 2;
+    }
+}
+
+bool is_commutative(Op op) {
+    return op == Op::Add || op == Op::Multiply || op == Op::Min || op == Op::Max || op == Op::Dot3;
+}
+
+const char* op_name(Op op) {
+    switch (op) {
+    case Op::Texture: return "texture";
+    case Op::PrimaryColor: return "color";
+    case Op::Constant: return "constant";
+    case Op::Add: return "add";
+    case Op::Subtract: return "subtract";
+    case Op::Multiply: return "multiply";
+    case Op::Lerp: return "lerp";
+    case Op::Dot3: return "dot3";
+    case Op::Min: return "min";
+    case Op::Max: return "max";
+    case Op::Swizzle: return "swizzle";
+    }
+    return "?";
+}
+
+static void mix(std::size_t& seed, std::size_t value) {
+    seed ^= value + 0x9e3779b97f4a7c15ull + (seed << 6) + (seed >> 2);
+}
+
+std::size_t NodeHash::operator()(const Node& node) const {
+    std::size_t seed = std::size_t(node.op);
+    for (NodeId operand : node.operands) mix(seed, operand);
+    // +0.0 and −0.0 compare equal, so they must hash alike.
+    for (double channel : node.value) mix(seed, std::bit_cast<std::uint64_t>(channel + 0.0));
+    mix(seed, std::hash<std::string>{}(node.name));
+    for (auto channel : node.pattern) mix(seed, channel);
+    return seed;
+}
+
+NodeId Graph::add(Node node, std::optional<SourceLocation> where) {
+    int count = arity(node.op);
+    for (int i = count; i < 3; ++i) node.operands[std::size_t(i)] = 0;
+    if (is_commutative(node.op) && node.operands[0] > node.operands[1])
+        std::swap(node.operands[0], node.operands[1]);
+    if (node.op != Op::Constant) node.value = Vec4{0, 0, 0, 0};
+    if (node.op != Op::Texture) node.name.clear();
+    if (node.op != Op::Swizzle) node.pattern = {0, 1, 2, 3};
+    for (double& channel : node.value) channel += 0.0; // −0 → +0
+
+    auto found = index_.find(node);
+    if (found != index_.end()) {
+        if (!locations_[found->second] && where) locations_[found->second] = where;
+        return found->second;
+    }
+    NodeId id = NodeId(nodes_.size());
+    index_.emplace(node, id);
+    nodes_.push_back(std::move(node));
+    locations_.push_back(where);
+    return id;
+}
+
+NodeId Graph::texture(const std::string& name, std::optional<SourceLocation> where) {
+    Node node;
+    node.op = Op::Texture;
+    node.name = name;
+    return add(std::move(node), where);
+}
+
+NodeId Graph::primary_color(std::optional<SourceLocation> where) {
+    Node node;
+    node.op = Op::PrimaryColor;
+    return add(std::move(node), where);
+}
+
+NodeId Graph::constant(Vec4 value, std::optional<SourceLocation> where) {
+    Node node;
+    node.op = Op::Constant;
+    node.value = value;
+    return add(std::move(node), where);
+}
+
+NodeId Graph::binary(Op op, NodeId a, NodeId b, std::optional<SourceLocation> where) {
+    Node node;
+    node.op = op;
+    node.operands = {a, b, 0};
+    return add(std::move(node), where);
+}
+
+NodeId Graph::lerp(NodeId a, NodeId b, NodeId t, std::optional<SourceLocation> where) {
+    Node node;
+    node.op = Op::Lerp;
+    node.operands = {a, b, t};
+    return add(std::move(node), where);
+}
+
+NodeId Graph::swizzle(NodeId a, std::array<std::uint8_t, 4> pattern, std::optional<SourceLocation> where) {
+    Node node;
+    node.op = Op::Swizzle;
+    node.operands = {a, 0, 0};
+    node.pattern = pattern;
+    return add(std::move(node), where);
+}
+
+std::vector<NodeId> live_nodes(const Graph& graph) {
+    std::vector<bool> live(graph.size(), false);
+    if (graph.size() == 0) return {};
+    live[graph.output.rgb] = true;
+    live[graph.output.alpha] = true;
+    // Ids are topological, so one backward sweep marks everything reachable.
+    for (std::size_t i = graph.size(); i-- > 0;) {
+        if (!live[i]) continue;
+        const Node& node = graph[NodeId(i)];
+        for (int k = 0; k < arity(node.op); ++k) live[node.operands[std::size_t(k)]] = true;
+    }
+    std::vector<NodeId> order;
+    for (std::size_t i = 0; i < graph.size(); ++i)
+        if (live[i]) order.push_back(NodeId(i));
+    return order;
+}
+
+void fail_at(const Graph& graph, NodeId node, const std::string& message) {
+    auto where = graph.location(node);
+    if (!where) throw InputError(Diagnostic{graph.source_name, std::nullopt, message, ""});
+    throw InputError(make_diagnostic(graph.source_name, graph.source_text, *where, message));
+}
+
+} // namespace passplan::ir
