@@ -1,0 +1,40 @@
+#pragma once
+// Image files in and out, through OpenImageIO (PNG, TGA, PPM/PGM, BMP, TIFF, JPEG, EXR, …).
+//
+// Reading makes a Texture whose texels are 8-bit codes (docs/bindings.md, "Image files"):
+// 8-bit files are taken as stored, without colour-space or alpha conversion; every other
+// depth (16-bit, half, float, …) becomes round(clamp(v, 0, 1)·255), half up, NaN as 0.
+// Channels: 1 → LUMINANCE (r = g = b, alpha 255), 2 → LUMINANCE_ALPHA, 3 → RGB (alpha 255),
+// 4 or more → RGBA from the first four.
+//
+// Writing picks the format from the destination's extension and goes through a PendingFile
+// (support/atomic_file.hpp), so a failed write leaves no file behind.
+
+#include "runtime/image.hpp"
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace passplan::runtime {
+
+// Reads `path` into an 8-bit texture. Throws InputError "<path>: no such file" or
+// "<path>: cannot read image: <reason>".
+Texture read_image_file(const std::string& path);
+
+// Writes width × height RGBA8 pixels (top row first) to `path`; formats without alpha
+// (.ppm, .jpg, …) receive r, g, b only. Throws InputError for an unknown extension or a
+// failed write.
+void write_image_file(const std::string& path, int width, int height, std::span<const Rgba8> pixels);
+
+// Writes a texture with the channels its base format has (RGB: 3, LUMINANCE: 1,
+// LUMINANCE_ALPHA: 2, RGBA and ALPHA: 4), so that read_image_file gives it back.
+void write_texture_file(const std::string& path, const Texture& texture);
+
+// Writes an image of real values as 32-bit float RGBA OpenEXR; `path` must end in .exr.
+void write_exr_file(const std::string& path, const ImageF& image);
+
+// The extensions write_image_file accepts, lower case with the dot, in a fixed order.
+const std::vector<std::string>& writable_image_extensions();
+
+} // namespace passplan::runtime
