@@ -1,0 +1,399 @@
+#include "runtime/blend.hpp"
+
+#include "runtime/fragment_ops.hpp"
+#include "runtime/rounding.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace passplan::runtime {
+
+namespace {
+
+BlendFactor source_factor_of(const plan::BlendState& state, int channel) {
+    return channel == 3 ? state.source_alpha : state.source_rgb;
+}
+BlendFactor destination_factor_of(const plan::BlendState& state, int channel) {
+    return channel == 3 ? state.destination_alpha : state.destination_rgb;
+}
+BlendEquation equation_of(const plan::BlendState& state, int channel) {
+    return channel == 3 ? state.equation_alpha : state.equation_rgb;
+}
+
+} // namespace
+
+std::uint32_t blend_factor_8(BlendFactor factor, int channel, const std::array<std::uint32_t, 4>& source,
+                             const std::array<std::uint32_t, 4>& destination, const Rgba8& constant) {
+    const auto c = std::size_t(channel);
+    switch (factor) {
+    case BlendFactor::Zero: return 0;
+    case BlendFactor::One: return 255;
+    case BlendFactor::SrcColor: return source[c];
+    case BlendFactor::OneMinusSrcColor: return 255 - source[c];
+    case BlendFactor::SrcAlpha: return source[3];
+    case BlendFactor::OneMinusSrcAlpha: return 255 - source[3];
+    case BlendFactor::DstAlpha: return destination[3];
+    case BlendFactor::OneMinusDstAlpha: return 255 - destination[3];
+    case BlendFactor::DstColor: return destination[c];
+    case BlendFactor::OneMinusDstColor: return 255 - destination[c];
+    case BlendFactor::SrcAlphaSaturate: return channel == 3 ? 255 : std::min(source[3], 255 - destination[3]);
+    case BlendFactor::ConstantColor: return constant[c];
+    case BlendFactor::OneMinusConstantColor: return 255u - constant[c];
+    case BlendFactor::ConstantAlpha: return constant[3];
+    case BlendFactor::OneMinusConstantAlpha: return 255u - constant[3];
+    }
+    return 0;
+}
+
+namespace {
+
+Fraction factor_fraction(BlendFactor factor, int channel, const std::array<std::uint32_t, 4>& source,
+                         const std::array<ChannelValue, 4>& destination, const Rgba8& constant) {
+    const auto c = std::size_t(channel);
+    const ChannelValue& dc = destination[c];
+    const ChannelValue& da = destination[3];
+    switch (factor) {
+    case BlendFactor::Zero: return {0, 1};
+    case BlendFactor::One: return {1, 1};
+    case BlendFactor::SrcColor: return {source[c], 255};
+    case BlendFactor::OneMinusSrcColor: return {255 - source[c], 255};
+    case BlendFactor::SrcAlpha: return {source[3], 255};
+    case BlendFactor::OneMinusSrcAlpha: return {255 - source[3], 255};
+    case BlendFactor::DstAlpha: return {da.code, da.max_code};
+    case BlendFactor::OneMinusDstAlpha: return {std::int64_t(da.max_code) - da.code, da.max_code};
+    case BlendFactor::DstColor: return {dc.code, dc.max_code};
+    case BlendFactor::OneMinusDstColor: return {std::int64_t(dc.max_code) - dc.code, dc.max_code};
+    case BlendFactor::SrcAlphaSaturate: {
+        if (channel == 3) return {1, 1};
+        const std::int64_t one_minus = std::int64_t(da.max_code) - da.code;
+        // min(As, 1 − Ad), compared exactly by cross-multiplying.
+        if (std::int64_t(source[3]) * da.max_code <= one_minus * 255) return {source[3], 255};
+        return {one_minus, da.max_code};
+    }
+    case BlendFactor::ConstantColor: return {constant[c], 255};
+    case BlendFactor::OneMinusConstantColor: return {255 - constant[c], 255};
+    case BlendFactor::ConstantAlpha: return {constant[3], 255};
+    case BlendFactor::OneMinusConstantAlpha: return {255 - constant[3], 255};
+    }
+    return {0, 1};
+}
+
+double factor_double(BlendFactor factor, int channel, const double (&source)[4], const double (&destination)[4],
+                     const Rgba8& constant) {
+    const auto c = std::size_t(channel);
+    switch (factor) {
+    case BlendFactor::Zero: return 0;
+    case BlendFactor::One: return 1;
+    case BlendFactor::SrcColor: return source[c];
+    case BlendFactor::OneMinusSrcColor: return 1 - source[c];
+    case BlendFactor::SrcAlpha: return source[3];
+    case BlendFactor::OneMinusSrcAlpha: return 1 - source[3];
+    case BlendFactor::DstAlpha: return destination[3];
+    case BlendFactor::OneMinusDstAlpha: return 1 - destination[3];
+    case BlendFactor::DstColor: return destination[c];
+    case BlendFactor::OneMinusDstColor: return 1 - destination[c];
+    case BlendFactor::SrcAlphaSaturate: return channel == 3 ? 1.0 : std::min(source[3], 1 - destination[3]);
+    case BlendFactor::ConstantColor: return constant[c] / 255.0;
+    case BlendFactor::OneMinusConstantColor: return 1 - constant[c] / 255.0;
+    case BlendFactor::ConstantAlpha: return constant[3] / 255.0;
+    case BlendFactor::OneMinusConstantAlpha: return 1 - constant[3] / 255.0;
+    }
+    return 0;
+}
+
+} // namespace
+
+FractionResult blend_fraction(const plan::BlendState& state, int channel, const std::array<std::uint32_t, 4>& source,
+                              const std::array<ChannelValue, 4>& destination) {
+    const auto c = std::size_t(channel);
+    const std::int64_t s = source[c];
+    const ChannelValue& d = destination[c];
+    const BlendEquation equation = equation_of(state, channel);
+    if (equation == BlendEquation::Min || equation == BlendEquation::Max) {
+        // Factors are ignored: compare s/255 with code/max exactly.
+        const bool source_smaller = s * d.max_code <= std::int64_t(d.code) * 255;
+        const bool take_source = (equation == BlendEquation::Min) == source_smaller;
+        return take_source ? FractionResult{s, 255} : FractionResult{d.code, d.max_code};
+    }
+    const Fraction S = factor_fraction(source_factor_of(state, channel), channel, source, destination, state.constant);
+    const Fraction D =
+        factor_fraction(destination_factor_of(state, channel), channel, source, destination, state.constant);
+    const int128 source_numerator = int128(s) * S.numerator;
+    const int128 source_denominator = int128(255) * S.denominator;
+    const int128 destination_numerator = int128(d.code) * D.numerator;
+    const int128 destination_denominator = int128(d.max_code) * D.denominator;
+    const int128 first = source_numerator * destination_denominator;
+    const int128 second = destination_numerator * source_denominator;
+    const int128 denominator = source_denominator * destination_denominator;
+    switch (equation) {
+    case BlendEquation::Subtract: return {first - second, denominator};
+    case BlendEquation::ReverseSubtract: return {second - first, denominator};
+    default: return {first + second, denominator};
+    }
+}
+
+BlendContext make_blend_context(const plan::BlendState& state, bool blending, bool dither, RoundingModel model,
+                                PixelFormat format) {
+    BlendContext context;
+    context.state = state;
+    context.blending = blending;
+    context.dither = dither;
+    context.model = model;
+    context.layout = layout_of(format);
+    for (int channel = 0; channel < 4; ++channel)
+        std::fill_n(context.constant.channel[channel], span_capacity, state.constant[std::size_t(channel)]);
+    return context;
+}
+
+namespace {
+
+// The lanes of one factor: straight from the span where they exist, materialised otherwise.
+const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& source, const Lanes& destination,
+                                  const Lanes& constant, int count, std::uint16_t* scratch) {
+    auto fill = [&](std::uint16_t value) {
+        std::fill_n(scratch, count, value);
+        return scratch;
+    };
+    auto complement = [&](const std::uint16_t* lanes) {
+        for (int i = 0; i < count; ++i) scratch[i] = std::uint16_t(255 - lanes[i]);
+        return scratch;
+    };
+    switch (factor) {
+    case BlendFactor::Zero: return fill(0);
+    case BlendFactor::One: return fill(255);
+    case BlendFactor::SrcColor: return source.channel[channel];
+    case BlendFactor::OneMinusSrcColor: return complement(source.channel[channel]);
+    case BlendFactor::SrcAlpha: return source.channel[3];
+    case BlendFactor::OneMinusSrcAlpha: return complement(source.channel[3]);
+    case BlendFactor::DstAlpha: return destination.channel[3];
+    case BlendFactor::OneMinusDstAlpha: return complement(destination.channel[3]);
+    case BlendFactor::DstColor: return destination.channel[channel];
+    case BlendFactor::OneMinusDstColor: return complement(destination.channel[channel]);
+    case BlendFactor::SrcAlphaSaturate:
+        if (channel == 3) return fill(255);
+        for (int i = 0; i < count; ++i)
+            scratch[i] = std::uint16_t(std::min(source.channel[3][i], std::uint16_t(255 - destination.channel[3][i])));
+        return scratch;
+    case BlendFactor::ConstantColor: return constant.channel[channel];
+    case BlendFactor::OneMinusConstantColor: return complement(constant.channel[channel]);
+    case BlendFactor::ConstantAlpha: return constant.channel[3];
+    case BlendFactor::OneMinusConstantAlpha: return complement(constant.channel[3]);
+    }
+    return fill(0);
+}
+
+template <RoundingModel model, bool dithered>
+void blend_channel_8(BlendEquation equation, const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d,
+                     const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out, int count) {
+    using Arithmetic = BlendArithmetic<model>;
+    auto finish = [&](std::uint32_t combined, int i) {
+        if constexpr (dithered) return Arithmetic::finish_dithered(combined, threshold[i]);
+        else return Arithmetic::finish(combined);
+    };
+    switch (equation) {
+    case BlendEquation::Add:
+        for (int i = 0; i < count; ++i)
+            out[i] = std::uint16_t(finish(Arithmetic::add(Arithmetic::term(s[i], S[i]), Arithmetic::term(d[i], D[i])), i));
+        break;
+    case BlendEquation::Subtract:
+        for (int i = 0; i < count; ++i)
+            out[i] = std::uint16_t(
+                finish(Arithmetic::subtract(Arithmetic::term(s[i], S[i]), Arithmetic::term(d[i], D[i])), i));
+        break;
+    case BlendEquation::ReverseSubtract:
+        for (int i = 0; i < count; ++i)
+            out[i] = std::uint16_t(
+                finish(Arithmetic::subtract(Arithmetic::term(d[i], D[i]), Arithmetic::term(s[i], S[i])), i));
+        break;
+    case BlendEquation::Min:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(finish(Arithmetic::whole(std::min(s[i], d[i])), i));
+        break;
+    case BlendEquation::Max:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(finish(Arithmetic::whole(std::max(s[i], d[i])), i));
+        break;
+    }
+}
+
+// Fast paths for the two blends every plan uses, exact model, no dithering; they compute the
+// same codes as the general loop (tests/runtime/blend_test.cpp checks every triple).
+bool blend_fast_exact(const plan::BlendState& state, SpanState& span) {
+    const bool same = state.source_rgb == state.source_alpha && state.destination_rgb == state.destination_alpha &&
+                      state.equation_rgb == BlendEquation::Add && state.equation_alpha == BlendEquation::Add;
+    if (!same) return false;
+    const int count = span.count;
+    if (state.source_rgb == BlendFactor::One && state.destination_rgb == BlendFactor::One) {
+        // round((255s + 255d)/255) clamped = min(s + d, 255)
+        for (int channel = 0; channel < 4; ++channel) {
+            const std::uint16_t* s = span.previous.channel[channel];
+            const std::uint16_t* d = span.destination.channel[channel];
+            std::uint16_t* out = span.output.channel[channel];
+            for (int i = 0; i < count; ++i) out[i] = std::min<std::uint16_t>(std::uint16_t(s[i] + d[i]), 255);
+        }
+        return true;
+    }
+    if (state.source_rgb == BlendFactor::SrcAlpha && state.destination_rgb == BlendFactor::OneMinusSrcAlpha) {
+        const std::uint16_t* alpha = span.previous.channel[3];
+        for (int channel = 0; channel < 4; ++channel) {
+            const std::uint16_t* s = span.previous.channel[channel];
+            const std::uint16_t* d = span.destination.channel[channel];
+            std::uint16_t* out = span.output.channel[channel];
+            for (int i = 0; i < count; ++i) {
+                // s·α + d·(255 − α) ≤ 255², never more than 1.0: no clamp needed.
+                const std::uint32_t x = std::uint32_t(s[i]) * alpha[i] + std::uint32_t(d[i]) * (255u - alpha[i]);
+                out[i] = std::uint16_t(div255_round(x));
+            }
+        }
+        return true;
+    }
+    return false;
+}
+
+// The 8-bit blender over `source` and `destination` (8-bit values) into `out`.
+template <RoundingModel model, bool dithered>
+void blend_lanes_8(const BlendContext& context, SpanState& span, const Lanes& destination, Lanes& out) {
+    std::uint16_t source_scratch[span_capacity];
+    std::uint16_t destination_scratch[span_capacity];
+    for (int channel = 0; channel < 4; ++channel) {
+        const std::uint16_t* S = factor_lanes(source_factor_of(context.state, channel), channel, span.previous,
+                                              destination, context.constant, span.count, source_scratch);
+        const std::uint16_t* D = factor_lanes(destination_factor_of(context.state, channel), channel, span.previous,
+                                              destination, context.constant, span.count, destination_scratch);
+        blend_channel_8<model, dithered>(equation_of(context.state, channel), span.previous.channel[channel], S,
+                                         destination.channel[channel], D, span.dither_threshold,
+                                         out.channel[channel], span.count);
+    }
+}
+
+template <RoundingModel model, bool dithered> void blend_8bit(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const BlendContext*>(opaque);
+    if constexpr (model == RoundingModel::Exact && !dithered) {
+        if (blend_fast_exact(context.state, span)) return;
+    }
+    blend_lanes_8<model, dithered>(context, span, span.destination, span.output);
+}
+
+// llvmpipe and swrast on formats that are not 8 bits: read as 8 bits, blend, store back.
+template <RoundingModel model> void blend_widened(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const BlendContext*>(opaque);
+    Lanes& destination8 = span.scratch[0];
+    for (int channel = 0; channel < 4; ++channel) {
+        const int bits = context.layout.bits[std::size_t(channel)];
+        for (int i = 0; i < span.count; ++i)
+            destination8.channel[channel][i] =
+                bits == 0 ? std::uint16_t(channel == 3 ? 255 : 0)
+                          : std::uint16_t(read_to_8(model, span.destination.channel[channel][i], bits));
+    }
+    Lanes& result8 = span.next;
+    blend_lanes_8<model, false>(context, span, destination8, result8);
+    for (int channel = 0; channel < 4; ++channel) {
+        const int bits = context.layout.bits[std::size_t(channel)];
+        for (int i = 0; i < span.count; ++i)
+            span.output.channel[channel][i] =
+                bits == 0 ? 0
+                          : std::uint16_t(store_from_8(model, result8.channel[channel][i], bits, context.dither,
+                                                       span.dither_threshold[i]));
+    }
+}
+
+// exact and truncate on formats that are not 8 bits: exact rationals, one rounding.
+void blend_rational(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const BlendContext*>(opaque);
+    const Quantization quantization = quantization_of(context.model, context.dither);
+    for (int i = 0; i < span.count; ++i) {
+        const std::array<std::uint32_t, 4> source{span.previous.channel[0][i], span.previous.channel[1][i],
+                                                  span.previous.channel[2][i], span.previous.channel[3][i]};
+        std::array<ChannelValue, 4> destination;
+        for (int channel = 0; channel < 4; ++channel)
+            destination[std::size_t(channel)] =
+                channel_value(context.layout, channel, span.destination.channel[channel][i]);
+        for (int channel = 0; channel < 4; ++channel) {
+            const int bits = context.layout.bits[std::size_t(channel)];
+            if (bits == 0) {
+                span.output.channel[channel][i] = 0;
+                continue;
+            }
+            const FractionResult result = blend_fraction(context.state, channel, source, destination);
+            span.output.channel[channel][i] = std::uint16_t(quantize_fraction(
+                result.numerator, result.denominator, code_max(bits), quantization, span.dither_threshold[i]));
+        }
+    }
+}
+
+void blend_float(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const BlendContext*>(opaque);
+    const plan::BlendState& state = context.state;
+    for (int i = 0; i < span.count; ++i) {
+        double source[4];
+        double destination[4];
+        for (int channel = 0; channel < 4; ++channel) {
+            source[channel] = span.previous.channel[channel][i] / 255.0;
+            destination[channel] = std::clamp(double(span.destination_float[channel][i]), 0.0, 1.0);
+        }
+        for (int channel = 0; channel < 4; ++channel) {
+            const double s = source[channel];
+            const double d = destination[channel];
+            const double S = factor_double(source_factor_of(state, channel), channel, source, destination, state.constant);
+            const double D =
+                factor_double(destination_factor_of(state, channel), channel, source, destination, state.constant);
+            double value = 0;
+            switch (equation_of(state, channel)) {
+            case BlendEquation::Add: value = s * S + d * D; break;
+            case BlendEquation::Subtract: value = s * S - d * D; break;
+            case BlendEquation::ReverseSubtract: value = d * D - s * S; break;
+            case BlendEquation::Min: value = std::min(s, d); break;
+            case BlendEquation::Max: value = std::max(s, d); break;
+            }
+            span.output_float[channel][i] = float(std::clamp(value, 0.0, 1.0));
+        }
+    }
+}
+
+void convert_8bit(SpanState& span, const void*) {
+    for (int channel = 0; channel < 4; ++channel)
+        std::memcpy(span.output.channel[channel], span.previous.channel[channel],
+                    sizeof(std::uint16_t) * std::size_t(span.count));
+}
+
+void convert_codes(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const BlendContext*>(opaque);
+    for (int channel = 0; channel < 4; ++channel) {
+        const int bits = context.layout.bits[std::size_t(channel)];
+        for (int i = 0; i < span.count; ++i)
+            span.output.channel[channel][i] =
+                bits == 0 ? 0
+                          : std::uint16_t(store_from_8(context.model, span.previous.channel[channel][i], bits,
+                                                       context.dither, span.dither_threshold[i]));
+    }
+}
+
+void convert_float(SpanState& span, const void*) {
+    for (int channel = 0; channel < 4; ++channel)
+        for (int i = 0; i < span.count; ++i) span.output_float[channel][i] = float(span.previous.channel[channel][i] / 255.0);
+}
+
+} // namespace
+
+StageFunction blend_stage(const BlendContext& context) {
+    const FormatLayout& layout = context.layout;
+    if (layout.is_float) return context.blending ? &blend_float : &convert_float;
+    if (layout.all_8_bit) {
+        if (!context.blending) return &convert_8bit;
+        return with_rounding_model(context.model, [&](auto constant) -> StageFunction {
+            constexpr RoundingModel model = decltype(constant)::value;
+            return context.dither ? &blend_8bit<model, true> : &blend_8bit<model, false>;
+        });
+    }
+    if (!context.blending) return &convert_codes;
+    switch (context.model) {
+    case RoundingModel::Llvmpipe: return &blend_widened<RoundingModel::Llvmpipe>;
+    case RoundingModel::Swrast: return &blend_widened<RoundingModel::Swrast>;
+    default: return &blend_rational;
+    }
+}
+
+StageFunction destination_loader(const FormatLayout& layout) {
+    if (layout.is_float) return &load_destination_float;
+    return layout.all_8_bit ? &load_destination_8 : &load_destination_codes;
+}
+
+} // namespace passplan::runtime

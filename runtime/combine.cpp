@@ -1,0 +1,320 @@
+#include "runtime/combine.hpp"
+
+#include "runtime/rounding.hpp"
+#include "support/diagnostic.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace passplan::runtime {
+
+int argument_count(CombineFunction function) {
+    switch (function) {
+    case CombineFunction::Replace: return 1;
+    case CombineFunction::Interpolate: return 3;
+    default: return 2;
+    }
+}
+
+namespace {
+
+plan::CombineArgument argument(CombineSource source, CombineOperand operand) {
+    return plan::CombineArgument{source, 0, operand};
+}
+
+plan::Combiner combiner(CombineFunction function, std::initializer_list<plan::CombineArgument> arguments) {
+    plan::Combiner result;
+    result.function = function;
+    std::size_t index = 0;
+    for (const auto& each : arguments) result.arguments[index++] = each;
+    return result;
+}
+
+} // namespace
+
+plan::TextureStage as_combine(const plan::TextureStage& stage, TextureFormat base_format) {
+    if (stage.mode == TexEnvMode::Combine) return stage;
+    using enum CombineFunction;
+    const auto texture_color = argument(CombineSource::Texture, CombineOperand::SrcColor);
+    const auto previous_color = argument(CombineSource::Previous, CombineOperand::SrcColor);
+    const auto texture_alpha = argument(CombineSource::Texture, CombineOperand::SrcAlpha);
+    const auto previous_alpha = argument(CombineSource::Previous, CombineOperand::SrcAlpha);
+    const auto constant_color = argument(CombineSource::Constant, CombineOperand::SrcColor);
+
+    const bool alpha_format = base_format == TextureFormat::Alpha;
+    // Formats whose alpha the texture does not supply: the unit passes Ap through.
+    const bool opaque_format = base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb;
+
+    const plan::Combiner pass_color = combiner(Replace, {previous_color});
+    const plan::Combiner pass_alpha = combiner(Replace, {previous_alpha});
+    const plan::Combiner modulate_alpha =
+        opaque_format ? pass_alpha : combiner(Modulate, {texture_alpha, previous_alpha});
+
+    plan::TextureStage result = stage;
+    result.mode = TexEnvMode::Combine;
+    switch (stage.mode) {
+    case TexEnvMode::Replace:
+        result.rgb = alpha_format ? pass_color : combiner(Replace, {texture_color});
+        result.alpha = opaque_format ? pass_alpha : combiner(Replace, {texture_alpha});
+        break;
+    case TexEnvMode::Modulate:
+        result.rgb = alpha_format ? pass_color : combiner(Modulate, {texture_color, previous_color});
+        result.alpha = modulate_alpha;
+        break;
+    case TexEnvMode::Decal:
+        // Undefined for ALPHA, LUMINANCE and LUMINANCE_ALPHA; Mesa passes Cp through.
+        if (base_format == TextureFormat::Rgb) result.rgb = combiner(Replace, {texture_color});
+        else if (base_format == TextureFormat::Rgba)
+            result.rgb = combiner(Interpolate, {texture_color, previous_color, texture_alpha});
+        else result.rgb = pass_color;
+        result.alpha = pass_alpha;
+        break;
+    case TexEnvMode::Blend:
+        result.rgb = alpha_format ? pass_color
+                                  : combiner(Interpolate, {constant_color, previous_color, texture_color});
+        result.alpha = modulate_alpha;
+        break;
+    case TexEnvMode::Add:
+        result.rgb = alpha_format ? pass_color : combiner(Add, {texture_color, previous_color});
+        result.alpha = modulate_alpha;
+        break;
+    case TexEnvMode::Combine: break;
+    }
+    result.rgb.scale = 1; // RGB_SCALE and ALPHA_SCALE act only in COMBINE mode
+    result.alpha.scale = 1;
+    return result;
+}
+
+namespace {
+
+int scale_shift_of(int scale, std::string_view where, std::string_view half) {
+    switch (scale) {
+    case 1: return 0;
+    case 2: return 1;
+    case 4: return 2;
+    default:
+        throw InputError(std::string(where) + ": " + std::string(half) + " scale " + std::to_string(scale) +
+                         " is not 1, 2 or 4");
+    }
+}
+
+UnitArgument resolve_argument(const plan::CombineArgument& argument, int unit,
+                              const std::vector<std::optional<TextureFormat>>& base_formats,
+                              std::string_view where) {
+    UnitArgument resolved;
+    resolved.operand = argument.operand;
+    switch (argument.source) {
+    case CombineSource::Texture:
+        if (!base_formats[std::size_t(unit)])
+            throw InputError(std::string(where) + ": reads TEXTURE but the stage names no texture");
+        resolved.kind = ArgumentSourceKind::Texel;
+        resolved.unit = unit;
+        break;
+    case CombineSource::TextureUnit:
+        if (argument.unit < 0 || std::size_t(argument.unit) >= base_formats.size() ||
+            !base_formats[std::size_t(argument.unit)])
+            throw InputError(std::string(where) + ": reads TEXTURE" + std::to_string(argument.unit) +
+                             " but that unit has no texture");
+        resolved.kind = ArgumentSourceKind::Texel;
+        resolved.unit = argument.unit;
+        break;
+    case CombineSource::Constant: resolved.kind = ArgumentSourceKind::Constant; break;
+    case CombineSource::PrimaryColor: resolved.kind = ArgumentSourceKind::Primary; break;
+    case CombineSource::Previous: resolved.kind = ArgumentSourceKind::Previous; break;
+    }
+    return resolved;
+}
+
+UnitHalf resolve_half(const plan::Combiner& combiner, bool is_alpha, int unit,
+                      const std::vector<std::optional<TextureFormat>>& base_formats, std::string_view where) {
+    const std::string_view half = is_alpha ? "alpha" : "RGB";
+    if (is_alpha && (combiner.function == CombineFunction::Dot3Rgb || combiner.function == CombineFunction::Dot3Rgba))
+        throw InputError(std::string(where) + ": " + std::string(name_of(combiner.function)) +
+                         " is not an alpha function");
+    UnitHalf resolved;
+    resolved.function = combiner.function;
+    resolved.scale_shift = scale_shift_of(combiner.scale, where, half);
+    for (int index = 0; index < argument_count(combiner.function); ++index) {
+        const auto& argument = combiner.arguments[std::size_t(index)];
+        if (is_alpha && argument.operand != CombineOperand::SrcAlpha &&
+            argument.operand != CombineOperand::OneMinusSrcAlpha)
+            throw InputError(std::string(where) + ": alpha operand " + std::to_string(index) + " is " +
+                             std::string(name_of(argument.operand)) +
+                             ", not SRC_ALPHA or ONE_MINUS_SRC_ALPHA");
+        resolved.arguments[std::size_t(index)] = resolve_argument(argument, unit, base_formats, where);
+    }
+    return resolved;
+}
+
+} // namespace
+
+UnitProgram resolve_unit(const plan::TextureStage& stage, int unit,
+                         const std::vector<std::optional<TextureFormat>>& base_formats, std::string_view where) {
+    const auto& base_format = base_formats[std::size_t(unit)];
+    if (stage.mode != TexEnvMode::Combine && !base_format)
+        throw InputError(std::string(where) + ": TEXTURE_ENV_MODE " + std::string(name_of(stage.mode)) +
+                         " needs a texture but the stage names none");
+    const plan::TextureStage combine = base_format ? as_combine(stage, *base_format) : stage;
+    UnitProgram program;
+    program.rgb = resolve_half(combine.rgb, false, unit, base_formats, where);
+    // DOT3_RGBA writes alpha itself; the alpha combiner is not evaluated.
+    if (combine.rgb.function != CombineFunction::Dot3Rgba)
+        program.alpha = resolve_half(combine.alpha, true, unit, base_formats, where);
+    for (int channel = 0; channel < 4; ++channel)
+        std::fill_n(program.constant.channel[channel], span_capacity, stage.constant[std::size_t(channel)]);
+    return program;
+}
+
+namespace {
+
+const Lanes& source_lanes(const SpanState& span, const UnitProgram& program, const UnitArgument& argument) {
+    switch (argument.kind) {
+    case ArgumentSourceKind::Texel: return span.texel[std::size_t(argument.unit)];
+    case ArgumentSourceKind::Constant: return program.constant;
+    case ArgumentSourceKind::Primary: return span.primary;
+    case ArgumentSourceKind::Previous: break;
+    }
+    return span.previous;
+}
+
+// The lanes of one operand for one channel: straight from the source when the operand is
+// SRC_COLOR / SRC_ALPHA, materialised in `scratch` for 1 − x.
+const std::uint16_t* operand_lanes(SpanState& span, const UnitProgram& program, const UnitArgument& argument,
+                                   int channel, std::uint16_t* scratch) {
+    const Lanes& source = source_lanes(span, program, argument);
+    const bool reads_alpha =
+        argument.operand == CombineOperand::SrcAlpha || argument.operand == CombineOperand::OneMinusSrcAlpha;
+    const std::uint16_t* lanes = source.channel[reads_alpha ? 3 : channel];
+    if (argument.operand == CombineOperand::SrcColor || argument.operand == CombineOperand::SrcAlpha) return lanes;
+    for (int i = 0; i < span.count; ++i) scratch[i] = std::uint16_t(255 - lanes[i]);
+    return scratch;
+}
+
+template <RoundingModel model>
+void combine_lanes(CombineFunction function, const std::uint16_t* a0, const std::uint16_t* a1,
+                   const std::uint16_t* a2, std::uint16_t* out, int count, int shift) {
+    using Arithmetic = CombineArithmetic<model>;
+    switch (function) {
+    case CombineFunction::Replace:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::replace(a0[i], shift));
+        break;
+    case CombineFunction::Modulate:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::modulate(a0[i], a1[i], shift));
+        break;
+    case CombineFunction::Add:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::add(a0[i], a1[i], shift));
+        break;
+    case CombineFunction::AddSigned:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::add_signed(a0[i], a1[i], shift));
+        break;
+    case CombineFunction::Subtract:
+        for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::subtract(a0[i], a1[i], shift));
+        break;
+    case CombineFunction::Interpolate:
+        for (int i = 0; i < count; ++i)
+            out[i] = std::uint16_t(Arithmetic::interpolate(a0[i], a1[i], a2[i], shift));
+        break;
+    case CombineFunction::Dot3Rgb:
+    case CombineFunction::Dot3Rgba: break; // whole-vector: see run_unit
+    }
+}
+
+template <RoundingModel model> void run_unit(SpanState& span, const void* context) {
+    const auto& program = *static_cast<const UnitProgram*>(context);
+    const int count = span.count;
+    const UnitHalf& rgb = program.rgb;
+    const bool dot3 = rgb.function == CombineFunction::Dot3Rgb || rgb.function == CombineFunction::Dot3Rgba;
+    if (dot3) {
+        const std::uint16_t* a0[3];
+        const std::uint16_t* a1[3];
+        for (int channel = 0; channel < 3; ++channel) {
+            a0[channel] = operand_lanes(span, program, rgb.arguments[0], channel, span.scratch[0].channel[channel]);
+            a1[channel] = operand_lanes(span, program, rgb.arguments[1], channel, span.scratch[1].channel[channel]);
+        }
+        for (int i = 0; i < count; ++i) {
+            const std::uint32_t first[3] = {a0[0][i], a0[1][i], a0[2][i]};
+            const std::uint32_t second[3] = {a1[0][i], a1[1][i], a1[2][i]};
+            const auto value = std::uint16_t(CombineArithmetic<model>::dot3(first, second, rgb.scale_shift));
+            span.next.channel[0][i] = span.next.channel[1][i] = span.next.channel[2][i] = value;
+        }
+    } else {
+        const int used = argument_count(rgb.function);
+        for (int channel = 0; channel < 3; ++channel) {
+            const std::uint16_t* lanes[3] = {nullptr, nullptr, nullptr};
+            for (int index = 0; index < used; ++index)
+                lanes[index] = operand_lanes(span, program, rgb.arguments[std::size_t(index)], channel,
+                                             span.scratch[index].channel[channel]);
+            combine_lanes<model>(rgb.function, lanes[0], lanes[1], lanes[2], span.next.channel[channel], count,
+                                 rgb.scale_shift);
+        }
+    }
+    if (rgb.function == CombineFunction::Dot3Rgba) {
+        std::memcpy(span.next.channel[3], span.next.channel[0], sizeof(std::uint16_t) * std::size_t(count));
+    } else {
+        const UnitHalf& alpha = program.alpha;
+        const std::uint16_t* lanes[3] = {nullptr, nullptr, nullptr};
+        for (int index = 0; index < argument_count(alpha.function); ++index)
+            lanes[index] = operand_lanes(span, program, alpha.arguments[std::size_t(index)], 3,
+                                         span.scratch[index].channel[3]);
+        combine_lanes<model>(alpha.function, lanes[0], lanes[1], lanes[2], span.next.channel[3], count,
+                             alpha.scale_shift);
+    }
+    for (int channel = 0; channel < 4; ++channel)
+        std::memcpy(span.previous.channel[channel], span.next.channel[channel],
+                    sizeof(std::uint16_t) * std::size_t(count));
+}
+
+template <TextureFormat base_format> void sample(SpanState& span, const void* context) {
+    const auto& sample_context = *static_cast<const SampleContext*>(context);
+    const Texture& texture = *sample_context.texture;
+    const Rgba8* texels = &texture.texels[std::size_t(span.row) * std::size_t(texture.width) + std::size_t(span.x)];
+    Lanes& out = span.texel[std::size_t(sample_context.unit)];
+    for (int i = 0; i < span.count; ++i) {
+        const Rgba8 texel = texels[i];
+        const bool luminance = base_format == TextureFormat::Luminance || base_format == TextureFormat::LuminanceAlpha;
+        const bool opaque = base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb;
+        if constexpr (base_format == TextureFormat::Alpha) {
+            out.channel[0][i] = out.channel[1][i] = out.channel[2][i] = 0;
+        } else {
+            out.channel[0][i] = texel[0];
+            out.channel[1][i] = luminance ? texel[0] : texel[1];
+            out.channel[2][i] = luminance ? texel[0] : texel[2];
+        }
+        out.channel[3][i] = opaque ? 255 : texel[3];
+    }
+}
+
+} // namespace
+
+StageFunction unit_stage(RoundingModel model) {
+    return with_rounding_model(model, [](auto constant) -> StageFunction { return &run_unit<decltype(constant)::value>; });
+}
+
+StageFunction sample_stage(TextureFormat base_format) {
+    switch (base_format) {
+    case TextureFormat::Alpha: return &sample<TextureFormat::Alpha>;
+    case TextureFormat::Rgb: return &sample<TextureFormat::Rgb>;
+    case TextureFormat::Luminance: return &sample<TextureFormat::Luminance>;
+    case TextureFormat::LuminanceAlpha: return &sample<TextureFormat::LuminanceAlpha>;
+    case TextureFormat::Rgba: break;
+    }
+    return &sample<TextureFormat::Rgba>;
+}
+
+void load_primary(SpanState& span, const void* context) {
+    const auto& primary = *static_cast<const PrimaryContext*>(context);
+    if (primary.image) {
+        const Texture& image = *primary.image;
+        const Rgba8* texels = &image.texels[std::size_t(span.row) * std::size_t(image.width) + std::size_t(span.x)];
+        for (int i = 0; i < span.count; ++i)
+            for (int channel = 0; channel < 4; ++channel) span.primary.channel[channel][i] = texels[i][std::size_t(channel)];
+    } else {
+        for (int channel = 0; channel < 4; ++channel)
+            std::fill_n(span.primary.channel[channel], span.count, primary.constant[std::size_t(channel)]);
+    }
+    for (int channel = 0; channel < 4; ++channel)
+        std::memcpy(span.previous.channel[channel], span.primary.channel[channel],
+                    sizeof(std::uint16_t) * std::size_t(span.count));
+}
+
+} // namespace passplan::runtime

@@ -1,0 +1,48 @@
+#pragma once
+// Executes a plan on the integrated fragment pipeline: every pass is compiled once into a
+// stage list (combine.hpp, fragment_ops.hpp, blend.hpp) and run over 64-pixel spans, tile by
+// tile. Between two copies, all passes and clears of a tile run while the tile is in cache;
+// a copy reads the whole framebuffer, so it ends such a run. Results are the same bytes for
+// every tile size, since each pixel depends only on its own history and its position.
+//
+// Full-screen passes: every pixel is one fragment, texel (x, y) of every texture feeds pixel
+// (x, y), so textures must have the framebuffer's size. The primary colour is the pass's
+// constant, else the bound `color` image (or a 1×1 image as a constant), else GL's default
+// current colour (1, 1, 1, 1) when the plan does not use `color`.
+
+#include "compiler/plan.hpp"
+#include "runtime/image.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+namespace passplan::runtime {
+
+struct ExecuteOptions {
+    std::optional<RoundingModel> rounding; // empty: the plan's model
+    std::optional<bool> dither_override;   // set: every pass and clear dithers (or not)
+    int tile_size = 64;                    // tiles of tile_size × tile_size pixels, ≥ 1
+    // Called after every step with its index, e.g. for per-pass error metrics. Setting it runs
+    // the steps one at a time over the whole framebuffer (same results).
+    std::function<void(std::size_t step_index, const Framebuffer&)> after_step;
+};
+
+struct ExecuteCounters {
+    int passes_run = 0;
+    int copies = 0;
+    int clears = 0;
+    std::uint64_t fragments = 0;         // fragments that entered the per-fragment operations
+    std::uint64_t fragments_written = 0; // fragments that passed every test and were stored
+    std::uint64_t stage_evaluations = 0; // texture-unit evaluations (units × fragments)
+    std::uint64_t spans = 0;             // stage-list runs
+    std::uint64_t tiles = 0;             // tile visits
+};
+
+// Runs every step of `plan` into `framebuffer`. Bad input (a texture without binding, a
+// size mismatch, an invalid stage or copy) is an InputError raised before anything runs.
+ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Framebuffer& framebuffer,
+                        const ExecuteOptions& options = {});
+
+} // namespace passplan::runtime

@@ -1,0 +1,45 @@
+#include "runtime/pixel_convert.hpp"
+
+namespace passplan::runtime {
+
+std::uint32_t quantize_fraction(int128 numerator, int128 denominator, std::uint32_t max_code,
+                                Quantization quantization, std::uint32_t threshold) {
+    if (numerator <= 0) return 0;
+    if (numerator >= denominator) return max_code;
+    const int128 scaled = numerator * max_code;
+    const int128 whole = scaled / denominator;
+    const int128 remainder = scaled - whole * denominator;
+    switch (quantization) {
+    case Quantization::Floor: return std::uint32_t(whole);
+    case Quantization::Dither:
+        return std::uint32_t(whole) + (32 * remainder > int128(2 * threshold + 1) * denominator ? 1u : 0u);
+    case Quantization::Nearest: break;
+    }
+    return std::uint32_t(whole) + (2 * remainder >= denominator ? 1u : 0u);
+}
+
+std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
+                           std::uint32_t threshold) {
+    if (bits == 8) return value;
+    const bool drops_bits = model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither);
+    if (drops_bits) return narrow_from_8_shift(value, bits);
+    return quantize_fraction(value, 255, code_max(bits), quantization_of(model, dither), threshold);
+}
+
+std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits) {
+    return model == RoundingModel::Truncate ? widen_to_8_floor(code, bits) : widen_to_8(code, bits);
+}
+
+FormatLayout layout_of(PixelFormat format) {
+    const PixelFormatInfo& format_info = info(format);
+    FormatLayout layout;
+    layout.bits = format_info.bits;
+    layout.luminance = format == PixelFormat::L8;
+    layout.is_float = format_info.is_float;
+    layout.all_8_bit = !layout.is_float;
+    for (int bits : layout.bits)
+        if (bits != 0 && bits != 8) layout.all_8_bit = false;
+    return layout;
+}
+
+} // namespace passplan::runtime

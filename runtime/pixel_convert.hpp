@@ -1,0 +1,89 @@
+#pragma once
+// Conversions between values and framebuffer codes, per pixel format and rounding model,
+// with ordered dithering.
+//
+// A b-bit code k stands for k/(2^b − 1) (ES 1.1 §2.12.8). Storing a real value f rounds it
+// once: k = round(f·(2^b − 1)) under `exact`, floor under `truncate`; with dithering the code
+// is floor(c) or floor(c) + 1 chosen by a 4×4 Bayer threshold at the window position
+// (§4.1.8 allows exactly that set). docs/precision.md ("Pixel formats", "Dithering") states
+// the same rules.
+
+#include "compiler/gl_enums.hpp"
+#include "compiler/pixel_format.hpp"
+#include "runtime/unorm.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+namespace passplan::runtime {
+
+__extension__ using int128 = __int128; // exact products of up to four 16-bit denominators
+
+// The 4×4 Bayer matrix indexed [window_y & 3][window_x & 3]; entry t means the threshold
+// (t + ½)/16 on the fractional part of c = f·(2^b − 1).
+inline constexpr std::uint8_t bayer4x4[4][4] = {
+    {0, 8, 2, 10},
+    {12, 4, 14, 6},
+    {3, 11, 1, 9},
+    {15, 7, 13, 5},
+};
+
+constexpr std::uint32_t dither_threshold(int window_x, int window_y) {
+    return bayer4x4[window_y & 3][window_x & 3];
+}
+
+// How a real value becomes a code.
+enum class Quantization : std::uint8_t {
+    Nearest, // round to nearest (ties cannot occur: every denominator is odd; half up if one did)
+    Floor,   // truncate
+    Dither,  // floor(c) + (frac(c) > (t + ½)/16)
+};
+
+// What a model does when it stores a value it holds in full precision, with dithering on
+// or off. llvmpipe ignores dithering.
+constexpr Quantization quantization_of(RoundingModel model, bool dither) {
+    if (dither && model != RoundingModel::Llvmpipe) return Quantization::Dither;
+    return model == RoundingModel::Truncate ? Quantization::Floor : Quantization::Nearest;
+}
+
+// numerator/denominator ∈ [0,1] as a code of max_code: c = numerator·max_code/denominator.
+std::uint32_t quantize_fraction(int128 numerator, int128 denominator, std::uint32_t max_code,
+                                Quantization quantization, std::uint32_t threshold);
+
+// An 8-bit fragment value stored in a channel of `bits` bits (1..16): exact and truncate
+// convert k/255 once (nearest / floor / dither); llvmpipe drops low bits (k >> (8 − b));
+// swrast drops low bits, or dithers when dithering is on. 8 bits: the code is k under every
+// model; 16 bits: k·257 (exact).
+std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
+                           std::uint32_t threshold);
+
+// A stored b-bit code read as an 8-bit value (copies to textures, the 8-bit blenders of
+// llvmpipe and swrast): round(k·255/(2^b − 1)); truncate floors.
+std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits);
+
+// The channels a framebuffer format stores. Luminance (l8) keeps its one value in r, g and b
+// alike; alpha-only (a8) reads colour as 0; a format without alpha reads alpha as 1.
+struct FormatLayout {
+    std::array<int, 4> bits{};  // 0: not stored
+    bool luminance = false;
+    bool is_float = false;
+    bool all_8_bit = false;     // every stored channel has 8 bits (the fast blend path)
+};
+
+FormatLayout layout_of(PixelFormat format);
+
+// A stored channel as a fraction code/max_code, with what an absent channel reads as
+// (alpha 1 = 1/1, colour 0 = 0/1).
+struct ChannelValue {
+    std::uint32_t code = 0;
+    std::uint32_t max_code = 1;
+};
+
+inline ChannelValue channel_value(const FormatLayout& layout, int channel, std::uint32_t stored) {
+    const int bits = layout.bits[std::size_t(channel)];
+    if (bits == 0) return channel == 3 ? ChannelValue{1, 1} : ChannelValue{0, 1};
+    return ChannelValue{stored, code_max(bits)};
+}
+
+} // namespace passplan::runtime

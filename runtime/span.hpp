@@ -1,0 +1,56 @@
+#pragma once
+// A span: up to 64 horizontally adjacent pixels of one row, the unit of work of the
+// executor, and the stage list that runs over it (the SkRasterPipeline pattern).
+//
+// Every stage is a plain function that loops over the span's lanes; a compiled pass is a
+// vector of {function, context} built once, so nothing per pixel is virtual or allocated.
+// Colour values travel in 16-bit lanes, one array per channel (8-bit values, with headroom
+// for the products the units form before they round).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace passplan::runtime {
+
+inline constexpr int span_capacity = 64;
+inline constexpr int max_texture_units = 8;
+
+// Four channels (r, g, b, a) of span_capacity lanes.
+struct Lanes {
+    alignas(64) std::uint16_t channel[4][span_capacity];
+};
+
+struct SpanState {
+    int x = 0;                // column of lane 0
+    int row = 0;              // image row, counted from the top
+    int window_y = 0;         // the same row in window coordinates (from the bottom)
+    int count = 0;            // lanes in use
+    std::size_t first_pixel = 0; // row·width + x: index of lane 0 in the framebuffer
+
+    std::array<Lanes, max_texture_units> texel; // what each unit samples (all units sample first)
+    Lanes primary;      // Cf
+    Lanes previous;     // Cp between units; the fragment colour after the last unit
+    Lanes next;         // a unit's result before it becomes `previous`
+    Lanes scratch[3];   // materialised combiner operands (1 − x, alpha broadcast)
+    Lanes destination;  // framebuffer contents under the span (values or codes, see fragment_ops)
+    Lanes output;       // codes to store
+    alignas(64) float destination_float[4][span_capacity]; // float32 framebuffers
+    alignas(64) float output_float[4][span_capacity];
+    alignas(64) std::uint16_t dither_threshold[span_capacity];
+    alignas(64) std::uint8_t alive[span_capacity]; // 0 once a test discards the fragment
+};
+
+using StageFunction = void (*)(SpanState& span, const void* context);
+
+struct Stage {
+    StageFunction function;
+    const void* context;
+};
+
+inline void run_stages(const std::vector<Stage>& stages, SpanState& span) {
+    for (const Stage& stage : stages) stage.function(span, stage.context);
+}
+
+} // namespace passplan::runtime
