@@ -114,7 +114,9 @@ void write_pixels(const std::string& path, int width, int height, std::span<cons
         write_exr_file(path, image);
         return;
     }
-    const bool stores_alpha = OIIO::ImageOutput::create(extension.substr(1))->supports("alpha");
+    const auto probe = OIIO::ImageOutput::create(extension.substr(1));
+    if (!probe) throw InputError(path + ": cannot write: " + OIIO::geterror());
+    const bool stores_alpha = probe->supports("alpha") != 0;
     if (!stores_alpha && channels == 4) channels = 3;
     if (!stores_alpha && channels == 2) channels = 1;
     std::vector<std::uint8_t> samples;

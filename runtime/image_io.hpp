@@ -4,6 +4,8 @@
 // Reading makes a Texture whose texels are 8-bit codes (docs/bindings.md, "Image files"):
 // 8-bit files are taken as stored, without colour-space or alpha conversion; every other
 // depth (16-bit, half, float, …) becomes round(clamp(v, 0, 1)·255), half up, NaN as 0.
+// Binary PGM/PPM with a maxval other than 255 are decoded here, exactly (sample s becomes
+// round(255·s/maxval)), because OpenImageIO 2.4 rescales them with an error.
 // Channels: 1 → LUMINANCE (r = g = b, alpha 255), 2 → LUMINANCE_ALPHA, 3 → RGB (alpha 255),
 // 4 or more → RGBA from the first four.
 //

@@ -52,9 +52,9 @@ protected:
         std::string("image_io_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
 };
 
-TEST_F(ImageIo, RgbaRoundTripsExactlyThroughPngTgaTiffAndExr) {
+TEST_F(ImageIo, RgbaRoundTripsExactlyThroughPngTgaTiffBmpAndExr) {
     const Texture texture = all_pairs_texture();
-    for (const char* extension : {".png", ".tga", ".tif", ".exr"}) {
+    for (const char* extension : {".png", ".tga", ".tif", ".bmp", ".exr"}) {
         const std::string path = folder + "/pairs" + extension;
         write_image_file(path, texture.width, texture.height, texture.texels);
         const Texture read = read_image_file(path);
@@ -64,7 +64,7 @@ TEST_F(ImageIo, RgbaRoundTripsExactlyThroughPngTgaTiffAndExr) {
         EXPECT_TRUE(read.texels == texture.texels) << extension;
     }
     // Only the finished files remain: no temporaries beside them.
-    EXPECT_EQ(files_in(folder), (std::vector<std::string>{"pairs.exr", "pairs.png", "pairs.tga", "pairs.tif"}));
+    EXPECT_EQ(files_in(folder), (std::vector<std::string>{"pairs.bmp", "pairs.exr", "pairs.png", "pairs.tga", "pairs.tif"}));
 }
 
 TEST_F(ImageIo, FormatsWithoutAlphaKeepRgbAndReadAlphaAsOne) {
