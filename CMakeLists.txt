@@ -52,7 +52,7 @@ passplan_library(support support)
 target_link_libraries(passplan_support PUBLIC fmt::fmt nlohmann_json::nlohmann_json)
 
 passplan_library(grammar grammar)
-target_link_libraries(passplan_grammar PUBLIC passplan_support PRIVATE Boost::headers)
+target_link_libraries(passplan_grammar PUBLIC passplan_support PRIVATE Boost::headers nlohmann_json::nlohmann_json)
 
 passplan_library(compiler compiler)
 target_link_libraries(passplan_compiler PUBLIC passplan_grammar passplan_support nlohmann_json::nlohmann_json)
