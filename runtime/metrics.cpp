@@ -182,4 +182,8 @@ ImageF error_image_lsb(const MeasuredColors& pipeline, const ImageF& exact, std:
     return errors;
 }
 
+ImageF error_image_lsb(const Framebuffer& pipeline, const ImageF& exact, std::optional<ChannelMask> channels) {
+    return error_image_lsb(measured_colors(pipeline), exact, channels);
+}
+
 } // namespace passplan::runtime

@@ -91,5 +91,7 @@ ErrorMetrics measure_error(const Framebuffer& pipeline, const ImageF& exact, con
 // hold 0.
 ImageF error_image_lsb(const MeasuredColors& pipeline, const ImageF& exact,
                        std::optional<ChannelMask> channels = std::nullopt);
+ImageF error_image_lsb(const Framebuffer& pipeline, const ImageF& exact,
+                       std::optional<ChannelMask> channels = std::nullopt);
 
 } // namespace passplan::runtime

@@ -181,6 +181,10 @@ TEST(ErrorImage, HoldsTheErrorOfEverySampleInLsb) {
     EXPECT_EQ(errors.rgba, (std::vector<double>{0, 0.5, 1, 0, 0, 0, 3, 0}));
     const ImageF green = error_image_lsb(colors, two_pixels_exact, ChannelMask{false, true, false, false});
     EXPECT_EQ(green.rgba, (std::vector<double>{0, 0.5, 0, 0, 0, 0, 0, 0}));
+    // A framebuffer's view measures the channels its format stores.
+    const Framebuffer rgb565 = framebuffer_of(PixelFormat::Rgb565, 1, 1, {31, 32, 0, 0});
+    EXPECT_EQ(error_image_lsb(rgb565, ImageF{1, 1, {1.0, 32.5 / 63, 1.0 / 31, 0.25}}).rgba,
+              (std::vector<double>{0, 0.5, 1, 0}));
 }
 
 } // namespace
