@@ -1,0 +1,33 @@
+#pragma once
+// The canonical text of an IR node, in the language's own fully parenthesised syntax
+// (`((A * B) + (C * D))`), for listings, plan descriptions and diagnostics. Every binary
+// operation is parenthesised, so the text never depends on precedence.
+//
+// Spelling: Subtract(0, x) prints as a negation `(-x)`; a constant with four equal channels
+// prints as a number (`0.5`); one whose channels are all k/255 as `#rrggbb` (alpha 1) or
+// `#rrggbbaa`; others as `rgb(...)` (alpha 1) or `rgba(...)`. Numbers are the shortest
+// decimal that reads back as the same double. A swizzle prints with one letter when all four
+// channels are the same, with three when it keeps alpha, else four; its operand is
+// parenthesised unless it is a name or a call. The operands of +, ·, min, max and dot3 print
+// in the order of their texts (`(4 * A)`, `((A * B) + (C * D))`), so equal graphs print
+// alike however they were built. A shared subexpression is printed at every use.
+//
+// A constant channel outside [0,1], or a negative number, has no literal in the language: it
+// prints as the same notation with the value written out (`rgba(2, -1, 0, 1)`, `(-0.5)`).
+
+#include "compiler/ir.hpp"
+
+#include <string>
+
+namespace passplan::ir {
+
+std::string print_node(const Graph& graph, NodeId node);
+
+// The program the graph computes: `out = X;` when colour and alpha are one node, else
+// `out.rgb = X; out.a = Y;`.
+std::string print_output(const Graph& graph);
+
+// A constant as print_node writes it.
+std::string print_constant(const Vec4& value);
+
+} // namespace passplan::ir

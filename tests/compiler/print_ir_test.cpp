@@ -1,0 +1,89 @@
+#include "compiler/print_ir.hpp"
+
+#include <gtest/gtest.h>
+
+namespace passplan::ir {
+namespace {
+
+TEST(PrintIr, BinaryOperationsAreFullyParenthesised) {
+    Graph graph;
+    NodeId a = graph.texture("A"), b = graph.texture("B"), c = graph.texture("C"), d = graph.texture("D");
+    NodeId sum = graph.binary(Op::Add, graph.binary(Op::Multiply, a, b), graph.binary(Op::Multiply, c, d));
+    EXPECT_EQ(print_node(graph, sum), "((A * B) + (C * D))");
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Subtract, b, a)), "(B - A)");
+}
+
+TEST(PrintIr, SubtractionFromZeroIsANegation) {
+    Graph graph;
+    NodeId a = graph.texture("A");
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Subtract, graph.constant(0.0), a)), "(-A)");
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Subtract, graph.constant(1.0), a)), "(1 - A)");
+}
+
+TEST(PrintIr, CallsAndInputs) {
+    Graph graph;
+    NodeId a = graph.texture("diffuse"), b = graph.texture("T1"), color = graph.primary_color();
+    EXPECT_EQ(print_node(graph, graph.lerp(a, b, color)), "lerp(diffuse, T1, color)");
+    // Commutative operands print in byte order of their text: upper case first.
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Dot3, a, b)), "dot3(T1, diffuse)");
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Min, a, b)), "min(T1, diffuse)");
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Max, b, a)), "max(T1, diffuse)");
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Subtract, a, b)), "(diffuse - T1)");
+}
+
+TEST(PrintIr, ConstantsPickTheShortestExactNotation) {
+    EXPECT_EQ(print_constant({0.5, 0.5, 0.5, 0.5}), "0.5");
+    EXPECT_EQ(print_constant({2, 2, 2, 2}), "2");
+    EXPECT_EQ(print_constant({0, 0, 0, 0}), "0");
+    EXPECT_EQ(print_constant({-0.25, -0.25, -0.25, -0.25}), "(-0.25)");
+    EXPECT_EQ(print_constant({1, 128 / 255.0, 0, 1}), "#ff8000");
+    EXPECT_EQ(print_constant({1, 128 / 255.0, 0, 128 / 255.0}), "#ff800080");
+    EXPECT_EQ(print_constant({1, 0.5, 0, 1}), "rgb(1, 0.5, 0)");
+    EXPECT_EQ(print_constant({1, 0.5, 0, 0.25}), "rgba(1, 0.5, 0, 0.25)");
+    EXPECT_EQ(print_constant({2, -1, 0, 1}), "rgb(2, -1, 0)");
+    // The shortest decimal that reads back as the same double.
+    EXPECT_EQ(print_constant({0.1, 0.1, 0.1, 0.1}), "0.1");
+    EXPECT_EQ(print_constant({1 / 3.0, 1 / 3.0, 1 / 3.0, 1 / 3.0}), "0.3333333333333333");
+}
+
+TEST(PrintIr, SwizzlesUseOneThreeOrFourLetters) {
+    Graph graph;
+    NodeId a = graph.texture("A"), b = graph.texture("B");
+    EXPECT_EQ(print_node(graph, graph.swizzle(a, {3, 3, 3, 3})), "A.a");
+    EXPECT_EQ(print_node(graph, graph.swizzle(a, {0, 0, 0, 0})), "A.r");
+    EXPECT_EQ(print_node(graph, graph.swizzle(a, {2, 1, 0, 3})), "A.bgr");
+    EXPECT_EQ(print_node(graph, graph.swizzle(a, {3, 3, 3, 0})), "A.aaar");
+    EXPECT_EQ(print_node(graph, graph.swizzle(graph.binary(Op::Multiply, a, b), {3, 3, 3, 3})), "(A * B).a");
+    EXPECT_EQ(print_node(graph, graph.swizzle(graph.constant(0.5), {3, 3, 3, 3})), "(0.5).a");
+    EXPECT_EQ(print_node(graph, graph.swizzle(graph.constant({1, 0, 0, 1}), {0, 0, 0, 0})), "(#ff0000).r");
+    EXPECT_EQ(print_node(graph, graph.swizzle(graph.lerp(a, b, a), {1, 1, 1, 1})), "lerp(A, B, A).g");
+    EXPECT_EQ(print_node(graph, graph.swizzle(graph.primary_color(), {3, 3, 3, 3})), "color.a");
+}
+
+TEST(PrintIr, TheTextDoesNotDependOnTheOrderNodesWereMade) {
+    Graph first, second;
+    NodeId ab = first.binary(Op::Multiply, first.texture("A"), first.texture("B"));
+    NodeId cd = first.binary(Op::Multiply, first.texture("C"), first.texture("D"));
+    NodeId dc = second.binary(Op::Multiply, second.texture("D"), second.texture("C"));
+    NodeId ba = second.binary(Op::Multiply, second.texture("B"), second.texture("A"));
+    EXPECT_EQ(print_node(first, first.binary(Op::Add, ab, cd)), "((A * B) + (C * D))");
+    EXPECT_EQ(print_node(second, second.binary(Op::Add, dc, ba)), "((A * B) + (C * D))");
+}
+
+TEST(PrintIr, SharedSubexpressionsPrintAtEveryUse) {
+    Graph graph;
+    NodeId ab = graph.binary(Op::Add, graph.texture("A"), graph.texture("B"));
+    EXPECT_EQ(print_node(graph, graph.binary(Op::Multiply, ab, ab)), "((A + B) * (A + B))");
+}
+
+TEST(PrintIr, OutputIsOneStatementOrTwo) {
+    Graph graph;
+    NodeId a = graph.texture("A"), b = graph.texture("B");
+    graph.output = {a, a};
+    EXPECT_EQ(print_output(graph), "out = A;");
+    graph.output = {a, b};
+    EXPECT_EQ(print_output(graph), "out.rgb = A; out.a = B;");
+}
+
+} // namespace
+} // namespace passplan::ir
