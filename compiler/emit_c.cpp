@@ -1,0 +1,492 @@
+#include "compiler/emit_c.hpp"
+
+#include "support/diagnostic.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+
+namespace passplan::plan {
+namespace {
+
+// --- C spelling --------------------------------------------------------------------------
+
+bool is_identifier(const std::string& name) {
+    if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
+    return std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+}
+
+bool is_reserved_word(const std::string& name) {
+    static const std::set<std::string> words = {
+        "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
+        "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
+        "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
+        "volatile", "while", "_Bool", "_Complex", "_Imaginary"};
+    return words.count(name) > 0;
+}
+
+// Texture names become struct members: anything that is not a C identifier is spelt with '_',
+// and collisions get a number.
+class MemberNames {
+public:
+    std::string add(const std::string& texture) {
+        std::string name;
+        for (char c : texture) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+        if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) name = "t_" + name;
+        if (is_reserved_word(name)) name += "_";
+        std::string unique = name;
+        for (int suffix = 2; used_.count(unique); ++suffix) unique = name + "_" + std::to_string(suffix);
+        used_.insert(unique);
+        return unique;
+    }
+
+private:
+    std::set<std::string> used_;
+};
+
+// Text that goes inside a /* */ comment.
+std::string comment_text(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    std::string safe;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        safe += text[i];
+        // Neither an early "*/" nor a trigraph ("??/") may appear.
+        if ((text[i] == '*' && i + 1 < text.size() && text[i + 1] == '/') ||
+            (text[i] == '?' && i + 1 < text.size() && text[i + 1] == '?'))
+            safe += ' ';
+    }
+    return safe;
+}
+
+std::string float_literal(double value) {
+    char text[40];
+    for (int precision = 1; precision <= 9; ++precision) {
+        std::snprintf(text, sizeof text, "%.*g", precision, value);
+        if (float(std::strtod(text, nullptr)) == float(value)) break;
+    }
+    std::string literal = text;
+    if (literal.find_first_of(".e") == std::string::npos) literal += ".0";
+    return literal + "f";
+}
+
+std::string unorm_literal(std::uint8_t value) { return std::to_string(value) + " / 255.0f"; }
+
+std::string hex_literal(std::uint32_t value) {
+    char text[16];
+    std::snprintf(text, sizeof text, "0x%xu", value);
+    return text;
+}
+
+std::string counted(int count, const char* singular, const char* plural) {
+    return std::to_string(count) + " " + (count == 1 ? singular : plural);
+}
+
+std::string gl(std::string_view name) { return "GL_" + std::string(name); }
+
+std::string gl_boolean(bool value) { return value ? "GL_TRUE" : "GL_FALSE"; }
+
+std::string source_enum(const CombineArgument& argument) {
+    if (argument.source == CombineSource::TextureUnit) return "GL_TEXTURE" + std::to_string(argument.unit);
+    return gl(name_of(argument.source));
+}
+
+std::string equation_enum(BlendEquation equation) {
+    switch (equation) {
+    case BlendEquation::Add: return "GL_FUNC_ADD_OES";
+    case BlendEquation::Subtract: return "GL_FUNC_SUBTRACT_OES";
+    case BlendEquation::ReverseSubtract: return "GL_FUNC_REVERSE_SUBTRACT_OES";
+    case BlendEquation::Min: return "GL_MIN_EXT";
+    case BlendEquation::Max: return "GL_MAX_EXT";
+    }
+    return "GL_FUNC_ADD_OES";
+}
+
+std::string stencil_op_enum(StencilOp op) {
+    if (op == StencilOp::IncrWrap) return "GL_INCR_WRAP_OES"; // OES_stencil_wrap
+    if (op == StencilOp::DecrWrap) return "GL_DECR_WRAP_OES";
+    return gl(name_of(op));
+}
+
+bool is_constant_factor(BlendFactor factor) {
+    return factor == BlendFactor::ConstantColor || factor == BlendFactor::OneMinusConstantColor ||
+           factor == BlendFactor::ConstantAlpha || factor == BlendFactor::OneMinusConstantAlpha;
+}
+
+int arguments_used(CombineFunction function) {
+    switch (function) {
+    case CombineFunction::Replace: return 1;
+    case CombineFunction::Interpolate: return 3;
+    default: return 2;
+    }
+}
+
+bool reads_constant(const Combiner& combiner) {
+    for (int i = 0; i < arguments_used(combiner.function); ++i)
+        if (combiner.arguments[std::size_t(i)].source == CombineSource::Constant) return true;
+    return false;
+}
+
+bool needs_extension_entry_points(const Plan& plan) {
+    for (const auto& step : plan.steps) {
+        const auto* pass = std::get_if<Pass>(&step);
+        if (!pass || !pass->blend.enabled) continue;
+        const BlendState& blend = pass->blend;
+        if (blend.source_rgb != blend.source_alpha || blend.destination_rgb != blend.destination_alpha ||
+            blend.equation_rgb != BlendEquation::Add || blend.equation_alpha != BlendEquation::Add)
+            return true;
+    }
+    return false;
+}
+
+// --- GL calls with state tracking --------------------------------------------------------
+
+// Remembers the value each piece of GL state was last given, so that a call is written only
+// when the state changes. State never set by the function is unknown and always written.
+class GlCalls {
+public:
+    explicit GlCalls(std::string& out) : out_(out) {
+        known_["blend equation"] = "FUNC_ADD FUNC_ADD"; // GL's initial state (documented)
+    }
+
+    void line(const std::string& text) { out_ += "    " + text + "\n"; }
+
+    // Writes `call` when `key` did not already hold `value`.
+    void set(const std::string& key, const std::string& value, const std::string& call) {
+        if (changes(key, value)) line(call);
+    }
+    void set(const std::string& key, const std::string& call) { set(key, call, call); }
+
+    void enable(const std::string& capability, bool on) {
+        set(capability, (on ? "glEnable(" : "glDisable(") + capability + ");");
+    }
+
+    // Texture-unit state: selects the unit first when it is not the active one.
+    void unit_set(int unit, const std::string& key, const std::string& value, const std::vector<std::string>& calls) {
+        if (!changes("unit " + std::to_string(unit) + " " + key, value)) return;
+        activate(unit);
+        for (const auto& call : calls) line(call);
+    }
+    void unit_set(int unit, const std::string& key, const std::string& call) { unit_set(unit, key, call, {call}); }
+
+    void activate(int unit) {
+        if (active_unit_ == unit) return;
+        line("glActiveTexture(GL_TEXTURE" + std::to_string(unit) + ");");
+        active_unit_ = unit;
+    }
+
+private:
+    bool changes(const std::string& key, const std::string& value) {
+        auto [slot, inserted] = known_.try_emplace(key, value);
+        if (!inserted && slot->second == value) return false;
+        slot->second = value;
+        return true;
+    }
+
+    std::string& out_;
+    std::map<std::string, std::string> known_;
+    int active_unit_ = -1;
+};
+
+class CWriter {
+public:
+    CWriter(const Plan& plan, std::string function_name) : plan_(plan), function_(std::move(function_name)) {}
+
+    std::string write() {
+        check_supported();
+        name_members();
+        std::string text = preamble();
+        text += "void " + function_ + "(const struct " + function_ + "_textures *textures, GLsizei width, GLsizei height,\n" +
+                std::string(function_.size() + 6, ' ') + function_ + "_quad_fn draw_quad, void *user_data)\n{\n";
+        std::string body;
+        GlCalls calls(body);
+        int passes = 0, copies = 0;
+        for (const auto& step : plan_.steps) {
+            if (!body.empty()) body += "\n";
+            if (const auto* pass = std::get_if<Pass>(&step)) write_pass(calls, *pass, ++passes);
+            else if (const auto* copy = std::get_if<Copy>(&step)) write_copy(calls, *copy, ++copies);
+            else write_clear(calls, std::get<Clear>(step));
+        }
+        std::string unused;
+        if (copies == 0) unused += "    (void)width;\n    (void)height;\n";
+        if (passes == 0) unused += "    (void)draw_quad;\n    (void)user_data;\n";
+        if (!reads_textures_) unused += "    (void)textures;\n";
+        if (!unused.empty() && !body.empty()) unused += "\n";
+        return text + unused + body + "}\n";
+    }
+
+private:
+    const Plan& plan_;
+    std::string function_;
+    std::map<std::string, std::string> member_; // texture or temporary → struct member
+    std::string no_texture_member_;             // for units that read no texture
+    std::vector<std::pair<std::string, std::string>> temporaries_; // member, format
+    int max_units_ = 0;
+    bool reads_textures_ = false;
+
+    void check_supported() const {
+        if (!is_identifier(function_) || is_reserved_word(function_))
+            throw InputError("'" + function_ + "' is not a C identifier, so it cannot name the emitted function");
+        int number = 0;
+        for (const auto& step : plan_.steps) {
+            const auto* pass = std::get_if<Pass>(&step);
+            if (!pass) continue;
+            ++number;
+            const BlendState& blend = pass->blend;
+            for (BlendFactor factor : {blend.source_rgb, blend.destination_rgb, blend.source_alpha, blend.destination_alpha})
+                if (blend.enabled && is_constant_factor(factor))
+                    throw InputError("pass " + std::to_string(number) + " blends with " + std::string(name_of(factor)) +
+                                     ", but GL ES 1.1 has no constant blend colour; the C emitter writes GL ES 1.1 calls");
+        }
+    }
+
+    void name_members() {
+        MemberNames names;
+        for (const auto& texture : plan_.textures) member_[texture] = names.add(texture);
+        for (const auto& step : plan_.steps) {
+            if (const auto* copy = std::get_if<Copy>(&step)) {
+                if (member_.count(copy->temporary)) continue;
+                member_[copy->temporary] = names.add(copy->temporary);
+                temporaries_.emplace_back(member_[copy->temporary], gl(name_of(copy->format)));
+                reads_textures_ = true;
+            } else if (const auto* pass = std::get_if<Pass>(&step)) {
+                max_units_ = std::max(max_units_, int(pass->stages.size()));
+                for (const auto& stage : pass->stages) {
+                    reads_textures_ = true;
+                    if (stage.texture.empty() && no_texture_member_.empty()) no_texture_member_ = "no_texture";
+                }
+            }
+        }
+        if (!no_texture_member_.empty()) no_texture_member_ = names.add(no_texture_member_);
+    }
+
+    std::string member_of(const std::string& texture) const {
+        if (texture.empty()) return no_texture_member_;
+        auto found = member_.find(texture);
+        if (found == member_.end())
+            throw InputError("the plan reads texture '" + texture +
+                             "', which it neither lists in 'textures' nor writes by a copy");
+        return found->second;
+    }
+
+    std::string preamble() const {
+        PlanSummary summary = summarize(plan_);
+        std::string text;
+        text += "/* " + comment_text(plan_.expression.empty() ? "(no expression)" : plan_.expression) + "\n";
+        text += " * passplan plan for target " + comment_text(plan_.target.empty() ? "-" : plan_.target) + ", " +
+                std::string(info(plan_.framebuffer).name) + " framebuffer: " +
+                counted(summary.passes, "pass", "passes") + ", " + counted(summary.copies, "copy", "copies") + ", " +
+                counted(summary.stages, "texture stage", "texture stages") + ".\n";
+        text += " *\n"
+                " * The caller provides the textures below and draw_quad, which draws one quad covering the\n"
+                " * width x height viewport at window depth window_z, with texture coordinates (0..1 across\n"
+                " * the quad) on units 0 .. texture_units-1. When vertex_color is GL_TRUE the quad carries the\n"
+                " * bound colour input as its vertex colour; when GL_FALSE it must use the current colour\n"
+                " * (the pass has just set it with glColor4ub), so no colour array may be enabled.\n"
+                " * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,\n"
+                " * texturing off on units the plan does not use). The function leaves the state of its last step.\n"
+                " */\n";
+        if (needs_extension_entry_points(plan_))
+            text += "#ifndef GL_GLEXT_PROTOTYPES\n"
+                    "#define GL_GLEXT_PROTOTYPES 1 /* OES_blend_subtract / _func_separate / _equation_separate */\n"
+                    "#endif\n";
+        text += "#include <GLES/gl.h>\n#include <GLES/glext.h>\n\n";
+        text += "/* Inputs are complete GL_TEXTURE_2D textures (a single-level texture needs a non-mipmap\n"
+                " * GL_TEXTURE_MIN_FILTER, or its unit does nothing). Temporaries are allocated by the caller,\n"
+                " * at least width x height, in the format noted; the copies fill them. */\n";
+        text += "struct " + function_ + "_textures {\n";
+        bool any = false;
+        for (const auto& texture : plan_.textures) {
+            const std::string& member = member_.at(texture);
+            text += "    GLuint " + member + ";" + (member != texture ? " /* " + comment_text(texture) + " */" : "") + "\n";
+            any = true;
+        }
+        for (const auto& [member, format] : temporaries_) {
+            text += "    GLuint " + member + "; /* temporary, " + format + " */\n";
+            any = true;
+        }
+        if (!no_texture_member_.empty()) {
+            text += "    GLuint " + no_texture_member_ +
+                    "; /* any complete texture: bound to units that combine without reading one */\n";
+            any = true;
+        }
+        if (!any) text += "    GLuint unused; /* this plan reads no texture */\n";
+        text += "};\n\n";
+        text += "typedef void (*" + function_ +
+                "_quad_fn)(GLfloat window_z, GLint texture_units, GLboolean vertex_color, void *user_data);\n\n";
+        return text;
+    }
+
+    void write_stage(GlCalls& calls, const TextureStage& stage, int unit) {
+        calls.unit_set(unit, "binding", "glBindTexture(GL_TEXTURE_2D, textures->" + member_of(stage.texture) + ");");
+        calls.unit_set(unit, "enable", "glEnable(GL_TEXTURE_2D);");
+        const std::string env = "glTexEnvi(GL_TEXTURE_ENV, ";
+        calls.unit_set(unit, "mode", env + "GL_TEXTURE_ENV_MODE, " + gl(name_of(stage.mode)) + ");");
+        bool uses_constant = stage.mode == TexEnvMode::Blend;
+        if (stage.mode == TexEnvMode::Combine) {
+            write_combiner(calls, stage.rgb, unit, "RGB");
+            uses_constant = reads_constant(stage.rgb);
+            if (stage.rgb.function != CombineFunction::Dot3Rgba) { // DOT3_RGBA overrides alpha
+                write_combiner(calls, stage.alpha, unit, "ALPHA");
+                uses_constant = uses_constant || reads_constant(stage.alpha);
+            }
+        }
+        if (uses_constant) {
+            std::string values;
+            for (std::size_t i = 0; i < 4; ++i) values += (i ? ", " : "") + unorm_literal(stage.constant[i]);
+            calls.unit_set(unit, "constant", values,
+                           {"{",
+                            "    static const GLfloat constant[4] = {" + values + "};",
+                            "    glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, constant);",
+                            "}"});
+        }
+    }
+
+    void write_combiner(GlCalls& calls, const Combiner& combiner, int unit, const std::string& channel) {
+        const std::string env = "glTexEnvi(GL_TEXTURE_ENV, ";
+        calls.unit_set(unit, "COMBINE_" + channel,
+                       env + "GL_COMBINE_" + channel + ", " + gl(name_of(combiner.function)) + ");");
+        for (int i = 0; i < arguments_used(combiner.function); ++i) {
+            const CombineArgument& argument = combiner.arguments[std::size_t(i)];
+            std::string index = std::to_string(i);
+            calls.unit_set(unit, "SRC" + index + "_" + channel,
+                           env + "GL_SRC" + index + "_" + channel + ", " + source_enum(argument) + ");");
+            calls.unit_set(unit, "OPERAND" + index + "_" + channel,
+                           env + "GL_OPERAND" + index + "_" + channel + ", " + gl(name_of(argument.operand)) + ");");
+        }
+        calls.unit_set(unit, channel + "_SCALE",
+                       "glTexEnvf(GL_TEXTURE_ENV, GL_" + channel + "_SCALE, " + float_literal(combiner.scale) + ");");
+    }
+
+    void write_blend(GlCalls& calls, const BlendState& blend) {
+        calls.enable("GL_BLEND", blend.enabled);
+        if (!blend.enabled) return;
+        std::string factors = std::string(name_of(blend.source_rgb)) + " " + std::string(name_of(blend.destination_rgb)) +
+                              " " + std::string(name_of(blend.source_alpha)) + " " +
+                              std::string(name_of(blend.destination_alpha));
+        if (blend.source_rgb == blend.source_alpha && blend.destination_rgb == blend.destination_alpha)
+            calls.set("blend factors", factors,
+                      "glBlendFunc(" + gl(name_of(blend.source_rgb)) + ", " + gl(name_of(blend.destination_rgb)) + ");");
+        else
+            calls.set("blend factors", factors,
+                      "glBlendFuncSeparateOES(" + gl(name_of(blend.source_rgb)) + ", " +
+                          gl(name_of(blend.destination_rgb)) + ", " + gl(name_of(blend.source_alpha)) + ", " +
+                          gl(name_of(blend.destination_alpha)) + ");");
+        std::string equations = std::string(name_of(blend.equation_rgb)) + " " + std::string(name_of(blend.equation_alpha));
+        if (blend.equation_rgb == blend.equation_alpha)
+            calls.set("blend equation", equations, "glBlendEquationOES(" + equation_enum(blend.equation_rgb) + ");");
+        else
+            calls.set("blend equation", equations,
+                      "glBlendEquationSeparateOES(" + equation_enum(blend.equation_rgb) + ", " +
+                          equation_enum(blend.equation_alpha) + ");");
+    }
+
+    void write_tests(GlCalls& calls, const Pass& pass) {
+        calls.enable("GL_SCISSOR_TEST", pass.scissor.has_value());
+        if (pass.scissor)
+            calls.set("scissor", "glScissor(" + std::to_string(pass.scissor->x) + ", " + std::to_string(pass.scissor->y) +
+                                     ", " + std::to_string(pass.scissor->width) + ", " +
+                                     std::to_string(pass.scissor->height) + ");");
+        calls.enable("GL_ALPHA_TEST", pass.alpha_test.enabled);
+        if (pass.alpha_test.enabled)
+            calls.set("alpha func", "glAlphaFunc(" + gl(name_of(pass.alpha_test.function)) + ", " +
+                                        unorm_literal(pass.alpha_test.reference) + ");");
+        const StencilState& stencil = pass.stencil;
+        calls.enable("GL_STENCIL_TEST", stencil.enabled);
+        if (stencil.enabled) {
+            std::string reference = stencil.reference <= 0x7FFFFFFFu ? std::to_string(stencil.reference)
+                                                                     : "(GLint)" + hex_literal(stencil.reference);
+            calls.set("stencil func", "glStencilFunc(" + gl(name_of(stencil.function)) + ", " + reference + ", " +
+                                          hex_literal(stencil.value_mask) + ");");
+            calls.set("stencil op", "glStencilOp(" + stencil_op_enum(stencil.fail) + ", " +
+                                        stencil_op_enum(stencil.depth_fail) + ", " + stencil_op_enum(stencil.depth_pass) +
+                                        ");");
+            calls.set("stencil mask", "glStencilMask(" + hex_literal(stencil.write_mask) + ");");
+        }
+        const DepthState& depth = pass.depth;
+        calls.enable("GL_DEPTH_TEST", depth.enabled);
+        if (depth.enabled) {
+            calls.set("depth func", "glDepthFunc(" + gl(name_of(depth.function)) + ");");
+            calls.set("depth mask", "glDepthMask(" + gl_boolean(depth.write) + ");");
+            bool offset = depth.offset_factor != 0.0 || depth.offset_units != 0.0;
+            calls.enable("GL_POLYGON_OFFSET_FILL", offset);
+            if (offset)
+                calls.set("polygon offset", "glPolygonOffset(" + float_literal(depth.offset_factor) + ", " +
+                                                float_literal(depth.offset_units) + ");");
+        }
+    }
+
+    void set_color_mask(GlCalls& calls, const std::array<bool, 4>& mask) {
+        calls.set("color mask", "glColorMask(" + gl_boolean(mask[0]) + ", " + gl_boolean(mask[1]) + ", " +
+                                    gl_boolean(mask[2]) + ", " + gl_boolean(mask[3]) + ");");
+    }
+
+    void write_pass(GlCalls& calls, const Pass& pass, int number) {
+        calls.line("/* pass " + std::to_string(number) + " -> framebuffer: " + comment_text(pass.result) + " */");
+        for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) write_stage(calls, pass.stages[unit], int(unit));
+        for (int unit = int(pass.stages.size()); unit < max_units_; ++unit)
+            calls.unit_set(unit, "enable", "glDisable(GL_TEXTURE_2D);");
+        if (pass.primary_color) {
+            const Rgba8& colour = *pass.primary_color;
+            calls.line("glColor4ub(" + std::to_string(colour[0]) + ", " + std::to_string(colour[1]) + ", " +
+                       std::to_string(colour[2]) + ", " + std::to_string(colour[3]) + ");");
+        }
+        write_tests(calls, pass);
+        calls.enable("GL_COLOR_LOGIC_OP", pass.logic_op.has_value());
+        if (pass.logic_op) calls.set("logic op", "glLogicOp(" + gl(name_of(*pass.logic_op)) + ");");
+        write_blend(calls, pass.blend);
+        calls.enable("GL_DITHER", pass.dither);
+        set_color_mask(calls, pass.color_mask);
+        calls.line("draw_quad(" + float_literal(pass.depth.quad_depth) + ", " + std::to_string(pass.stages.size()) +
+                   ", " + gl_boolean(!pass.primary_color) + ", user_data);");
+    }
+
+    void write_copy(GlCalls& calls, const Copy& copy, int number) {
+        calls.line("/* copy " + std::to_string(number) + " -> " + comment_text(copy.temporary) + " (" +
+                   gl(name_of(copy.format)) + "): " + comment_text(copy.result) + " */");
+        calls.activate(0);
+        calls.unit_set(0, "binding", "glBindTexture(GL_TEXTURE_2D, textures->" + member_of(copy.temporary) + ");");
+        calls.line("glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, width, height);");
+    }
+
+    // A clear writes every pixel and channel it clears: full masks, no scissor.
+    void write_clear(GlCalls& calls, const Clear& clear) {
+        calls.line("/* clear */");
+        std::vector<std::string> buffers;
+        if (clear.color || clear.depth || clear.stencil) calls.enable("GL_SCISSOR_TEST", false);
+        if (clear.color) {
+            set_color_mask(calls, {true, true, true, true});
+            const Rgba8& colour = *clear.color;
+            calls.line("glClearColor(" + unorm_literal(colour[0]) + ", " + unorm_literal(colour[1]) + ", " +
+                       unorm_literal(colour[2]) + ", " + unorm_literal(colour[3]) + ");");
+            buffers.push_back("GL_COLOR_BUFFER_BIT");
+        }
+        if (clear.depth) {
+            calls.set("depth mask", "glDepthMask(GL_TRUE);");
+            calls.line("glClearDepthf(" + float_literal(*clear.depth) + ");");
+            buffers.push_back("GL_DEPTH_BUFFER_BIT");
+        }
+        if (clear.stencil) {
+            calls.set("stencil mask", "glStencilMask(0xffffffffu);");
+            calls.line("glClearStencil(" + std::to_string(std::int32_t(*clear.stencil)) + ");");
+            buffers.push_back("GL_STENCIL_BUFFER_BIT");
+        }
+        if (buffers.empty()) return;
+        std::string mask;
+        for (const auto& buffer : buffers) mask += (mask.empty() ? "" : " | ") + buffer;
+        calls.line("glClear(" + mask + ");");
+    }
+};
+
+} // namespace
+
+std::string emit_c(const Plan& plan, std::string function_name) {
+    return CWriter(plan, std::move(function_name)).write();
+}
+
+} // namespace passplan::plan

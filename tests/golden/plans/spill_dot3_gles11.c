@@ -1,0 +1,85 @@
+/* dot3(A + B, N)
+ * passplan plan for target gles11, rgba8888 framebuffer: 2 passes, 1 copy, 4 texture stages.
+ *
+ * The caller provides the textures below and draw_quad, which draws one quad covering the
+ * width x height viewport at window depth window_z, with texture coordinates (0..1 across
+ * the quad) on units 0 .. texture_units-1. When vertex_color is GL_TRUE the quad carries the
+ * bound colour input as its vertex colour; when GL_FALSE it must use the current colour
+ * (the pass has just set it with glColor4ub), so no colour array may be enabled.
+ * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,
+ * texturing off on units the plan does not use). The function leaves the state of its last step.
+ */
+#include <GLES/gl.h>
+#include <GLES/glext.h>
+
+/* Inputs are complete GL_TEXTURE_2D textures (a single-level texture needs a non-mipmap
+ * GL_TEXTURE_MIN_FILTER, or its unit does nothing). Temporaries are allocated by the caller,
+ * at least width x height, in the format noted; the copies fill them. */
+struct passplan_draw_textures {
+    GLuint A;
+    GLuint B;
+    GLuint N;
+    GLuint T0; /* temporary, GL_RGB */
+};
+
+typedef void (*passplan_draw_quad_fn)(GLfloat window_z, GLint texture_units, GLboolean vertex_color, void *user_data);
+
+void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width, GLsizei height,
+                   passplan_draw_quad_fn draw_quad, void *user_data)
+{
+    /* clear */
+    glDisable(GL_SCISSOR_TEST);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearColor(0 / 255.0f, 0 / 255.0f, 0 / 255.0f, 255 / 255.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+
+    /* pass 1 -> framebuffer: A + B */
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, textures->A);
+    glEnable(GL_TEXTURE_2D);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_REPLACE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_RGB, GL_TEXTURE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_REPLACE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_ALPHA, GL_TEXTURE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1.0f);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, textures->B);
+    glEnable(GL_TEXTURE_2D);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_ADD);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_RGB, GL_TEXTURE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC1_RGB, GL_PREVIOUS);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+    glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_ADD);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_ALPHA, GL_TEXTURE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC1_ALPHA, GL_PREVIOUS);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
+    glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1.0f);
+    glDisable(GL_ALPHA_TEST);
+    glDisable(GL_STENCIL_TEST);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_COLOR_LOGIC_OP);
+    glDisable(GL_BLEND);
+    glDisable(GL_DITHER);
+    draw_quad(0.0f, 2, GL_TRUE, user_data);
+
+    /* copy 1 -> T0 (GL_RGB): A + B */
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, textures->T0);
+    glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, width, height);
+
+    /* pass 2 -> framebuffer: dot3(A + B, N) */
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, textures->N);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_DOT3_RGBA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC0_RGB, GL_PREVIOUS);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SRC1_RGB, GL_TEXTURE);
+    draw_quad(0.0f, 2, GL_TRUE, user_data);
+}
