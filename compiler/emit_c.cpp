@@ -174,6 +174,9 @@ public:
     }
     void unit_set(int unit, const std::string& key, const std::string& call) { unit_set(unit, key, call, {call}); }
 
+    // draw_quad may select another unit (for its texture coordinates, say).
+    void forget_active_unit() { active_unit_ = -1; }
+
     void activate(int unit) {
         if (active_unit_ == unit) return;
         line("glActiveTexture(GL_TEXTURE" + std::to_string(unit) + ");");
@@ -288,6 +291,7 @@ private:
                 " * the quad) on units 0 .. texture_units-1. When vertex_color is GL_TRUE the quad carries the\n"
                 " * bound colour input as its vertex colour; when GL_FALSE it must use the current colour\n"
                 " * (the pass has just set it with glColor4ub), so no colour array may be enabled.\n"
+                " * draw_quad may change the active texture unit but no other GL state.\n"
                 " * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,\n"
                 " * texturing off on units the plan does not use). The function leaves the state of its last step.\n"
                 " */\n";
@@ -444,6 +448,7 @@ private:
         set_color_mask(calls, pass.color_mask);
         calls.line("draw_quad(" + float_literal(pass.depth.quad_depth) + ", " + std::to_string(pass.stages.size()) +
                    ", " + gl_boolean(!pass.primary_color) + ", user_data);");
+        calls.forget_active_unit();
     }
 
     void write_copy(GlCalls& calls, const Copy& copy, int number) {

@@ -33,6 +33,12 @@ TEST(EmitText, EverySamplePlanListsAsItsGoldenFile) {
     EXPECT_EQ(samples, 4);
 }
 
+TEST(EmitText, TheDocumentedListingIsCurrent) {
+    std::string doc = read_file(std::string(PASSPLAN_SOURCE_DIR) + "/docs/plan-format.md");
+    std::string listing = emit_text(load_plan_file(golden_dir + "/ab_cd_gles11.json"));
+    EXPECT_NE(doc.find("```\n" + listing + "```\n"), std::string::npos) << listing;
+}
+
 Plan one_pass(const Pass& pass) {
     Plan plan;
     plan.target = "gles11";

@@ -71,6 +71,20 @@ TEST(PlanJson, TheAbPlusCdPlanWritesItsGoldenBytesAndLoadsBack) {
     EXPECT_EQ(load_plan_file(golden_dir + "/ab_cd_gles11.json"), plan);
 }
 
+// The json block that follows `marker` in docs/plan-format.md.
+std::string documented_example(const std::string& marker) {
+    std::string doc = read_file(std::string(PASSPLAN_SOURCE_DIR) + "/docs/plan-format.md");
+    std::size_t at = doc.find(marker);
+    if (at == std::string::npos) return "";
+    std::size_t begin = doc.find("```json\n", at) + 8;
+    return doc.substr(begin, doc.find("```", begin) - begin);
+}
+
+TEST(PlanJson, TheDocumentedExamplesAreTheAbPlusCdPlan) {
+    EXPECT_EQ(documented_example("<!-- canonical example -->"), plan_to_json(ab_plus_cd_plan()));
+    EXPECT_EQ(load_plan(documented_example("<!-- compact example -->"), "plan-format.md"), ab_plus_cd_plan());
+}
+
 TEST(PlanJson, FieldsComeInTheDocumentedOrder) {
     std::string json = plan_to_json(ab_plus_cd_plan());
     std::size_t last = 0;

@@ -6,6 +6,7 @@
  * the quad) on units 0 .. texture_units-1. When vertex_color is GL_TRUE the quad carries the
  * bound colour input as its vertex colour; when GL_FALSE it must use the current colour
  * (the pass has just set it with glColor4ub), so no colour array may be enabled.
+ * draw_quad may change the active texture unit but no other GL state.
  * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,
  * texturing off on units the plan does not use). The function leaves the state of its last step.
  */

@@ -6,6 +6,7 @@
  * the quad) on units 0 .. texture_units-1. When vertex_color is GL_TRUE the quad carries the
  * bound colour input as its vertex colour; when GL_FALSE it must use the current colour
  * (the pass has just set it with glColor4ub), so no colour array may be enabled.
+ * draw_quad may change the active texture unit but no other GL state.
  * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,
  * texturing off on units the plan does not use). The function leaves the state of its last step.
  */
@@ -85,6 +86,7 @@ void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width,
     draw_quad(0.5f, 1, GL_FALSE, user_data);
 
     /* copy 1 -> T0 (GL_LUMINANCE): luminance of the framebuffer */
+    glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, textures->T0);
     glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, width, height);
 
