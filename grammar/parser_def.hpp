@@ -11,7 +11,7 @@
 //
 // Every rule ID carries the error handler (expectation failures become located
 // diagnostics) and the annotation handler (nodes learn their source span). Brackets, unary
-// minus and call arguments go through `nested[...]`, which counts how deep the parser is
+// minus and call argument lists go through `nested[...]`, which counts how deep the parser is
 // and stops at max_bracket_depth before the stack can run out.
 //
 // Include this only from parser.cpp: it is the one translation unit that compiles Spirit.
@@ -71,6 +71,8 @@ struct rule_handlers {
 };
 
 // ---- nested[p]: parses p one level deeper, refusing to go past max_bracket_depth. ----
+// It stands right after the token that opens a level ('(' or '-'), so the diagnostic can
+// point at that token: the byte just before where nested[p] starts.
 
 template <typename Subject>
 struct nested_directive : x3::unary_parser<Subject, nested_directive<Subject>> {
@@ -83,7 +85,7 @@ struct nested_directive : x3::unary_parser<Subject, nested_directive<Subject>> {
     bool parse(Iterator& first, Iterator const& last, Context const& context, RContext& rcontext,
                Attribute& attribute) const {
         NestingState& nesting = x3::get<nesting_tag>(context);
-        if (nesting.depth >= max_bracket_depth) throw NestingTooDeep{first};
+        if (nesting.depth >= max_bracket_depth) throw NestingTooDeep{first - 1};
         struct Level {
             int& depth;
             explicit Level(int& d) : depth(d) { ++depth; }
@@ -101,6 +103,19 @@ struct nested_gen {
     }
 };
 constexpr nested_gen nested{};
+
+} // namespace passplan::grammar::parser
+
+// An expectation failure on nested[p] names p, as if nested[] were not there.
+template <typename Subject>
+struct boost::spirit::x3::get_info<passplan::grammar::parser::nested_directive<Subject>> {
+    using result_type = std::string;
+    std::string operator()(passplan::grammar::parser::nested_directive<Subject> const& parser) const {
+        return what(parser.subject);
+    }
+};
+
+namespace passplan::grammar::parser {
 
 // ---- Operator tables. ----
 
@@ -161,6 +176,7 @@ PASSPLAN_RULE(statement_end, x3::unused_type, "';'")
 PASSPLAN_RULE(bare_statement_end, x3::unused_type, "';' or end")
 PASSPLAN_RULE(equals, x3::unused_type, "'='")
 PASSPLAN_RULE(declared_name, syntax::Identifier, "name")
+PASSPLAN_RULE(declared_names, std::vector<syntax::Identifier>, "name")
 PASSPLAN_RULE(output_target, std::string, "out")
 
 PASSPLAN_DECLARED_RULE(expression, "operand")
@@ -180,6 +196,9 @@ PASSPLAN_RULE(nested_expression, syntax::Operand, "operand")
 PASSPLAN_RULE(closing_parenthesis, x3::unused_type, "')'")
 PASSPLAN_RULE(call, syntax::Call, "call")
 PASSPLAN_RULE(argument_list, std::vector<syntax::Operand>, "arguments")
+// No handlers: its failures belong to argument_list, which starts at the '('.
+struct arguments_class {};
+x3::rule<arguments_class, std::vector<syntax::Operand>> const arguments = "arguments";
 PASSPLAN_RULE(argument, syntax::Operand, "operand")
 PASSPLAN_RULE(closing_argument_list, x3::unused_type, "',' or ')'")
 PASSPLAN_RULE(name, syntax::Identifier, "name")
@@ -206,7 +225,8 @@ auto const statement_list_def = *statement > end_of_program;
 auto const end_of_program_def = x3::eoi;
 auto const statement_def = texture_declaration | let_statement | output_statement | bare_statement;
 auto const texture_declaration_def =
-    x3::raw[keyword_texture] > (declared_name % ',') > statement_end;
+    x3::raw[keyword_texture] > declared_names > statement_end;
+auto const declared_names_def = declared_name % ',';
 auto const let_statement_def = keyword_let > declared_name > equals > expression > statement_end;
 auto const output_statement_def = output_target > equals > expression > statement_end;
 auto const output_target_def =
@@ -227,18 +247,19 @@ auto const multiplicative_link_def = multiplicative_operator > juxtaposition;
 auto const juxtaposition_def = unary >> *juxtaposed_link;
 auto const juxtaposed_link_def = x3::attr(' ') >> postfix;
 auto const unary_def = negation | postfix;
-auto const negation_def = x3::char_('-') > negated_operand;
-auto const negated_operand_def = nested[unary];
+auto const negation_def = x3::char_('-') > nested[negated_operand];
+auto const negated_operand_def = unary;
 auto const postfix_def = primary >> *swizzle;
 auto const swizzle_def = x3::raw[x3::lexeme['.' >> +ascii::alpha]][set_letters];
 auto const primary_def = number | hex_color | call | name | parenthesized;
-auto const parenthesized_def = '(' > nested_expression > closing_parenthesis;
-auto const nested_expression_def = nested[expression];
+auto const parenthesized_def = '(' > nested[nested_expression] > closing_parenthesis;
+auto const nested_expression_def = expression;
 auto const closing_parenthesis_def = x3::lit(')');
 auto const call_def = function_name >> argument_list;
 auto const function_name_def = x3::raw[!keyword >> long_word][set_text];
-auto const argument_list_def = '(' > -(argument % ',') > closing_argument_list;
-auto const argument_def = nested[expression];
+auto const argument_list_def = '(' >> nested[arguments];
+auto const arguments_def = -(argument % ',') > closing_argument_list;
+auto const argument_def = expression;
 auto const closing_argument_list_def = x3::lit(')');
 auto const name_def =
     x3::raw[texture_letters | (!keyword >> long_word) | x3::lexeme[x3::lit("color") >> word_end]]
@@ -251,11 +272,11 @@ auto const hex_digits_def = x3::lexeme[(x3::repeat(8)[ascii::xdigit] >> word_end
 
 BOOST_SPIRIT_DEFINE(statement_list, statement, end_of_program, texture_declaration, let_statement,
                     output_statement, output_target, bare_statement, statement_end,
-                    bare_statement_end, equals, declared_name)
+                    bare_statement_end, equals, declared_name, declared_names)
 BOOST_SPIRIT_DEFINE(expression, additive_link, multiplicative, multiplicative_link, juxtaposition,
                     juxtaposed_link, unary, negation, negated_operand, postfix, swizzle, primary,
                     parenthesized, nested_expression, closing_parenthesis, call, function_name,
-                    argument_list, argument, closing_argument_list, name, number, hex_color,
+                    argument_list, arguments, argument, closing_argument_list, name, number, hex_color,
                     hex_digits)
 
 // White space and `//` comments separate tokens.

@@ -85,7 +85,8 @@ public:
                 boost::apply_visitor([this](const auto& node) { return statement_of(node); }, statement.get()));
         }
         if (!rgb_output_ && !alpha_output_) {
-            fail(source_.text.size(), "the program has no output: write an expression, or 'out = ...;'");
+            fail(end_of_last_token(source_.text, source_.text.size()),
+                 "the program has no output: write an expression, or 'out = ...;'");
         }
         return program;
     }

@@ -95,6 +95,12 @@ bool is_keyword(std::string_view word) {
 
 } // namespace
 
+std::size_t end_of_last_token(std::string_view text, std::size_t offset) {
+    offset = std::min(offset, text.size());
+    while (offset > 0 && is_space(text[offset - 1])) --offset;
+    return offset;
+}
+
 std::size_t next_token(std::string_view text, std::size_t offset) {
     while (offset < text.size()) {
         if (is_space(text[offset])) {
@@ -113,6 +119,8 @@ void throw_expectation_error(const SourceText& source, std::size_t rule_start, s
     std::string_view text = source.text;
     std::size_t here = next_token(text, failure);
     bool at_end = here >= text.size();
+    // At the end of the input, point just after the last token, not at trailing lines.
+    if (at_end) here = end_of_last_token(text, failure);
     if (!at_end && !can_start_token(text, here)) fail_unexpected_character(source, here);
     std::string found = token_at(text, here);
     std::string before = token_before(text, failure);
@@ -137,6 +145,11 @@ void throw_expectation_error(const SourceText& source, std::size_t rule_start, s
     }
     if (found == ".") {
         fail_at(source, here, "expected swizzle letters after '.', as in '.rgb' or '.a'");
+    }
+    if (expected == "';'" && found == "," &&
+        token_at(text, next_token(text, rule_start)) == "texture") {
+        // The name list stops before a ',' that no name follows.
+        fail_at(source, next_token(text, here + 1), "expected a name after ','");
     }
     if (expected == "';'" || expected == "';' or end") {
         if (at_end) fail_at(source, here, "expected ';' at the end of the statement");

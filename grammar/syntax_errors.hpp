@@ -35,4 +35,8 @@ void check_characters(const SourceText& source);
 // The offset of the next token at or after `offset`, skipping white space and comments.
 std::size_t next_token(std::string_view text, std::size_t offset);
 
+// The offset just after the last non-space character before `offset`: where a caret goes
+// for "the input ended here".
+std::size_t end_of_last_token(std::string_view text, std::size_t offset);
+
 } // namespace passplan::grammar

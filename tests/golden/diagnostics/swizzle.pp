@@ -1,0 +1,2 @@
+texture diffuse;
+diffuse.xyz

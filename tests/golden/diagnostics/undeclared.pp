@@ -1,0 +1,2 @@
+texture detail;
+(detail + lightmap) * 0.5

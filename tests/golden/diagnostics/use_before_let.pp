@@ -1,0 +1,2 @@
+out = base * 2;
+let base = A B;
