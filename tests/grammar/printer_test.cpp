@@ -37,7 +37,7 @@ TEST(Printer, ColoursKeepTheirNotation) {
 
 TEST(Printer, StatementsOnePerLine) {
     EXPECT_EQ(print_program(parse_program("texture diffuse,lightmap; let lit=diffuse lightmap;"
-                                          "out.rgb=lit.rgb; out.a=1")),
+                                          "out.rgb=lit.rgb; out.a=1;")),
               "texture diffuse, lightmap;\n"
               "let lit = (diffuse * lightmap);\n"
               "out.rgb = lit.rgb;\n"
