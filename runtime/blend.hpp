@@ -60,6 +60,10 @@ BlendContext make_blend_context(const plan::BlendState& state, bool blending, bo
 // Reads `previous` (the fragment) and `destination`, writes `output` (or `output_float`).
 // The destination must have been loaded by the loader destination_loader returns.
 StageFunction blend_stage(const BlendContext& context);
+
+// The exact-rational stage (exact and truncate) whatever the format: what blend_stage uses
+// for formats that are not 8 bits, and the reference the 8-bit lanes are tested against.
+StageFunction rational_blend_stage();
 StageFunction destination_loader(const FormatLayout& layout);
 
 } // namespace passplan::runtime
