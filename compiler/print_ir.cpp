@@ -107,6 +107,22 @@ std::string print_node(const Graph& graph, NodeId node) {
     return text[node];
 }
 
+std::string print_graph(const Graph& graph) {
+    std::string text;
+    for (NodeId id = 0; id < graph.size(); ++id) {
+        const Node& node = graph[id];
+        text += "%" + std::to_string(id) + " = " + op_name(node.op);
+        if (node.op == Op::Texture) text += " " + node.name;
+        if (node.op == Op::Constant) text += " " + print_constant(node.value);
+        for (int k = 0; k < arity(node.op); ++k) text += " %" + std::to_string(node.operands[std::size_t(k)]);
+        if (node.op == Op::Swizzle) text += " ." + swizzle_letters(node.pattern);
+        text += "\n";
+    }
+    if (graph.size() > 0)
+        text += "output %" + std::to_string(graph.output.rgb) + " %" + std::to_string(graph.output.alpha) + "\n";
+    return text;
+}
+
 std::string print_output(const Graph& graph) {
     if (graph.output.rgb == graph.output.alpha) return "out = " + print_node(graph, graph.output.rgb) + ";";
     return "out.rgb = " + print_node(graph, graph.output.rgb) + "; out.a = " + print_node(graph, graph.output.alpha) +

@@ -27,6 +27,11 @@ std::string print_node(const Graph& graph, NodeId node);
 // `out.rgb = X; out.a = Y;`.
 std::string print_output(const Graph& graph);
 
+// The graph node by node, for tests and `--verbose` logs: one line per node in id order,
+// `%2 = multiply %0 %1`, `%0 = texture A`, `%3 = constant 0.5`, `%4 = swizzle %0 .a`, then
+// `output %rgb %alpha`.
+std::string print_graph(const Graph& graph);
+
 // A constant as print_node writes it.
 std::string print_constant(const Vec4& value);
 

@@ -85,5 +85,23 @@ TEST(PrintIr, OutputIsOneStatementOrTwo) {
     EXPECT_EQ(print_output(graph), "out.rgb = A; out.a = B;");
 }
 
+TEST(PrintGraph, ListsEveryNodeInIdOrder) {
+    Graph graph;
+    NodeId a = graph.texture("A");
+    NodeId half = graph.constant(0.5);
+    NodeId product = graph.binary(Op::Multiply, a, half);
+    NodeId alpha = graph.swizzle(a, {3, 3, 3, 3});
+    NodeId mixed = graph.lerp(product, graph.primary_color(), alpha);
+    graph.output = {mixed, alpha};
+    EXPECT_EQ(print_graph(graph), "%0 = texture A\n"
+                                  "%1 = constant 0.5\n"
+                                  "%2 = multiply %0 %1\n"
+                                  "%3 = swizzle %0 .a\n"
+                                  "%4 = color\n"
+                                  "%5 = lerp %2 %4 %3\n"
+                                  "output %5 %3\n");
+    EXPECT_EQ(print_graph(Graph{}), "");
+}
+
 } // namespace
 } // namespace passplan::ir
