@@ -7,5 +7,7 @@
 namespace passplan::cli {
 
 void add_parse_command(CLI::App& app);
+void add_compile_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 
 } // namespace passplan::cli

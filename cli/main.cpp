@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     app.footer("Run 'passplan <command> --help' for the flags of a command.");
 
     passplan::cli::add_parse_command(app);
+    passplan::cli::add_compile_command(app);
+    passplan::cli::add_run_command(app);
 
     try {
         app.parse(argc, argv);

@@ -1,0 +1,186 @@
+// passplan run: execute a plan (compiled from an expression, or loaded) on the 8-bit
+// pipeline, write the image, and report the error against the exact evaluation.
+
+#include "cli/command_support.hpp"
+#include "cli/commands.hpp"
+#include "cli/report.hpp"
+#include "compiler/compile.hpp"
+#include "compiler/plan_json.hpp"
+#include "runtime/binding_spec.hpp"
+#include "runtime/executor.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/image_io.hpp"
+#include "runtime/metrics.hpp"
+#include "runtime/reference.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+namespace passplan::cli {
+
+namespace {
+
+struct RunCommandOptions {
+    std::string expression;
+    std::string file;
+    std::string plan_file;
+    std::string target = "gles11";
+    std::vector<std::string> bindings;
+    std::string size = "256x256";
+    std::string output;
+    std::string rounding;
+    std::string framebuffer;
+    std::string dither;
+    std::string report;
+    int tile_size = 64;
+    bool verbose = false;
+    bool quiet = false;
+};
+
+nlohmann::ordered_json error_json(const runtime::ErrorMetrics& metrics) {
+    nlohmann::ordered_json error;
+    error["max_lsb"] = metrics.max_lsb;
+    error["mean_lsb"] = metrics.mean_lsb;
+    error["rms_lsb"] = metrics.rms_lsb;
+    error["psnr_db"] = metrics.psnr_db ? report_number(*metrics.psnr_db) : nullptr;
+    error["saturated_pixels"] = metrics.saturated_pixels;
+    error["rounding_max_lsb"] = metrics.rounding_max_lsb;
+    error["rounding_mean_lsb"] = metrics.rounding_mean_lsb;
+    error["saturation_max_lsb"] = metrics.saturation_max_lsb;
+    error["saturation_mean_lsb"] = metrics.saturation_mean_lsb;
+    nlohmann::ordered_json histogram = nlohmann::ordered_json::array();
+    for (const auto& bin : metrics.histogram) {
+        nlohmann::ordered_json entry;
+        entry["lower_lsb"] = bin.lower_lsb;
+        entry["upper_lsb"] = report_number(bin.upper_lsb);
+        entry["samples"] = bin.samples;
+        histogram.push_back(entry);
+    }
+    error["histogram"] = histogram;
+    return error;
+}
+
+void run(const RunCommandOptions& options) {
+    // --- what to run
+    compiler::Target target = compiler::resolve_target(options.target);
+    if (!options.framebuffer.empty()) {
+        auto format = pixel_format_from_name(options.framebuffer);
+        if (!format)
+            throw InputError("unknown framebuffer format '" + options.framebuffer + "' (use " + pixel_format_names_list() + ")");
+        target.framebuffer.format = *format;
+    }
+    if (!options.rounding.empty()) {
+        auto model = enum_from_name<RoundingModel>(options.rounding);
+        if (!model)
+            throw InputError("unknown rounding model '" + options.rounding + "' (use " + enum_names_list<RoundingModel>() + ")");
+        target.rounding = *model;
+    }
+    runtime::ImageSize size = runtime::parse_size(options.size);
+
+    plan::Plan plan;
+    ir::Graph graph;
+    compiler::CompileOptions compile_options;
+    if (verbose_requested(options.verbose)) compile_options.log = &std::cerr;
+    if (!options.plan_file.empty()) {
+        if (!options.expression.empty() || !options.file.empty())
+            throw InputError("give an expression, -f FILE or --plan FILE, not several");
+        plan = plan::load_plan_file(options.plan_file);
+        if (!options.framebuffer.empty()) plan.framebuffer = target.framebuffer.format;
+        if (!options.rounding.empty()) plan.rounding = target.rounding;
+        graph = compiler::lower_source(plan.expression, options.plan_file + " (expression)");
+    } else {
+        ProgramSource source = read_program_source(options.expression, options.file);
+        compiler::Compiled compiled = compiler::compile(source.text, source.where, target, compile_options);
+        plan = std::move(compiled.plan);
+        graph = std::move(compiled.graph);
+    }
+
+    // --- inputs, checked before anything runs or is written
+    runtime::Bindings bindings = runtime::build_bindings(options.bindings, size);
+    runtime::check_bindings_cover(bindings, plan.textures, plan.uses_primary_color);
+
+    // --- execute
+    runtime::Framebuffer framebuffer =
+        runtime::make_framebuffer(size.width, size.height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
+    runtime::ExecuteOptions execute_options;
+    execute_options.rounding = plan.rounding;
+    execute_options.tile_size = options.tile_size;
+    if (options.dither == "on") execute_options.dither_override = true;
+    if (options.dither == "off") execute_options.dither_override = false;
+    auto start = std::chrono::steady_clock::now();
+    runtime::ExecuteCounters counters = runtime::execute(plan, bindings, framebuffer, execute_options);
+    double execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    // --- error against the references
+    std::optional<runtime::ErrorMetrics> metrics;
+    if (!options.report.empty() || !options.quiet) {
+        runtime::ImageF exact = runtime::reference_exact(graph, bindings, size.width, size.height);
+        runtime::ImageF clamped = runtime::reference_clamped(plan, bindings, size.width, size.height);
+        runtime::MetricsOptions metrics_options;
+        metrics_options.clamped_reference = &clamped;
+        metrics = runtime::measure_error(framebuffer, exact, metrics_options);
+    }
+
+    // --- outputs
+    if (!options.output.empty()) runtime::write_texture_file(options.output, runtime::read_rgba8(framebuffer));
+    auto summary = plan::summarize(plan);
+    if (!options.report.empty()) {
+        nlohmann::ordered_json report;
+        report["command"] = "run";
+        report["expression"] = plan.expression;
+        report["target"] = plan.target;
+        report["rounding"] = std::string(name_of(plan.rounding));
+        report["framebuffer"] = std::string(info(plan.framebuffer).name);
+        report["width"] = size.width;
+        report["height"] = size.height;
+        report["passes"] = summary.passes;
+        report["copies"] = summary.copies;
+        report["stages"] = summary.stages;
+        report["error"] = error_json(*metrics);
+        report["timing"]["execute_ms"] = execute_ms;
+        report["timing"]["mpix_per_s"] = execute_ms > 0 ? size.width * double(size.height) / (execute_ms * 1000.0) : 0.0;
+        report["counters"]["passes_run"] = counters.passes_run;
+        report["counters"]["copies"] = counters.copies;
+        report["counters"]["fragments"] = counters.fragments;
+        report["counters"]["fragments_written"] = counters.fragments_written;
+        report["counters"]["stage_evaluations"] = counters.stage_evaluations;
+        if (!options.output.empty()) report["output"] = options.output;
+        write_report(options.report, report, "passplan run: " + plan.expression);
+    }
+    if (!options.quiet) {
+        std::cout << "passplan run: " << plan.expression << " on " << plan.target << " (" << name_of(plan.rounding)
+                  << ", " << info(plan.framebuffer).name << "): " << summary.passes << " passes, " << summary.copies
+                  << " copies, " << size.width << "x" << size.height << " in " << execute_ms << " ms; error max "
+                  << metrics->max_lsb << " LSB, rms " << metrics->rms_lsb << " LSB";
+        if (!options.output.empty()) std::cout << "; wrote " << options.output;
+        if (!options.report.empty()) std::cout << ", " << options.report;
+        std::cout << "\n";
+    }
+}
+
+} // namespace
+
+void add_run_command(CLI::App& app) {
+    auto options = std::make_shared<RunCommandOptions>();
+    CLI::App* command = app.add_subcommand("run", "Execute a plan on the exact 8-bit pipeline and measure its error");
+    command->add_option("expression", options->expression, "The expression or program to compile and run");
+    command->add_option("-f,--file", options->file, "Read the program from FILE");
+    command->add_option("--plan", options->plan_file, "Run a plan FILE.json (from passplan compile --format json)");
+    command->add_option("-t,--target", options->target, target_option_help)->capture_default_str();
+    command->add_option("-b,--bind", options->bindings, "NAME=SPEC: a texture (or color) from a file or gradient:x, gradient:y, const:r,g,b[,a], #rrggbb[aa], checker:N, noise:SEED");
+    command->add_option("-s,--size", options->size, "Framebuffer size WxH")->capture_default_str();
+    command->add_option("-o,--output", options->output, "Write the image to FILE (.png, .tga, .ppm, ...)");
+    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast (default: the target's)");
+    command->add_option("--framebuffer", options->framebuffer, "Framebuffer format: rgba8888, rgb888, rgb565, rgba4444, rgba5551, l8, a8, rgba16, float32");
+    command->add_option("--dither", options->dither, "Force dithering on or off in every pass")->check(CLI::IsMember({"on", "off"}));
+    command->add_option("--report", options->report, "Write a report: FILE.json, FILE.html, or text");
+    command->add_option("--tile-size", options->tile_size, "Tile side in pixels (results are the same for every size)")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+    command->add_flag("-v,--verbose", options->verbose, "Log each compiler pass with its result and time");
+    command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
+    command->final_callback([options] { run(*options); });
+}
+
+} // namespace passplan::cli

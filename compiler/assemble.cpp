@@ -1,0 +1,470 @@
+#include "compiler/assemble.hpp"
+
+#include "compiler/print_ir.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace passplan::compiler {
+
+using ir::NodeId;
+
+std::uint8_t constant_to_byte(double value) {
+    value = std::clamp(value, 0.0, 1.0);
+    return std::uint8_t(std::floor(value * 255.0 + 0.5));
+}
+
+namespace {
+
+// Final names of textures: inputs keep theirs, temporaries "$id" become t0, t1, …
+using NameMap = std::map<std::string, std::string>;
+
+struct PassBuilder {
+    const ir::Graph& graph;
+    const Target& target;
+    const NameMap& rgb_names;
+    const NameMap& alpha_names;
+    bool stores_alpha;
+
+    std::string texture_name(NodeId texture, ChannelGroup group) const {
+        const std::string& name = graph[texture].name;
+        const NameMap& names = group == ChannelGroup::Rgb ? rgb_names : alpha_names;
+        auto found = names.find(name);
+        return found == names.end() ? name : found->second;
+    }
+
+    // The one texture a stage reads (without the crossbar a stage reads at most one).
+    std::optional<std::string> stage_texture(const Stage* stage, ChannelGroup names) const {
+        if (!stage) return std::nullopt;
+        for (int i = 0; i < stage->input_count; ++i) {
+            const StageInput& input = stage->inputs[std::size_t(i)];
+            if (input.kind == StageInput::Kind::Texture) return texture_name(input.node, names);
+        }
+        return std::nullopt;
+    }
+
+    static plan::Combiner pass_through(ChannelGroup group) {
+        plan::Combiner combiner;
+        combiner.function = CombineFunction::Replace;
+        combiner.arguments[0] = plan::CombineArgument{
+            CombineSource::Previous, 0,
+            group == ChannelGroup::Rgb ? CombineOperand::SrcColor : CombineOperand::SrcAlpha};
+        return combiner;
+    }
+
+    struct UnitState {
+        plan::TextureStage stage;
+        bool uses_color = false;
+        std::optional<double> primary_rgb[3];
+        std::optional<double> primary_alpha;
+    };
+
+    // Fills the combiner for `stage` into `out`; textures resolve through `unit_of`.
+    bool fill_combiner(const Stage& stage, ChannelGroup names, plan::Combiner& out, plan::TextureStage& unit,
+                       const std::map<std::string, int>& unit_of, int this_unit, bool& uses_color,
+                       plan::Rgba8& primary, bool& has_primary) const {
+        out.function = stage.function;
+        out.scale = stage.scale;
+        for (int i = 0; i < stage.input_count; ++i) {
+            const StageInput& input = stage.inputs[std::size_t(i)];
+            plan::CombineArgument& argument = out.arguments[std::size_t(i)];
+            argument.operand = input.operand;
+            switch (input.kind) {
+            case StageInput::Kind::Texture: {
+                int unit = unit_of.at(texture_name(input.node, names));
+                argument.source = unit == this_unit ? CombineSource::Texture : CombineSource::TextureUnit;
+                argument.unit = unit == this_unit ? 0 : unit;
+                break;
+            }
+            case StageInput::Kind::Constant: {
+                const ir::Vec4& value = graph[input.node].value;
+                if (input.via_primary) {
+                    argument.source = CombineSource::Previous;
+                    plan::Rgba8 wanted = primary;
+                    if (stage.combiner == ChannelGroup::Rgb)
+                        for (int c = 0; c < 3; ++c) wanted[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
+                    else
+                        wanted[3] = constant_to_byte(value[3]);
+                    primary = wanted;
+                    has_primary = true;
+                    break;
+                }
+                argument.source = CombineSource::Constant;
+                bool alpha_read = input.operand == CombineOperand::SrcAlpha || input.operand == CombineOperand::OneMinusSrcAlpha;
+                if (stage.combiner == ChannelGroup::Rgb && !alpha_read)
+                    for (int c = 0; c < 3; ++c) unit.constant[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
+                else
+                    unit.constant[3] = constant_to_byte(value[3]);
+                break;
+            }
+            case StageInput::Kind::PrimaryColor:
+                argument.source = CombineSource::PrimaryColor;
+                uses_color = true;
+                break;
+            case StageInput::Kind::Previous: argument.source = CombineSource::Previous; break;
+            }
+        }
+        return true;
+    }
+
+    std::optional<plan::Pass> build(const PassHalf* rgb, const PassHalf* alpha) const {
+        plan::Pass pass;
+        // --- blending
+        std::vector<BlendRealization> rgb_ways, alpha_ways;
+        if (rgb) rgb_ways = realizations(rgb->form, ChannelGroup::Rgb, target);
+        if (alpha) alpha_ways = realizations(alpha->form, ChannelGroup::Alpha, target);
+        if (rgb && alpha && (uses_source_alpha(rgb->form) || rgb->source_alpha)) return std::nullopt;
+        std::optional<std::pair<BlendRealization, BlendRealization>> chosen;
+        if (rgb && alpha) {
+            for (const auto& r : rgb_ways)
+                for (const auto& a : alpha_ways) {
+                    if (chosen) break;
+                    bool factors_ok = (r.source == a.source && r.destination == a.destination && r.enabled == a.enabled) ||
+                                      target.blend.separate_func;
+                    bool equation_ok = r.equation == a.equation || target.blend.separate_equation;
+                    if (factors_ok && equation_ok) chosen = std::make_pair(r, a);
+                }
+            if (!chosen) return std::nullopt;
+        } else if (rgb) {
+            if (rgb_ways.empty()) return std::nullopt;
+            chosen = std::make_pair(rgb_ways[0], rgb_ways[0]);
+        } else {
+            if (alpha_ways.empty()) return std::nullopt;
+            chosen = std::make_pair(alpha_ways[0], alpha_ways[0]);
+        }
+        const auto& [rgb_blend, alpha_blend] = *chosen;
+        pass.blend.enabled = rgb_blend.enabled || alpha_blend.enabled;
+        if (pass.blend.enabled) {
+            pass.blend.source_rgb = rgb_blend.source;
+            pass.blend.destination_rgb = rgb_blend.destination;
+            pass.blend.equation_rgb = rgb_blend.equation;
+            pass.blend.source_alpha = alpha_blend.source;
+            pass.blend.destination_alpha = alpha_blend.destination;
+            pass.blend.equation_alpha = alpha_blend.equation;
+        }
+
+        // --- stages
+        const std::vector<Stage> none;
+        const std::vector<Stage>& rgb_list = rgb ? rgb->chain.stages : none;
+        const std::vector<Stage>& alpha_list =
+            alpha ? alpha->chain.stages : (rgb && rgb->source_alpha ? rgb->source_alpha->stages : none);
+        // A chain's first stage reads no previous value, so a chain may start on any unit:
+        // shifting one half up can free a unit's texture for the other.
+        const int unit_count = target.texture_units;
+        const int rgb_slack = unit_count - int(rgb_list.size());
+        const int alpha_slack = unit_count - int(alpha_list.size());
+        if (rgb_slack < 0 || alpha_slack < 0) return std::nullopt;
+        for (int rgb_offset = 0; rgb_offset <= rgb_slack; ++rgb_offset) {
+            for (int alpha_offset = 0; alpha_offset <= alpha_slack; ++alpha_offset) {
+                int units = std::max(rgb_list.empty() ? 0 : rgb_offset + int(rgb_list.size()),
+                                     alpha_list.empty() ? 0 : alpha_offset + int(alpha_list.size()));
+                std::vector<const Stage*> rgb_at(std::size_t(units), nullptr), alpha_at(std::size_t(units), nullptr);
+                for (std::size_t i = 0; i < rgb_list.size(); ++i) rgb_at[std::size_t(rgb_offset) + i] = &rgb_list[i];
+                for (std::size_t i = 0; i < alpha_list.size(); ++i) alpha_at[std::size_t(alpha_offset) + i] = &alpha_list[i];
+                plan::Pass attempt = pass;
+                if (build_stages(rgb, alpha, rgb_at, alpha_at, attempt)) return attempt;
+            }
+        }
+        return std::nullopt;
+    }
+
+    bool build_stages(const PassHalf* rgb, const PassHalf* alpha, const std::vector<const Stage*>& rgb_at,
+                      const std::vector<const Stage*>& alpha_at, plan::Pass& pass) const {
+        const ChannelGroup alpha_names = alpha ? ChannelGroup::Alpha : ChannelGroup::Rgb;
+        int units = int(rgb_at.size());
+        // Which unit each texture is bound to.
+        std::map<std::string, int> unit_of;
+        std::vector<std::string> bound(std::size_t(std::max(units, 1)));
+        auto bind_stage_textures = [&](const Stage& stage, ChannelGroup names, int unit) -> bool {
+            for (int i = 0; i < stage.input_count; ++i) {
+                const StageInput& input = stage.inputs[std::size_t(i)];
+                if (input.kind != StageInput::Kind::Texture) continue;
+                std::string name = texture_name(input.node, names);
+                if (target.has_crossbar()) {
+                    if (unit_of.count(name)) continue;
+                    // Prefer the stage's own unit; else the first free one.
+                    int slot = bound[std::size_t(unit)].empty() ? unit : -1;
+                    for (std::size_t u = 0; slot < 0 && u < bound.size(); ++u)
+                        if (bound[u].empty()) slot = int(u);
+                    if (slot < 0) {
+                        bound.push_back("");
+                        slot = int(bound.size()) - 1;
+                    }
+                    bound[std::size_t(slot)] = name;
+                    unit_of[name] = slot;
+                } else {
+                    if (!bound[std::size_t(unit)].empty() && bound[std::size_t(unit)] != name) return false;
+                    bound[std::size_t(unit)] = name;
+                    unit_of[name] = unit;
+                }
+            }
+            return true;
+        };
+        for (int k = 0; k < units; ++k) {
+            if (rgb_at[std::size_t(k)] && !bind_stage_textures(*rgb_at[std::size_t(k)], ChannelGroup::Rgb, k)) return false;
+            if (alpha_at[std::size_t(k)] && !bind_stage_textures(*alpha_at[std::size_t(k)], alpha_names, k)) return false;
+        }
+        units = std::max<int>(units, int(bound.size()));
+        if (units > target.texture_units) return false;
+        bound.resize(std::size_t(units));
+
+        bool uses_color = false, has_primary = false;
+        plan::Rgba8 primary{255, 255, 255, 255};
+        const bool classic = !target.has_combine();
+        for (int k = 0; k < units; ++k) {
+            const Stage* rgb_stage = k < int(rgb_at.size()) ? rgb_at[std::size_t(k)] : nullptr;
+            const Stage* alpha_stage = k < int(alpha_at.size()) ? alpha_at[std::size_t(k)] : nullptr;
+            plan::TextureStage unit;
+            unit.texture = bound[std::size_t(k)];
+            if (classic) {
+                // A classic mode sets RGB and alpha together.
+                if (rgb_stage && alpha_stage) {
+                    if (!(alpha_stage->classic_alpha_modes & classic_mode_bit(*rgb_stage->classic))) return false;
+                } else if (rgb && alpha) {
+                    return false; // one half would need a pass-through classic modes lack
+                }
+                if (!rgb_stage && !alpha_stage) return false;
+                const Stage& stage = rgb_stage ? *rgb_stage : *alpha_stage;
+                TexEnvMode mode = stage.classic ? *stage.classic : TexEnvMode::Replace;
+                if (!rgb_stage) {
+                    for (TexEnvMode m : {TexEnvMode::Modulate, TexEnvMode::Replace, TexEnvMode::Blend, TexEnvMode::Add, TexEnvMode::Decal})
+                        if ((stage.classic_alpha_modes & classic_mode_bit(m)) && target.has_texenv_mode(m)) { mode = m; break; }
+                }
+                unit.mode = mode;
+                for (const Stage* half : {rgb_stage, alpha_stage}) {
+                    if (!half) continue;
+                    for (int i = 0; i < half->input_count; ++i) {
+                        const StageInput& input = half->inputs[std::size_t(i)];
+                        if (input.kind == StageInput::Kind::PrimaryColor) uses_color = true;
+                        if (input.kind != StageInput::Kind::Constant) continue;
+                        const ir::Vec4& value = graph[input.node].value;
+                        if (input.via_primary) {
+                            has_primary = true;
+                            if (half->combiner == ChannelGroup::Rgb)
+                                for (int c = 0; c < 3; ++c) primary[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
+                            else
+                                primary[3] = constant_to_byte(value[3]);
+                        } else {
+                            for (int c = 0; c < 4; ++c) unit.constant[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
+                        }
+                    }
+                }
+                pass.stages.push_back(unit);
+                continue;
+            }
+            unit.mode = TexEnvMode::Combine;
+            unit.rgb = pass_through(ChannelGroup::Rgb);
+            unit.alpha = pass_through(ChannelGroup::Alpha);
+            const Stage* rgb_combiner = rgb_stage;
+            const Stage* alpha_combiner = alpha_stage;
+            ChannelGroup rgb_names = ChannelGroup::Rgb;
+            if (alpha_stage && alpha_stage->combiner == ChannelGroup::Rgb) {
+                // The alpha of a dot3 borrows this unit's RGB combiner (DOT3_RGBA).
+                if (rgb) {
+                    if (!rgb_stage || rgb_stage->inputs != alpha_stage->inputs || rgb_stage->scale != alpha_stage->scale ||
+                        rgb_stage->value != alpha_stage->value)
+                        return false;
+                } else {
+                    rgb_combiner = alpha_stage;
+                    rgb_names = alpha_names;
+                }
+                alpha_combiner = nullptr;
+            }
+            if (rgb_combiner) {
+                fill_combiner(*rgb_combiner, rgb_names, unit.rgb, unit, unit_of, k, uses_color, primary, has_primary);
+                if (alpha_stage && alpha_stage->combiner == ChannelGroup::Rgb &&
+                    alpha_stage->function == CombineFunction::Dot3Rgba)
+                    unit.rgb.function = CombineFunction::Dot3Rgba;
+            }
+            if (rgb_combiner && rgb_combiner->function == CombineFunction::Dot3Rgba && !alpha_stage && alpha)
+                return false; // DOT3_RGBA would overwrite the alpha half's value
+            if (alpha_combiner)
+                fill_combiner(*alpha_combiner, alpha_names, unit.alpha, unit, unit_of, k, uses_color, primary, has_primary);
+            pass.stages.push_back(unit);
+        }
+        if (uses_color && has_primary) return false;
+        if (has_primary) pass.primary_color = primary;
+
+        // --- masks and description
+        if (stores_alpha) {
+            pass.color_mask = {rgb != nullptr, rgb != nullptr, rgb != nullptr, alpha != nullptr};
+        }
+        if (rgb && alpha && rgb->result == alpha->result) {
+            pass.result = ir::print_node(graph, rgb->result);
+        } else {
+            if (rgb) pass.result = "rgb: " + ir::print_node(graph, rgb->result);
+            if (alpha) pass.result += std::string(rgb ? "; " : "") + "alpha: " + ir::print_node(graph, alpha->result);
+        }
+        return true;
+    }
+};
+
+// One step of the merged sequence: indices into the RGB and alpha schedules (−1: absent).
+struct Pairing {
+    int rgb = -1;
+    int alpha = -1;
+};
+
+} // namespace
+
+plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha) {
+    const bool stores_alpha = has_alpha(target.framebuffer.format);
+    NameMap rgb_names, alpha_names;
+    PassBuilder builder{graph, target, rgb_names, alpha_names, stores_alpha};
+    const auto& r = rgb.steps;
+    static const std::vector<HalfStep> no_steps;
+    const auto& a = alpha ? alpha->steps : no_steps;
+
+    auto compatible = [&](std::size_t i, std::size_t j) {
+        const auto* rp = std::get_if<PassHalf>(&r[i]);
+        const auto* ap = std::get_if<PassHalf>(&a[j]);
+        if (rp && ap) return builder.build(rp, ap).has_value();
+        return !rp && !ap; // two copies
+    };
+
+    // Longest common subsequence of compatible steps; a straight zip first, which is what
+    // `out = expr` gives, and a greedy walk for schedules too long for the table.
+    std::vector<Pairing> order;
+    const std::size_t n = r.size(), m = a.size();
+    bool zipped = n == m;
+    for (std::size_t i = 0; zipped && i < n; ++i) zipped = compatible(i, i);
+    if (zipped) {
+        for (std::size_t i = 0; i < n; ++i) order.push_back({int(i), int(i)});
+    } else if (n * m <= 250000) {
+        std::vector<std::vector<int>> table(n + 1, std::vector<int>(m + 1, 0));
+        for (std::size_t i = n; i-- > 0;)
+            for (std::size_t j = m; j-- > 0;) {
+                int skip = std::max(table[i + 1][j], table[i][j + 1]);
+                table[i][j] = compatible(i, j) ? std::max(skip, table[i + 1][j + 1] + 1) : skip;
+            }
+        std::size_t i = 0, j = 0;
+        while (i < n || j < m) {
+            if (i < n && j < m && compatible(i, j) && table[i][j] == table[i + 1][j + 1] + 1) {
+                order.push_back({int(i++), int(j++)});
+            } else if (i < n && (j == m || table[i + 1][j] >= table[i][j + 1])) {
+                order.push_back({int(i++), -1});
+            } else {
+                order.push_back({-1, int(j++)});
+            }
+        }
+    } else {
+        std::size_t i = 0, j = 0;
+        while (i < n || j < m) {
+            if (i < n && j < m && compatible(i, j)) order.push_back({int(i++), int(j++)});
+            else if (i < n) order.push_back({int(i++), -1});
+            else order.push_back({-1, int(j++)});
+        }
+    }
+
+    // Last step that reads each temporary, so that its name can be reused afterwards.
+    auto reads = [&](const HalfStep& step, const std::string& name) {
+        const auto* pass = std::get_if<PassHalf>(&step);
+        if (!pass) return false;
+        for (const Chain* chain : {&pass->chain, pass->source_alpha ? &*pass->source_alpha : nullptr}) {
+            if (!chain) continue;
+            for (NodeId texture : chain->textures())
+                if (graph[texture].name == name) return true;
+        }
+        return false;
+    };
+    auto last_use = [&](const std::vector<HalfStep>& steps, bool is_rgb, std::size_t copy_index, const std::string& name) {
+        std::size_t last = 0;
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            int index = is_rgb ? order[k].rgb : order[k].alpha;
+            if (index > int(copy_index) && reads(steps[std::size_t(index)], name)) last = k;
+        }
+        return last;
+    };
+
+    plan::Plan plan;
+    plan.version = plan::format_version;
+    plan.target = target.name;
+    plan.framebuffer = target.framebuffer.format;
+    plan.rounding = target.rounding;
+    std::vector<std::pair<std::string, std::size_t>> live; // temporary name, last step reading it
+    int next_temporary = 0;
+    std::vector<std::string> free_names;
+
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        // Names whose last reader has run are free again.
+        for (auto it = live.begin(); it != live.end();) {
+            if (it->second < k) {
+                free_names.push_back(it->first);
+                it = live.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        const HalfStep* rs = order[k].rgb >= 0 ? &r[std::size_t(order[k].rgb)] : nullptr;
+        const HalfStep* as = order[k].alpha >= 0 ? &a[std::size_t(order[k].alpha)] : nullptr;
+        const auto* rp = rs ? std::get_if<PassHalf>(rs) : nullptr;
+        const auto* ap = as ? std::get_if<PassHalf>(as) : nullptr;
+        if (rp || ap) {
+            auto pass = builder.build(rp, ap);
+            if (!pass && rp && ap) {
+                // Could not share after all (temporary names): run the halves one after the other.
+                plan.steps.emplace_back(*builder.build(rp, nullptr));
+                plan.steps.emplace_back(*builder.build(nullptr, ap));
+                continue;
+            }
+            plan.steps.emplace_back(std::move(*pass));
+            continue;
+        }
+        // A copy (of one group, or both at once).
+        std::string name;
+        if (!free_names.empty()) {
+            std::sort(free_names.begin(), free_names.end());
+            name = free_names.front();
+            free_names.erase(free_names.begin());
+        } else {
+            name = "t" + std::to_string(next_temporary++);
+        }
+        plan::Copy copy;
+        copy.temporary = name;
+        copy.format = stores_alpha ? TextureFormat::Rgba : TextureFormat::Rgb;
+        std::size_t last = k;
+        if (rs) {
+            const auto& c = std::get<CopyHalf>(*rs);
+            rgb_names[graph[c.temporary].name] = name;
+            last = std::max(last, last_use(r, true, std::size_t(order[k].rgb), graph[c.temporary].name));
+            copy.result = ir::print_node(graph, c.value);
+        }
+        if (as) {
+            const auto& c = std::get<CopyHalf>(*as);
+            alpha_names[graph[c.temporary].name] = name;
+            last = std::max(last, last_use(a, false, std::size_t(order[k].alpha), graph[c.temporary].name));
+            std::string text = ir::print_node(graph, c.value);
+            if (!rs) copy.result = "alpha: " + text;
+            else if (text != copy.result) copy.result = "rgb: " + copy.result + "; alpha: " + text;
+        }
+        live.emplace_back(name, last);
+        plan.steps.emplace_back(std::move(copy));
+    }
+
+    // Inputs the caller binds.
+    for (const auto& step : plan.steps) {
+        const auto* pass = std::get_if<plan::Pass>(&step);
+        if (!pass) continue;
+        for (const auto& stage : pass->stages) {
+            bool is_input = !stage.texture.empty();
+            for (const auto& other : plan.steps)
+                if (const auto* copy = std::get_if<plan::Copy>(&other); copy && copy->temporary == stage.texture) is_input = false;
+            if (is_input && std::find(plan.textures.begin(), plan.textures.end(), stage.texture) == plan.textures.end())
+                plan.textures.push_back(stage.texture);
+            for (const plan::Combiner* combiner : {&stage.rgb, &stage.alpha})
+                for (const auto& argument : combiner->arguments)
+                    if (argument.source == CombineSource::PrimaryColor) plan.uses_primary_color = true;
+        }
+    }
+    // Classic modes read the primary colour on unit 0 unless the pass sets it.
+    for (const auto& step : plan.steps)
+        if (const auto* pass = std::get_if<plan::Pass>(&step); pass && !target.has_combine() && !pass->primary_color) {
+            TexEnvMode mode = pass->stages.empty() ? TexEnvMode::Replace : pass->stages[0].mode;
+            if (mode != TexEnvMode::Replace) plan.uses_primary_color = true;
+        }
+    std::sort(plan.textures.begin(), plan.textures.end());
+    return plan;
+}
+
+} // namespace passplan::compiler

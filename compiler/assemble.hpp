@@ -1,0 +1,27 @@
+#pragma once
+// Assembly: turn the RGB and alpha schedules into one plan of GL state.
+//
+// The two schedules are merged first: an RGB pass and an alpha pass share one real pass
+// when their stages fit the same units (same texture per unit without the crossbar) and one
+// blend setting serves both (or the target blends RGB and alpha apart). The merge keeps each
+// schedule's order and maximises the shared passes (a longest common subsequence over the
+// compatibility relation). Passes left alone write only their channels (glColorMask).
+// Copies merge the same way. Temporaries get names t0, t1, … reused once no later step reads
+// them. Every pass records the exact value the framebuffer holds after it.
+
+#include "compiler/ir.hpp"
+#include "compiler/plan.hpp"
+#include "compiler/schedule.hpp"
+#include "compiler/target.hpp"
+
+#include <optional>
+
+namespace passplan::compiler {
+
+// `alpha` is null when the framebuffer stores no alpha.
+plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha);
+
+// 8-bit value of a constant channel, rounding half up (0.5 → 128), clamped to [0,1].
+std::uint8_t constant_to_byte(double value);
+
+} // namespace passplan::compiler

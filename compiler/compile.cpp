@@ -1,0 +1,78 @@
+#include "compiler/compile.hpp"
+
+#include "compiler/assemble.hpp"
+#include "compiler/lower.hpp"
+#include "compiler/print_ir.hpp"
+#include "compiler/simplify.hpp"
+#include "grammar/parse.hpp"
+#include "grammar/printer.hpp"
+
+#include <chrono>
+
+namespace passplan::compiler {
+
+namespace {
+
+// Runs one compiler pass, logging its name, time and (briefly) its result.
+template <class Run, class Describe>
+auto logged(const CompileOptions& options, const char* name, Run run, Describe describe) {
+    auto start = std::chrono::steady_clock::now();
+    auto result = run();
+    if (options.log) {
+        double elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        *options.log << "passplan: " << name << " (" << elapsed_ms << " ms): " << describe(result) << "\n";
+    }
+    return result;
+}
+
+std::string describe_schedule(const std::optional<Schedule>& schedule) {
+    if (!schedule) return "cannot be scheduled";
+    return std::to_string(schedule->cost.passes) + " passes, " + std::to_string(schedule->cost.copies) +
+           " copies, " + std::to_string(schedule->cost.rounding_steps) + " rounding steps";
+}
+
+} // namespace
+
+Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptions& options) {
+    ir::Graph simplified = logged(options, "simplify", [&] { return simplify(graph); },
+                                  [](const ir::Graph& g) { return ir::print_output(g); });
+    Compiled compiled{std::move(simplified), {}};
+    ir::Graph& g = compiled.graph;
+    const ir::Output output = g.output;
+
+    Scheduler scheduler(g, target, options.schedule);
+    auto schedule_group = [&](ir::NodeId node, ChannelGroup group, const char* name) {
+        auto schedule = logged(options, name, [&] { return scheduler.schedule(node, group); }, describe_schedule);
+        if (!schedule) {
+            auto [culprit, why] = scheduler.explain_failure(node, group);
+            ir::fail_at(g, culprit, why);
+        }
+        return *schedule;
+    };
+    Schedule rgb = schedule_group(output.rgb, ChannelGroup::Rgb, "schedule rgb");
+    std::optional<Schedule> alpha;
+    if (has_alpha(target.framebuffer.format)) alpha = schedule_group(output.alpha, ChannelGroup::Alpha, "schedule alpha");
+
+    compiled.plan = logged(options, "assemble", [&] { return assemble(g, target, rgb, alpha ? &*alpha : nullptr); },
+                           [](const plan::Plan& plan) {
+                               auto summary = plan::summarize(plan);
+                               return std::to_string(summary.passes) + " passes, " + std::to_string(summary.copies) +
+                                      " copies, " + std::to_string(summary.stages) + " stages";
+                           });
+    compiled.plan.expression = ir::print_output(g);
+    return compiled;
+}
+
+ir::Graph lower_source(std::string_view source, std::string_view where) {
+    return simplify(lower(grammar::parse_program(source, where), where, source));
+}
+
+Compiled compile(std::string_view source, std::string_view where, const Target& target, const CompileOptions& options) {
+    auto program = logged(options, "parse", [&] { return grammar::parse_program(source, where); },
+                          [](const ast::Program& p) { return grammar::print_program(p); });
+    ir::Graph graph = logged(options, "lower", [&] { return lower(program, where, source); },
+                             [](const ir::Graph& g) { return ir::print_output(g); });
+    return compile_graph(std::move(graph), target, options);
+}
+
+} // namespace passplan::compiler

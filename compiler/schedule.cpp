@@ -1,0 +1,446 @@
+#include "compiler/schedule.hpp"
+
+#include <algorithm>
+#include <functional>
+
+namespace passplan::compiler {
+
+using ir::NodeId;
+using ir::Op;
+
+std::string temporary_name(NodeId value) { return "$" + std::to_string(value); }
+bool is_temporary_name(const std::string& name) { return !name.empty() && name[0] == '$'; }
+
+int operation_count(const ir::Graph& graph, NodeId node) {
+    std::vector<bool> seen(graph.size(), false);
+    int count = 0;
+    std::vector<NodeId> stack{node};
+    while (!stack.empty()) {
+        NodeId id = stack.back();
+        stack.pop_back();
+        if (seen[id]) continue;
+        seen[id] = true;
+        int arity = ir::arity(graph[id].op);
+        if (arity > 0) ++count;
+        for (int k = 0; k < arity; ++k) stack.push_back(graph[id].operands[std::size_t(k)]);
+    }
+    return count;
+}
+
+Scheduler::Scheduler(ir::Graph& graph, const Target& target, ScheduleOptions options)
+    : graph_(graph), target_(target), options_(options), selector_(graph, target) {}
+
+// --- node builders ----------------------------------------------------------------------
+
+NodeId Scheduler::sum(const std::vector<std::pair<NodeId, bool>>& signed_terms) {
+    std::optional<NodeId> positive, negative;
+    for (auto [term, is_positive] : signed_terms) {
+        auto& total = is_positive ? positive : negative;
+        total = total ? graph_.binary(Op::Add, *total, term) : term;
+    }
+    if (!negative) return positive ? *positive : graph_.constant(0.0);
+    return graph_.binary(Op::Subtract, positive ? *positive : graph_.constant(0.0), *negative);
+}
+
+NodeId Scheduler::product(const std::vector<NodeId>& factors) {
+    std::optional<NodeId> total;
+    for (NodeId factor : factors) total = total ? graph_.binary(Op::Multiply, *total, factor) : factor;
+    return total ? *total : graph_.constant(1.0);
+}
+
+NodeId Scheduler::complement(NodeId node) {
+    const ir::Node& n = graph_[node];
+    if (n.op == Op::Subtract && graph_[n.operands[0]].op == Op::Constant &&
+        graph_[n.operands[0]].value == ir::Vec4{1, 1, 1, 1})
+        return n.operands[1];
+    if (n.op == Op::Constant) {
+        ir::Vec4 value = n.value;
+        for (double& channel : value) channel = 1.0 - channel;
+        return graph_.constant(value);
+    }
+    return graph_.binary(Op::Subtract, graph_.constant(1.0), node);
+}
+
+NodeId Scheduler::substitute(NodeId node, NodeId from, NodeId to, std::map<NodeId, NodeId>& done) {
+    if (node == from) return to;
+    if (auto found = done.find(node); found != done.end()) return found->second;
+    ir::Node copy = graph_[node];
+    bool changed = false;
+    for (int k = 0; k < ir::arity(copy.op); ++k) {
+        NodeId operand = copy.operands[std::size_t(k)];
+        NodeId replaced = substitute(operand, from, to, done);
+        changed |= replaced != operand;
+        copy.operands[std::size_t(k)] = replaced;
+    }
+    NodeId result = changed ? graph_.add(std::move(copy), graph_.location(node)) : node;
+    done.emplace(node, result);
+    return result;
+}
+
+// --- decompositions ---------------------------------------------------------------------
+
+static void collect_terms(const ir::Graph& graph, NodeId node, bool positive,
+                          std::vector<std::pair<NodeId, bool>>& terms) {
+    const ir::Node& n = graph[node];
+    if (n.op == Op::Add) {
+        collect_terms(graph, n.operands[0], positive, terms);
+        collect_terms(graph, n.operands[1], positive, terms);
+    } else if (n.op == Op::Subtract) {
+        collect_terms(graph, n.operands[0], positive, terms);
+        collect_terms(graph, n.operands[1], !positive, terms);
+    } else {
+        terms.emplace_back(node, positive);
+    }
+}
+
+static void collect_factors(const ir::Graph& graph, NodeId node, std::vector<NodeId>& factors) {
+    const ir::Node& n = graph[node];
+    if (n.op == Op::Multiply) {
+        collect_factors(graph, n.operands[0], factors);
+        collect_factors(graph, n.operands[1], factors);
+    } else {
+        factors.push_back(node);
+    }
+}
+
+// The node whose alpha a uniform RGB factor reads: s for s.aaa, the constant itself for a
+// constant that is the same in r, g and b.
+static std::optional<NodeId> alpha_source_of(ir::Graph& graph, NodeId factor) {
+    const ir::Node& n = graph[factor];
+    if (n.op == Op::Swizzle && n.pattern[0] == 3 && n.pattern[1] == 3 && n.pattern[2] == 3) return n.operands[0];
+    if (n.op == Op::Constant) {
+        if (auto value = uniform_value(n.value, ChannelGroup::Rgb)) return graph.constant(*value);
+    }
+    return std::nullopt;
+}
+
+// Every proper non-empty subset of n items, fewest items first and, among equals, the later
+// items first: the pass then takes the end of a sum and the framebuffer keeps its start,
+// so plans follow the order the expression was written in.
+static std::vector<std::vector<bool>> proper_subsets(std::size_t count) {
+    std::vector<std::uint32_t> masks;
+    for (std::uint32_t mask = 1; mask + 1 < (1u << count); ++mask) masks.push_back(mask);
+    std::stable_sort(masks.begin(), masks.end(), [](std::uint32_t a, std::uint32_t b) {
+        int pa = __builtin_popcount(a), pb = __builtin_popcount(b);
+        return pa != pb ? pa < pb : a > b;
+    });
+    std::vector<std::vector<bool>> subsets;
+    for (std::uint32_t mask : masks) {
+        std::vector<bool> selected(count);
+        for (std::size_t i = 0; i < count; ++i) selected[i] = mask >> i & 1u;
+        subsets.push_back(std::move(selected));
+    }
+    return subsets;
+}
+
+// The last `how_many` of `count` items.
+static std::vector<bool> last_selected(std::size_t count, std::size_t how_many) {
+    std::vector<bool> selected(count, false);
+    for (std::size_t i = count - std::min(count, how_many); i < count; ++i) selected[i] = true;
+    return selected;
+}
+
+std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, ChannelGroup group) {
+    std::vector<Decomposition> result;
+    const ir::Node n = graph_[node];
+    auto add = [&](BlendForm form, NodeId source, NodeId destination, std::optional<NodeId> source_alpha = {}) {
+        if (source == node || destination == node) return;
+        if (realizations(form, group, target_).empty()) return;
+        result.push_back(Decomposition{form, source, destination, source_alpha});
+    };
+    constexpr std::size_t max_subset_terms = 10;
+
+    if (n.op == Op::Add || n.op == Op::Subtract) {
+        std::vector<std::pair<NodeId, bool>> terms;
+        collect_terms(graph_, node, true, terms);
+        const std::size_t count = terms.size();
+        auto split = [&](const std::vector<bool>& selected) {
+            std::vector<std::pair<NodeId, bool>> chosen, rest;
+            for (std::size_t i = 0; i < count; ++i) (selected[i] ? chosen : rest).push_back(terms[i]);
+            auto has_positive = [](const auto& list) {
+                return std::any_of(list.begin(), list.end(), [](const auto& term) { return term.second; });
+            };
+            auto negated = [](auto list) {
+                for (auto& term : list) term.second = !term.second;
+                return list;
+            };
+            if (has_positive(chosen) && has_positive(rest)) {
+                add(BlendForm::Add, sum(chosen), sum(rest));
+                // F + P·s.aaa: one term scaled by a uniform factor is (SRC_ALPHA, ONE).
+                if (group == ChannelGroup::Rgb && chosen.size() == 1 && chosen[0].second &&
+                    graph_[chosen[0].first].op == Op::Multiply) {
+                    const ir::Node& term = graph_[chosen[0].first];
+                    for (int k = 0; k < 2; ++k) {
+                        if (auto alpha = alpha_source_of(graph_, term.operands[std::size_t(k)]))
+                            add(BlendForm::AddTimesSourceAlpha, term.operands[std::size_t(1 - k)], sum(rest), alpha);
+                    }
+                }
+            }
+            // F − P and P − F when the target has the subtracting equations.
+            if (!has_positive(chosen) && has_positive(rest))
+                add(BlendForm::DestinationMinusSource, sum(negated(chosen)), sum(rest));
+            if (has_positive(chosen) && !has_positive(rest) && !rest.empty())
+                add(BlendForm::SourceMinusDestination, sum(chosen), sum(negated(rest)));
+        };
+        if (count >= 2) {
+            if (exhaustive_ && count <= max_subset_terms) {
+                for (const auto& selected : proper_subsets(count)) split(selected);
+            } else {
+                // The last term (or two) as the pass keeps the rest a prefix of the sum.
+                split(last_selected(count, 1));
+                split(last_selected(count, 2));
+            }
+        }
+        // x − y = 1 − ((1 − x) + y): two ADD-only blends, the second (1 − DST_COLOR, ZERO).
+        if (n.op == Op::Subtract) {
+            NodeId inner = is_constant(graph_, n.operands[0], group, 1.0)
+                               ? n.operands[1]
+                               : graph_.binary(Op::Add, complement(n.operands[0]), n.operands[1]);
+            add(BlendForm::ComplementOfDestination, graph_.constant(1.0), inner);
+        }
+    }
+
+    if (n.op == Op::Multiply) {
+        std::vector<NodeId> factors;
+        collect_factors(graph_, node, factors);
+        const std::size_t count = factors.size();
+        auto split = [&](const std::vector<bool>& selected, const std::vector<NodeId>& list, BlendForm form) {
+            std::vector<NodeId> chosen, rest;
+            for (std::size_t i = 0; i < list.size(); ++i) (selected[i] ? chosen : rest).push_back(list[i]);
+            add(form, product(chosen), product(rest));
+        };
+        auto splits = [&](const std::vector<NodeId>& list, BlendForm form) {
+            if (list.size() < 2) return;
+            if (exhaustive_ && list.size() <= max_subset_terms) {
+                for (const auto& selected : proper_subsets(list.size())) split(selected, list, form);
+            } else {
+                split(last_selected(list.size(), 1), list, form);
+            }
+        };
+        splits(factors, BlendForm::Multiply);
+        for (std::size_t i = 0; i < count; ++i) {
+            std::vector<NodeId> others = factors;
+            others.erase(others.begin() + std::ptrdiff_t(i));
+            const ir::Node& factor = graph_[factors[i]];
+            // 2·P·F: (DST_COLOR, SRC_COLOR).
+            if (is_constant(graph_, factors[i], group, 2.0)) splits(others, BlendForm::TwiceProduct);
+            // P·(1 − F) and F·(1 − P).
+            if (factor.op == Op::Subtract && is_constant(graph_, factor.operands[0], group, 1.0)) {
+                add(BlendForm::ComplementOfDestination, product(others), factor.operands[1]);
+                if (!others.empty()) add(BlendForm::ComplementOfSource, factor.operands[1], product(others));
+            }
+        }
+    }
+
+    if (n.op == Op::Lerp && group == ChannelGroup::Rgb) {
+        if (auto alpha = alpha_source_of(graph_, n.operands[2]))
+            add(BlendForm::LerpBySourceAlpha, n.operands[1], n.operands[0], alpha);
+    }
+    if (n.op == Op::Min || n.op == Op::Max) {
+        BlendForm form = n.op == Op::Min ? BlendForm::Minimum : BlendForm::Maximum;
+        add(form, n.operands[0], n.operands[1]);
+        add(form, n.operands[1], n.operands[0]);
+    }
+    return result;
+}
+
+std::vector<NodeId> Scheduler::alternatives(NodeId node, ChannelGroup) {
+    const ir::Node n = graph_[node];
+    std::vector<NodeId> result;
+    if (n.op == Op::Lerp) {
+        // lerp(a, b, t) = a·(1 − t) + b·t
+        NodeId a_part = graph_.binary(Op::Multiply, n.operands[0], complement(n.operands[2]));
+        NodeId b_part = graph_.binary(Op::Multiply, n.operands[1], n.operands[2]);
+        result.push_back(graph_.binary(Op::Add, a_part, b_part, graph_.location(node)));
+    }
+    return result;
+}
+
+std::vector<NodeId> Scheduler::spill_candidates(NodeId node, ChannelGroup) {
+    std::vector<NodeId> result;
+    if (exhaustive_) {
+        std::vector<bool> seen(graph_.size(), false);
+        std::vector<NodeId> stack{node};
+        while (!stack.empty()) {
+            NodeId id = stack.back();
+            stack.pop_back();
+            if (seen[id]) continue;
+            seen[id] = true;
+            const ir::Node& n = graph_[id];
+            if (id != node && ir::arity(n.op) > 0) result.push_back(id);
+            for (int k = 0; k < ir::arity(n.op); ++k) stack.push_back(n.operands[std::size_t(k)]);
+        }
+        std::sort(result.begin(), result.end());
+    } else {
+        const ir::Node& n = graph_[node];
+        for (int k = 0; k < ir::arity(n.op); ++k) {
+            NodeId operand = n.operands[std::size_t(k)];
+            if (ir::arity(graph_[operand].op) > 0 && std::find(result.begin(), result.end(), operand) == result.end())
+                result.push_back(operand);
+        }
+        std::stable_sort(result.begin(), result.end(), [&](NodeId a, NodeId b) {
+            return operation_count(graph_, a) > operation_count(graph_, b);
+        });
+    }
+    return result;
+}
+
+// --- the search -------------------------------------------------------------------------
+
+static void append(Schedule& schedule, const Schedule& more) {
+    schedule.steps.insert(schedule.steps.end(), more.steps.begin(), more.steps.end());
+    schedule.cost.passes += more.cost.passes;
+    schedule.cost.copies += more.cost.copies;
+    schedule.cost.rounding_steps += more.cost.rounding_steps;
+    schedule.cost.temporaries = std::max(schedule.cost.temporaries, more.cost.temporaries);
+}
+
+std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition, ChannelGroup group) {
+    auto chain = selector_.chain(decomposition.source, group);
+    if (!chain) return std::nullopt;
+    std::optional<Chain> alpha_chain;
+    if (decomposition.source_alpha) {
+        alpha_chain = selector_.chain(*decomposition.source_alpha, ChannelGroup::Alpha);
+        if (!alpha_chain) return std::nullopt;
+        if (int(std::max(chain->stages.size(), alpha_chain->stages.size())) > target_.texture_units) return std::nullopt;
+    }
+    auto before = best(decomposition.destination, group);
+    if (!before) return std::nullopt;
+    Schedule schedule = *before;
+    PassHalf pass{*chain, decomposition.form, alpha_chain, 0};
+    schedule.cost.passes += 1;
+    schedule.cost.rounding_steps += int(chain->stages.size()) + 1;
+    schedule.steps.emplace_back(std::move(pass));
+    return schedule;
+}
+
+std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, ChannelGroup group) {
+    if (!target_.temporaries.copy_to_texture || target_.temporaries.max_temporaries < 1) return std::nullopt;
+    NodeId temporary = graph_.texture(temporary_name(spilled));
+    std::map<NodeId, NodeId> done;
+    NodeId rest = substitute(node, spilled, temporary, done);
+    if (rest == node) return std::nullopt;
+    auto first = best(spilled, group);
+    if (!first) return std::nullopt;
+    auto second = best(rest, group);
+    if (!second) return std::nullopt;
+    Schedule schedule = *first;
+    schedule.steps.emplace_back(CopyHalf{spilled, temporary});
+    schedule.cost.copies += 1;
+    schedule.cost.rounding_steps += 1;
+    Schedule after = *second;
+    after.cost.temporaries += 1; // the temporary stays alive while the rest runs
+    append(schedule, after);
+    if (schedule.cost.temporaries > target_.temporaries.max_temporaries) return std::nullopt;
+    return schedule;
+}
+
+std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
+    auto key = std::make_pair(node, group);
+    if (auto found = memo_.find(key); found != memo_.end()) return found->second;
+    if (in_progress_.count(key)) return std::nullopt;
+    in_progress_.insert(key);
+
+    std::optional<Schedule> best_schedule;
+    auto consider = [&](std::optional<Schedule> candidate) {
+        if (candidate && (!best_schedule || candidate->cost < best_schedule->cost)) best_schedule = std::move(candidate);
+    };
+    if (auto chain = selector_.chain(node, group)) {
+        Schedule schedule;
+        schedule.cost = ScheduleCost{1, 0, 0, int(chain->stages.size())};
+        schedule.steps.emplace_back(PassHalf{*chain, BlendForm::Replace, std::nullopt, node});
+        consider(std::move(schedule));
+    }
+    if (!best_schedule) {
+        for (const Decomposition& decomposition : decompositions(node, group)) {
+            consider(with_blend(decomposition, group));
+            if (best_schedule && !exhaustive_) break;
+        }
+        for (NodeId alternative : alternatives(node, group)) {
+            if (best_schedule && !exhaustive_) break;
+            consider(best(alternative, group));
+        }
+        if (exhaustive_ || !best_schedule) {
+            for (NodeId spilled : spill_candidates(node, group)) {
+                if (best_schedule && best_schedule->cost.passes <= 2) break; // a spill costs two passes at least
+                consider(with_spill(node, spilled, group));
+                if (best_schedule && !exhaustive_) break;
+            }
+        }
+    }
+    if (best_schedule) {
+        // Whatever the last pass computed, the framebuffer now holds this node's value.
+        std::visit([&](auto& step) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(step)>, PassHalf>) step.result = node;
+        }, best_schedule->steps.back());
+    }
+    in_progress_.erase(key);
+    memo_.emplace(key, best_schedule);
+    return best_schedule;
+}
+
+std::optional<Schedule> Scheduler::schedule(NodeId node, ChannelGroup group) {
+    exhaustive_ = operation_count(graph_, node) <= options_.exhaustive_operations;
+    return best(node, group);
+}
+
+std::pair<NodeId, std::string> Scheduler::explain_failure(NodeId node, ChannelGroup group) {
+    // The first node in topological order that cannot be scheduled has operands that can:
+    // it is the smallest subexpression at fault.
+    std::vector<NodeId> order;
+    {
+        std::vector<bool> seen(graph_.size(), false);
+        std::vector<NodeId> stack{node};
+        while (!stack.empty()) {
+            NodeId id = stack.back();
+            stack.pop_back();
+            if (seen[id]) continue;
+            seen[id] = true;
+            order.push_back(id);
+            for (int k = 0; k < ir::arity(graph_[id].op); ++k) stack.push_back(graph_[id].operands[std::size_t(k)]);
+        }
+        std::sort(order.begin(), order.end());
+    }
+    NodeId culprit = node;
+    for (NodeId id : order) {
+        if (!best(id, group)) {
+            culprit = id;
+            break;
+        }
+    }
+    const std::string target = "target '" + target_.name + "'";
+    const ir::Node& n = graph_[culprit];
+    std::string why;
+    switch (n.op) {
+    case Op::Dot3:
+        why = target_.has_dot3() ? target + " cannot compute this dot3 with " + std::to_string(target_.texture_units) +
+                                       " texture units and its temporaries"
+                                 : target + " has no DOT3 combiner (DOT3_RGB)";
+        break;
+    case Op::Min:
+    case Op::Max:
+        why = target + " has no " + std::string(n.op == Op::Min ? "MIN" : "MAX") +
+              " blend equation, and no combiner computes " + (n.op == Op::Min ? "min" : "max");
+        break;
+    case Op::Swizzle:
+        why = target + " cannot move one colour channel into another here: stages read .rgb, .a and .aaa of textures, constants and colour only";
+        break;
+    case Op::Subtract:
+        why = target_.temporaries.copy_to_texture && target_.temporaries.max_temporaries > 0
+                  ? "this subtraction needs more temporaries than " + target + " allows (" +
+                        std::to_string(target_.temporaries.max_temporaries) + ")"
+                  : "this subtraction needs a temporary texture, and " + target + " has no copy to texture";
+        break;
+    case Op::Multiply:
+        why = target + " cannot compute this product (a constant factor outside [0, 1] must be a combiner scale of 2 or 4)";
+        break;
+    case Op::Constant: why = target + " cannot hold this constant: colour constants lie in [0, 1]"; break;
+    default:
+        why = target + " cannot compute this " + std::string(ir::op_name(n.op)) + " in " + name_of(group) +
+              " with its texture units, blending and temporaries";
+        break;
+    }
+    return {culprit, why};
+}
+
+} // namespace passplan::compiler

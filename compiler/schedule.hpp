@@ -1,0 +1,124 @@
+#pragma once
+// Scheduling: split an expression over passes joined by framebuffer blending, with copies
+// to temporary textures where blending cannot express the tree.
+//
+// The framebuffer is the accumulator. After a sequence of passes it holds
+//   F_n = blend_n(P_n, F_{n−1}),   F_1 = P_1,
+// where every P_k is a stage chain (compiler/select.hpp) and every blend_k a blend form
+// (compiler/blend_forms.hpp). A subexpression X that no chain and no blend form reaches is
+// computed first, copied into a temporary texture T (a spill) and replaced by T.
+//
+// The search, for one channel group: best(E) is the cheapest of
+//   1. one pass whose chain computes E;
+//   2. best(F) then one blended pass, for every way of writing E = form(P, F) with P a chain:
+//      sums and products are flattened and split into every pair of term subsets, lerps are
+//      also tried expanded, x − y also as 1 − ((1 − x) + y) (two ADD-only blends);
+//   3. best(X), a copy to T, then best(E[X := T]), for every proper subexpression X.
+// Costs compare passes first, then copies, then temporaries alive at once, then rounding
+// steps (stages, blends, copies). With at most `exhaustive_operations` operations every
+// alternative is tried (memoised on the hash-consed node), so the result is the minimum
+// over all these plans; larger expressions are scheduled greedily in the order above
+// (first feasible split, the last term as the pass), which is linear in their size.
+//
+// RGB and alpha are scheduled apart; compiler/merge.hpp then lets them share passes.
+
+#include "compiler/blend_forms.hpp"
+#include "compiler/channel_group.hpp"
+#include "compiler/ir.hpp"
+#include "compiler/select.hpp"
+#include "compiler/target.hpp"
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace passplan::compiler {
+
+// One pass's share for one channel group.
+struct PassHalf {
+    Chain chain;                        // computes the source value P
+    BlendForm form = BlendForm::Replace;
+    std::optional<Chain> source_alpha;  // forms that read P's alpha: the alpha chain computing it
+    ir::NodeId result = 0;              // what the framebuffer holds in this group afterwards
+};
+
+// A copy of the framebuffer into the temporary standing for `value`.
+struct CopyHalf {
+    ir::NodeId value = 0;
+    ir::NodeId temporary = 0; // the Texture node that replaces `value` afterwards
+};
+
+using HalfStep = std::variant<PassHalf, CopyHalf>;
+
+struct ScheduleCost {
+    int passes = 0;
+    int copies = 0;
+    int temporaries = 0;    // alive at once
+    int rounding_steps = 0; // stages + blended passes + copies
+
+    friend auto operator<=>(const ScheduleCost&, const ScheduleCost&) = default;
+};
+
+struct Schedule {
+    std::vector<HalfStep> steps;
+    ScheduleCost cost;
+};
+
+struct ScheduleOptions {
+    int exhaustive_operations = 12;
+};
+
+// Counts the operations (non-leaf nodes) reachable from `node`.
+int operation_count(const ir::Graph& graph, ir::NodeId node);
+
+class Scheduler {
+public:
+    Scheduler(ir::Graph& graph, const Target& target, ScheduleOptions options = {});
+
+    // The cheapest schedule leaving `node`'s value (in `group`) in the framebuffer, or
+    // nullopt when the target cannot compute it.
+    std::optional<Schedule> schedule(ir::NodeId node, ChannelGroup group);
+
+    // For a node that cannot be scheduled: the smallest subexpression that cannot, and why.
+    std::pair<ir::NodeId, std::string> explain_failure(ir::NodeId node, ChannelGroup group);
+
+    Selector& selector() { return selector_; }
+
+private:
+    struct Decomposition {
+        BlendForm form;
+        ir::NodeId source;
+        ir::NodeId destination;
+        std::optional<ir::NodeId> source_alpha; // alpha-group node giving P's alpha
+    };
+
+    ir::Graph& graph_;
+    const Target& target_;
+    ScheduleOptions options_;
+    Selector selector_;
+    bool exhaustive_ = true;
+    std::map<std::pair<ir::NodeId, ChannelGroup>, std::optional<Schedule>> memo_;
+    std::set<std::pair<ir::NodeId, ChannelGroup>> in_progress_;
+
+    std::optional<Schedule> best(ir::NodeId node, ChannelGroup group);
+    std::vector<Decomposition> decompositions(ir::NodeId node, ChannelGroup group);
+    std::vector<ir::NodeId> alternatives(ir::NodeId node, ChannelGroup group);
+    std::vector<ir::NodeId> spill_candidates(ir::NodeId node, ChannelGroup group);
+    std::optional<Schedule> with_blend(const Decomposition& decomposition, ChannelGroup group);
+    std::optional<Schedule> with_spill(ir::NodeId node, ir::NodeId spilled, ChannelGroup group);
+
+    // Node builders that fold the trivial cases (x + 0, 1·x, one-term sums) as they build.
+    ir::NodeId sum(const std::vector<std::pair<ir::NodeId, bool>>& signed_terms);
+    ir::NodeId product(const std::vector<ir::NodeId>& factors);
+    ir::NodeId complement(ir::NodeId node);
+    ir::NodeId substitute(ir::NodeId node, ir::NodeId from, ir::NodeId to, std::map<ir::NodeId, ir::NodeId>& done);
+};
+
+// The name of the temporary texture that holds `value` once it is spilled.
+std::string temporary_name(ir::NodeId value);
+bool is_temporary_name(const std::string& name);
+
+} // namespace passplan::compiler

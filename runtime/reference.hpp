@@ -1,0 +1,30 @@
+#pragma once
+// The two real-arithmetic references that error is measured against.
+//
+// reference_exact: the expression's meaning. Every node is evaluated in double precision,
+// texel k meaning k/255, and the result is clamped to [0,1] once, at the output.
+//
+// reference_clamped: the plan evaluated as the hardware would without rounding: every unit
+// (texture stage, blend, copy) clamps its output to [0,1] exactly where the pipeline does,
+// but nothing is ever rounded, dithered or quantised to the framebuffer's bits.
+//
+// With the pipeline's image P, the clamped reference C and the exact reference E,
+// |P − C| is rounding error and |C − E| saturation error (runtime/metrics.hpp).
+// The clamped reference follows scissor, alpha test, colour masks, blending and copies;
+// plans that rely on stencil, depth or logic ops are evaluated as if those were disabled.
+
+#include "compiler/ir.hpp"
+#include "compiler/plan.hpp"
+#include "runtime/image.hpp"
+
+namespace passplan::runtime {
+
+ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int width, int height);
+
+ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int width, int height);
+
+// The real value a texel contributes as a texture source, after its base format's mapping
+// (ES 1.1 Table 3.14): RGB and LUMINANCE read alpha 1, ALPHA reads colour 0.
+ir::Vec4 texel_value(const Texture& texture, int x, int y);
+
+} // namespace passplan::runtime

@@ -1,0 +1,173 @@
+// The pass planner against hand-solved cases: the fewest passes (then copies) each built-in
+// target allows. Every row was solved on paper; a row changing means the search lost (or,
+// if fewer, that the row was wrong and must be re-derived).
+#include "compiler/compile.hpp"
+
+#include "compiler/emit_text.hpp"
+
+#include <gtest/gtest.h>
+
+namespace passplan::compiler {
+namespace {
+
+struct Row {
+    const char* target;
+    const char* expression;
+    int passes;
+    int copies;
+};
+
+plan::PlanSummary compile_summary(const std::string& target, const std::string& expression, std::string* listing = nullptr) {
+    Compiled compiled = compile(expression, "<expr>", builtin_target(target));
+    if (listing) *listing = plan::emit_text(compiled.plan);
+    return plan::summarize(compiled.plan);
+}
+
+class PassCountTable : public ::testing::TestWithParam<Row> {};
+
+TEST_P(PassCountTable, FindsTheHandSolvedMinimum) {
+    const Row& row = GetParam();
+    std::string listing;
+    plan::PlanSummary summary = compile_summary(row.target, row.expression, &listing);
+    EXPECT_EQ(summary.passes, row.passes) << row.expression << " on " << row.target << "\n" << listing;
+    EXPECT_EQ(summary.copies, row.copies) << row.expression << " on " << row.target << "\n" << listing;
+}
+
+// Why each row is minimal, briefly (two units, GL_COMBINE, ADD-only blending on gles11):
+//  AB + CD      each product needs both units; no stage adds a second product: 2 passes.
+//  ABCD         four textures, two units: AB, then ×CD with (DST_COLOR, ZERO).
+//  1 − AC       one pass only through INTERPOLATE(1 − A, 1, C) on unit 1.
+//  (A+B)(C+D)   A + B, then ×(C + D) computed by both units of the second pass.
+//  A − BC       BC takes both units, and ADD-only blending cannot subtract the framebuffer:
+//               spill BC, then A − T in one pass (3 passes without the copy lose on passes).
+//  (AB+CD)(EF+GH)  two 2-pass sums, one kept in a temporary, then one multiplying pass.
+const Row pass_count_rows[] = {
+    {"gles11", "A", 1, 0},
+    {"gles11", "AB", 1, 0},
+    {"gles11", "AB + CD", 2, 0},
+    {"gles11", "ABC", 2, 0},
+    {"gles11", "ABCD", 2, 0},
+    {"gles11", "A - B", 1, 0},
+    {"gles11", "A + B + C", 2, 0},
+    {"gles11", "dot3(A, B)", 1, 0},
+    {"gles11", "lerp(A, B, color)", 1, 0},
+    {"gles11", "1 - AC", 1, 0},
+    {"gles11", "2AB", 1, 0},
+    {"gles11", "4A", 1, 0},
+    {"gles11", "0.5A", 1, 0},
+    {"gles11", "A * color", 1, 0},
+    {"gles11", "(A + B)(C + D)", 2, 0},
+    {"gles11", "A - BC", 2, 1},
+    {"gles11", "(AB + CD)(EF + GH)", 5, 1},
+    {"gles11", "AB + CD + EF", 3, 0},
+    {"gles11-ext", "ABCD", 1, 0},
+    {"gles11-ext", "AB + CD", 2, 0},
+    {"gles11-ext", "A - BC", 1, 0},
+    {"gles11-ext", "(A + B)(C + D)", 2, 0},
+    {"gl13", "ABCD", 1, 0},
+    {"gl13", "dot3(A, B)", 1, 0},
+    {"gl13", "AB + CD", 2, 0},
+    {"gl14", "min(A, B)", 2, 0},
+    {"gl14", "max(AB, C)", 1 + 1, 0},
+    {"gl11", "A", 1, 0},
+    {"gl11", "AB", 2, 0},
+    {"gl11", "A * color", 1, 0},
+    {"gl11", "A + B", 2, 0},
+    {"gl11", "0.5A", 1, 0},
+};
+
+INSTANTIATE_TEST_SUITE_P(BuiltinTargets, PassCountTable, ::testing::ValuesIn(pass_count_rows));
+
+TEST(Schedule, TheClassicAbPlusCdAddsTheSecondPassWithOneOne) {
+    Compiled compiled = compile("AB + CD", "<expr>", builtin_target("gles11"));
+    ASSERT_EQ(compiled.plan.steps.size(), 2u);
+    const auto& first = std::get<plan::Pass>(compiled.plan.steps[0]);
+    const auto& second = std::get<plan::Pass>(compiled.plan.steps[1]);
+    EXPECT_FALSE(first.blend.enabled);
+    EXPECT_TRUE(second.blend.enabled);
+    EXPECT_EQ(second.blend.source_rgb, BlendFactor::One);
+    EXPECT_EQ(second.blend.destination_rgb, BlendFactor::One);
+    EXPECT_EQ(second.blend.equation_rgb, BlendEquation::Add);
+    ASSERT_EQ(first.stages.size(), 2u);
+    EXPECT_EQ(first.stages[0].texture, "A");
+    EXPECT_EQ(first.stages[1].texture, "B");
+    EXPECT_EQ(first.stages[1].rgb.function, CombineFunction::Modulate);
+    EXPECT_EQ(second.stages[0].texture, "C");
+    EXPECT_EQ(second.stages[1].texture, "D");
+    EXPECT_EQ(compiled.plan.textures, (std::vector<std::string>{"A", "B", "C", "D"}));
+}
+
+TEST(Schedule, OneMinusAcIsOneInterpolateStage) {
+    Compiled compiled = compile("1 - AC", "<expr>", builtin_target("gles11"));
+    ASSERT_EQ(compiled.plan.steps.size(), 1u);
+    const auto& pass = std::get<plan::Pass>(compiled.plan.steps[0]);
+    ASSERT_EQ(pass.stages.size(), 2u);
+    EXPECT_EQ(pass.stages[1].rgb.function, CombineFunction::Interpolate);
+    EXPECT_EQ(pass.stages[1].rgb.arguments[0].source, CombineSource::Previous);
+    EXPECT_EQ(pass.stages[1].rgb.arguments[0].operand, CombineOperand::OneMinusSrcColor);
+    EXPECT_EQ(pass.stages[1].rgb.arguments[1].source, CombineSource::Constant);
+    EXPECT_EQ(pass.stages[1].constant, (plan::Rgba8{255, 255, 255, 255}));
+    EXPECT_EQ(pass.stages[1].texture, "C");
+}
+
+TEST(Schedule, ConstantsRoundHalfUpIntoTheUnitsColour) {
+    Compiled compiled = compile("0.5A", "<expr>", builtin_target("gles11"));
+    const auto& pass = std::get<plan::Pass>(compiled.plan.steps[0]);
+    EXPECT_EQ(pass.stages[0].constant, (plan::Rgba8{128, 128, 128, 128}));
+}
+
+TEST(Schedule, SeparateAlphaSharesPassesWhereBlendingAgrees) {
+    // Colour needs two passes; alpha is a constant written by the first.
+    Compiled compiled = compile("out.rgb = AB + CD; out.a = 1;", "<expr>", builtin_target("gles11"));
+    EXPECT_EQ(plan::summarize(compiled.plan).passes, 2);
+    const auto& second = std::get<plan::Pass>(compiled.plan.steps[1]);
+    EXPECT_EQ(second.color_mask, (std::array<bool, 4>{true, true, true, false}));
+}
+
+TEST(Schedule, WithoutStoredAlphaOnlyColourIsPlanned) {
+    Target target = builtin_target("gles11");
+    target.framebuffer.format = PixelFormat::Rgb565;
+    Compiled compiled = compile("AB + CD", "<expr>", target);
+    EXPECT_EQ(plan::summarize(compiled.plan).passes, 2);
+}
+
+std::string compile_error(const std::string& target, const std::string& expression) {
+    try {
+        compile(expression, "<expr>", builtin_target(target));
+    } catch (const InputError& error) {
+        return error.diagnostic().render();
+    }
+    return "";
+}
+
+TEST(Schedule, Dot3OnGl11NamesTheMissingCombiner) {
+    EXPECT_EQ(compile_error("gl11", "A + dot3(B, C)"),
+              "<expr>:1:5: error: target 'gl11' has no DOT3 combiner (DOT3_RGB)\n"
+              "A + dot3(B, C)\n"
+              "    ^\n");
+}
+
+TEST(Schedule, MinWithoutMinEquationNamesIt) {
+    EXPECT_EQ(compile_error("gles11", "min(A, B)"),
+              "<expr>:1:1: error: target 'gles11' has no MIN blend equation, and no combiner computes min\n"
+              "min(A, B)\n"
+              "^\n");
+}
+
+TEST(Schedule, ChannelMovesAreRefusedWithACaret) {
+    EXPECT_EQ(compile_error("gles11", "A + (BC).r"),
+              "<expr>:1:5: error: target 'gles11' cannot move one colour channel into another here: stages read .rgb, .a and .aaa of textures, constants and colour only\n"
+              "A + (BC).r\n"
+              "    ^\n");
+}
+
+TEST(Schedule, LongSumsAreScheduledGreedilyInLinearTime) {
+    std::string expression = "T0T1";
+    for (int i = 1; i < 200; ++i) expression += " + T" + std::to_string(2 * i) + "T" + std::to_string(2 * i + 1);
+    plan::PlanSummary summary = compile_summary("gles11", expression);
+    EXPECT_EQ(summary.passes, 200);
+    EXPECT_EQ(summary.copies, 0);
+}
+
+} // namespace
+} // namespace passplan::compiler
