@@ -478,7 +478,8 @@ private:
             for (std::size_t i = 0; i < arguments->size(); ++i)
                 combiner.arguments[i] = argument(object((*arguments)[i], json_pointer_child(pointer, i),
                                                         "a combiner argument"),
-                                                 combiner.arguments[i], is_alpha, unit_count);
+                                                 combiner.arguments[i], is_alpha && int(i) < arguments_used(combiner.function),
+                                                 unit_count);
         }
         if (const Json* scale = node.find("scale")) {
             std::string pointer = node.child("scale");
@@ -489,7 +490,9 @@ private:
         return combiner;
     }
 
-    CombineArgument argument(const Node& node, CombineArgument argument, bool is_alpha, int unit_count) const {
+    // `read_as_alpha`: an argument the alpha combiner's function reads; GL accepts only alpha
+    // operands there. Arguments the function does not read are kept but never reach GL.
+    CombineArgument argument(const Node& node, CombineArgument argument, bool read_as_alpha, int unit_count) const {
         check_fields(node, {"source", "unit", "operand"});
         argument.source = enum_field(node, "source", argument.source);
         if (const Json* unit = node.find("unit")) {
@@ -507,7 +510,7 @@ private:
             argument.unit = 0;
         }
         argument.operand = enum_field(node, "operand", argument.operand);
-        if (is_alpha && (argument.operand == CombineOperand::SrcColor ||
+        if (read_as_alpha && (argument.operand == CombineOperand::SrcColor ||
                          argument.operand == CombineOperand::OneMinusSrcColor))
             fail(node.child("operand"), "the alpha combiner reads alpha only: 'operand' must be SRC_ALPHA or "
                                         "ONE_MINUS_SRC_ALPHA, not " +

@@ -1,5 +1,7 @@
 #include "compiler/emit_c.hpp"
 
+#include "compiler/compile.hpp"
+
 #include "compiler/plan_json.hpp"
 #include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
@@ -64,6 +66,14 @@ TEST(EmitC, EverySamplePlanEmitsItsGoldenCAndItCompiles) {
     EXPECT_EQ(samples, 4);
 }
 
+TEST(EmitC, TheCompilersAbPlusCdPlanCompilesForEveryGLES1Target) {
+    for (const char* target_name : {"gles11", "gles11-ext"}) {
+        Plan plan = compiler::compile("A*B + C*D", "<expr>", compiler::builtin_target(target_name)).plan;
+        CompileResult result = compile_c(emit_c(plan), std::string("compiled_") + (target_name[6] ? "ext" : "core"));
+        EXPECT_EQ(result.exit_status, 0) << target_name << ":\n" << result.messages;
+    }
+}
+
 // The text between "/* pass N" and the next step's comment.
 std::string pass_section(const std::string& source, int number) {
     std::size_t begin = source.find("/* pass " + std::to_string(number));
@@ -89,7 +99,7 @@ TEST(EmitC, ASecondPassWritesOnlyTheStateThatChanges) {
 Plan every_name_plan() {
     Plan plan;
     plan.textures = {"A", "B"};
-    auto add_pass = [&](const Pass& pass) { plan.steps.push_back(pass); };
+    auto add_pass = [&](const Pass& pass) { plan.steps.emplace_back(std::in_place_type<Pass>, pass); };
     TextureStage base;
     base.texture = "A";
     base.mode = TexEnvMode::Combine;
@@ -164,13 +174,13 @@ Plan every_name_plan() {
         Copy copy;
         copy.temporary = "T_" + std::string(name);
         copy.format = format;
-        plan.steps.push_back(copy);
+        plan.steps.emplace_back(std::in_place_type<Copy>, copy);
     }
     Clear clear;
     clear.color = Rgba8{1, 2, 3, 4};
     clear.depth = 0.25;
     clear.stencil = 0xFFFFFFFFu;
-    plan.steps.push_back(clear);
+    plan.steps.emplace_back(std::in_place_type<Clear>, clear);
     return plan;
 }
 
@@ -206,7 +216,7 @@ TEST(EmitC, TextureNamesThatAreNotCIdentifiersAreSpeltAsMembers) {
     stage.texture = "light map";
     Pass pass;
     pass.stages = {stage};
-    plan.steps.push_back(pass);
+    plan.steps.emplace_back(std::in_place_type<Pass>, pass);
     std::string source = emit_c(plan);
     EXPECT_NE(source.find("    GLuint light_map; /* light map */\n"
                           "    GLuint int_; /* int */\n"
@@ -232,8 +242,8 @@ TEST(EmitC, WhatGLES11CannotDoIsAnInputError) {
     Pass pass;
     pass.blend.enabled = true;
     pass.blend.destination_alpha = BlendFactor::OneMinusConstantAlpha;
-    plan.steps.push_back(Pass{});
-    plan.steps.push_back(pass);
+    plan.steps.emplace_back(std::in_place_type<Pass>);
+    plan.steps.emplace_back(std::in_place_type<Pass>, pass);
     EXPECT_EQ(emit_error(plan), "passplan: error: pass 2 blends with ONE_MINUS_CONSTANT_ALPHA, but GL ES 1.1 has "
                                 "no constant blend colour; the C emitter writes GL ES 1.1 calls\n");
     EXPECT_EQ(emit_error(Plan{}, "draw-sky"),

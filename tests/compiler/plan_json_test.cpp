@@ -1,5 +1,7 @@
 #include "compiler/plan_json.hpp"
 
+#include "compiler/compile.hpp"
+
 #include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
 
@@ -151,12 +153,16 @@ private:
         do combiner.function = any<CombineFunction>();
         while (is_alpha && (combiner.function == CombineFunction::Dot3Rgb ||
                             combiner.function == CombineFunction::Dot3Rgba));
-        for (auto& argument : combiner.arguments) {
+        int used = combiner.function == CombineFunction::Replace ? 1
+                   : combiner.function == CombineFunction::Interpolate ? 3 : 2;
+        for (int i = 0; i < 3; ++i) {
+            auto& argument = combiner.arguments[std::size_t(i)];
             do argument.source = any<CombineSource>();
             while (argument.source == CombineSource::Texture && !has_texture);
             argument.unit = argument.source == CombineSource::TextureUnit ? int(below(std::size_t(units))) : 0;
-            argument.operand = is_alpha ? pick({CombineOperand::SrcAlpha, CombineOperand::OneMinusSrcAlpha})
-                                        : any<CombineOperand>();
+            // The alpha combiner reads only alpha operands; unread arguments may hold anything.
+            argument.operand = is_alpha && i < used ? pick({CombineOperand::SrcAlpha, CombineOperand::OneMinusSrcAlpha})
+                                                    : any<CombineOperand>();
         }
         combiner.scale = pick({1, 2, 4});
         return combiner;
@@ -224,6 +230,27 @@ TEST(PlanJson, RandomPlansRoundTripExactlyAndWriteStableBytes) {
         ASSERT_EQ(loaded, plan) << "plan " << i << ":\n" << json;
         ASSERT_EQ(plan_to_json(loaded), json) << "plan " << i;
     }
+}
+
+// The contract with the compiler: whatever plan it makes, the loader takes back unchanged.
+TEST(PlanJson, PlansTheCompilerMakesRoundTrip) {
+    int plans = 0;
+    for (const auto& target_name : compiler::builtin_target_names()) {
+        compiler::Target target = compiler::builtin_target(target_name);
+        for (const char* expression : {"A*B + C*D", "A*B*C*D", "A - B", "dot3(A, B)", "lerp(A, B, color)",
+                                       "1 - A*C", "(A + B) * (C + D)", "A*B + C*D + E*F", "A.a * B"}) {
+            Plan plan;
+            try {
+                plan = compiler::compile(expression, "<expr>", target).plan;
+            } catch (const InputError&) {
+                continue; // the target cannot compute it
+            }
+            std::string json = plan_to_json(plan);
+            EXPECT_EQ(load_plan(json, "compiled.json"), plan) << target_name << ": " << expression << "\n" << json;
+            ++plans;
+        }
+    }
+    EXPECT_GE(plans, 30);
 }
 
 // --- omitted fields ----------------------------------------------------------------------
