@@ -7,3 +7,9 @@ foreach(source ${bench_sources})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   passplan_warnings(${name})
 endforeach()
+
+# pipeline_bench compares the executor with pixman; only it links pixman.
+if(TARGET pipeline_bench)
+  pkg_check_modules(pixman REQUIRED IMPORTED_TARGET pixman-1)
+  target_link_libraries(pipeline_bench PRIVATE PkgConfig::pixman)
+endif()

@@ -227,7 +227,7 @@ bool blend_fast_exact(const plan::BlendState& state, SpanState& span) {
             const std::uint16_t* s = span.previous.channel[channel];
             const std::uint16_t* d = span.destination.channel[channel];
             std::uint16_t* out = span.output.channel[channel];
-            for (int i = 0; i < count; ++i) out[i] = std::min<std::uint16_t>(std::uint16_t(s[i] + d[i]), 255);
+            for (int i = 0; i < count; ++i) out[i] = std::min(std::uint16_t(s[i] + d[i]), std::uint16_t(255));
         }
         return true;
     }
@@ -238,9 +238,9 @@ bool blend_fast_exact(const plan::BlendState& state, SpanState& span) {
             const std::uint16_t* d = span.destination.channel[channel];
             std::uint16_t* out = span.output.channel[channel];
             for (int i = 0; i < count; ++i) {
-                // s·α + d·(255 − α) ≤ 255², never more than 1.0: no clamp needed.
-                const std::uint32_t x = std::uint32_t(s[i]) * alpha[i] + std::uint32_t(d[i]) * (255u - alpha[i]);
-                out[i] = std::uint16_t(div255_round(x));
+                // s·α + d·(255 − α) ≤ 255², never more than 1.0: no clamp, and 16-bit lanes suffice.
+                const auto x = std::uint16_t(s[i] * alpha[i] + d[i] * std::uint16_t(255 - alpha[i]));
+                out[i] = div255_round16(x);
             }
         }
         return true;

@@ -1,5 +1,6 @@
 #include "runtime/combine.hpp"
 
+#include "runtime/lane_io.hpp"
 #include "runtime/rounding.hpp"
 #include "support/diagnostic.hpp"
 
@@ -165,6 +166,15 @@ UnitProgram resolve_unit(const plan::TextureStage& stage, int unit,
     return program;
 }
 
+bool unit_reads(const UnitProgram& program, ArgumentSourceKind kind) {
+    auto half_reads = [&](const UnitHalf& half) {
+        for (int index = 0; index < argument_count(half.function); ++index)
+            if (half.arguments[std::size_t(index)].kind == kind) return true;
+        return false;
+    };
+    return half_reads(program.rgb) || (program.rgb.function != CombineFunction::Dot3Rgba && half_reads(program.alpha));
+}
+
 namespace {
 
 const Lanes& source_lanes(const SpanState& span, const UnitProgram& program, const UnitArgument& argument) {
@@ -196,9 +206,20 @@ void combine_lanes(CombineFunction function, const std::uint16_t* a0, const std:
     using Arithmetic = CombineArithmetic<model>;
     switch (function) {
     case CombineFunction::Replace:
+        if (shift == 0) {
+            if (out != a0) std::memcpy(out, a0, sizeof(std::uint16_t) * std::size_t(count));
+            break;
+        }
         for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::replace(a0[i], shift));
         break;
     case CombineFunction::Modulate:
+        if constexpr (model == RoundingModel::Exact || model == RoundingModel::Llvmpipe) {
+            if (shift == 0) {
+                // a·b ≤ 255² and the rounding fit 16-bit lanes: 8 products per SSE2 step.
+                for (int i = 0; i < count; ++i) out[i] = div255_round16(std::uint16_t(a0[i] * a1[i]));
+                break;
+            }
+        }
         for (int i = 0; i < count; ++i) out[i] = std::uint16_t(Arithmetic::modulate(a0[i], a1[i], shift));
         break;
     case CombineFunction::Add:
@@ -235,7 +256,7 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
             const std::uint32_t first[3] = {a0[0][i], a0[1][i], a0[2][i]};
             const std::uint32_t second[3] = {a1[0][i], a1[1][i], a1[2][i]};
             const auto value = std::uint16_t(CombineArithmetic<model>::dot3(first, second, rgb.scale_shift));
-            span.next.channel[0][i] = span.next.channel[1][i] = span.next.channel[2][i] = value;
+            span.previous.channel[0][i] = span.previous.channel[1][i] = span.previous.channel[2][i] = value;
         }
     } else {
         const int used = argument_count(rgb.function);
@@ -244,24 +265,21 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
             for (int index = 0; index < used; ++index)
                 lanes[index] = operand_lanes(span, program, rgb.arguments[std::size_t(index)], channel,
                                              span.scratch[index].channel[channel]);
-            combine_lanes<model>(rgb.function, lanes[0], lanes[1], lanes[2], span.next.channel[channel], count,
+            combine_lanes<model>(rgb.function, lanes[0], lanes[1], lanes[2], span.previous.channel[channel], count,
                                  rgb.scale_shift);
         }
     }
     if (rgb.function == CombineFunction::Dot3Rgba) {
-        std::memcpy(span.next.channel[3], span.next.channel[0], sizeof(std::uint16_t) * std::size_t(count));
+        std::memcpy(span.previous.channel[3], span.previous.channel[0], sizeof(std::uint16_t) * std::size_t(count));
     } else {
         const UnitHalf& alpha = program.alpha;
         const std::uint16_t* lanes[3] = {nullptr, nullptr, nullptr};
         for (int index = 0; index < argument_count(alpha.function); ++index)
             lanes[index] = operand_lanes(span, program, alpha.arguments[std::size_t(index)], 3,
                                          span.scratch[index].channel[3]);
-        combine_lanes<model>(alpha.function, lanes[0], lanes[1], lanes[2], span.next.channel[3], count,
+        combine_lanes<model>(alpha.function, lanes[0], lanes[1], lanes[2], span.previous.channel[3], count,
                              alpha.scale_shift);
     }
-    for (int channel = 0; channel < 4; ++channel)
-        std::memcpy(span.previous.channel[channel], span.next.channel[channel],
-                    sizeof(std::uint16_t) * std::size_t(count));
 }
 
 template <TextureFormat base_format> void sample(SpanState& span, const void* context) {
@@ -269,18 +287,17 @@ template <TextureFormat base_format> void sample(SpanState& span, const void* co
     const Texture& texture = *sample_context.texture;
     const Rgba8* texels = &texture.texels[std::size_t(span.row) * std::size_t(texture.width) + std::size_t(span.x)];
     Lanes& out = span.texel[std::size_t(sample_context.unit)];
-    for (int i = 0; i < span.count; ++i) {
-        const Rgba8 texel = texels[i];
-        const bool luminance = base_format == TextureFormat::Luminance || base_format == TextureFormat::LuminanceAlpha;
-        const bool opaque = base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb;
-        if constexpr (base_format == TextureFormat::Alpha) {
-            out.channel[0][i] = out.channel[1][i] = out.channel[2][i] = 0;
-        } else {
-            out.channel[0][i] = texel[0];
-            out.channel[1][i] = luminance ? texel[0] : texel[1];
-            out.channel[2][i] = luminance ? texel[0] : texel[2];
-        }
-        out.channel[3][i] = opaque ? 255 : texel[3];
+    widen_rgba8(texels, out, span.count);
+    const auto bytes = sizeof(std::uint16_t) * std::size_t(span.count);
+    if constexpr (base_format == TextureFormat::Alpha) {
+        for (int channel = 0; channel < 3; ++channel) std::memset(out.channel[channel], 0, bytes);
+    }
+    if constexpr (base_format == TextureFormat::Luminance || base_format == TextureFormat::LuminanceAlpha) {
+        std::memcpy(out.channel[1], out.channel[0], bytes); // L is the red texel
+        std::memcpy(out.channel[2], out.channel[0], bytes);
+    }
+    if constexpr (base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb) {
+        std::fill_n(out.channel[3], span.count, std::uint16_t(255));
     }
 }
 
@@ -305,9 +322,8 @@ void load_primary(SpanState& span, const void* context) {
     const auto& primary = *static_cast<const PrimaryContext*>(context);
     if (primary.image) {
         const Texture& image = *primary.image;
-        const Rgba8* texels = &image.texels[std::size_t(span.row) * std::size_t(image.width) + std::size_t(span.x)];
-        for (int i = 0; i < span.count; ++i)
-            for (int channel = 0; channel < 4; ++channel) span.primary.channel[channel][i] = texels[i][std::size_t(channel)];
+        widen_rgba8(&image.texels[std::size_t(span.row) * std::size_t(image.width) + std::size_t(span.x)], span.primary,
+                    span.count);
     } else {
         for (int channel = 0; channel < 4; ++channel)
             std::fill_n(span.primary.channel[channel], span.count, primary.constant[std::size_t(channel)]);

@@ -60,6 +60,10 @@ UnitProgram resolve_unit(const plan::TextureStage& stage, int unit,
                          const std::vector<std::optional<TextureFormat>>& base_formats,
                          std::string_view where);
 
+// Whether a resolved unit reads `kind` in an argument its functions use (the executor skips
+// loading the primary colour when no unit needs it).
+bool unit_reads(const UnitProgram& program, ArgumentSourceKind kind);
+
 // The stage that evaluates a resolved unit (context: UnitProgram) and makes its result the
 // new `previous`.
 StageFunction unit_stage(RoundingModel model);

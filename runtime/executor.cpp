@@ -2,6 +2,7 @@
 
 #include "runtime/blend.hpp"
 #include "runtime/combine.hpp"
+#include "runtime/fast_paths.hpp"
 #include "runtime/fragment_ops.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/span.hpp"
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <variant>
 
@@ -30,6 +32,8 @@ struct CompiledPass {
     BlendContext blend;
     LogicOpContext logic;
     StoreContext store;
+    FastPathContext fast_path;
+    bool fused = false;
     std::vector<Stage> stages;
 };
 
@@ -97,7 +101,8 @@ PrimaryContext resolve_primary(const plan::Plan& plan, const plan::Pass& pass, c
 
 std::unique_ptr<CompiledPass> compile_pass(const plan::Plan& plan, const plan::Pass& pass, int pass_number,
                                            const TextureTable& textures, const Bindings& bindings,
-                                           Framebuffer& framebuffer, RoundingModel model, bool dither) {
+                                           Framebuffer& framebuffer, RoundingModel model, bool dither,
+                                           bool fast_paths) {
     const std::string where = "pass " + std::to_string(pass_number);
     if (pass.stages.size() > std::size_t(max_texture_units))
         throw InputError(where + " has " + std::to_string(pass.stages.size()) + " texture stages; at most " +
@@ -120,13 +125,18 @@ std::unique_ptr<CompiledPass> compile_pass(const plan::Plan& plan, const plan::P
         out.stages.push_back({sample_stage(texture.base_format), &out.samples[unit]});
     }
     out.primary = resolve_primary(plan, pass, bindings, framebuffer);
-    out.stages.push_back({&load_primary, &out.primary});
-    const StageFunction unit_function = unit_stage(model);
+    // The primary colour is loaded only when read: as unit 0's PREVIOUS, as PRIMARY_COLOR,
+    // or as the fragment colour of a pass without units.
+    bool reads_primary = pass.stages.empty();
     for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) {
         out.units[unit] = resolve_unit(pass.stages[unit], int(unit), base_formats,
                                        where + ", unit " + std::to_string(unit));
-        out.stages.push_back({unit_function, &out.units[unit]});
+        reads_primary = reads_primary || unit_reads(out.units[unit], ArgumentSourceKind::Primary) ||
+                        (unit == 0 && unit_reads(out.units[unit], ArgumentSourceKind::Previous));
     }
+    if (reads_primary) out.stages.push_back({&load_primary, &out.primary});
+    const StageFunction unit_function = unit_stage(model);
+    for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) out.stages.push_back({unit_function, &out.units[unit]});
 
     if (pass.scissor) {
         const plan::Scissor& scissor = *pass.scissor;
@@ -176,6 +186,24 @@ std::unique_ptr<CompiledPass> compile_pass(const plan::Plan& plan, const plan::P
         out.store.write[std::size_t(channel)] =
             pass.color_mask[std::size_t(channel)] && layout.bits[std::size_t(channel)] > 0;
     out.stages.push_back({layout.is_float ? &store_float : &store_codes, &out.store});
+
+    if (fast_paths) {
+        std::array<const Texture*, max_texture_units> unit_textures{};
+        for (std::size_t unit = 0; unit < pass.stages.size(); ++unit)
+            if (base_formats[unit]) unit_textures[unit] = out.samples[unit].texture;
+        PassShape shape;
+        shape.pass = &pass;
+        shape.units = std::span<const UnitProgram>(out.units.data(), pass.stages.size());
+        shape.textures = std::span<const Texture* const>(unit_textures.data(), pass.stages.size());
+        shape.model = model;
+        shape.dither = dither;
+        shape.tests_active = pass.scissor || pass.alpha_test.enabled || stencil_depth.stencil_test ||
+                             stencil_depth.depth_test;
+        if (const auto fused = find_fast_path(shape, framebuffer, out.fast_path)) {
+            out.stages = {*fused};
+            out.fused = true;
+        }
+    }
     return compiled;
 }
 
@@ -189,13 +217,25 @@ std::uint64_t run_pass_on_tile(const CompiledPass& pass, const Framebuffer& fram
     for (int y = tile.y0; y < tile.y1; ++y) {
         span.row = y;
         span.window_y = framebuffer.height - 1 - y;
+        if (pass.fused) {
+            // A fused stage works on memory, not lanes: a whole row is one span, and every
+            // fragment is written.
+            span.x = tile.x0;
+            span.count = tile.x1 - tile.x0;
+            span.first_pixel = std::size_t(y) * std::size_t(framebuffer.width) + std::size_t(tile.x0);
+            run_stages(pass.stages, span);
+            written += std::uint64_t(span.count);
+            ++counters.spans;
+            continue;
+        }
         for (int x = tile.x0; x < tile.x1; x += span_capacity) {
             span.x = x;
             span.count = std::min(span_capacity, tile.x1 - x);
             span.first_pixel = std::size_t(y) * std::size_t(framebuffer.width) + std::size_t(x);
             std::memset(span.alive, 1, std::size_t(span.count));
             run_stages(pass.stages, span);
-            for (int i = 0; i < span.count; ++i) written += span.alive[i];
+            const auto discarded = std::count(span.alive, span.alive + span.count, std::uint8_t(0));
+            written += std::uint64_t(span.count - discarded);
             ++counters.spans;
         }
     }
@@ -220,7 +260,8 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
         compiled.step = &step;
         if (const auto* pass = std::get_if<plan::Pass>(&step)) {
             const bool dither = options.dither_override.value_or(pass->dither);
-            compiled.pass = compile_pass(plan, *pass, ++pass_number, textures, bindings, framebuffer, model, dither);
+            compiled.pass = compile_pass(plan, *pass, ++pass_number, textures, bindings, framebuffer, model, dither,
+                                         options.fast_paths);
         } else if (const auto* copy = std::get_if<plan::Copy>(&step)) {
             if (!can_copy(framebuffer.format, copy->format)) {
                 (void)copy_to_texture(framebuffer, copy->format, model, copy->temporary); // throws the message
@@ -247,6 +288,7 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
             for (std::size_t index = begin; index < end; ++index) {
                 if (steps[index].pass) {
                     ++counters.passes_run;
+                    counters.fast_path_passes += steps[index].pass->fused ? 1 : 0;
                     counters.fragments += pixels;
                     counters.stage_evaluations += pixels * std::uint64_t(steps[index].pass->unit_count);
                 } else {
@@ -255,9 +297,8 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
             }
             const int tile_size = options.tile_size;
             for (int y0 = 0; y0 < framebuffer.height; y0 += tile_size) {
-                for (int x0 = 0; x0 < framebuffer.width; x0 += tile_size) {
-                    const Tile tile{x0, y0, std::min(x0 + tile_size, framebuffer.width),
-                                    std::min(y0 + tile_size, framebuffer.height)};
+                {
+                    const Tile tile{0, y0, framebuffer.width, std::min(y0 + tile_size, framebuffer.height)};
                     ++counters.tiles;
                     for (std::size_t index = begin; index < end; ++index) {
                         if (steps[index].pass) {

@@ -1,9 +1,12 @@
 #pragma once
 // Executes a plan on the integrated fragment pipeline: every pass is compiled once into a
-// stage list (combine.hpp, fragment_ops.hpp, blend.hpp) and run over 64-pixel spans, tile by
-// tile. Between two copies, all passes and clears of a tile run while the tile is in cache;
-// a copy reads the whole framebuffer, so it ends such a run. Results are the same bytes for
-// every tile size, since each pixel depends only on its own history and its position.
+// stage list (combine.hpp, fragment_ops.hpp, blend.hpp), or into one fused stage when a
+// fast path matches (fast_paths.hpp), and run over 64-pixel spans, tile by tile. A tile is a
+// band of whole rows: full rows keep memory access sequential, where square tiles of an image
+// whose rows are a power of two bytes apart would evict each other from the cache. Between
+// two copies, all passes and clears of a tile run while the tile is in cache; a copy reads
+// the whole framebuffer, so it ends such a run. Results are the same bytes for every tile
+// size, since each pixel depends only on its own history and its position.
 //
 // Full-screen passes: every pixel is one fragment, texel (x, y) of every texture feeds pixel
 // (x, y), so textures must have the framebuffer's size. The primary colour is the pass's
@@ -23,7 +26,8 @@ namespace passplan::runtime {
 struct ExecuteOptions {
     std::optional<RoundingModel> rounding; // empty: the plan's model
     std::optional<bool> dither_override;   // set: every pass and clear dithers (or not)
-    int tile_size = 64;                    // tiles of tile_size × tile_size pixels, ≥ 1
+    int tile_size = 16;                    // rows per tile (band), ≥ 1
+    bool fast_paths = true;                // false: always the general stage lists
     // Called after every step with its index, e.g. for per-pass error metrics. Setting it runs
     // the steps one at a time over the whole framebuffer (same results).
     std::function<void(std::size_t step_index, const Framebuffer&)> after_step;
@@ -31,6 +35,7 @@ struct ExecuteOptions {
 
 struct ExecuteCounters {
     int passes_run = 0;
+    int fast_path_passes = 0;            // passes that ran as one fused stage
     int copies = 0;
     int clears = 0;
     std::uint64_t fragments = 0;         // fragments that entered the per-fragment operations

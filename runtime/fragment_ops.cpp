@@ -1,5 +1,7 @@
 #include "runtime/fragment_ops.hpp"
 
+#include "runtime/lane_io.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -90,10 +92,7 @@ void load_dither_thresholds(SpanState& span, const void*) {
 
 void load_destination_codes(SpanState& span, const void* context) {
     const auto& framebuffer = *static_cast<const Framebuffer*>(context);
-    const std::uint16_t* codes = &framebuffer.color[span.first_pixel * 4];
-    for (int i = 0; i < span.count; ++i)
-        for (int channel = 0; channel < 4; ++channel)
-            span.destination.channel[channel][i] = codes[std::size_t(i) * 4 + std::size_t(channel)];
+    deinterleave_rgba16(&framebuffer.color[span.first_pixel * 4], span.destination, span.count);
 }
 
 void load_destination_8(SpanState& span, const void* context) {
@@ -137,6 +136,10 @@ void store_codes(SpanState& span, const void* context) {
         return;
     }
     const bool all = store.write[0] && store.write[1] && store.write[2] && store.write[3];
+    if (all && std::memchr(span.alive, 0, std::size_t(span.count)) == nullptr) {
+        interleave_rgba16(span.output, codes, span.count);
+        return;
+    }
     for (int i = 0; i < span.count; ++i) {
         if (!span.alive[i]) continue;
         std::uint16_t* pixel = codes + std::size_t(i) * 4;

@@ -15,6 +15,13 @@ inline constexpr std::uint32_t unorm8_one_squared = 255 * 255; // 1.0 as a produ
 // round(x / 255), ties cannot occur (255 is odd); exact for 0 ≤ x ≤ 65662.
 constexpr std::uint32_t div255_round(std::uint32_t x) { return (x + 128 + ((x + 128) >> 8)) >> 8; }
 
+// div255_round on a 16-bit lane, x ≤ 255²: every intermediate fits 16 bits, so the loop
+// vectorises as 16-bit arithmetic.
+constexpr std::uint16_t div255_round16(std::uint16_t x) {
+    const auto biased = std::uint16_t(x + 128);
+    return std::uint16_t(std::uint16_t(biased + (biased >> 8)) >> 8);
+}
+
 // floor(x / 255); exact for 0 ≤ x ≤ 65789.
 constexpr std::uint32_t div255_floor(std::uint32_t x) { return (x + 1 + ((x + 1) >> 8)) >> 8; }
 

@@ -72,7 +72,8 @@ TEST(Executor, ProductEnumeratesAllPairs) {
     EXPECT_EQ(counters.fragments_written, 65536u);
     EXPECT_EQ(counters.stage_evaluations, 2u * 65536u);
     EXPECT_EQ(counters.tiles, 16u);
-    EXPECT_EQ(counters.spans, 65536u / 64);
+    EXPECT_EQ(counters.fast_path_passes, 1);
+    EXPECT_EQ(counters.spans, 256u); // a fused pass takes whole rows
 }
 
 Plan two_pass_sum() {

@@ -1,0 +1,233 @@
+// Throughput of the fragment pipeline in Mpix/s at 1024×1024, beside memcpy of the same
+// bytes and beside pixman doing the same ADD and OVER on a8r8g8b8, measured in the same run.
+// Each blend equation and each combine function is one single-pass plan; the 2-pass
+// AB + CD plan is the project's running example. The ratios are printed at the end.
+//
+//   pipeline_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include "compiler/plan.hpp"
+#include "runtime/executor.hpp"
+#include "runtime/framebuffer.hpp"
+
+#include <benchmark/benchmark.h>
+#include <pixman.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace passplan;
+using runtime::Bindings;
+using runtime::Framebuffer;
+using runtime::Texture;
+
+constexpr int side = 1024;
+constexpr std::int64_t pixels = std::int64_t(side) * side;
+
+Texture noise_texture(std::uint32_t seed) {
+    std::mt19937 random(seed);
+    Texture texture;
+    texture.width = texture.height = side;
+    texture.texels.resize(std::size_t(pixels));
+    for (auto& texel : texture.texels)
+        for (auto& channel : texel) channel = std::uint8_t(random());
+    return texture;
+}
+
+const Bindings& bindings() {
+    static const Bindings shared = [] {
+        Bindings result;
+        const char* names[] = {"A", "B", "C", "D"};
+        for (std::uint32_t index = 0; index < 4; ++index) result.textures[names[index]] = noise_texture(index + 1);
+        return result;
+    }();
+    return shared;
+}
+
+void set_rate(benchmark::State& state) {
+    state.counters["Mpix/s"] = benchmark::Counter(double(pixels) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+plan::TextureStage stage(const std::string& texture, TexEnvMode mode) {
+    plan::TextureStage result;
+    result.texture = texture;
+    result.mode = mode;
+    return result;
+}
+
+void run_plan(benchmark::State& state, const plan::Plan& plan) {
+    Framebuffer framebuffer = runtime::make_framebuffer(side, side, PixelFormat::Rgba8888);
+    runtime::ExecuteOptions options;
+    if (const char* tile = std::getenv("PASSPLAN_TILE")) options.tile_size = std::atoi(tile);
+    runtime::execute(plan, bindings(), framebuffer, options); // warm the framebuffer
+    for (auto _ : state) {
+        runtime::execute(plan, bindings(), framebuffer, options);
+        benchmark::DoNotOptimize(framebuffer.color.data());
+        benchmark::ClobberMemory();
+    }
+    set_rate(state);
+}
+
+void memcpy_bench(benchmark::State& state) {
+    std::vector<std::uint32_t> source(static_cast<std::size_t>(pixels), 0x12345678u);
+    std::vector<std::uint32_t> destination(static_cast<std::size_t>(pixels));
+    for (auto _ : state) {
+        std::memcpy(destination.data(), source.data(), source.size() * sizeof(std::uint32_t));
+        benchmark::DoNotOptimize(destination.data());
+        benchmark::ClobberMemory();
+    }
+    set_rate(state);
+}
+BENCHMARK(memcpy_bench)->Name("memcpy_rgba8")->Unit(benchmark::kMillisecond);
+
+// One pass: unit 0 REPLACE A, then the blend equation onto the framebuffer.
+plan::Plan blend_plan(BlendEquation equation, BlendFactor source, BlendFactor destination) {
+    plan::Pass pass;
+    pass.stages = {stage("A", TexEnvMode::Replace)};
+    pass.blend.enabled = true;
+    pass.blend.equation_rgb = pass.blend.equation_alpha = equation;
+    pass.blend.source_rgb = pass.blend.source_alpha = source;
+    pass.blend.destination_rgb = pass.blend.destination_alpha = destination;
+    plan::Plan plan;
+    plan.steps = {pass};
+    return plan;
+}
+
+void register_blends() {
+    struct Case {
+        const char* name;
+        BlendEquation equation;
+        BlendFactor source, destination;
+    };
+    const Case cases[] = {
+        {"blend_ADD_one_one", BlendEquation::Add, BlendFactor::One, BlendFactor::One},
+        {"blend_OVER", BlendEquation::Add, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha},
+        {"blend_SUBTRACT", BlendEquation::Subtract, BlendFactor::One, BlendFactor::One},
+        {"blend_REVERSE_SUBTRACT", BlendEquation::ReverseSubtract, BlendFactor::One, BlendFactor::One},
+        {"blend_MIN", BlendEquation::Min, BlendFactor::One, BlendFactor::One},
+        {"blend_MAX", BlendEquation::Max, BlendFactor::One, BlendFactor::One},
+        {"blend_ADD_dst_color_zero", BlendEquation::Add, BlendFactor::DstColor, BlendFactor::Zero},
+    };
+    for (const Case& each : cases) {
+        const plan::Plan plan = blend_plan(each.equation, each.source, each.destination);
+        benchmark::RegisterBenchmark(each.name, [plan](benchmark::State& state) { run_plan(state, plan); })
+            ->Unit(benchmark::kMillisecond);
+    }
+}
+
+// One pass: unit 0 REPLACE A, unit 1 COMBINE function(TEXTURE B, PREVIOUS, CONSTANT α).
+void register_combines() {
+    const CombineFunction functions[] = {CombineFunction::Replace, CombineFunction::Modulate, CombineFunction::Add,
+                                         CombineFunction::AddSigned, CombineFunction::Interpolate,
+                                         CombineFunction::Subtract, CombineFunction::Dot3Rgb,
+                                         CombineFunction::Dot3Rgba};
+    for (CombineFunction function : functions) {
+        plan::TextureStage combine = stage("B", TexEnvMode::Combine);
+        combine.rgb.function = function;
+        combine.alpha.function = function == CombineFunction::Dot3Rgb || function == CombineFunction::Dot3Rgba
+                                     ? CombineFunction::Modulate
+                                     : function;
+        combine.constant = {10, 20, 30, 128};
+        plan::Pass pass;
+        pass.stages = {stage("A", TexEnvMode::Replace), combine};
+        plan::Plan plan;
+        plan.steps = {pass};
+        const std::string name = "combine_" + std::string(name_of(function));
+        benchmark::RegisterBenchmark(name.c_str(), [plan](benchmark::State& state) { run_plan(state, plan); })
+            ->Unit(benchmark::kMillisecond);
+    }
+}
+
+// AB + CD: pass 1 A·B, pass 2 C·D blended ONE, ONE.
+void ab_plus_cd(benchmark::State& state) {
+    plan::Pass first;
+    first.stages = {stage("A", TexEnvMode::Replace), stage("B", TexEnvMode::Modulate)};
+    plan::Pass second;
+    second.stages = {stage("C", TexEnvMode::Replace), stage("D", TexEnvMode::Modulate)};
+    second.blend.enabled = true;
+    second.blend.source_rgb = second.blend.source_alpha = BlendFactor::One;
+    second.blend.destination_rgb = second.blend.destination_alpha = BlendFactor::One;
+    plan::Plan plan;
+    plan.steps = {first, second};
+    run_plan(state, plan);
+}
+BENCHMARK(ab_plus_cd)->Name("plan_AB_plus_CD_2pass")->Unit(benchmark::kMillisecond);
+
+void pixman_bench(benchmark::State& state, pixman_op_t op) {
+    std::mt19937 random(7);
+    std::vector<std::uint32_t> source(static_cast<std::size_t>(pixels));
+    std::vector<std::uint32_t> destination(static_cast<std::size_t>(pixels));
+    for (auto& pixel : source) pixel = std::uint32_t(random());
+    for (auto& pixel : destination) pixel = std::uint32_t(random());
+    pixman_image_t* source_image =
+        pixman_image_create_bits(PIXMAN_a8r8g8b8, side, side, source.data(), side * 4);
+    pixman_image_t* destination_image =
+        pixman_image_create_bits(PIXMAN_a8r8g8b8, side, side, destination.data(), side * 4);
+    for (auto _ : state) {
+        pixman_image_composite32(op, source_image, nullptr, destination_image, 0, 0, 0, 0, 0, 0, side, side);
+        benchmark::DoNotOptimize(destination.data());
+        benchmark::ClobberMemory();
+    }
+    pixman_image_unref(source_image);
+    pixman_image_unref(destination_image);
+    set_rate(state);
+}
+BENCHMARK_CAPTURE(pixman_bench, add, PIXMAN_OP_ADD)->Name("pixman_ADD")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pixman_bench, over, PIXMAN_OP_OVER)->Name("pixman_OVER")->Unit(benchmark::kMillisecond);
+
+// Keeps the median (or the single run) time per benchmark for the ratio table.
+class RatioReporter : public benchmark::ConsoleReporter {
+public:
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& run : runs) {
+            const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+            const bool single = run.run_type == Run::RT_Iteration;
+            if (median || (single && !medians_.count(run.run_name.function_name)))
+                medians_[run.run_name.function_name] = run.GetAdjustedRealTime();
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+    const std::map<std::string, double>& times() const { return medians_; }
+
+private:
+    std::map<std::string, double> medians_;
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    register_blends();
+    register_combines();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+
+    const auto& times = reporter.times();
+    auto time_of = [&](const std::string& name) {
+        auto found = times.find(name);
+        return found == times.end() ? 0.0 : found->second;
+    };
+    const double memcpy_time = time_of("memcpy_rgba8");
+    std::printf("\n%-28s %10s %10s %12s\n", "benchmark (1024x1024)", "ms", "Mpix/s", "vs memcpy");
+    for (const auto& [name, time_ms] : times)
+        std::printf("%-28s %10.3f %10.1f %11.3fx\n", name.c_str(), time_ms, double(pixels) / 1e3 / time_ms,
+                    time_ms > 0 ? memcpy_time / time_ms : 0.0);
+    auto ratio = [&](const char* ours, const char* theirs) {
+        const double our_time = time_of(ours);
+        const double their_time = time_of(theirs);
+        if (our_time > 0 && their_time > 0)
+            std::printf("%s / %s speed: %.3fx\n", ours, theirs, their_time / our_time);
+    };
+    std::printf("\n");
+    ratio("blend_ADD_one_one", "pixman_ADD");
+    ratio("blend_OVER", "pixman_OVER");
+    return 0;
+}

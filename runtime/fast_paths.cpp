@@ -1,0 +1,151 @@
+#include "runtime/fast_paths.hpp"
+
+#include "runtime/unorm.hpp"
+
+#include <algorithm>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace passplan::runtime {
+
+namespace {
+
+bool is_argument(const UnitArgument& argument, ArgumentSourceKind kind, int unit, CombineOperand operand) {
+    return argument.kind == kind && (kind != ArgumentSourceKind::Texel || argument.unit == unit) &&
+           argument.operand == operand;
+}
+
+bool replaces_with_texture(const UnitProgram& program) {
+    return program.rgb.function == CombineFunction::Replace && program.rgb.scale_shift == 0 &&
+           is_argument(program.rgb.arguments[0], ArgumentSourceKind::Texel, 0, CombineOperand::SrcColor) &&
+           program.alpha.function == CombineFunction::Replace && program.alpha.scale_shift == 0 &&
+           is_argument(program.alpha.arguments[0], ArgumentSourceKind::Texel, 0, CombineOperand::SrcAlpha);
+}
+
+bool modulates_previous(const UnitHalf& half, CombineOperand operand) {
+    if (half.function != CombineFunction::Modulate || half.scale_shift != 0) return false;
+    const auto& first = half.arguments[0];
+    const auto& second = half.arguments[1];
+    return (is_argument(first, ArgumentSourceKind::Texel, 1, operand) &&
+            is_argument(second, ArgumentSourceKind::Previous, 0, operand)) ||
+           (is_argument(second, ArgumentSourceKind::Texel, 1, operand) &&
+            is_argument(first, ArgumentSourceKind::Previous, 0, operand));
+}
+
+std::optional<FastBlend> fast_blend_of(const plan::Pass& pass) {
+    const plan::BlendState& blend = pass.blend;
+    if (!blend.enabled) return FastBlend::None;
+    const bool same = blend.source_rgb == blend.source_alpha && blend.destination_rgb == blend.destination_alpha &&
+                      blend.equation_rgb == BlendEquation::Add && blend.equation_alpha == BlendEquation::Add;
+    if (!same) return std::nullopt;
+    if (blend.source_rgb == BlendFactor::One && blend.destination_rgb == BlendFactor::One) return FastBlend::Add;
+    if (blend.source_rgb == BlendFactor::SrcAlpha && blend.destination_rgb == BlendFactor::OneMinusSrcAlpha)
+        return FastBlend::Over;
+    return std::nullopt;
+}
+
+// One channel of one pixel, the scalar tail (same formulas as the general path).
+template <bool modulate, FastBlend blend>
+inline void fused_pixel(const Rgba8& first, const Rgba8* second, std::uint16_t* destination) {
+    std::uint16_t source[4];
+    for (int channel = 0; channel < 4; ++channel) {
+        source[channel] = first[std::size_t(channel)];
+        if constexpr (modulate) source[channel] = div255_round16(std::uint16_t(source[channel] * (*second)[std::size_t(channel)]));
+    }
+    for (int channel = 0; channel < 4; ++channel) {
+        if constexpr (blend == FastBlend::None) destination[channel] = source[channel];
+        if constexpr (blend == FastBlend::Add)
+            destination[channel] = std::min(std::uint16_t(source[channel] + destination[channel]), std::uint16_t(255));
+        if constexpr (blend == FastBlend::Over)
+            destination[channel] = div255_round16(std::uint16_t(source[channel] * source[3] +
+                                                                destination[channel] * std::uint16_t(255 - source[3])));
+    }
+}
+
+#if defined(__SSE2__)
+inline __m128i div255_round_vector(__m128i x) {
+    const __m128i biased = _mm_add_epi16(x, _mm_set1_epi16(128));
+    return _mm_srli_epi16(_mm_add_epi16(biased, _mm_srli_epi16(biased, 8)), 8);
+}
+
+// Two pixels in one register: eight 16-bit channels.
+template <FastBlend blend> inline __m128i blend_two(__m128i source, __m128i destination) {
+    if constexpr (blend == FastBlend::None) return source;
+    if constexpr (blend == FastBlend::Add) return _mm_min_epi16(_mm_add_epi16(source, destination), _mm_set1_epi16(255));
+    const __m128i alpha = _mm_shufflehi_epi16(_mm_shufflelo_epi16(source, 0xFF), 0xFF);
+    const __m128i inverse = _mm_sub_epi16(_mm_set1_epi16(255), alpha);
+    return div255_round_vector(_mm_add_epi16(_mm_mullo_epi16(source, alpha), _mm_mullo_epi16(destination, inverse)));
+}
+#endif
+
+template <bool modulate, FastBlend blend> void fused_pass(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const FastPathContext*>(opaque);
+    const Rgba8* first = &context.first->texels[span.first_pixel];
+    const Rgba8* second = modulate ? &context.second->texels[span.first_pixel] : nullptr;
+    std::uint16_t* destination = &context.framebuffer->color[span.first_pixel * 4];
+    int i = 0;
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    for (; i + 4 <= span.count; i += 4) {
+        const __m128i texels = _mm_loadu_si128(reinterpret_cast<const __m128i*>(first + i));
+        __m128i low = _mm_unpacklo_epi8(texels, zero);
+        __m128i high = _mm_unpackhi_epi8(texels, zero);
+        if constexpr (modulate) {
+            const __m128i others = _mm_loadu_si128(reinterpret_cast<const __m128i*>(second + i));
+            low = div255_round_vector(_mm_mullo_epi16(low, _mm_unpacklo_epi8(others, zero)));
+            high = div255_round_vector(_mm_mullo_epi16(high, _mm_unpackhi_epi8(others, zero)));
+        }
+        auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i) * 4);
+        __m128i stored_low = zero, stored_high = zero;
+        if constexpr (blend != FastBlend::None) {
+            stored_low = _mm_loadu_si128(target);
+            stored_high = _mm_loadu_si128(target + 1);
+        }
+        _mm_storeu_si128(target, blend_two<blend>(low, stored_low));
+        _mm_storeu_si128(target + 1, blend_two<blend>(high, stored_high));
+    }
+#endif
+    for (; i < span.count; ++i)
+        fused_pixel<modulate, blend>(first[i], modulate ? second + i : nullptr, destination + std::size_t(i) * 4);
+}
+
+template <bool modulate> StageFunction fused_function(FastBlend blend) {
+    switch (blend) {
+    case FastBlend::Add: return &fused_pass<modulate, FastBlend::Add>;
+    case FastBlend::Over: return &fused_pass<modulate, FastBlend::Over>;
+    case FastBlend::None: break;
+    }
+    return &fused_pass<modulate, FastBlend::None>;
+}
+
+} // namespace
+
+std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebuffer, FastPathContext& context) {
+    const plan::Pass& pass = *shape.pass;
+    const auto& units = shape.units;
+    const auto& textures = shape.textures;
+    if (shape.model != RoundingModel::Exact || framebuffer.format != PixelFormat::Rgba8888) return std::nullopt;
+    if (shape.tests_active || pass.logic_op) return std::nullopt;
+    if (!std::all_of(pass.color_mask.begin(), pass.color_mask.end(), [](bool write) { return write; }))
+        return std::nullopt;
+    const auto blend = fast_blend_of(pass);
+    // Dithering changes OVER's rounding; ADD and no blending produce whole codes.
+    if (!blend || (shape.dither && *blend == FastBlend::Over)) return std::nullopt;
+    if (units.empty() || units.size() > 2) return std::nullopt;
+    for (std::size_t unit = 0; unit < units.size(); ++unit)
+        if (!textures[unit] || textures[unit]->base_format != TextureFormat::Rgba) return std::nullopt;
+    if (!replaces_with_texture(units[0])) return std::nullopt;
+    const bool modulate = units.size() == 2;
+    if (modulate && !(modulates_previous(units[1].rgb, CombineOperand::SrcColor) &&
+                      modulates_previous(units[1].alpha, CombineOperand::SrcAlpha)))
+        return std::nullopt;
+    context.first = textures[0];
+    context.second = modulate ? textures[1] : nullptr;
+    context.framebuffer = &framebuffer;
+    context.blend = *blend;
+    return Stage{modulate ? fused_function<true>(*blend) : fused_function<false>(*blend), &context};
+}
+
+} // namespace passplan::runtime

@@ -1,0 +1,44 @@
+#pragma once
+// Whole-pass fast paths, as pixman's fast_path tables: a few pass shapes that plans use all
+// the time run fused on interleaved pixels instead of through the general stage list.
+//
+// A shape matches only where it computes the same codes as the general path (exact model,
+// rgba8888, RGBA textures, no tests, no masks, no dithering effect), so the table is purely
+// a speed-up: tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes.
+//
+// Shapes: unit 0 REPLACE(T0), optionally unit 1 MODULATE(T1, PREVIOUS) on both halves, then
+// no blending, ADD (ONE, ONE) or OVER (SRC_ALPHA, ONE_MINUS_SRC_ALPHA).
+
+#include "compiler/plan.hpp"
+#include "runtime/combine.hpp"
+#include "runtime/image.hpp"
+#include "runtime/span.hpp"
+
+#include <optional>
+#include <span>
+
+namespace passplan::runtime {
+
+enum class FastBlend : std::uint8_t { None, Add, Over };
+
+struct FastPathContext {
+    const Texture* first = nullptr;
+    const Texture* second = nullptr; // null: no MODULATE unit
+    Framebuffer* framebuffer = nullptr;
+    FastBlend blend = FastBlend::None;
+};
+
+// What the executor knows about a compiled pass, for matching.
+struct PassShape {
+    const plan::Pass* pass = nullptr;
+    std::span<const UnitProgram> units;       // resolved, unit 0 first
+    std::span<const Texture* const> textures; // per unit, null without texture
+    RoundingModel model = RoundingModel::Exact;
+    bool dither = false;
+    bool tests_active = false; // scissor, alpha, stencil or depth test in effect
+};
+
+// The fused stage for this pass, if one matches; it fills `context`.
+std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebuffer, FastPathContext& context);
+
+} // namespace passplan::runtime

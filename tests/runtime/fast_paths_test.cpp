@@ -1,0 +1,134 @@
+// The fused passes compute the same bytes as the general stage lists.
+#include "runtime/fast_paths.hpp"
+
+#include "runtime/executor.hpp"
+#include "runtime/framebuffer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace passplan::runtime {
+namespace {
+
+Texture random_texture(std::mt19937& random, int width, int height, TextureFormat base_format = TextureFormat::Rgba) {
+    Texture texture;
+    texture.width = width;
+    texture.height = height;
+    texture.base_format = base_format;
+    texture.texels.resize(std::size_t(width) * std::size_t(height));
+    for (auto& texel : texture.texels)
+        for (auto& channel : texel) channel = std::uint8_t(random());
+    return texture;
+}
+
+plan::TextureStage stage(const std::string& texture, TexEnvMode mode) {
+    plan::TextureStage result;
+    result.texture = texture;
+    result.mode = mode;
+    return result;
+}
+
+plan::Pass shaped_pass(bool modulate, int blend) {
+    plan::Pass pass;
+    pass.stages = {stage("A", TexEnvMode::Replace)};
+    if (modulate) pass.stages.push_back(stage("B", TexEnvMode::Modulate));
+    if (blend > 0) {
+        pass.blend.enabled = true;
+        const bool add = blend == 1;
+        pass.blend.source_rgb = pass.blend.source_alpha = add ? BlendFactor::One : BlendFactor::SrcAlpha;
+        pass.blend.destination_rgb = pass.blend.destination_alpha = add ? BlendFactor::One : BlendFactor::OneMinusSrcAlpha;
+    }
+    return pass;
+}
+
+struct Outcome {
+    Framebuffer framebuffer;
+    ExecuteCounters counters;
+};
+
+Outcome run(const plan::Plan& plan, const Bindings& bindings, bool fast_paths, PixelFormat format = PixelFormat::Rgba8888,
+            RoundingModel model = RoundingModel::Exact) {
+    Outcome outcome{make_framebuffer(71, 13, format), {}};
+    // A non-trivial destination: clear, then an unfused pass of noise.
+    plan::Plan prepared = plan;
+    plan::Pass noise;
+    noise.stages = {stage("C", TexEnvMode::Replace)};
+    noise.color_mask = {true, true, true, true};
+    noise.scissor = plan::Scissor{0, 0, 1000, 1000}; // a test keeps it off the fast path
+    prepared.steps.insert(prepared.steps.begin(), noise);
+    ExecuteOptions options;
+    options.fast_paths = fast_paths;
+    options.rounding = model;
+    outcome.counters = execute(prepared, bindings, outcome.framebuffer, options);
+    return outcome;
+}
+
+class FastPaths : public ::testing::Test {
+protected:
+    void SetUp() override {
+        std::mt19937 random(99);
+        for (const char* name : {"A", "B", "C"}) bindings.textures[name] = random_texture(random, 71, 13);
+        bindings.textures["RGB"] = random_texture(random, 71, 13, TextureFormat::Rgb);
+    }
+    Bindings bindings;
+};
+
+TEST_F(FastPaths, EveryShapeMatchesTheGeneralPath) {
+    for (bool modulate : {false, true})
+        for (int blend : {0, 1, 2}) {
+            plan::Plan plan;
+            plan.steps = {shaped_pass(modulate, blend), shaped_pass(modulate, blend)};
+            const Outcome fast = run(plan, bindings, true);
+            const Outcome general = run(plan, bindings, false);
+            EXPECT_EQ(fast.counters.fast_path_passes, 2) << modulate << " " << blend;
+            EXPECT_EQ(general.counters.fast_path_passes, 0);
+            EXPECT_EQ(fast.counters.fragments_written, general.counters.fragments_written);
+            ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color) << modulate << " " << blend;
+        }
+}
+
+TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
+    auto fused_count = [&](plan::Pass pass, PixelFormat format = PixelFormat::Rgba8888,
+                           RoundingModel model = RoundingModel::Exact) {
+        plan::Plan plan;
+        plan.steps = {pass};
+        const Outcome fast = run(plan, bindings, true, format, model);
+        const Outcome general = run(plan, bindings, false, format, model);
+        EXPECT_EQ(fast.framebuffer.color, general.framebuffer.color);
+        return fast.counters.fast_path_passes;
+    };
+    EXPECT_EQ(fused_count(shaped_pass(true, 2)), 1);
+    plan::Pass dithered_over = shaped_pass(true, 2);
+    dithered_over.dither = true;
+    EXPECT_EQ(fused_count(dithered_over), 0);
+    plan::Pass dithered_add = shaped_pass(true, 1);
+    dithered_add.dither = true;
+    EXPECT_EQ(fused_count(dithered_add), 1); // ADD of whole codes: dithering changes nothing
+    plan::Pass rgb_texture = shaped_pass(false, 1);
+    rgb_texture.stages[0].texture = "RGB";
+    EXPECT_EQ(fused_count(rgb_texture), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgb888), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, RoundingModel::Llvmpipe), 0);
+    plan::Pass masked = shaped_pass(false, 0);
+    masked.color_mask[3] = false;
+    EXPECT_EQ(fused_count(masked), 0);
+    plan::Pass tested = shaped_pass(false, 0);
+    tested.alpha_test.enabled = true;
+    EXPECT_EQ(fused_count(tested), 0);
+    plan::Pass scaled = shaped_pass(true, 0);
+    scaled.stages[1].mode = TexEnvMode::Combine;
+    scaled.stages[1].rgb.scale = 2;
+    EXPECT_EQ(fused_count(scaled), 0);
+    plan::Pass swapped = shaped_pass(true, 0);
+    swapped.stages[1].mode = TexEnvMode::Combine;
+    std::swap(swapped.stages[1].rgb.arguments[0], swapped.stages[1].rgb.arguments[1]);
+    std::swap(swapped.stages[1].alpha.arguments[0], swapped.stages[1].alpha.arguments[1]);
+    EXPECT_EQ(fused_count(swapped), 1); // MODULATE(PREVIOUS, TEXTURE) is the same product
+    plan::Pass separate = shaped_pass(false, 1);
+    separate.blend.destination_alpha = BlendFactor::Zero;
+    EXPECT_EQ(fused_count(separate), 0);
+}
+
+} // namespace
+} // namespace passplan::runtime
