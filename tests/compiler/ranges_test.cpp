@@ -168,9 +168,9 @@ TEST(SumTerms, ALongChainDoesNotRecurse) {
     Graph graph = lowered(source);
     auto terms = sum_terms(graph, graph.output.rgb);
     ASSERT_EQ(terms.size(), 5001u);
-    EXPECT_EQ(terms[0], (SignedTerm{0, false})); // A
-    EXPECT_EQ(terms[1], (SignedTerm{1, true}));  // − B
-    EXPECT_EQ(terms[2], (SignedTerm{0, false})); // + A
+    // Sums put their operands in id order, so count rather than compare positions.
+    EXPECT_EQ(std::count(terms.begin(), terms.end(), SignedTerm{0, false}), 2501); // + A
+    EXPECT_EQ(std::count(terms.begin(), terms.end(), SignedTerm{1, true}), 2500);  // − B
 }
 
 // A + B − C with A ∈ [¾, 1], B ∈ [0, ¼], C ∈ [½, ¾]: A + B may reach 1¼, but A − C stays in
