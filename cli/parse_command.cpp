@@ -45,7 +45,8 @@ void add_parse_command(CLI::App& app) {
     command->add_option("expression", options->expression,
                         "The program text, e.g. 'AB + CD' (diagnostics call it <expr>)");
     command->add_option("-f,--file", options->file, "Read the program from FILE instead");
-    command->add_option("--format", options->format, "Output: text (canonical form) or json (the AST)")
+    command
+        ->add_option("--format", options->format, "Output: text (canonical form) or json (the AST)")
         ->check(CLI::IsMember({"text", "json"}))
         ->default_str("text");
     command->callback([options] { run_parse(*options); });

@@ -47,10 +47,9 @@ struct ExpressionJson {
         return with_span({{"kind", "number"}, {"value", number.value}}, number.span);
     }
     json operator()(const ast::Color& color) const {
-        return with_span({{"kind", "color"},
-                          {"notation", notation_name(color.notation)},
-                          {"rgba", color.rgba}},
-                         color.span);
+        return with_span(
+            {{"kind", "color"}, {"notation", notation_name(color.notation)}, {"rgba", color.rgba}},
+            color.span);
     }
     json operator()(const ast::VertexColor& vertex) const {
         return with_span({{"kind", "vertex_color"}}, vertex.span);
@@ -80,7 +79,8 @@ struct ExpressionJson {
     json operator()(const ast::Box<ast::Swizzle>& swizzle) const {
         static const char letters[] = "rgba";
         json channels = json::array();
-        for (int channel : swizzle->channels()) channels.push_back(std::string(1, letters[channel]));
+        for (int channel : swizzle->channels())
+            channels.push_back(std::string(1, letters[channel]));
         return with_span({{"kind", "swizzle"},
                           {"pattern", swizzle->pattern},
                           {"channels", std::move(channels)},
@@ -100,10 +100,9 @@ json statement_json(const ast::Statement& statement) {
         return with_span({{"kind", "texture"}, {"names", std::move(names)}}, declaration->span);
     }
     if (auto* let = std::get_if<ast::Let>(&statement)) {
-        return with_span({{"kind", "let"},
-                          {"name", let->name.text},
-                          {"value", expression_json(let->value)}},
-                         let->span);
+        return with_span(
+            {{"kind", "let"}, {"name", let->name.text}, {"value", expression_json(let->value)}},
+            let->span);
     }
     const ast::Output& output = std::get<ast::Output>(statement);
     return with_span({{"kind", "output"},
@@ -120,7 +119,8 @@ std::string program_to_json(const ast::Program& program) {
     for (const ast::Statement& statement : program.statements) {
         statements.push_back(statement_json(statement));
     }
-    json document = {{"format", "passplan-ast"}, {"version", 1}, {"statements", std::move(statements)}};
+    json document = {
+        {"format", "passplan-ast"}, {"version", 1}, {"statements", std::move(statements)}};
     return document.dump(2) + "\n";
 }
 

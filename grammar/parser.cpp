@@ -16,8 +16,8 @@ syntax::Program parse_syntax(std::string_view source, std::string_view where) {
     const char* first = source.data();
     const char* const last = source.data() + source.size();
     try {
-        auto const grammar = x3::with<parser::source_tag>(text)[
-            x3::with<parser::nesting_tag>(nesting)[parser::statement_list]];
+        auto const grammar = x3::with<parser::source_tag>(
+            text)[x3::with<parser::nesting_tag>(nesting)[parser::statement_list]];
         // The grammar either matches all of the input or throws: `> eoi` ends it.
         x3::phrase_parse(first, last, grammar, parser::skipper, program.statements);
     } catch (const parser::NestingTooDeep& too_deep) {

@@ -55,7 +55,8 @@ struct rule_handlers {
                                       Context const& context) {
         const SourceText& source = x3::get<source_tag>(context);
         throw_expectation_error(source, std::size_t(first - source.text.begin()),
-                                std::size_t(failure.where() - source.text.begin()), failure.which());
+                                std::size_t(failure.where() - source.text.begin()),
+                                failure.which());
     }
 
     // A rule matched: record where, for nodes that have a span.
@@ -110,7 +111,8 @@ constexpr nested_gen nested{};
 template <typename Subject>
 struct boost::spirit::x3::get_info<passplan::grammar::parser::nested_directive<Subject>> {
     using result_type = std::string;
-    std::string operator()(passplan::grammar::parser::nested_directive<Subject> const& parser) const {
+    std::string
+    operator()(passplan::grammar::parser::nested_directive<Subject> const& parser) const {
         return what(parser.subject);
     }
 };
@@ -224,8 +226,7 @@ auto const keyword_texture = x3::lexeme[x3::lit("texture") >> word_end];
 auto const statement_list_def = *statement > end_of_program;
 auto const end_of_program_def = x3::eoi;
 auto const statement_def = texture_declaration | let_statement | output_statement | bare_statement;
-auto const texture_declaration_def =
-    x3::raw[keyword_texture] > declared_names > statement_end;
+auto const texture_declaration_def = x3::raw[keyword_texture] > declared_names > statement_end;
 auto const declared_names_def = declared_name % ',';
 auto const let_statement_def = keyword_let > declared_name > equals > expression > statement_end;
 auto const output_statement_def = output_target > equals > expression > statement_end;
@@ -261,9 +262,8 @@ auto const argument_list_def = '(' >> nested[arguments];
 auto const arguments_def = -(argument % ',') > closing_argument_list;
 auto const argument_def = expression;
 auto const closing_argument_list_def = x3::lit(')');
-auto const name_def =
-    x3::raw[texture_letters | (!keyword >> long_word) | x3::lexeme[x3::lit("color") >> word_end]]
-           [set_text];
+auto const name_def = x3::raw[texture_letters | (!keyword >> long_word) |
+                              x3::lexeme[x3::lit("color") >> word_end]][set_text];
 auto const number_def =
     x3::raw[x3::lexeme[+ascii::digit >> -('.' >> +ascii::digit) | '.' >> +ascii::digit]][set_text];
 auto const hex_color_def = x3::raw[x3::lexeme['#' > hex_digits]][set_hex_digits];
@@ -276,8 +276,8 @@ BOOST_SPIRIT_DEFINE(statement_list, statement, end_of_program, texture_declarati
 BOOST_SPIRIT_DEFINE(expression, additive_link, multiplicative, multiplicative_link, juxtaposition,
                     juxtaposed_link, unary, negation, negated_operand, postfix, swizzle, primary,
                     parenthesized, nested_expression, closing_parenthesis, call, function_name,
-                    argument_list, arguments, argument, closing_argument_list, name, number, hex_color,
-                    hex_digits)
+                    argument_list, arguments, argument, closing_argument_list, name, number,
+                    hex_color, hex_digits)
 
 // White space and `//` comments separate tokens.
 auto const skipper = ascii::space | (x3::lit("//") >> *(x3::standard::char_ - x3::eol));

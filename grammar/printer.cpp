@@ -41,8 +41,8 @@ struct ExpressionPrinter {
     }
     std::string operator()(const ast::Box<ast::Binary>& binary) const {
         return "(" + print_expression(binary->left) + " " +
-               std::string(ast::operator_symbol(binary->op)) + " " + print_expression(binary->right) +
-               ")";
+               std::string(ast::operator_symbol(binary->op)) + " " +
+               print_expression(binary->right) + ")";
     }
     std::string operator()(const ast::Box<ast::Call>& call) const {
         std::string text = std::string(ast::function_name(call->function)) + "(";
@@ -73,7 +73,8 @@ std::string format_number(double value) {
         throw std::invalid_argument("numbers in a program are finite and not negative");
     }
     char buffer[400];
-    auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
+    auto [end, error] =
+        std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
     if (error != std::errc()) throw std::invalid_argument("number too long to print");
     return std::string(buffer, end);
 }

@@ -81,8 +81,8 @@ public:
     ast::Program run(const syntax::Program& tree) {
         ast::Program program;
         for (const syntax::Statement& statement : tree.statements) {
-            program.statements.push_back(
-                boost::apply_visitor([this](const auto& node) { return statement_of(node); }, statement.get()));
+            program.statements.push_back(boost::apply_visitor(
+                [this](const auto& node) { return statement_of(node); }, statement.get()));
         }
         if (!rgb_output_ && !alpha_output_) {
             fail(end_of_last_token(source_.text, source_.text.size()),
@@ -109,7 +109,8 @@ public:
         define(let.name);
         bindings_.emplace(let.name.text, let.name.offset);
         return ast::Let{{let.name.text, ast::NameKind::binding, span_of(let.name)},
-                        std::move(value.expression), span_of(let)};
+                        std::move(value.expression),
+                        span_of(let)};
     }
 
     ast::Statement statement_of(const syntax::Output& output) {
@@ -140,7 +141,8 @@ public:
     // ---- Expressions ----
 
     Built build(const Operand& operand) {
-        return boost::apply_visitor([this](const auto& node) { return build_node(node); }, operand.get());
+        return boost::apply_visitor([this](const auto& node) { return build_node(node); },
+                                    operand.get());
     }
 
     template <typename Node>
@@ -160,7 +162,8 @@ public:
 
     Built build_node(const syntax::HexColor& hex) {
         ast::Color color;
-        color.notation = hex.digits.size() == 8 ? ast::ColorNotation::hex8 : ast::ColorNotation::hex6;
+        color.notation =
+            hex.digits.size() == 8 ? ast::ColorNotation::hex8 : ast::ColorNotation::hex6;
         for (std::size_t i = 0; i * 2 < hex.digits.size(); ++i) {
             color.rgba[i] = std::stoi(hex.digits.substr(i * 2, 2), nullptr, 16) / 255.0;
         }
@@ -175,8 +178,9 @@ public:
 
     Built build_node(const syntax::Negation& negation) {
         Built operand = build(negation.operand);
-        return deeper(ast::Box<ast::Negate>(ast::Negate{std::move(operand.expression), span_of(negation)}),
-                      operand.depth + 1, negation.offset);
+        return deeper(
+            ast::Box<ast::Negate>(ast::Negate{std::move(operand.expression), span_of(negation)}),
+            operand.depth + 1, negation.offset);
     }
 
     Built build_node(const syntax::Postfix& postfix) {
@@ -257,19 +261,22 @@ private:
         if (defined(name.text) && call.arguments.size() == 1) {
             Built right = build(call.arguments[0]);
             ast::Name left{name.text, kind_of(name), span_of(name)};
-            return deeper(ast::Box<ast::Binary>(ast::Binary{ast::BinaryOperator::multiply, left,
-                                                            std::move(right.expression),
-                                                            span_of(call)}),
-                          right.depth + 1, call.offset);
+            return deeper(
+                ast::Box<ast::Binary>(ast::Binary{ast::BinaryOperator::multiply, left,
+                                                  std::move(right.expression), span_of(call)}),
+                right.depth + 1, call.offset);
         }
         if (defined(name.text)) {
-            fail(name.offset, "'" + name.text + "' is not a function; write '" + name.text +
-                                  " * (...)' to multiply", name.length);
+            fail(name.offset,
+                 "'" + name.text + "' is not a function; write '" + name.text +
+                     " * (...)' to multiply",
+                 name.length);
         }
         // A name defined further down: say so rather than "unknown function".
         if (later_bindings_.count(name.text) || later_textures_.count(name.text)) kind_of(name);
         fail(name.offset,
-             "unknown function '" + name.text + "' (the functions are lerp, dot3, min, max, rgb, rgba)",
+             "unknown function '" + name.text +
+                 "' (the functions are lerp, dot3, min, max, rgb, rgba)",
              name.length);
     }
 
@@ -283,19 +290,26 @@ private:
 
     // What a name used in an expression refers to, or the error why it refers to nothing.
     ast::NameKind kind_of(const syntax::Identifier& name) {
-        if (is_texture_letter_name(name.text) || textures_.count(name.text)) return ast::NameKind::texture;
+        if (is_texture_letter_name(name.text) || textures_.count(name.text))
+            return ast::NameKind::texture;
         if (bindings_.count(name.text)) return ast::NameKind::binding;
         if (later_bindings_.count(name.text)) {
-            fail(name.offset, "'" + name.text + "' is used before its 'let' (at " +
-                                  place(later_bindings_.at(name.text)) + ")", name.length);
+            fail(name.offset,
+                 "'" + name.text + "' is used before its 'let' (at " +
+                     place(later_bindings_.at(name.text)) + ")",
+                 name.length);
         }
         if (later_textures_.count(name.text)) {
-            fail(name.offset, "'" + name.text + "' is used before its texture declaration (at " +
-                                  place(later_textures_.at(name.text)) + ")", name.length);
+            fail(name.offset,
+                 "'" + name.text + "' is used before its texture declaration (at " +
+                     place(later_textures_.at(name.text)) + ")",
+                 name.length);
         }
         if (is_function_name(name.text)) {
-            fail(name.offset, "'" + name.text + "' is a function and needs its arguments, as in '" +
-                                  name.text + "(...)'", name.length);
+            fail(name.offset,
+                 "'" + name.text + "' is a function and needs its arguments, as in '" + name.text +
+                     "(...)'",
+                 name.length);
         }
         fail(name.offset,
              "undeclared name '" + name.text + "': declare a texture with 'texture " + name.text +
@@ -313,8 +327,10 @@ private:
             fail(name.offset, "'" + name.text + "' is the name of a function", name.length);
         }
         std::optional<std::size_t> earlier;
-        if (auto texture = textures_.find(name.text); texture != textures_.end()) earlier = texture->second;
-        if (auto binding = bindings_.find(name.text); binding != bindings_.end()) earlier = binding->second;
+        if (auto texture = textures_.find(name.text); texture != textures_.end())
+            earlier = texture->second;
+        if (auto binding = bindings_.find(name.text); binding != bindings_.end())
+            earlier = binding->second;
         if (earlier) {
             fail(name.offset, "'" + name.text + "' is already defined (at " + place(*earlier) + ")",
                  name.length);
@@ -353,7 +369,7 @@ private:
     std::map<std::string, std::size_t, std::less<>> bindings_;       // bound so far
     std::map<std::string, std::size_t, std::less<>> later_textures_; // anywhere in the program
     std::map<std::string, std::size_t, std::less<>> later_bindings_;
-    std::optional<std::size_t> rgb_output_;   // offset of the statement that set it
+    std::optional<std::size_t> rgb_output_; // offset of the statement that set it
     std::optional<std::size_t> alpha_output_;
 };
 

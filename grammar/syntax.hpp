@@ -38,9 +38,9 @@ struct Negation;
 struct Postfix;
 struct Chain;
 
-struct Operand : x3::variant<Number, HexColor, Identifier, x3::forward_ast<Call>,
-                             x3::forward_ast<Negation>, x3::forward_ast<Postfix>,
-                             x3::forward_ast<Chain>> {
+struct Operand
+    : x3::variant<Number, HexColor, Identifier, x3::forward_ast<Call>, x3::forward_ast<Negation>,
+                  x3::forward_ast<Postfix>, x3::forward_ast<Chain>> {
     using base_type::base_type;
     using base_type::operator=;
 };

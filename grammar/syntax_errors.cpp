@@ -32,8 +32,8 @@ bool can_start_token(std::string_view text, std::size_t offset) {
 std::string token_at(std::string_view text, std::size_t offset) {
     if (offset >= text.size()) return "";
     std::size_t end = offset;
-    if (is_word_character(text[offset]) || (text[offset] == '.' && offset + 1 < text.size() &&
-                                             is_digit(text[offset + 1]))) {
+    if (is_word_character(text[offset]) ||
+        (text[offset] == '.' && offset + 1 < text.size() && is_digit(text[offset + 1]))) {
         bool number = is_digit(text[offset]) || text[offset] == '.';
         while (end < text.size() &&
                (is_word_character(text[end]) || (number && text[end] == '.'))) {
@@ -176,7 +176,8 @@ void throw_expectation_error(const SourceText& source, std::size_t rule_start, s
         fail_at(source, failure - 1, "a colour constant has 6 or 8 hexadecimal digits after '#'");
     }
     fail_at(source, here,
-            "expected " + std::string(expected) + (at_end ? " at the end" : " before '" + found + "'"));
+            "expected " + std::string(expected) +
+                (at_end ? " at the end" : " before '" + found + "'"));
 }
 
 void throw_nesting_error(const SourceText& source, std::size_t offset) {

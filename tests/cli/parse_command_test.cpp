@@ -39,7 +39,8 @@ TEST(ParseCommand, MissingOperandExitsTwoWithTheDiagnostic) {
 TEST(ParseCommand, ReadsAFileAndNamesItInDiagnostics) {
     std::string folder = scratch_directory("parse-command-file");
     std::string good = folder + "/shader.pp";
-    write_file_atomically(good, "texture diffuse;\n// modulate\nlet lit = diffuse T1;\nout = lit + color;\n");
+    write_file_atomically(
+        good, "texture diffuse;\n// modulate\nlet lit = diffuse T1;\nout = lit + color;\n");
     auto result = run_passplan("parse -f " + shell_quote(good));
     EXPECT_EQ(result.exit_status, 0);
     EXPECT_EQ(result.out, "texture diffuse;\nlet lit = (diffuse * T1);\nout = (lit + color);\n");
@@ -58,7 +59,8 @@ TEST(ParseCommand, MissingFileIsACleanError) {
     auto result = run_passplan("parse -f " + shell_quote(missing));
     EXPECT_EQ(result.exit_status, 2);
     EXPECT_EQ(result.out, "");
-    EXPECT_EQ(result.err, "passplan: error: " + missing + ": cannot read: No such file or directory\n");
+    EXPECT_EQ(result.err,
+              "passplan: error: " + missing + ": cannot read: No such file or directory\n");
 }
 
 TEST(ParseCommand, JsonFormatPrintsTheAst) {

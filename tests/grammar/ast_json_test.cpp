@@ -8,7 +8,8 @@ namespace passplan::grammar {
 namespace {
 
 TEST(AstJson, EveryFieldOfASmallProgram) {
-    std::string json = program_to_json(parse_program("let x = -A.a;\nout = lerp(x, #ff0000, 0.5) color;"));
+    std::string json =
+        program_to_json(parse_program("let x = -A.a;\nout = lerp(x, #ff0000, 0.5) color;"));
     EXPECT_EQ(json, R"({
   "format": "passplan-ast",
   "statements": [

@@ -70,9 +70,10 @@ TEST(Diagnostics, MissingOperandAtTheEndPointsAfterTheLastToken) {
 }
 
 TEST(Diagnostics, UnbalancedOpeningParenthesis) {
-    EXPECT_EQ(diagnostic_of("(A + B"), "<expr>:1:1: error: unbalanced parenthesis: this '(' is never closed\n"
-                                       "(A + B\n"
-                                       "^\n");
+    EXPECT_EQ(diagnostic_of("(A + B"),
+              "<expr>:1:1: error: unbalanced parenthesis: this '(' is never closed\n"
+              "(A + B\n"
+              "^\n");
     EXPECT_EQ(diagnostic_of("A((B + C)"),
               "<expr>:1:2: error: unbalanced parenthesis: this '(' is never closed\n"
               "A((B + C)\n"
@@ -92,9 +93,10 @@ TEST(Diagnostics, UnbalancedClosingParenthesis) {
               "<expr>:1:6: error: unbalanced parenthesis: this ')' has no matching '('\n"
               "A + B)\n"
               "     ^\n");
-    EXPECT_EQ(diagnostic_of(")"), "<expr>:1:1: error: unbalanced parenthesis: this ')' has no matching '('\n"
-                                  ")\n"
-                                  "^\n");
+    EXPECT_EQ(diagnostic_of(")"),
+              "<expr>:1:1: error: unbalanced parenthesis: this ')' has no matching '('\n"
+              ")\n"
+              "^\n");
     EXPECT_EQ(diagnostic_of("let x = (A));"),
               "<expr>:1:12: error: unbalanced parenthesis: this ')' has no matching '('\n"
               "let x = (A));\n"
@@ -111,11 +113,12 @@ TEST(Diagnostics, SomethingElseWhereABracketShouldClose) {
 }
 
 TEST(Diagnostics, UnknownFunction) {
-    EXPECT_EQ(diagnostic_of("A + blend(A, B)"),
-              "<expr>:1:5: error: unknown function 'blend' (the functions are lerp, dot3, min, max, "
-              "rgb, rgba)\n"
-              "A + blend(A, B)\n"
-              "    ^\n");
+    EXPECT_EQ(
+        diagnostic_of("A + blend(A, B)"),
+        "<expr>:1:5: error: unknown function 'blend' (the functions are lerp, dot3, min, max, "
+        "rgb, rgba)\n"
+        "A + blend(A, B)\n"
+        "    ^\n");
 }
 
 TEST(Diagnostics, DeclaredNameIsNotAFunction) {
@@ -154,38 +157,44 @@ TEST(Diagnostics, FunctionWithoutArguments) {
 }
 
 TEST(Diagnostics, UndeclaredLongName) {
-    EXPECT_EQ(diagnostic_of("A + diffuse"),
-              "<expr>:1:5: error: undeclared name 'diffuse': declare a texture with 'texture diffuse;' "
-              "or bind it with 'let diffuse = ...;'\n"
-              "A + diffuse\n"
-              "    ^\n");
+    EXPECT_EQ(
+        diagnostic_of("A + diffuse"),
+        "<expr>:1:5: error: undeclared name 'diffuse': declare a texture with 'texture diffuse;' "
+        "or bind it with 'let diffuse = ...;'\n"
+        "A + diffuse\n"
+        "    ^\n");
     // `Diffuse` is the texture D times the long name `iffuse`.
-    EXPECT_EQ(diagnostic_of("Diffuse"),
-              "<expr>:1:2: error: undeclared name 'iffuse': declare a texture with 'texture iffuse;' "
-              "or bind it with 'let iffuse = ...;'\n"
-              "Diffuse\n"
-              " ^\n");
+    EXPECT_EQ(
+        diagnostic_of("Diffuse"),
+        "<expr>:1:2: error: undeclared name 'iffuse': declare a texture with 'texture iffuse;' "
+        "or bind it with 'let iffuse = ...;'\n"
+        "Diffuse\n"
+        " ^\n");
 }
 
 TEST(Diagnostics, SwizzleThatDoesNotExist) {
-    EXPECT_EQ(diagnostic_of("A.xy"),
-              "<expr>:1:2: error: swizzle '.xy' does not exist: write 1, 3 or 4 of the letters r, g, "
-              "b, a (as in .a, .rgb, .bgra)\n"
-              "A.xy\n"
+    EXPECT_EQ(
+        diagnostic_of("A.xy"),
+        "<expr>:1:2: error: swizzle '.xy' does not exist: write 1, 3 or 4 of the letters r, g, "
+        "b, a (as in .a, .rgb, .bgra)\n"
+        "A.xy\n"
+        " ^\n");
+    EXPECT_EQ(
+        diagnostic_of("B + A.rg"),
+        "<expr>:1:6: error: swizzle '.rg' does not exist: write 1, 3 or 4 of the letters r, g, "
+        "b, a (as in .a, .rgb, .bgra)\n"
+        "B + A.rg\n"
+        "     ^\n");
+    EXPECT_EQ(
+        diagnostic_of("A.rgbar"),
+        "<expr>:1:2: error: swizzle '.rgbar' does not exist: write 1, 3 or 4 of the letters r, "
+        "g, b, a (as in .a, .rgb, .bgra)\n"
+        "A.rgbar\n"
+        " ^\n");
+    EXPECT_EQ(diagnostic_of("A."),
+              "<expr>:1:2: error: expected swizzle letters after '.', as in '.rgb' or '.a'\n"
+              "A.\n"
               " ^\n");
-    EXPECT_EQ(diagnostic_of("B + A.rg"),
-              "<expr>:1:6: error: swizzle '.rg' does not exist: write 1, 3 or 4 of the letters r, g, "
-              "b, a (as in .a, .rgb, .bgra)\n"
-              "B + A.rg\n"
-              "     ^\n");
-    EXPECT_EQ(diagnostic_of("A.rgbar"),
-              "<expr>:1:2: error: swizzle '.rgbar' does not exist: write 1, 3 or 4 of the letters r, "
-              "g, b, a (as in .a, .rgb, .bgra)\n"
-              "A.rgbar\n"
-              " ^\n");
-    EXPECT_EQ(diagnostic_of("A."), "<expr>:1:2: error: expected swizzle letters after '.', as in '.rgb' or '.a'\n"
-                                   "A.\n"
-                                   " ^\n");
     EXPECT_EQ(diagnostic_of("out.xy = A;"),
               "<expr>:1:1: error: 'out.xy' does not exist: write 'out', 'out.rgb' or 'out.a'\n"
               "out.xy = A;\n"
@@ -193,9 +202,10 @@ TEST(Diagnostics, SwizzleThatDoesNotExist) {
 }
 
 TEST(Diagnostics, OutputGivenTwice) {
-    EXPECT_EQ(diagnostic_of("out = A; out = B;"), "<expr>:1:10: error: output given twice (first at 1:1)\n"
-                                                  "out = A; out = B;\n"
-                                                  "         ^\n");
+    EXPECT_EQ(diagnostic_of("out = A; out = B;"),
+              "<expr>:1:10: error: output given twice (first at 1:1)\n"
+              "out = A; out = B;\n"
+              "         ^\n");
     EXPECT_EQ(diagnostic_of("A; B"), "<expr>:1:4: error: output given twice (first at 1:1)\n"
                                      "A; B\n"
                                      "   ^\n");
@@ -211,10 +221,11 @@ TEST(Diagnostics, OutputGivenTwice) {
 }
 
 TEST(Diagnostics, NoOutput) {
-    EXPECT_EQ(diagnostic_of("let x = A;"),
-              "<expr>:1:11: error: the program has no output: write an expression, or 'out = ...;'\n"
-              "let x = A;\n"
-              "          ^\n");
+    EXPECT_EQ(
+        diagnostic_of("let x = A;"),
+        "<expr>:1:11: error: the program has no output: write an expression, or 'out = ...;'\n"
+        "let x = A;\n"
+        "          ^\n");
     EXPECT_EQ(diagnostic_of(""),
               "<expr>:1:1: error: the program has no output: write an expression, or 'out = ...;'\n"
               "\n"
@@ -226,9 +237,10 @@ TEST(Diagnostics, UseBeforeLet) {
               "<expr>:1:7: error: 'x' is used before its 'let' (at 1:14)\n"
               "out = x; let x = A;\n"
               "      ^\n");
-    EXPECT_EQ(diagnostic_of("let x = x + A; x"), "<expr>:1:9: error: 'x' is used before its 'let' (at 1:5)\n"
-                                                 "let x = x + A; x\n"
-                                                 "        ^\n");
+    EXPECT_EQ(diagnostic_of("let x = x + A; x"),
+              "<expr>:1:9: error: 'x' is used before its 'let' (at 1:5)\n"
+              "let x = x + A; x\n"
+              "        ^\n");
     EXPECT_EQ(diagnostic_of("d; texture d;"),
               "<expr>:1:1: error: 'd' is used before its texture declaration (at 1:12)\n"
               "d; texture d;\n"
@@ -240,27 +252,31 @@ TEST(Diagnostics, NamesDefinedTwiceOrReserved) {
               "<expr>:1:16: error: 'x' is already defined (at 1:5)\n"
               "let x = A; let x = B; x\n"
               "               ^\n");
-    EXPECT_EQ(diagnostic_of("texture d, d; d"), "<expr>:1:12: error: 'd' is already defined (at 1:9)\n"
-                                                "texture d, d; d\n"
-                                                "           ^\n");
-    EXPECT_EQ(diagnostic_of("let min = A; A"), "<expr>:1:5: error: 'min' is the name of a function\n"
-                                               "let min = A; A\n"
-                                               "    ^\n");
+    EXPECT_EQ(diagnostic_of("texture d, d; d"),
+              "<expr>:1:12: error: 'd' is already defined (at 1:9)\n"
+              "texture d, d; d\n"
+              "           ^\n");
+    EXPECT_EQ(diagnostic_of("let min = A; A"),
+              "<expr>:1:5: error: 'min' is the name of a function\n"
+              "let min = A; A\n"
+              "    ^\n");
     EXPECT_EQ(diagnostic_of("let out = A; A"),
               "<expr>:1:5: error: expected a name after 'let': 'out' is a reserved word\n"
               "let out = A; A\n"
               "    ^\n");
-    EXPECT_EQ(diagnostic_of("texture A;"),
-              "<expr>:1:9: error: expected a name after 'texture': a capital letter with digits ('A') "
-              "is already a texture; declared names start with a lower-case letter\n"
-              "texture A;\n"
-              "        ^\n");
+    EXPECT_EQ(
+        diagnostic_of("texture A;"),
+        "<expr>:1:9: error: expected a name after 'texture': a capital letter with digits ('A') "
+        "is already a texture; declared names start with a lower-case letter\n"
+        "texture A;\n"
+        "        ^\n");
 }
 
 TEST(Diagnostics, StatementStructure) {
-    EXPECT_EQ(diagnostic_of("let x = A"), "<expr>:1:10: error: expected ';' at the end of the statement\n"
-                                          "let x = A\n"
-                                          "         ^\n");
+    EXPECT_EQ(diagnostic_of("let x = A"),
+              "<expr>:1:10: error: expected ';' at the end of the statement\n"
+              "let x = A\n"
+              "         ^\n");
     EXPECT_EQ(diagnostic_of("let x A;"), "<expr>:1:7: error: expected '=' after 'x'\n"
                                          "let x A;\n"
                                          "      ^\n");
@@ -285,12 +301,14 @@ TEST(Diagnostics, ColourConstants) {
               "<expr>:1:1: error: a colour constant has 6 or 8 hexadecimal digits after '#'\n"
               "#ff8000A\n"
               "^\n");
-    EXPECT_EQ(diagnostic_of("rgb(1, 2, 0)"), "<expr>:1:8: error: a colour component is a number from 0 to 1\n"
-                                             "rgb(1, 2, 0)\n"
-                                             "       ^\n");
-    EXPECT_EQ(diagnostic_of("rgb(A, 0, 0)"), "<expr>:1:5: error: a colour component is a number from 0 to 1\n"
-                                             "rgb(A, 0, 0)\n"
-                                             "    ^\n");
+    EXPECT_EQ(diagnostic_of("rgb(1, 2, 0)"),
+              "<expr>:1:8: error: a colour component is a number from 0 to 1\n"
+              "rgb(1, 2, 0)\n"
+              "       ^\n");
+    EXPECT_EQ(diagnostic_of("rgb(A, 0, 0)"),
+              "<expr>:1:5: error: a colour component is a number from 0 to 1\n"
+              "rgb(A, 0, 0)\n"
+              "    ^\n");
 }
 
 TEST(Diagnostics, WhereNamesTheFile) {

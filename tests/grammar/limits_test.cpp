@@ -54,8 +54,8 @@ TEST(Limits, HundredThousandUnaryMinusesStopAtTheFirstMinusTooMany) {
 TEST(Limits, HundredThousandNestedCallsStop) {
     std::string source = repeat("min(A, ", 100000) + "A" + repeat(")", 100000);
     // The 513th "min(" starts at column 7 * 512 + 1; its '(' is 3 bytes later.
-    EXPECT_EQ(diagnostic_of(source), "<expr>:1:3588: error: " + too_many_brackets + "\n" + source +
-                                         "\n" + caret_at(3588));
+    EXPECT_EQ(diagnostic_of(source),
+              "<expr>:1:3588: error: " + too_many_brackets + "\n" + source + "\n" + caret_at(3588));
 }
 
 TEST(Limits, BracketsUpToTheLimitAreAccepted) {
@@ -68,14 +68,16 @@ TEST(Limits, TreeDepthOfNegations) {
     // A name is level 1, each negation one more: 255 minuses make 256 levels.
     EXPECT_EQ(diagnostic_of(repeat("-", 255) + "A"), "accepted");
     std::string source = repeat("-", 256) + "A";
-    EXPECT_EQ(diagnostic_of(source), "<expr>:1:1: error: " + too_deep + "\n" + source + "\n" + caret_at(1));
+    EXPECT_EQ(diagnostic_of(source),
+              "<expr>:1:1: error: " + too_deep + "\n" + source + "\n" + caret_at(1));
 }
 
 TEST(Limits, LongSumsAndProductsCountAsDepth) {
     // A left-nested chain of 256 terms is 256 levels; the 257th term is one too many.
     EXPECT_EQ(diagnostic_of(repeat("A+", 255) + "A"), "accepted");
     std::string sum = repeat("A+", 256) + "A";
-    EXPECT_EQ(diagnostic_of(sum), "<expr>:1:512: error: " + too_deep + "\n" + sum + "\n" + caret_at(512));
+    EXPECT_EQ(diagnostic_of(sum),
+              "<expr>:1:512: error: " + too_deep + "\n" + sum + "\n" + caret_at(512));
 
     std::string product = repeat("A", 257);
     EXPECT_EQ(diagnostic_of(product),
@@ -93,8 +95,9 @@ TEST(Limits, InputSize) {
     std::string largest = std::string(max_source_bytes - 1, ' ') + "A";
     EXPECT_EQ(diagnostic_of(largest), "accepted");
     std::string too_large = std::string(max_source_bytes, ' ') + "A";
-    EXPECT_EQ(diagnostic_of(too_large),
-              "<expr>: error: input is 1048577 bytes, more than the limit of 1048576 bytes (1 MiB)\n");
+    EXPECT_EQ(
+        diagnostic_of(too_large),
+        "<expr>: error: input is 1048577 bytes, more than the limit of 1048576 bytes (1 MiB)\n");
 }
 
 TEST(Limits, ManyStatementsWithinTheSizeLimitParse) {

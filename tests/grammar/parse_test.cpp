@@ -149,10 +149,10 @@ TEST(Parse, SwizzleChannelRules) {
         ast::Swizzle swizzle{ast::Name{"A", ast::NameKind::texture, {}}, pattern, {}};
         return swizzle.channels();
     };
-    EXPECT_EQ(channels_of("g"), (std::array<int, 4>{1, 1, 1, 1}));     // replicated
-    EXPECT_EQ(channels_of("bgr"), (std::array<int, 4>{2, 1, 0, 3}));   // alpha kept
+    EXPECT_EQ(channels_of("g"), (std::array<int, 4>{1, 1, 1, 1}));   // replicated
+    EXPECT_EQ(channels_of("bgr"), (std::array<int, 4>{2, 1, 0, 3})); // alpha kept
     EXPECT_EQ(channels_of("aaa"), (std::array<int, 4>{3, 3, 3, 3}));
-    EXPECT_EQ(channels_of("abgr"), (std::array<int, 4>{3, 2, 1, 0}));  // exact
+    EXPECT_EQ(channels_of("abgr"), (std::array<int, 4>{3, 2, 1, 0})); // exact
 }
 
 TEST(Parse, LetBindings) {

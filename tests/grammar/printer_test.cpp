@@ -46,7 +46,8 @@ TEST(Printer, StatementsOnePerLine) {
 
 TEST(Printer, ExpressionAlone) {
     ast::Program program = parse_program("A(B + color)");
-    EXPECT_EQ(print_expression(std::get<ast::Output>(program.statements[0]).value), "(A * (B + color))");
+    EXPECT_EQ(print_expression(std::get<ast::Output>(program.statements[0]).value),
+              "(A * (B + color))");
 }
 
 } // namespace

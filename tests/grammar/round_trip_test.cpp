@@ -63,7 +63,8 @@ public:
         case 1:
         case 2: {
             auto op = static_cast<ast::BinaryOperator>(pick(0, 2));
-            return ast::Box<ast::Binary>(ast::Binary{op, expression(depth - 1), expression(depth - 1), {}});
+            return ast::Box<ast::Binary>(
+                ast::Binary{op, expression(depth - 1), expression(depth - 1), {}});
         }
         case 3: {
             auto function = static_cast<ast::Function>(pick(0, 3));
@@ -84,13 +85,15 @@ public:
             switch (pick(0, 3)) {
             case 0: result = ast::Box<ast::Negate>(ast::Negate{std::move(result), {}}); break;
             case 1:
-                result = ast::Box<ast::Binary>(
-                    ast::Binary{static_cast<ast::BinaryOperator>(pick(0, 2)), leaf(), std::move(result), {}});
+                result = ast::Box<ast::Binary>(ast::Binary{
+                    static_cast<ast::BinaryOperator>(pick(0, 2)), leaf(), std::move(result), {}});
                 break;
             case 2:
-                result = ast::Box<ast::Call>(ast::Call{ast::Function::min, {std::move(result), leaf()}, {}});
+                result = ast::Box<ast::Call>(
+                    ast::Call{ast::Function::min, {std::move(result), leaf()}, {}});
                 break;
-            default: result = ast::Box<ast::Swizzle>(ast::Swizzle{std::move(result), swizzle(), {}});
+            default:
+                result = ast::Box<ast::Swizzle>(ast::Swizzle{std::move(result), swizzle(), {}});
             }
         }
         return result;
@@ -109,13 +112,15 @@ private:
         case 3:
             if (!bindings_.empty()) {
                 return ast::Name{bindings_[std::size_t(pick(0, int(bindings_.size()) - 1))],
-                                 ast::NameKind::binding, {}};
+                                 ast::NameKind::binding,
+                                 {}};
             }
             [[fallthrough]];
         case 4:
             if (!textures_.empty()) {
                 return ast::Name{textures_[std::size_t(pick(0, int(textures_.size()) - 1))],
-                                 ast::NameKind::texture, {}};
+                                 ast::NameKind::texture,
+                                 {}};
             }
             [[fallthrough]];
         default: {
@@ -138,8 +143,10 @@ private:
     ast::Color color() {
         ast::Color color;
         color.notation = static_cast<ast::ColorNotation>(pick(0, 3));
-        bool hex = color.notation == ast::ColorNotation::hex6 || color.notation == ast::ColorNotation::hex8;
-        bool alpha = color.notation == ast::ColorNotation::rgba || color.notation == ast::ColorNotation::hex8;
+        bool hex = color.notation == ast::ColorNotation::hex6 ||
+                   color.notation == ast::ColorNotation::hex8;
+        bool alpha = color.notation == ast::ColorNotation::rgba ||
+                     color.notation == ast::ColorNotation::hex8;
         for (int i = 0; i < 4; ++i) {
             if (i == 3 && !alpha) break;
             color.rgba[std::size_t(i)] =
