@@ -67,13 +67,20 @@ RangeFacts& RangeFacts::set_constant(const std::string& name, const ir::Vec4& va
 }
 
 std::vector<ChannelRanges> ranges(const ir::Graph& graph, const RangeFacts& facts) {
-    std::vector<ChannelRanges> result(graph.size());
+    std::vector<ChannelRanges> result;
+    extend_ranges(graph, result, facts);
+    return result;
+}
+
+void extend_ranges(const ir::Graph& graph, std::vector<ChannelRanges>& result, const RangeFacts& facts) {
+    const NodeId first = NodeId(result.size());
+    result.resize(graph.size());
     auto input = [&](const std::string& key) {
         auto found = facts.inputs.find(key);
         return found != facts.inputs.end() ? found->second : ChannelRanges{unit_interval, unit_interval, unit_interval, unit_interval};
     };
     // Ids are topological: every operand is bounded before its users.
-    for (NodeId id = 0; id < graph.size(); ++id) {
+    for (NodeId id = first; id < graph.size(); ++id) {
         const Node& node = graph[id];
         const ChannelRanges& a = result[node.operands[0]];
         const ChannelRanges& b = result[node.operands[1]];
@@ -112,7 +119,6 @@ std::vector<ChannelRanges> ranges(const ir::Graph& graph, const RangeFacts& fact
             }
         }
     }
-    return result;
 }
 
 // --- sums --------------------------------------------------------------------------------

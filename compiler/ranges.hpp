@@ -67,6 +67,10 @@ struct RangeFacts {
 // The bounds of every node of `graph`, indexed by node id.
 std::vector<ChannelRanges> ranges(const ir::Graph& graph, const RangeFacts& facts = {});
 
+// Bounds the nodes added to `graph` since `computed` was filled (ids computed.size() and up),
+// for passes that grow the graph as they go.
+void extend_ranges(const ir::Graph& graph, std::vector<ChannelRanges>& computed, const RangeFacts& facts = {});
+
 // --- evaluation orders of sums -----------------------------------------------------------
 
 // One term of a sum of differences: `node`, added or subtracted.

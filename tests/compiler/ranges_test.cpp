@@ -111,6 +111,21 @@ TEST(Ranges, EveryNodeIsBounded) {
     EXPECT_EQ(bounds[4], same({-1, 2}));    // (A + B) − C
 }
 
+TEST(Ranges, ExtendBoundsOnlyTheNewNodes) {
+    Graph graph;
+    NodeId a = graph.texture("A");
+    RangeFacts facts;
+    facts.set("A", Interval{0.5, 1});
+    std::vector<ChannelRanges> computed = ranges(graph, facts);
+    ASSERT_EQ(computed.size(), 1u);
+    computed[0] = same({0.5, 0.75}); // left alone by extend_ranges: only new ids are bounded
+    NodeId twice = graph.binary(Op::Add, a, a);
+    extend_ranges(graph, computed, facts);
+    ASSERT_EQ(computed.size(), 2u);
+    EXPECT_EQ(computed[0], same({0.5, 0.75}));
+    EXPECT_EQ(computed[twice], same({1, 1.5}));
+}
+
 // The bounds hold: random inputs within the facts give values within the bounds.
 TEST(Ranges, AreSoundOnRandomInputs) {
     Graph graph = lowered("lerp(A - B, 2C, dot3(A, C)) + min(A, B.a) * max(color, 0.25) - (A - 0.5)(A - 0.5)");
