@@ -1,0 +1,162 @@
+#include "runtime/session.hpp"
+
+#include "compiler/compile.hpp"
+#include "compiler/plan_json.hpp"
+#include "runtime/binding_spec.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/image_io.hpp"
+#include "runtime/procedural.hpp"
+#include "runtime/reference.hpp"
+#include "support/diagnostic.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <variant>
+
+namespace passplan::api {
+
+namespace {
+
+// Texels and output pixels are copied as packed bytes.
+static_assert(sizeof(plan::Rgba8) == 4);
+
+std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+Program program_of_plan(plan::Plan plan, const std::string& where) {
+    // The plan's canonical expression text gives back the graph it computes.
+    ir::Graph graph = compiler::lower_source(plan.expression, where + " (expression)");
+    return Program{std::move(plan), std::move(graph)};
+}
+
+// Keeps only what the base format lets the texture units read, so that every consumer of
+// the texture (pipeline, references) sees the same values.
+void normalize_to_base_format(runtime::Texture& texture) {
+    for (plan::Rgba8& texel : texture.texels) {
+        switch (texture.base_format) {
+        case TextureFormat::Rgba: break;
+        case TextureFormat::Rgb: texel[3] = 255; break;
+        case TextureFormat::Luminance: texel = {texel[0], texel[0], texel[0], 255}; break;
+        case TextureFormat::LuminanceAlpha: texel = {texel[0], texel[0], texel[0], texel[3]}; break;
+        case TextureFormat::Alpha: texel = {0, 0, 0, texel[3]}; break;
+        }
+    }
+}
+
+} // namespace
+
+Program compile(std::string_view source, std::string_view target) {
+    return compile(source, compiler::resolve_target(target));
+}
+
+Program compile(std::string_view source, const compiler::Target& target) {
+    compiler::Compiled compiled = compiler::compile(source, "<expr>", target);
+    return Program{std::move(compiled.plan), std::move(compiled.graph)};
+}
+
+Program load_plan(std::string_view json, std::string_view where) {
+    const std::string name(where);
+    return program_of_plan(plan::load_plan(std::string(json), name), name);
+}
+
+Program load_plan_file(const std::string& path) { return program_of_plan(plan::load_plan_file(path), path); }
+
+Inputs::Inputs(int width, int height) : width_(width), height_(height) {
+    if (width < 1 || height < 1 || width > runtime::max_image_dimension || height > runtime::max_image_dimension)
+        throw InputError("inputs of " + size_text(width, height) + ": width and height must be between 1 and " +
+                         std::to_string(runtime::max_image_dimension));
+}
+
+Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8, int width, int height,
+                     TextureFormat base_format) {
+    // parse_binding_argument checks that the name is an identifier.
+    const std::string binding = runtime::parse_binding_argument(std::string(name) + "=memory").name;
+    if (width != width_ || height != height_)
+        throw InputError("binding '" + binding + "': texture is " + size_text(width, height) + ", but the inputs are " +
+                         size_text(width_, height_));
+    const std::size_t texels = std::size_t(width) * std::size_t(height);
+    if (rgba8.size() != texels * 4)
+        throw InputError("binding '" + binding + "': " + std::to_string(rgba8.size()) + " bytes given, but a " +
+                         size_text(width, height) + " RGBA8 texture has " + std::to_string(texels * 4));
+    runtime::Texture texture;
+    texture.width = width;
+    texture.height = height;
+    texture.base_format = base_format;
+    texture.texels.resize(texels);
+    std::memcpy(texture.texels.data(), rgba8.data(), rgba8.size());
+    normalize_to_base_format(texture);
+    if (binding == runtime::primary_color_name) bindings_.primary_color = std::move(texture);
+    else bindings_.textures.insert_or_assign(binding, std::move(texture));
+    return *this;
+}
+
+Inputs& Inputs::bind(std::string_view name, std::string_view spec) {
+    const runtime::BindingArgument binding =
+        runtime::parse_binding_argument(std::string(name) + "=" + std::string(spec));
+    const runtime::TextureSource source = runtime::parse_texture_source(binding.name, binding.spec);
+    runtime::Texture texture;
+    if (const auto* procedural = std::get_if<runtime::ProceduralTexture>(&source)) {
+        texture = runtime::generate_procedural(*procedural, width_, height_);
+    } else {
+        const std::string& path = std::get<runtime::ImageFile>(source).path;
+        texture = runtime::read_image_file(path);
+        if (texture.width != width_ || texture.height != height_)
+            throw InputError("binding '" + binding.name + "': image " + path + " is " +
+                             size_text(texture.width, texture.height) + ", but the inputs are " +
+                             size_text(width_, height_));
+    }
+    if (binding.name == runtime::primary_color_name) bindings_.primary_color = std::move(texture);
+    else bindings_.textures.insert_or_assign(binding.name, std::move(texture));
+    return *this;
+}
+
+bool Inputs::is_bound(std::string_view name) const {
+    if (name == runtime::primary_color_name) return bindings_.primary_color.has_value();
+    return bindings_.textures.contains(std::string(name));
+}
+
+std::size_t output_bytes(const Inputs& inputs) {
+    return std::size_t(inputs.width()) * std::size_t(inputs.height()) * 4;
+}
+
+RunResult execute(const Program& program, const Inputs& inputs, std::span<std::uint8_t> rgba8_out,
+                  const RunOptions& options) {
+    const plan::Plan& plan = program.plan;
+    if (rgba8_out.size() != output_bytes(inputs))
+        throw InputError("output buffer holds " + std::to_string(rgba8_out.size()) + " bytes, but a " +
+                         size_text(inputs.width(), inputs.height()) + " RGBA8 image needs " +
+                         std::to_string(output_bytes(inputs)));
+    for (const std::string& name : plan.textures)
+        if (!inputs.is_bound(name)) throw InputError("no binding for texture '" + name + "' (bind it in the Inputs)");
+    if (plan.uses_primary_color && !inputs.is_bound(runtime::primary_color_name))
+        throw InputError("no binding for the primary colour (bind 'color' in the Inputs)");
+    if (options.tile_size < 1)
+        throw InputError("tile size " + std::to_string(options.tile_size) + " is not at least 1");
+
+    runtime::Framebuffer framebuffer = runtime::make_framebuffer(inputs.width(), inputs.height(), plan.framebuffer,
+                                                                 plan.depth_bits, plan.stencil_bits);
+    runtime::ExecuteOptions execute_options;
+    execute_options.rounding = options.rounding ? *options.rounding : plan.rounding;
+    execute_options.dither_override = options.dither;
+    execute_options.tile_size = options.tile_size;
+
+    RunResult result;
+    const auto start = std::chrono::steady_clock::now();
+    result.counters = runtime::execute(plan, inputs.bindings(), framebuffer, execute_options);
+    result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    if (options.measure_error) {
+        const runtime::ImageF exact =
+            runtime::reference_exact(program.graph, inputs.bindings(), inputs.width(), inputs.height());
+        const runtime::ImageF clamped =
+            runtime::reference_clamped(plan, inputs.bindings(), inputs.width(), inputs.height());
+        runtime::MetricsOptions metrics_options;
+        metrics_options.clamped_reference = &clamped;
+        result.error = runtime::measure_error(framebuffer, exact, metrics_options);
+    }
+
+    const runtime::Texture image = runtime::read_rgba8(framebuffer);
+    std::memcpy(rgba8_out.data(), image.texels.data(), rgba8_out.size());
+    return result;
+}
+
+} // namespace passplan::api
