@@ -252,12 +252,12 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
             a0[channel] = operand_lanes(span, program, rgb.arguments[0], channel, span.scratch[0].channel[channel]);
             a1[channel] = operand_lanes(span, program, rgb.arguments[1], channel, span.scratch[1].channel[channel]);
         }
-        for (int i = 0; i < count; ++i) {
-            const std::uint32_t first[3] = {a0[0][i], a0[1][i], a0[2][i]};
-            const std::uint32_t second[3] = {a1[0][i], a1[1][i], a1[2][i]};
-            const auto value = std::uint16_t(CombineArithmetic<model>::dot3(first, second, rgb.scale_shift));
-            span.previous.channel[0][i] = span.previous.channel[1][i] = span.previous.channel[2][i] = value;
-        }
+        std::uint16_t* result = span.next.channel[0];
+        for (int i = 0; i < count; ++i)
+            result[i] = std::uint16_t(CombineArithmetic<model>::dot3_channels(
+                a0[0][i], a0[1][i], a0[2][i], a1[0][i], a1[1][i], a1[2][i], rgb.scale_shift));
+        for (int channel = 0; channel < 3; ++channel)
+            std::memcpy(span.previous.channel[channel], result, sizeof(std::uint16_t) * std::size_t(count));
     } else {
         const int used = argument_count(rgb.function);
         for (int channel = 0; channel < 3; ++channel) {

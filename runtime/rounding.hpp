@@ -113,6 +113,21 @@ template <RoundingModel model> struct CombineArithmetic {
 
     // 4·Σ(a0−½)(a1−½) over r, g, b, times the scale: N·scale/255 codes with
     // N = Σ(2a0−255)(2a1−255), which is odd, so no result ties.
+    // The same from the three channel pairs directly (the executor's loop).
+    static constexpr std::uint32_t dot3_channels(std::int32_t r0, std::int32_t g0, std::int32_t b0, std::int32_t r1,
+                                                 std::int32_t g1, std::int32_t b1, int shift) {
+        const std::int32_t r = (2 * r0 - 255) * (2 * r1 - 255);
+        const std::int32_t g = (2 * g0 - 255) * (2 * g1 - 255);
+        const std::int32_t b = (2 * b0 - 255) * (2 * b1 - 255);
+        if constexpr (swrast) {
+            return saturate8(((r >> 8) + (g >> 8) + (b >> 8)) * (1 << shift));
+        } else {
+            const std::int32_t sum = r + g + b;
+            if (sum <= 0) return 0;
+            return round_product(std::min<std::uint32_t>(std::uint32_t(sum) << shift, unorm8_one_squared));
+        }
+    }
+
     static constexpr std::uint32_t dot3(const std::uint32_t (&a0)[3], const std::uint32_t (&a1)[3],
                                         int shift) {
         if constexpr (swrast) {

@@ -144,6 +144,25 @@ TEST(Rounding, Dot3) {
     EXPECT_EQ(CombineArithmetic<Exact>::dot3(normal, opposite, 0), 0u);
 }
 
+template <RoundingModel model> void check_dot3_channels() {
+    for (std::uint32_t a = 0; a < 256; ++a)
+        for (std::uint32_t b = 0; b < 256; ++b) {
+            const std::uint32_t first[3] = {a, b, 255 - a};
+            const std::uint32_t second[3] = {b, a, 128};
+            for (int shift = 0; shift <= 2; ++shift)
+                ASSERT_EQ(CombineArithmetic<model>::dot3_channels(std::int32_t(a), std::int32_t(b), std::int32_t(255 - a),
+                                                                  std::int32_t(b), std::int32_t(a), 128, shift),
+                          CombineArithmetic<model>::dot3(first, second, shift));
+        }
+}
+
+TEST(Rounding, Dot3ChannelsEqualsDot3) {
+    check_dot3_channels<Exact>();
+    check_dot3_channels<Llvmpipe>();
+    check_dot3_channels<Truncate>();
+    check_dot3_channels<Swrast>();
+}
+
 // Blending: one product, and two products summed (OVER: s·α + d·(1 − α)) over all triples.
 template <RoundingModel model> double blend_product_real(double value, double factor) {
     switch (model) {
