@@ -1,5 +1,9 @@
 #include "compiler/print_ir.hpp"
 
+#include "compiler/lower.hpp"
+#include "compiler/simplify.hpp"
+#include "grammar/parse.hpp"
+
 #include <gtest/gtest.h>
 
 namespace passplan::ir {
@@ -101,6 +105,24 @@ TEST(PrintGraph, ListsEveryNodeInIdOrder) {
                                   "%5 = lerp %2 %4 %3\n"
                                   "output %5 %3\n");
     EXPECT_EQ(print_graph(Graph{}), "");
+}
+
+// The text is a program: parsing and lowering it gives the same graph back (the same nodes,
+// perhaps numbered differently, so the same text).
+TEST(PrintIr, TheTextParsesBackToTheSameGraph) {
+    auto lowered = [](const std::string& source) {
+        return compiler::simplify(compiler::lower(grammar::parse_program(source, "<expr>"), "<expr>", source));
+    };
+    for (std::string source : {"AB + CD", "B - -A", "lerp(A, B, color).a", "dot3(A, rgb(0.5, 0.5, 1))",
+                               "min(A, 0.25) + max(B.bgr, #ff8000)", "(A + B).abgr * 0.1", "1 - AB",
+                               "out.rgb = A + B;\nout.a = C.a;", "out.rgb = A;", "#ff800080 * A.g",
+                               "let x = A - B;\nx * x + (x).r", "rgba(0.25, 0.5, 0.75, 0) + color"}) {
+        Graph first = lowered(source);
+        std::string text = print_output(first);
+        Graph second = lowered(text);
+        EXPECT_EQ(print_output(second), text) << source;
+        EXPECT_EQ(second.size(), first.size()) << source;
+    }
 }
 
 } // namespace
