@@ -9,6 +9,7 @@
 #include "runtime/reference.hpp"
 #include "support/diagnostic.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cstring>
 #include <variant>
@@ -21,6 +22,16 @@ namespace {
 static_assert(sizeof(plan::Rgba8) == 4);
 
 std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+// Texture names are identifiers, as in --bind: [A-Za-z_][A-Za-z0-9_]*.
+std::string checked_name(std::string_view name) {
+    const auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+    const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+    bool identifier = !name.empty() && letter(name.front());
+    for (char c : name) identifier = identifier && (letter(c) || digit(c));
+    if (!identifier) throw InputError("binding name '" + std::string(name) + "' is not an identifier");
+    return std::string(name);
+}
 
 Program program_of_plan(plan::Plan plan, const std::string& where) {
     // The plan's canonical expression text gives back the graph it computes.
@@ -68,8 +79,7 @@ Inputs::Inputs(int width, int height) : width_(width), height_(height) {
 
 Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8, int width, int height,
                      TextureFormat base_format) {
-    // parse_binding_argument checks that the name is an identifier.
-    const std::string binding = runtime::parse_binding_argument(std::string(name) + "=memory").name;
+    const std::string binding = checked_name(name);
     if (width != width_ || height != height_)
         throw InputError("binding '" + binding + "': texture is " + size_text(width, height) + ", but the inputs are " +
                          size_text(width_, height_));
@@ -90,8 +100,8 @@ Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8,
 }
 
 Inputs& Inputs::bind(std::string_view name, std::string_view spec) {
-    const runtime::BindingArgument binding =
-        runtime::parse_binding_argument(std::string(name) + "=" + std::string(spec));
+    const runtime::BindingArgument binding{checked_name(name), std::string(spec)};
+    if (binding.spec.empty()) throw InputError("binding '" + binding.name + "' has an empty spec");
     const runtime::TextureSource source = runtime::parse_texture_source(binding.name, binding.spec);
     runtime::Texture texture;
     if (const auto* procedural = std::get_if<runtime::ProceduralTexture>(&source)) {
