@@ -47,6 +47,11 @@ template <> constexpr std::string_view enum_noun<BlendFactor>() { return "blend 
 template <> constexpr std::string_view enum_noun<BlendEquation>() { return "blend equation"; }
 template <> constexpr std::string_view enum_noun<RoundingModel>() { return "rounding model"; }
 
+// The names a target file may use for each enum. COMBINE is a TEXTURE_ENV_MODE, but a
+// target says whether it has GL_COMBINE through the combiner kind instead.
+template <class Enum> std::string accepted_names() { return enum_names_list<Enum>(); }
+template <> std::string accepted_names<TexEnvMode>() { return "REPLACE, MODULATE, DECAL, BLEND or ADD"; }
+
 // One JSON object of the target file: reads its members by name, each error located at the
 // offending value, and rejects members it does not know.
 class Section {
@@ -161,7 +166,7 @@ private:
         auto entry = enum_from_name<Enum>(name);
         if (!entry)
             document_.fail(where, "unknown " + std::string(enum_noun<Enum>()) + " '" + name +
-                                      "' (accepted: " + enum_names_list<Enum>() + ")");
+                                      "' (accepted: " + accepted_names<Enum>() + ")");
         return *entry;
     }
 };
