@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 namespace passplan::compiler {
 
@@ -45,7 +46,7 @@ struct PassBuilder {
     }
 
     static plan::Combiner pass_through(ChannelGroup group) {
-        plan::Combiner combiner;
+        plan::Combiner combiner = group == ChannelGroup::Rgb ? plan::Combiner{} : plan::default_alpha_combiner();
         combiner.function = CombineFunction::Replace;
         combiner.arguments[0] = plan::CombineArgument{
             CombineSource::Previous, 0,
@@ -175,7 +176,7 @@ struct PassBuilder {
         int units = int(rgb_at.size());
         // Which unit each texture is bound to.
         std::map<std::string, int> unit_of;
-        std::vector<std::string> bound(std::size_t(std::max(units, 1)));
+        std::vector<std::string> bound(static_cast<std::size_t>(units));
         auto bind_stage_textures = [&](const Stage& stage, ChannelGroup names, int unit) -> bool {
             for (int i = 0; i < stage.input_count; ++i) {
                 const StageInput& input = stage.inputs[std::size_t(i)];
@@ -283,6 +284,22 @@ struct PassBuilder {
                 fill_combiner(*alpha_combiner, alpha_names, unit.alpha, unit, unit_of, k, uses_color, primary, has_primary);
             pass.stages.push_back(unit);
         }
+        // A half without stages is the primary colour: interpolated `color`, or a constant
+        // the pass sets with glColor.
+        const Chain* alpha_chain = alpha ? &alpha->chain : (rgb && rgb->source_alpha ? &*rgb->source_alpha : nullptr);
+        for (const Chain* chain : {rgb ? &rgb->chain : nullptr, alpha_chain}) {
+            if (!chain || !chain->stages.empty()) continue;
+            const ir::Node& value = graph[chain->value];
+            if (value.op == ir::Op::PrimaryColor) {
+                uses_color = true;
+            } else if (value.op == ir::Op::Constant) {
+                has_primary = true;
+                if (chain->group == ChannelGroup::Rgb)
+                    for (int c = 0; c < 3; ++c) primary[std::size_t(c)] = constant_to_byte(value.value[std::size_t(c)]);
+                else
+                    primary[3] = constant_to_byte(value.value[3]);
+            }
+        }
         if (uses_color && has_primary) return false;
         if (has_primary) pass.primary_color = primary;
 
@@ -307,6 +324,12 @@ struct Pairing {
 };
 
 } // namespace
+
+bool pass_fits(const ir::Graph& graph, const Target& target, const PassHalf* rgb, const PassHalf* alpha) {
+    NameMap no_names;
+    PassBuilder builder{graph, target, no_names, no_names, has_alpha(target.framebuffer.format)};
+    return builder.build(rgb, alpha).has_value();
+}
 
 plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha) {
     const bool stores_alpha = has_alpha(target.framebuffer.format);
@@ -401,14 +424,19 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
         const auto* rp = rs ? std::get_if<PassHalf>(rs) : nullptr;
         const auto* ap = as ? std::get_if<PassHalf>(as) : nullptr;
         if (rp || ap) {
-            auto pass = builder.build(rp, ap);
-            if (!pass && rp && ap) {
+            auto alone = [&](const PassHalf* r_half, const PassHalf* a_half) {
+                auto built = builder.build(r_half, a_half);
+                // The scheduler only produces halves that fit a pass on their own.
+                if (!built) throw std::logic_error("assemble: a scheduled pass does not fit the target");
+                plan.steps.emplace_back(std::in_place_type<plan::Pass>, std::move(*built));
+            };
+            if (rp && ap && !builder.build(rp, ap)) {
                 // Could not share after all (temporary names): run the halves one after the other.
-                plan.steps.emplace_back(*builder.build(rp, nullptr));
-                plan.steps.emplace_back(*builder.build(nullptr, ap));
-                continue;
+                alone(rp, nullptr);
+                alone(nullptr, ap);
+            } else {
+                alone(rp, ap);
             }
-            plan.steps.emplace_back(std::move(*pass));
             continue;
         }
         // A copy (of one group, or both at once).
@@ -457,11 +485,12 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
                     if (argument.source == CombineSource::PrimaryColor) plan.uses_primary_color = true;
         }
     }
-    // Classic modes read the primary colour on unit 0 unless the pass sets it.
+    // Without texturing, and in classic modes other than REPLACE, unit 0 reads the primary
+    // colour, which is the bound `color` unless the pass sets it.
     for (const auto& step : plan.steps)
-        if (const auto* pass = std::get_if<plan::Pass>(&step); pass && !target.has_combine() && !pass->primary_color) {
-            TexEnvMode mode = pass->stages.empty() ? TexEnvMode::Replace : pass->stages[0].mode;
-            if (mode != TexEnvMode::Replace) plan.uses_primary_color = true;
+        if (const auto* pass = std::get_if<plan::Pass>(&step); pass && !pass->primary_color) {
+            if (pass->stages.empty()) plan.uses_primary_color = true;
+            else if (!target.has_combine() && pass->stages[0].mode != TexEnvMode::Replace) plan.uses_primary_color = true;
         }
     std::sort(plan.textures.begin(), plan.textures.end());
     return plan;

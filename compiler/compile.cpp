@@ -69,7 +69,11 @@ ir::Graph lower_source(std::string_view source, std::string_view where) {
 
 Compiled compile(std::string_view source, std::string_view where, const Target& target, const CompileOptions& options) {
     auto program = logged(options, "parse", [&] { return grammar::parse_program(source, where); },
-                          [](const ast::Program& p) { return grammar::print_program(p); });
+                          [](const ast::Program& p) {
+                              std::string text = grammar::print_program(p);
+                              while (!text.empty() && text.back() == '\n') text.pop_back();
+                              return text;
+                          });
     ir::Graph graph = logged(options, "lower", [&] { return lower(program, where, source); },
                              [](const ir::Graph& g) { return ir::print_output(g); });
     return compile_graph(std::move(graph), target, options);

@@ -1,5 +1,7 @@
 #include "compiler/schedule.hpp"
 
+#include "compiler/assemble.hpp"
+
 #include <algorithm>
 #include <functional>
 
@@ -304,14 +306,20 @@ std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition
         if (!alpha_chain) return std::nullopt;
         if (int(std::max(chain->stages.size(), alpha_chain->stages.size())) > target_.texture_units) return std::nullopt;
     }
+    PassHalf pass{*chain, decomposition.form, alpha_chain, decomposition.destination};
+    if (!fits_alone(pass, group)) return std::nullopt;
     auto before = best(decomposition.destination, group);
     if (!before) return std::nullopt;
     Schedule schedule = *before;
-    PassHalf pass{*chain, decomposition.form, alpha_chain, 0};
     schedule.cost.passes += 1;
     schedule.cost.rounding_steps += int(chain->stages.size()) + 1;
     schedule.steps.emplace_back(std::move(pass));
     return schedule;
+}
+
+bool Scheduler::fits_alone(const PassHalf& pass, ChannelGroup group) const {
+    return group == ChannelGroup::Rgb ? pass_fits(graph_, target_, &pass, nullptr)
+                                      : pass_fits(graph_, target_, nullptr, &pass);
 }
 
 std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, ChannelGroup group) {
@@ -345,7 +353,7 @@ std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
     auto consider = [&](std::optional<Schedule> candidate) {
         if (candidate && (!best_schedule || candidate->cost < best_schedule->cost)) best_schedule = std::move(candidate);
     };
-    if (auto chain = selector_.chain(node, group)) {
+    if (auto chain = selector_.chain(node, group); chain && fits_alone(PassHalf{*chain, BlendForm::Replace, std::nullopt, node}, group)) {
         Schedule schedule;
         schedule.cost = ScheduleCost{1, 0, 0, int(chain->stages.size())};
         schedule.steps.emplace_back(PassHalf{*chain, BlendForm::Replace, std::nullopt, node});
@@ -403,6 +411,7 @@ std::pair<NodeId, std::string> Scheduler::explain_failure(NodeId node, ChannelGr
     }
     NodeId culprit = node;
     for (NodeId id : order) {
+        if (selector_.is_leaf(id) && id != node) continue; // a leaf is read, never computed alone
         if (!best(id, group)) {
             culprit = id;
             break;
@@ -426,6 +435,17 @@ std::pair<NodeId, std::string> Scheduler::explain_failure(NodeId node, ChannelGr
         why = target + " cannot move one colour channel into another here: stages read .rgb, .a and .aaa of textures, constants and colour only";
         break;
     case Op::Subtract:
+        if (!target_.has_rgb_function(CombineFunction::Subtract) && !target_.has_equation(BlendEquation::Subtract) &&
+            !target_.has_equation(BlendEquation::ReverseSubtract) &&
+            !target_.has_destination_factor(BlendFactor::OneMinusSrcColor) &&
+            !target_.has_source_factor(BlendFactor::OneMinusDstColor)) {
+            why = target + " cannot subtract: it has no SUBTRACT combiner, no subtracting blend equation and no ONE_MINUS factors";
+            break;
+        }
+        if (!target_.has_combine()) {
+            why = target + " cannot subtract here: its classic texture modes have no SUBTRACT and cannot complement";
+            break;
+        }
         why = target_.temporaries.copy_to_texture && target_.temporaries.max_temporaries > 0
                   ? "this subtraction needs more temporaries than " + target + " allows (" +
                         std::to_string(target_.temporaries.max_temporaries) + ")"

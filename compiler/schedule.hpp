@@ -107,6 +107,7 @@ private:
     std::vector<Decomposition> decompositions(ir::NodeId node, ChannelGroup group);
     std::vector<ir::NodeId> alternatives(ir::NodeId node, ChannelGroup group);
     std::vector<ir::NodeId> spill_candidates(ir::NodeId node, ChannelGroup group);
+    bool fits_alone(const PassHalf& pass, ChannelGroup group) const;
     std::optional<Schedule> with_blend(const Decomposition& decomposition, ChannelGroup group);
     std::optional<Schedule> with_spill(ir::NodeId node, ir::NodeId spilled, ChannelGroup group);
 

@@ -1,6 +1,7 @@
 #include "compiler/select.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace passplan::compiler {
 
@@ -37,7 +38,8 @@ std::vector<NodeId> Chain::textures() const {
     return result;
 }
 
-Selector::Selector(const ir::Graph& graph, const Target& target) : graph_(graph), target_(target) {}
+Selector::Selector(ir::Graph& graph, const Target& target)
+    : graph_(graph), target_(target), zero_(graph.constant(0.0)) {}
 
 bool Selector::is_leaf(NodeId node) const {
     Op op = graph_[node].op;
@@ -143,6 +145,7 @@ bool Selector::stage_fits(const Stage& stage) const {
 }
 
 void Selector::add_combine_tiles(NodeId id, ChannelGroup group, int scale, std::vector<Stage>& out) {
+    // `scale` may be raised for one tile below (scale hoisting); emit reads it when called.
     const ir::Node& node = graph_[id];
     auto emit = [&](CombineFunction function, std::initializer_list<std::optional<StageInput>> inputs) {
         Stage stage;
@@ -179,7 +182,24 @@ void Selector::add_combine_tiles(NodeId id, ChannelGroup group, int scale, std::
         if (!identity || scale > 1) emit(CombineFunction::Replace, {input});
     }
     switch (node.op) {
-    case Op::Multiply: emit(CombineFunction::Modulate, {operand(a), operand(b)}); break;
+    case Op::Multiply:
+        emit(CombineFunction::Modulate, {operand(a), operand(b)});
+        // (k·x)·y = k·(x·y): the scale moves to the product, where it saturates no earlier
+        // than the exact value does.
+        for (auto [scaled, other] : {std::pair{a, b}, std::pair{b, a}}) {
+            const ir::Node& inner = graph_[scaled];
+            if (inner.op != Op::Multiply) continue;
+            for (auto [k, x] : {std::pair{inner.operands[0], inner.operands[1]}, std::pair{inner.operands[1], inner.operands[0]}}) {
+                if (graph_[k].op != Op::Constant) continue;
+                auto factor = uniform_value(graph_[k].value, group);
+                if (!factor || (*factor != 2.0 && *factor != 4.0) || scale * int(*factor) > 4) continue;
+                int saved = scale;
+                scale *= int(*factor);
+                emit(CombineFunction::Modulate, {operand(x), operand(other)});
+                scale = saved;
+            }
+        }
+        break;
     case Op::Add:
         emit(CombineFunction::Add, {operand(a), operand(b)});
         // x + (y − ½) and (x − ½) + y are ADD_SIGNED(x, y).
@@ -194,6 +214,8 @@ void Selector::add_combine_tiles(NodeId id, ChannelGroup group, int scale, std::
         const ir::Node& left = graph_[a];
         if (is_constant(graph_, b, group, 0.5) && left.op == Op::Add)
             emit(CombineFunction::AddSigned, {operand(left.operands[0]), operand(left.operands[1])});
+        // x − ½ = ADD_SIGNED(x, 0): exact, where a constant ½ would round to 128/255.
+        if (is_constant(graph_, b, group, 0.5)) emit(CombineFunction::AddSigned, {operand(a), operand(zero_)});
         // 1 − x·y = INTERPOLATE(1 − x, 1, y) = (1 − x)·y + 1·(1 − y).
         const ir::Node& right = graph_[b];
         if (is_constant(graph_, a, group, 1.0) && right.op == Op::Multiply) {
@@ -319,7 +341,37 @@ std::vector<Stage> Selector::tiles(NodeId id, ChannelGroup group, int scale) {
     return out;
 }
 
-static int stage_cost(const Chain& chain) { return int(chain.stages.size()); }
+// How far before the end of the chain its scales sit (a scale on the last stage costs 0).
+static int early_scales(const Chain& chain) {
+    int cost = 0;
+    for (std::size_t i = 0; i < chain.stages.size(); ++i)
+        if (chain.stages[i].scale > 1) cost += int(chain.stages.size() - 1 - i);
+    return cost;
+}
+
+// Constants that 8 bits cannot hold exactly (0.5 becomes 128/255): each is an input error.
+int Selector::inexact_constants(const Chain& chain) const {
+    int count = 0;
+    for (const Stage& stage : chain.stages)
+        for (int i = 0; i < stage.input_count; ++i) {
+            const StageInput& input = stage.inputs[std::size_t(i)];
+            if (input.kind != StageInput::Kind::Constant) continue;
+            for (double channel : graph_[input.node].value)
+                if (std::abs(channel * 255.0 - std::round(channel * 255.0)) > 1e-9) ++count;
+        }
+    return count;
+}
+
+int Selector::saturating_intermediates(const Chain& chain) {
+    if (ranges_.size() < graph_.size()) extend_ranges(graph_, ranges_);
+    ChannelMask mask{false, false, false, false};
+    for (int c = first_channel(chain.group); c < first_channel(chain.group) + channel_count(chain.group); ++c)
+        mask[std::size_t(c)] = true;
+    int count = 0;
+    for (std::size_t i = 0; i + 1 < chain.stages.size(); ++i)
+        count += may_saturate(ranges_[chain.stages[i].value], mask) ? 1 : 0;
+    return count;
+}
 
 std::optional<Chain> Selector::search(NodeId id, ChannelGroup group, int units_left) {
     auto key = std::make_tuple(id, group, units_left);
@@ -328,7 +380,15 @@ std::optional<Chain> Selector::search(NodeId id, ChannelGroup group, int units_l
     std::optional<Chain> best;
     auto consider = [&](Chain candidate) {
         if (target_.has_crossbar() && int(candidate.textures().size()) > target_.texture_units) return;
-        if (!best || stage_cost(candidate) < stage_cost(*best)) best = std::move(candidate);
+        if (best && candidate.stages.size() > best->stages.size()) return;
+        if (best && candidate.stages.size() == best->stages.size()) {
+            // Then fewer intermediates that may clamp, then scales as late as possible.
+            auto key = [&](const Chain& chain) {
+                return std::make_tuple(saturating_intermediates(chain), inexact_constants(chain), early_scales(chain));
+            };
+            if (key(candidate) >= key(*best)) return;
+        }
+        best = std::move(candidate);
     };
     for (const Stage& stage : tiles(id, group, 1)) {
         Chain candidate;
@@ -360,6 +420,9 @@ std::optional<Chain> Selector::search(NodeId id, ChannelGroup group, int units_l
 }
 
 std::optional<Chain> Selector::chain(NodeId node, ChannelGroup group) {
+    const ir::Node& n = graph_[node];
+    if (n.op == Op::PrimaryColor || (n.op == Op::Constant && in_unit_interval(n.value)))
+        return Chain{group, {}, node};
     return search(node, group, target_.texture_units);
 }
 

@@ -15,6 +15,7 @@
 
 #include "compiler/channel_group.hpp"
 #include "compiler/ir.hpp"
+#include "compiler/ranges.hpp"
 #include "compiler/target.hpp"
 
 #include <array>
@@ -71,10 +72,14 @@ struct Chain {
 
 class Selector {
 public:
-    Selector(const ir::Graph& graph, const Target& target);
+    // Adds the constant 0 to `graph` (ADD_SIGNED's second operand for x − ½).
+    Selector(ir::Graph& graph, const Target& target);
 
     // The shortest stage chain computing `node` in `group` on the target; nullopt when no
-    // chain fits its units (the pass planner then splits the work over passes).
+    // chain fits its units (the pass planner then splits the work over passes). Among chains
+    // of one length, the one whose intermediate stages cannot saturate wins. The primary
+    // colour and constants in [0,1] need no stage at all (an empty chain): the pass sets or
+    // interpolates the primary colour, which is the fragment's colour without texturing.
     std::optional<Chain> chain(ir::NodeId node, ChannelGroup group);
 
     // Whether `node` is a leaf a stage reads directly (texture, constant, colour).
@@ -83,7 +88,12 @@ public:
 private:
     const ir::Graph& graph_;
     const Target& target_;
+    ir::NodeId zero_;
     std::map<std::tuple<ir::NodeId, ChannelGroup, int>, std::optional<Chain>> memo_;
+    std::vector<ChannelRanges> ranges_;
+
+    int saturating_intermediates(const Chain& chain);
+    int inexact_constants(const Chain& chain) const;
 
     std::optional<Chain> search(ir::NodeId node, ChannelGroup group, int units_left);
     std::vector<Stage> tiles(ir::NodeId node, ChannelGroup group, int scale);
