@@ -27,6 +27,7 @@ struct PassBuilder {
     const NameMap& rgb_names;
     const NameMap& alpha_names;
     bool stores_alpha;
+    bool describe = true; // fill Pass::result (fit checks skip the text)
 
     std::string texture_name(NodeId texture, ChannelGroup group) const {
         const std::string& name = graph[texture].name;
@@ -307,7 +308,8 @@ struct PassBuilder {
         if (stores_alpha) {
             pass.color_mask = {rgb != nullptr, rgb != nullptr, rgb != nullptr, alpha != nullptr};
         }
-        if (rgb && alpha && rgb->result == alpha->result) {
+        if (!describe) {
+        } else if (rgb && alpha && rgb->result == alpha->result) {
             pass.result = ir::print_node(graph, rgb->result);
         } else {
             if (rgb) pass.result = "rgb: " + ir::print_node(graph, rgb->result);
@@ -327,7 +329,7 @@ struct Pairing {
 
 bool pass_fits(const ir::Graph& graph, const Target& target, const PassHalf* rgb, const PassHalf* alpha) {
     NameMap no_names;
-    PassBuilder builder{graph, target, no_names, no_names, has_alpha(target.framebuffer.format)};
+    PassBuilder builder{graph, target, no_names, no_names, has_alpha(target.framebuffer.format), false};
     return builder.build(rgb, alpha).has_value();
 }
 
@@ -339,10 +341,12 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
     static const std::vector<HalfStep> no_steps;
     const auto& a = alpha ? alpha->steps : no_steps;
 
+    PassBuilder checker = builder;
+    checker.describe = false;
     auto compatible = [&](std::size_t i, std::size_t j) {
         const auto* rp = std::get_if<PassHalf>(&r[i]);
         const auto* ap = std::get_if<PassHalf>(&a[j]);
-        if (rp && ap) return builder.build(rp, ap).has_value();
+        if (rp && ap) return checker.build(rp, ap).has_value();
         return !rp && !ap; // two copies
     };
 
@@ -430,7 +434,7 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
                 if (!built) throw std::logic_error("assemble: a scheduled pass does not fit the target");
                 plan.steps.emplace_back(std::in_place_type<plan::Pass>, std::move(*built));
             };
-            if (rp && ap && !builder.build(rp, ap)) {
+            if (rp && ap && !checker.build(rp, ap)) {
                 // Could not share after all (temporary names): run the halves one after the other.
                 alone(rp, nullptr);
                 alone(nullptr, ap);
