@@ -88,7 +88,7 @@ TEST(ParseCommand, UnknownFlagExitsTwo) {
     auto result = run_passplan("parse --bogus A");
     EXPECT_EQ(result.exit_status, 2);
     EXPECT_EQ(result.out, "");
-    EXPECT_EQ(result.err, "passplan: The following arguments were not expected: --bogus\n"
+    EXPECT_EQ(result.err, "passplan: The following argument was not expected: --bogus\n"
                           "Run 'passplan --help' for the commands and their flags.\n");
 }
 
