@@ -30,7 +30,7 @@ int operation_count(const ir::Graph& graph, NodeId node) {
 }
 
 Scheduler::Scheduler(ir::Graph& graph, const Target& target, ScheduleOptions options)
-    : graph_(graph), target_(target), options_(options), selector_(graph, target) {}
+    : graph_(graph), target_(target), options_(options), selector_(graph, target, options.facts) {}
 
 // --- node builders ----------------------------------------------------------------------
 
@@ -294,6 +294,7 @@ static void append(Schedule& schedule, const Schedule& more) {
     schedule.cost.passes += more.cost.passes;
     schedule.cost.copies += more.cost.copies;
     schedule.cost.rounding_steps += more.cost.rounding_steps;
+    schedule.cost.saturation_risks += more.cost.saturation_risks;
     schedule.cost.temporaries = std::max(schedule.cost.temporaries, more.cost.temporaries);
 }
 
@@ -313,6 +314,10 @@ std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition
     Schedule schedule = *before;
     schedule.cost.passes += 1;
     schedule.cost.rounding_steps += int(chain->stages.size()) + 1;
+    // The framebuffer held the destination value and the stages output the source value: a
+    // clamp of either is error the exact value lacks.
+    if (selector_.may_saturate_in(decomposition.destination, group)) schedule.cost.saturation_risks += 1;
+    if (selector_.may_saturate_in(decomposition.source, group)) schedule.cost.saturation_risks += 1;
     schedule.steps.emplace_back(std::move(pass));
     return schedule;
 }
@@ -336,6 +341,7 @@ std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, Chann
     schedule.steps.emplace_back(CopyHalf{spilled, temporary});
     schedule.cost.copies += 1;
     schedule.cost.rounding_steps += 1;
+    if (selector_.may_saturate_in(spilled, group)) schedule.cost.saturation_risks += 1;
     Schedule after = *second;
     after.cost.temporaries += 1; // the temporary stays alive while the rest runs
     append(schedule, after);

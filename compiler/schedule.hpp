@@ -15,7 +15,9 @@
 //      also tried expanded, x − y also as 1 − ((1 − x) + y) (two ADD-only blends);
 //   3. best(X), a copy to T, then best(E[X := T]), for every proper subexpression X.
 // Costs compare passes first, then copies, then temporaries alive at once, then rounding
-// steps (stages, blends, copies). With at most `exhaustive_operations` operations every
+// steps (stages, blends, copies), then error: how many intermediate framebuffer values may
+// leave [0,1] by their value ranges (compiler/ranges.hpp) and be clamped — so of
+// (A + B) − C and (A − C) + B the order whose partial sums stay in range wins. With at most `exhaustive_operations` operations every
 // alternative is tried (memoised on the hash-consed node), so the result is the minimum
 // over all these plans; larger expressions are scheduled greedily in the order above
 // (first feasible split, the last term as the pass), which is linear in their size.
@@ -25,6 +27,7 @@
 #include "compiler/blend_forms.hpp"
 #include "compiler/channel_group.hpp"
 #include "compiler/ir.hpp"
+#include "compiler/ranges.hpp"
 #include "compiler/select.hpp"
 #include "compiler/target.hpp"
 
@@ -58,6 +61,7 @@ struct ScheduleCost {
     int copies = 0;
     int temporaries = 0;    // alive at once
     int rounding_steps = 0; // stages + blended passes + copies
+    int saturation_risks = 0; // framebuffer states whose value may leave [0,1] before the end
 
     friend auto operator<=>(const ScheduleCost&, const ScheduleCost&) = default;
 };
@@ -69,6 +73,7 @@ struct Schedule {
 
 struct ScheduleOptions {
     int exhaustive_operations = 12;
+    RangeFacts facts; // what is known of the inputs' values (default: every input in [0,1])
 };
 
 // Counts the operations (non-leaf nodes) reachable from `node`.

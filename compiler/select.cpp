@@ -38,8 +38,8 @@ std::vector<NodeId> Chain::textures() const {
     return result;
 }
 
-Selector::Selector(ir::Graph& graph, const Target& target)
-    : graph_(graph), target_(target), zero_(graph.constant(0.0)) {}
+Selector::Selector(ir::Graph& graph, const Target& target, RangeFacts facts)
+    : graph_(graph), target_(target), zero_(graph.constant(0.0)), facts_(std::move(facts)) {}
 
 bool Selector::is_leaf(NodeId node) const {
     Op op = graph_[node].op;
@@ -362,14 +362,17 @@ int Selector::inexact_constants(const Chain& chain) const {
     return count;
 }
 
-int Selector::saturating_intermediates(const Chain& chain) {
-    if (ranges_.size() < graph_.size()) extend_ranges(graph_, ranges_);
+bool Selector::may_saturate_in(NodeId node, ChannelGroup group) {
+    if (ranges_.size() < graph_.size()) extend_ranges(graph_, ranges_, facts_);
     ChannelMask mask{false, false, false, false};
-    for (int c = first_channel(chain.group); c < first_channel(chain.group) + channel_count(chain.group); ++c)
-        mask[std::size_t(c)] = true;
+    for (int c = first_channel(group); c < first_channel(group) + channel_count(group); ++c) mask[std::size_t(c)] = true;
+    return may_saturate(ranges_[node], mask);
+}
+
+int Selector::saturating_intermediates(const Chain& chain) {
     int count = 0;
     for (std::size_t i = 0; i + 1 < chain.stages.size(); ++i)
-        count += may_saturate(ranges_[chain.stages[i].value], mask) ? 1 : 0;
+        count += may_saturate_in(chain.stages[i].value, chain.group) ? 1 : 0;
     return count;
 }
 

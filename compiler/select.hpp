@@ -73,7 +73,7 @@ struct Chain {
 class Selector {
 public:
     // Adds the constant 0 to `graph` (ADD_SIGNED's second operand for x − ½).
-    Selector(ir::Graph& graph, const Target& target);
+    Selector(ir::Graph& graph, const Target& target, RangeFacts facts = {});
 
     // The shortest stage chain computing `node` in `group` on the target; nullopt when no
     // chain fits its units (the pass planner then splits the work over passes). Among chains
@@ -85,12 +85,16 @@ public:
     // Whether `node` is a leaf a stage reads directly (texture, constant, colour).
     bool is_leaf(ir::NodeId node) const;
 
+    // Whether `node`'s exact value may leave [0,1] in the group's channels.
+    bool may_saturate_in(ir::NodeId node, ChannelGroup group);
+
 private:
     const ir::Graph& graph_;
     const Target& target_;
     ir::NodeId zero_;
     std::map<std::tuple<ir::NodeId, ChannelGroup, int>, std::optional<Chain>> memo_;
     std::vector<ChannelRanges> ranges_;
+    RangeFacts facts_;
 
     int saturating_intermediates(const Chain& chain);
     int inexact_constants(const Chain& chain) const;

@@ -161,6 +161,21 @@ TEST(Schedule, ChannelMovesAreRefusedWithACaret) {
               "    ^\n");
 }
 
+TEST(Schedule, ValueRangesPickTheSumOrderThatDoesNotSaturate) {
+    // A + B leaves [0,1] while A − C stays inside: the framebuffer first holds A − C.
+    // Two units and a reverse-subtracting blend: both orders take two passes.
+    Target target = builtin_target("gles11");
+    target.blend.equations.push_back(BlendEquation::ReverseSubtract);
+    CompileOptions options;
+    options.schedule.facts.set("A", Interval{0.75, 1}).set("B", Interval{0.5, 1}).set("C", Interval{0, 0.25});
+    Compiled compiled = compile("A + B - C", "<expr>", target, options);
+    ASSERT_EQ(plan::summarize(compiled.plan).passes, 2);
+    EXPECT_EQ(std::get<plan::Pass>(compiled.plan.steps[0]).result, "(A - C)");
+    // Without the facts every order may saturate and the written order stays.
+    Compiled unknown = compile("A + B - C", "<expr>", target);
+    EXPECT_EQ(std::get<plan::Pass>(unknown.plan.steps[0]).result, "(A + B)");
+}
+
 TEST(Schedule, LongSumsAreScheduledGreedilyInLinearTime) {
     std::string expression = "T0T1";
     for (int i = 1; i < 200; ++i) expression += " + T" + std::to_string(2 * i) + "T" + std::to_string(2 * i + 1);
