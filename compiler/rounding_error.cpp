@@ -1,0 +1,107 @@
+#include "compiler/rounding_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+namespace passplan::compiler {
+
+namespace {
+
+// Largest error of rounding a multiple of 1/denominator to an integer: to nearest (the
+// denominators here are odd, so no ties), by floor, or by the 4×4 Bayer dither, which goes
+// up when the fraction r/denominator exceeds (2t + 1)/32 for some threshold t in 0..15.
+double nearest_error(std::int64_t denominator) { return double(denominator / 2) / double(denominator); }
+double floor_error(std::int64_t denominator) { return double(denominator - 1) / double(denominator); }
+double dither_error(std::int64_t denominator) {
+    const std::int64_t highest_kept_down = 31 * denominator / 32;       // 32r ≤ 31·D
+    const std::int64_t lowest_sent_up = denominator / 32 + 1;           // 32r > D
+    return std::max(double(highest_kept_down) / double(denominator),
+                    1.0 - double(lowest_sent_up) / double(denominator));
+}
+
+std::int64_t code_max(int bits) { return (std::int64_t(1) << bits) - 1; }
+
+} // namespace
+
+double combine_error_lsb(RoundingModel model, CombineFunction function, int scale) {
+    using enum CombineFunction;
+    const double nearest = 127.0 / 255.0;
+    const double floored = 254.0 / 255.0;
+    switch (function) {
+    case Replace:
+    case Add:
+    case Subtract: return 0.0; // integer arithmetic, then a clamp
+    case AddSigned: return scale == 1 ? 0.5 : 0.0; // (a + b − 127.5)·scale: a half at scale 1 only
+    case Modulate:
+        if (model == RoundingModel::Swrast) return floored * scale; // (a·(b+1))>>8, then the shift
+        return model == RoundingModel::Truncate ? floored : nearest;
+    case Interpolate:
+        // swrast: two products, each within 254/255, at most 496/255 together.
+        if (model == RoundingModel::Swrast) return 496.0 / 255.0 * scale;
+        return model == RoundingModel::Truncate ? floored : nearest;
+    case Dot3Rgb:
+    case Dot3Rgba:
+        // swrast: each of the three signed products (2a−255)(2b−255)>>8 is within 479/255 of
+        // its real value, and the scale applies after the sum.
+        if (model == RoundingModel::Swrast) return 3.0 * 479.0 / 255.0 * scale;
+        return model == RoundingModel::Truncate ? floored : nearest;
+    }
+    return floored * scale;
+}
+
+double blend_term_error_lsb(RoundingModel model) {
+    switch (model) {
+    case RoundingModel::Llvmpipe: return 128.0 / 255.0; // mul_norm: 24 pairs round the wrong way
+    case RoundingModel::Swrast: return 254.0 / 255.0;
+    case RoundingModel::Exact:
+    case RoundingModel::Truncate: break;
+    }
+    return 0.0;
+}
+
+double blend_finish_error_lsb(RoundingModel model, bool dither) {
+    switch (model) {
+    case RoundingModel::Llvmpipe:
+    case RoundingModel::Swrast: return 0.0;
+    case RoundingModel::Truncate: return dither ? dither_error(255) : floor_error(255);
+    case RoundingModel::Exact: break;
+    }
+    return dither ? dither_error(255) : nearest_error(255);
+}
+
+double rational_store_error_lsb(RoundingModel model, bool dither) {
+    if (dither) return 31.0 / 32.0;
+    return model == RoundingModel::Truncate ? 1.0 : 0.5;
+}
+
+double store_error_lsb(RoundingModel model, int bits, bool dither) {
+    if (bits == 8 || bits <= 0) return 0.0;
+    const std::int64_t max_code = code_max(bits);
+    const bool drops_bits = model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither);
+    if (bits > 8) return 0.0; // 16 bits: k·257, exact whatever the model
+    if (drops_bits) {
+        double worst = 0.0;
+        for (std::int64_t k = 0; k < 256; ++k)
+            worst = std::max(worst, std::fabs(double(k >> (8 - bits)) - double(k * max_code) / 255.0));
+        return worst;
+    }
+    // k·(2^b − 1)/255 is a multiple of 1/D, D = 255/gcd.
+    const std::int64_t denominator = 255 / std::gcd(max_code, std::int64_t(255));
+    if (denominator == 1) return 0.0;
+    if (dither) return dither_error(denominator);
+    return model == RoundingModel::Truncate ? floor_error(denominator) : nearest_error(denominator);
+}
+
+double read_error_lsb(RoundingModel model, int bits) {
+    if (bits == 8 || bits <= 0) return 0.0;
+    if (bits >= 32) return model == RoundingModel::Truncate ? 1.0 : 0.5; // float32: any real in [0,1]
+    // k·255/(2^b − 1) is a multiple of 1/D, D = (2^b − 1)/gcd.
+    const std::int64_t max_code = code_max(bits);
+    const std::int64_t denominator = max_code / std::gcd(max_code, std::int64_t(255));
+    if (denominator == 1) return 0.0;
+    return model == RoundingModel::Truncate ? floor_error(denominator) : nearest_error(denominator);
+}
+
+} // namespace passplan::compiler
