@@ -380,7 +380,8 @@ private:
         case Modulate:
             ranges = ranges_of_product(a[0], a[1]);
             rounding = product_error(rounding_pair(a[0]), rounding_pair(a[1]));
-            clamped_gap = product_error(gap_pair(a[0]), gap_pair(a[1]));
+            clamped_gap = product_clamps_commute(a[0], a[1]) ? product_error(clamped_pair(a[0]), clamped_pair(a[1]))
+                                                              : product_error(gap_pair(a[0]), gap_pair(a[1]));
             break;
         case Interpolate:
             ranges = ranges_of_interpolate(a[0], a[1], a[2]);
@@ -543,7 +544,9 @@ private:
         if (format_.is_float) {
             q = float32_store_error;
         } else if (format_.all_8_bit) {
-            q = blend_finish_error_lsb(model_, dither) / 255.0;
+            // s·255 + d·255 is a whole code: with factors ONE and ZERO nothing rounds.
+            const bool whole = is_trivial(source_factor) && is_trivial(destination_factor);
+            q = whole ? 0.0 : blend_finish_error_lsb(model_, dither) / 255.0;
             if (!min_max) q += term_q * ((is_trivial(source_factor) ? 0 : 1) + (is_trivial(destination_factor) ? 0 : 1));
             if (min_max) q = 0; // a whole 8-bit value: nothing to round
         } else if (widened_8_bit) {
@@ -582,6 +585,12 @@ private:
             if (source_factor == BlendFactor::One) terms.push_back({&fragment[c], !source_first && subtracts});
             if (destination_factor == BlendFactor::One) terms.push_back({&destination_value, source_first && subtracts});
             if (clamps_commute(terms)) clamped_gap = sum_clamped_gap(terms);
+        } else if (destination_factor == BlendFactor::Zero && equation != BlendEquation::ReverseSubtract) {
+            if (product_clamps_commute(fragment[c], source_factor_value))
+                clamped_gap = product_error(clamped_pair(fragment[c]), clamped_pair(source_factor_value));
+        } else if (source_factor == BlendFactor::Zero && equation != BlendEquation::Subtract) {
+            if (product_clamps_commute(destination_value, destination_factor_value))
+                clamped_gap = product_error(clamped_pair(destination_value), clamped_pair(destination_factor_value));
         }
         Ranges3 combined;
         auto combine = [&](Range s, Range d) {
@@ -789,6 +798,21 @@ std::string fixed(double value, int digits = 3) {
 
 ErrorBound bound_plan(const plan::Plan& plan, RoundingModel model, PixelFormat format, const BoundFacts& facts) {
     return Interpreter(plan, model, format, facts).run();
+}
+
+BoundFacts bound_facts_for(const ir::Graph& graph) {
+    BoundFacts facts;
+    double worst = 0;
+    for (ir::NodeId id : ir::live_nodes(graph)) {
+        if (graph[id].op != ir::Op::Constant) continue;
+        for (double value : graph[id].value) {
+            if (value < 0 || value > 1) continue; // a scale, never stored as a code
+            const double scaled = value * 255.0;
+            worst = std::max(worst, std::fabs(std::floor(scaled + 0.5) - scaled));
+        }
+    }
+    facts.constant_error_lsb = std::min(worst + 1e-9, constant_error_lsb);
+    return facts;
 }
 
 ErrorBound bound_plan(const plan::Plan& plan, const BoundFacts& facts) {

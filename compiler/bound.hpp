@@ -20,6 +20,7 @@
 // (tests/runtime/bound_soundness_test.cpp).
 
 #include "compiler/gl_enums.hpp"
+#include "compiler/ir.hpp"
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
 
@@ -117,6 +118,11 @@ struct ErrorBound {
     std::vector<Contribution> attribution;   // non-zero shares, largest first
     int rounding_steps = 0;                  // over the whole plan
 };
+
+// Facts for a plan compiled from `graph`: every constant the plan holds is one of the
+// graph's constants in [0,1], its complement, 0 or 1, so each is as far from its real value
+// as the worst of the graph's constants rounds (0 when they are all k/255).
+BoundFacts bound_facts_for(const ir::Graph& graph);
 
 // The bound of `plan` executed with `model` into a framebuffer of `format`. A plan the
 // runtime would reject (a stage that reads TEXTURE without naming one, …) is an InputError.

@@ -19,6 +19,11 @@ bool clamps_commute(std::span<const SignedOperand> terms) {
     return positive <= 1 && positives_at_most_one && negatives_at_least_zero;
 }
 
+bool product_clamps_commute(const Value& x, const Value& y) {
+    auto inside = [](const Value& v) { return v.exact.lo >= 0 && v.exact.hi <= 1; };
+    return (inside(x) && y.exact.hi <= 1) || (inside(y) && x.exact.hi <= 1);
+}
+
 namespace {
 
 ErrorForm capped(ErrorForm form, double limit) {

@@ -33,6 +33,15 @@ struct SignedOperand {
 // positive term whose exact value is ≤ 1 and negative terms whose exact values are ≥ 0.
 bool clamps_commute(std::span<const SignedOperand> terms);
 
+// Whether clamping the factors of x·y before the product changes nothing once the product
+// is clamped: one factor's exact value lies in [0,1] and the other's is ≤ 1 (it may only
+// clamp at 0, where the product is ≤ 0 and clamps to 0 as well). Then the product's clamped
+// gap follows from the factors' clamped gaps (product_error of their clamped_pairs).
+bool product_clamps_commute(const Value& x, const Value& y);
+
+// The (clamped, clamp01(exact)) pair with clamped_gap.
+inline Pair clamped_pair(const Value& value) { return {value.clamped, clamp01(value.exact), value.clamped_gap}; }
+
 // The result of a unit from its parts: `exact`, `clamped` and `pipeline` are scale·F over
 // each version's argument intervals (before any clamp); `rounding` and `clamped_gap` the
 // propagated forms (already times the scale); q the unit's own rounding error in value

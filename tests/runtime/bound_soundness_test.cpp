@@ -665,7 +665,7 @@ TEST(BoundSoundness, CompiledPlansNeverExceedTheBound) {
         }
         ++compiled;
         Bindings bindings;
-        BoundFacts facts;
+        BoundFacts facts = compiler::bound_facts_for(result.graph);
         for (const char* name : {"A", "B", "C", "D"}) {
             bindings.textures[name] = random_texture(random, size, TextureFormat::Rgba);
             facts.texture_formats[name] = TextureFormat::Rgba;

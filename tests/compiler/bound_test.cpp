@@ -1,0 +1,139 @@
+// The static bound on small plans whose worst cases are known exactly; soundness over random
+// plans against the runtime is tests/runtime/bound_soundness_test.cpp.
+
+#include "compiler/bound.hpp"
+#include "compiler/compile.hpp"
+#include "compiler/target.hpp"
+#include "support/diagnostic.hpp"
+
+#include <gtest/gtest.h>
+
+namespace passplan::compiler {
+namespace {
+
+plan::TextureStage combine_stage(const std::string& texture, CombineFunction function,
+                                 std::array<plan::CombineArgument, 3> arguments, int scale = 1) {
+    plan::TextureStage stage;
+    stage.texture = texture;
+    stage.mode = TexEnvMode::Combine;
+    stage.rgb.function = function;
+    stage.rgb.arguments = arguments;
+    stage.rgb.scale = scale;
+    stage.alpha = plan::default_alpha_combiner();
+    stage.alpha.function = CombineFunction::Replace;
+    stage.alpha.arguments[0] = {CombineSource::Texture, 0, CombineOperand::SrcAlpha};
+    return stage;
+}
+
+const plan::CombineArgument texture{CombineSource::Texture, 0, CombineOperand::SrcColor};
+const plan::CombineArgument previous{CombineSource::Previous, 0, CombineOperand::SrcColor};
+
+plan::Pass replace_pass(const std::string& name) {
+    plan::Pass pass;
+    pass.stages.push_back(combine_stage(name, CombineFunction::Replace, {texture, previous, previous}));
+    return pass;
+}
+
+TEST(Bound, ABPlusCDOnGles11IsTwoProductRoundingsUnderExact) {
+    const Compiled compiled = compile("AB + CD", "<expr>", builtin_target("gles11"));
+    const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph));
+    ASSERT_EQ(bound.steps.size(), 2u);
+    EXPECT_DOUBLE_EQ(bound.steps[0].bound_lsb, 127.0 / 255.0);
+    EXPECT_DOUBLE_EQ(bound.steps[1].bound_lsb, 254.0 / 255.0);
+    EXPECT_DOUBLE_EQ(bound.max_lsb, 254.0 / 255.0);
+    EXPECT_EQ(bound.saturation_lsb, 0.0);
+    EXPECT_EQ(bound.constant_lsb, 0.0);
+    EXPECT_FALSE(bound.steps[0].may_saturate);
+    EXPECT_TRUE(bound.steps[1].may_saturate); // AB + CD may exceed 1: clamped once, as the meaning is
+    EXPECT_EQ(bound.steps[0].rounding_steps, 1);
+    EXPECT_EQ(bound.steps[1].rounding_steps, 1); // ONE·s + ONE·d of codes rounds nothing
+    ASSERT_EQ(bound.attribution.size(), 2u);
+    EXPECT_DOUBLE_EQ(bound.attribution[0].lsb, 127.0 / 255.0);
+    EXPECT_EQ(bound.sources[bound.attribution[0].source].description, "step 1 (pass 1), unit 1: MODULATE rounds");
+    EXPECT_EQ(bound.sources[bound.attribution[1].source].description, "step 2 (pass 2), unit 1: MODULATE rounds");
+}
+
+TEST(Bound, LlvmpipeOverChargesBothMulNormTerms) {
+    plan::Plan plan;
+    plan.steps.push_back(replace_pass("A"));
+    plan::Pass over = replace_pass("B");
+    over.blend.enabled = true;
+    over.blend.source_rgb = over.blend.source_alpha = BlendFactor::SrcAlpha;
+    over.blend.destination_rgb = over.blend.destination_alpha = BlendFactor::OneMinusSrcAlpha;
+    plan.steps.push_back(over);
+    EXPECT_DOUBLE_EQ(bound_plan(plan, RoundingModel::Llvmpipe, PixelFormat::Rgba8888).channel_lsb[0], 256.0 / 255.0);
+    EXPECT_DOUBLE_EQ(bound_plan(plan, RoundingModel::Exact, PixelFormat::Rgba8888).channel_lsb[0], 127.0 / 255.0);
+    EXPECT_DOUBLE_EQ(bound_plan(plan, RoundingModel::Truncate, PixelFormat::Rgba8888).channel_lsb[0], 254.0 / 255.0);
+}
+
+TEST(Bound, Rgb565StoresInTheFormatsOwnLsb) {
+    plan::Plan plan;
+    plan.steps.push_back(replace_pass("A"));
+    const ErrorBound nearest = bound_plan(plan, RoundingModel::Exact, PixelFormat::Rgb565);
+    EXPECT_DOUBLE_EQ(nearest.channel_lsb[0], 127.0 / 255.0); // k·31/255 to nearest
+    EXPECT_DOUBLE_EQ(nearest.channel_lsb[1], 42.0 / 85.0);   // k·63/255 = k·21/85
+    EXPECT_EQ(nearest.channel_lsb[3], 0.0);                  // not stored
+    const ErrorBound dropped = bound_plan(plan, RoundingModel::Llvmpipe, PixelFormat::Rgb565);
+    EXPECT_NEAR(dropped.channel_lsb[0], 217.0 / 255.0, 1e-12); // k >> 3: at k = 7, 7·31/255
+}
+
+TEST(Bound, SwrastScalesItsRoundedProduct) {
+    plan::Plan plan;
+    plan::Pass pass = replace_pass("A");
+    pass.stages.push_back(combine_stage("B", CombineFunction::Modulate, {previous, texture, previous}, 4));
+    plan.steps.push_back(pass);
+    EXPECT_DOUBLE_EQ(bound_plan(plan, RoundingModel::Swrast, PixelFormat::Rgba8888).channel_lsb[0], 4 * 254.0 / 255.0);
+    EXPECT_DOUBLE_EQ(bound_plan(plan, RoundingModel::Exact, PixelFormat::Rgba8888).channel_lsb[0], 127.0 / 255.0);
+}
+
+TEST(Bound, AnIntermediateThatClampsIsSaturationAtItsUnit) {
+    // (A + B) − C: A + B may reach 2 and clamps at unit 0 although the meaning does not.
+    plan::Plan plan;
+    plan::Pass pass = replace_pass("A");
+    pass.stages[0] = combine_stage("A", CombineFunction::Add, {texture, {CombineSource::TextureUnit, 1, CombineOperand::SrcColor}, previous});
+    pass.stages.push_back(combine_stage("B", CombineFunction::Replace, {previous, previous, previous}));
+    pass.stages.push_back(combine_stage("C", CombineFunction::Subtract, {previous, texture, previous}));
+    plan.steps.push_back(pass);
+    const ErrorBound bound = bound_plan(plan, RoundingModel::Exact, PixelFormat::Rgba8888);
+    EXPECT_EQ(bound.rounding_lsb, 0.0);
+    EXPECT_DOUBLE_EQ(bound.saturation_lsb, 255.0);
+    // Unit 1 passes the value on (its clamp changes nothing more); unit 2's is the final one.
+    ASSERT_EQ(bound.saturation_sites.size(), 3u);
+    EXPECT_EQ(bound.saturation_sites[0].unit, 0);
+    EXPECT_DOUBLE_EQ(bound.saturation_sites[0].distance_lsb, 255.0);
+    EXPECT_EQ(bound.saturation_sites[1].unit, 1);
+    EXPECT_EQ(bound.saturation_sites[2].unit, 2);
+    // Clamping commutes with unit 1's REPLACE, so the clamp that costs is charged to the last
+    // unit before the SUBTRACT, with which it does not commute.
+    ASSERT_EQ(bound.attribution.size(), 1u);
+    EXPECT_EQ(bound.sources[bound.attribution[0].source].description,
+              "step 1 (pass 1), unit 1 (REPLACE) may leave [0,1] and clamp");
+    // A + B + C instead: every clamp is at the top and commutes with the final one.
+    plan.steps[0] = pass;
+    std::get<plan::Pass>(plan.steps[0]).stages[2].rgb.function = CombineFunction::Add;
+    EXPECT_EQ(bound_plan(plan, RoundingModel::Exact, PixelFormat::Rgba8888).saturation_lsb, 0.0);
+}
+
+TEST(Bound, ConstantsCountHalfAnLsbUnlessTheGraphSaysLess) {
+    const Compiled compiled = compile("lerp(A, B, 0.25)", "<expr>", builtin_target("gles11"));
+    EXPECT_NEAR(bound_facts_for(compiled.graph).constant_error_lsb, 0.25, 1e-6);
+    EXPECT_GT(bound_plan(compiled.plan).constant_lsb, bound_plan(compiled.plan, bound_facts_for(compiled.graph)).constant_lsb);
+    EXPECT_EQ(bound_facts_for(compile("AB", "<expr>", builtin_target("gles11")).graph).constant_error_lsb, 1e-9);
+}
+
+TEST(Bound, APlanTheRuntimeRejectsIsAnInputError) {
+    plan::Plan plan;
+    plan::Pass pass;
+    pass.stages.push_back(combine_stage("", CombineFunction::Replace, {texture, previous, previous}));
+    plan.steps.push_back(pass);
+    try {
+        bound_plan(plan);
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_STREQ(error.what(),
+                     "passplan: error: step 1 (pass 1), unit 0: reads TEXTURE but the stage names no texture\n");
+    }
+}
+
+} // namespace
+} // namespace passplan::compiler
