@@ -29,6 +29,26 @@ struct PassBuilder {
     bool stores_alpha;
     bool describe = true; // fill Pass::result (fit checks skip the text)
 
+    // The canonical text of a value, temporaries under their final names (t0, t1, …).
+    std::string describe_value(NodeId value, ChannelGroup group) const {
+        std::string text = ir::print_node(graph, value);
+        const NameMap& names = group == ChannelGroup::Rgb ? rgb_names : alpha_names;
+        std::string out;
+        for (std::size_t i = 0; i < text.size();) {
+            if (text[i] != '$') {
+                out += text[i++];
+                continue;
+            }
+            std::size_t end = i + 1;
+            while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
+            std::string token = text.substr(i, end - i);
+            auto found = names.find(token);
+            out += found == names.end() ? token : found->second;
+            i = end;
+        }
+        return out;
+    }
+
     std::string texture_name(NodeId texture, ChannelGroup group) const {
         const std::string& name = graph[texture].name;
         const NameMap& names = group == ChannelGroup::Rgb ? rgb_names : alpha_names;
@@ -223,8 +243,10 @@ struct PassBuilder {
                 // A classic mode sets RGB and alpha together.
                 if (rgb_stage && alpha_stage) {
                     if (!(alpha_stage->classic_alpha_modes & classic_mode_bit(*rgb_stage->classic))) return false;
-                } else if (rgb && alpha) {
-                    return false; // one half would need a pass-through classic modes lack
+                } else if (rgb && (alpha || rgb->source_alpha)) {
+                    // One half would need a pass-through, which classic modes lack (an
+                    // alpha read as a blend factor counts: REPLACE would overwrite it).
+                    return false;
                 }
                 if (!rgb_stage && !alpha_stage) return false;
                 const Stage& stage = rgb_stage ? *rgb_stage : *alpha_stage;
@@ -310,10 +332,10 @@ struct PassBuilder {
         }
         if (!describe) {
         } else if (rgb && alpha && rgb->result == alpha->result) {
-            pass.result = ir::print_node(graph, rgb->result);
+            pass.result = describe_value(rgb->result, ChannelGroup::Rgb);
         } else {
-            if (rgb) pass.result = "rgb: " + ir::print_node(graph, rgb->result);
-            if (alpha) pass.result += std::string(rgb ? "; " : "") + "alpha: " + ir::print_node(graph, alpha->result);
+            if (rgb) pass.result = "rgb: " + describe_value(rgb->result, ChannelGroup::Rgb);
+            if (alpha) pass.result += std::string(rgb ? "; " : "") + "alpha: " + describe_value(alpha->result, ChannelGroup::Alpha);
         }
         return true;
     }
@@ -460,13 +482,13 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
             const auto& c = std::get<CopyHalf>(*rs);
             rgb_names[graph[c.temporary].name] = name;
             last = std::max(last, last_use(r, true, std::size_t(order[k].rgb), graph[c.temporary].name));
-            copy.result = ir::print_node(graph, c.value);
+            copy.result = builder.describe_value(c.value, ChannelGroup::Rgb);
         }
         if (as) {
             const auto& c = std::get<CopyHalf>(*as);
             alpha_names[graph[c.temporary].name] = name;
             last = std::max(last, last_use(a, false, std::size_t(order[k].alpha), graph[c.temporary].name));
-            std::string text = ir::print_node(graph, c.value);
+            std::string text = builder.describe_value(c.value, ChannelGroup::Alpha);
             if (!rs) copy.result = "alpha: " + text;
             else if (text != copy.result) copy.result = "rgb: " + copy.result + "; alpha: " + text;
         }
