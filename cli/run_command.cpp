@@ -122,6 +122,36 @@ void run(const RunCommandOptions& options) {
         metrics = runtime::measure_error(framebuffer, exact, metrics_options);
     }
 
+    // --- per pass: the framebuffer after each pass against the plan so far in real
+    // arithmetic, i.e. the rounding error accumulated up to that pass.
+    nlohmann::ordered_json per_pass = nlohmann::ordered_json::array();
+    constexpr std::size_t max_steps_measured_per_pass = 64;
+    if (!options.report.empty() && plan.steps.size() <= max_steps_measured_per_pass) {
+        runtime::Framebuffer replay =
+            runtime::make_framebuffer(size.width, size.height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
+        runtime::ExecuteOptions replay_options = execute_options;
+        int pass_number = 0;
+        replay_options.after_step = [&](std::size_t step_index, const runtime::Framebuffer& state) {
+            const auto* pass = std::get_if<plan::Pass>(&plan.steps[step_index]);
+            if (!pass) return;
+            plan::Plan prefix = plan;
+            prefix.steps.resize(step_index + 1);
+            runtime::ImageF so_far = runtime::reference_clamped(prefix, bindings, size.width, size.height);
+            runtime::ErrorMetrics pass_error = runtime::measure_error(state, so_far);
+            nlohmann::ordered_json entry;
+            entry["pass"] = ++pass_number;
+            entry["step"] = step_index + 1;
+            entry["result"] = pass->result;
+            entry["stages"] = pass->stages.size();
+            entry["blend"] = pass->blend.enabled;
+            entry["rounding_max_lsb"] = pass_error.max_lsb;
+            entry["rounding_mean_lsb"] = pass_error.mean_lsb;
+            entry["rounding_rms_lsb"] = pass_error.rms_lsb;
+            per_pass.push_back(entry);
+        };
+        runtime::execute(plan, bindings, replay, replay_options);
+    }
+
     // --- outputs
     if (!options.output.empty()) runtime::write_texture_file(options.output, runtime::read_rgba8(framebuffer));
     auto summary = plan::summarize(plan);
@@ -138,6 +168,7 @@ void run(const RunCommandOptions& options) {
         report["copies"] = summary.copies;
         report["stages"] = summary.stages;
         report["error"] = error_json(*metrics);
+        report["per_pass"] = per_pass;
         report["timing"]["execute_ms"] = execute_ms;
         report["timing"]["mpix_per_s"] = execute_ms > 0 ? size.width * double(size.height) / (execute_ms * 1000.0) : 0.0;
         report["counters"]["passes_run"] = counters.passes_run;

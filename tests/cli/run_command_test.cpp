@@ -122,6 +122,18 @@ TEST(RunCommand, TheDoneCommandWritesImageAndReport) {
     EXPECT_EQ(report.at("counters").at("passes_run"), 2);
     EXPECT_EQ(report.at("counters").at("fragments"), 2 * 65536);
     EXPECT_EQ(files_in(folder), (std::set<std::string>{"out.png", "r.json"}));
+
+    // Per pass: A·B's rounding after pass 1 (every pair: 127/255 at most, reached), and the
+    // same after pass 2, whose blend of exact codes adds none; the last equals the total.
+    const auto& per_pass = report.at("per_pass");
+    ASSERT_EQ(per_pass.size(), 2u);
+    EXPECT_EQ(per_pass[0].at("result"), "(A * B)");
+    EXPECT_EQ(per_pass[0].at("blend"), false);
+    EXPECT_NEAR(per_pass[0].at("rounding_max_lsb").get<double>(), 127.0 / 255.0, 1e-9);
+    EXPECT_EQ(per_pass[1].at("result"), "((A * B) + (C * D))");
+    EXPECT_EQ(per_pass[1].at("blend"), true);
+    EXPECT_EQ(per_pass[1].at("rounding_max_lsb").get<double>(), report.at("error").at("rounding_max_lsb").get<double>());
+    EXPECT_EQ(per_pass[1].at("rounding_rms_lsb").get<double>(), report.at("error").at("rms_lsb").get<double>());
 }
 
 TEST(RunCommand, HtmlAndTextReportsShowTheSameFields) {
