@@ -1,5 +1,7 @@
 #include "compiler/bound.hpp"
 
+#include "compiler/classic_modes.hpp"
+
 #include "compiler/bound_rules.hpp"
 #include "compiler/rounding_error.hpp"
 #include "support/diagnostic.hpp"
@@ -80,61 +82,6 @@ Pixel either(const Pixel& a, const Pixel& b) {
     return merged;
 }
 
-// The classic TEXTURE_ENV modes as the COMBINE stage they are for a base format (Mesa's
-// mapping, REFERENCE §2); the same table runtime::as_combine executes.
-plan::TextureStage as_combine_stage(const plan::TextureStage& stage, TextureFormat base_format) {
-    if (stage.mode == TexEnvMode::Combine) return stage;
-    using enum CombineFunction;
-    auto argument = [](CombineSource source, CombineOperand operand) { return plan::CombineArgument{source, 0, operand}; };
-    auto combiner = [](CombineFunction function, std::initializer_list<plan::CombineArgument> arguments) {
-        plan::Combiner result;
-        result.function = function;
-        std::size_t index = 0;
-        for (const auto& each : arguments) result.arguments[index++] = each;
-        return result;
-    };
-    const auto texture_color = argument(CombineSource::Texture, CombineOperand::SrcColor);
-    const auto previous_color = argument(CombineSource::Previous, CombineOperand::SrcColor);
-    const auto texture_alpha = argument(CombineSource::Texture, CombineOperand::SrcAlpha);
-    const auto previous_alpha = argument(CombineSource::Previous, CombineOperand::SrcAlpha);
-    const auto constant_color = argument(CombineSource::Constant, CombineOperand::SrcColor);
-    const bool alpha_format = base_format == TextureFormat::Alpha;
-    const bool opaque_format = base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb;
-    const plan::Combiner pass_color = combiner(Replace, {previous_color});
-    const plan::Combiner pass_alpha = combiner(Replace, {previous_alpha});
-    const plan::Combiner modulate_alpha = opaque_format ? pass_alpha : combiner(Modulate, {texture_alpha, previous_alpha});
-    plan::TextureStage result = stage;
-    result.mode = TexEnvMode::Combine;
-    switch (stage.mode) {
-    case TexEnvMode::Replace:
-        result.rgb = alpha_format ? pass_color : combiner(Replace, {texture_color});
-        result.alpha = opaque_format ? pass_alpha : combiner(Replace, {texture_alpha});
-        break;
-    case TexEnvMode::Modulate:
-        result.rgb = alpha_format ? pass_color : combiner(Modulate, {texture_color, previous_color});
-        result.alpha = modulate_alpha;
-        break;
-    case TexEnvMode::Decal:
-        if (base_format == TextureFormat::Rgb) result.rgb = combiner(Replace, {texture_color});
-        else if (base_format == TextureFormat::Rgba)
-            result.rgb = combiner(Interpolate, {texture_color, previous_color, texture_alpha});
-        else result.rgb = pass_color;
-        result.alpha = pass_alpha;
-        break;
-    case TexEnvMode::Blend:
-        result.rgb = alpha_format ? pass_color : combiner(Interpolate, {constant_color, previous_color, texture_color});
-        result.alpha = modulate_alpha;
-        break;
-    case TexEnvMode::Add:
-        result.rgb = alpha_format ? pass_color : combiner(Add, {texture_color, previous_color});
-        result.alpha = modulate_alpha;
-        break;
-    case TexEnvMode::Combine: break;
-    }
-    result.rgb.scale = 1;
-    result.alpha.scale = 1;
-    return result;
-}
 
 int argument_count(CombineFunction function) {
     switch (function) {
@@ -467,7 +414,7 @@ private:
             UnitInputs with_format = inputs;
             with_format.texels[std::size_t(unit)] = sampled(raw_texels(stage.texture), format);
             step_rounding_steps_ = rounding_steps_before;
-            const Pixel one = run_combine_unit(as_combine_stage(stage, format), unit, with_format);
+            const Pixel one = run_combine_unit(classic_as_combine(stage, format), unit, with_format);
             most_rounding_steps = std::max(most_rounding_steps, step_rounding_steps_);
             merged = merged ? either(*merged, one) : one;
         }

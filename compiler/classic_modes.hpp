@@ -1,0 +1,16 @@
+#pragma once
+// The classic texture environments (REPLACE, MODULATE, DECAL, BLEND, ADD) as the GL_COMBINE
+// stage each performs for a texture's base format (ES 1.1 Table 3.14, Mesa's mapping; see
+// REFERENCE §2). The runtime executes classic stages through it and the static bound
+// analyses them through it, so both read one table.
+
+#include "compiler/gl_enums.hpp"
+#include "compiler/plan.hpp"
+
+namespace passplan {
+
+// The COMBINE stage a classic mode performs on a texture of `base_format`; a COMBINE stage
+// is returned unchanged. Scales are 1: RGB_SCALE and ALPHA_SCALE act only in COMBINE mode.
+plan::TextureStage classic_as_combine(const plan::TextureStage& stage, TextureFormat base_format);
+
+} // namespace passplan
