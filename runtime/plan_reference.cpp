@@ -182,14 +182,10 @@ ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int w
 
     auto texture_texels = [&](const std::string& name) -> std::vector<Vec4> {
         if (auto found = temporaries.find(name); found != temporaries.end()) return found->second;
-        auto input = bindings.textures.find(name);
-        if (input == bindings.textures.end())
-            throw InputError("no binding for texture '" + name + "' (use --bind " + name + "=SPEC)");
-        if (input->second.width != width || input->second.height != height)
-            throw InputError("texture '" + name + "' does not have the framebuffer's size");
+        const Texture& input = bound_texture(bindings, name, width, height);
         std::vector<Vec4> texels(pixels);
         for (int y = 0; y < height; ++y)
-            for (int x = 0; x < width; ++x) texels[std::size_t(y) * std::size_t(width) + std::size_t(x)] = texel_value(input->second, x, y);
+            for (int x = 0; x < width; ++x) texels[std::size_t(y) * std::size_t(width) + std::size_t(x)] = texel_value(input, x, y);
         return texels;
     };
     auto format_of = [&](const std::string& name) {

@@ -23,7 +23,7 @@ ir::Vec4 texel_value(const Texture& texture, int x, int y) {
     return value;
 }
 
-static const Texture& texture_for(const Bindings& bindings, const std::string& name, int width, int height) {
+const Texture& bound_texture(const Bindings& bindings, const std::string& name, int width, int height) {
     auto found = bindings.textures.find(name);
     if (found == bindings.textures.end())
         throw InputError("no binding for texture '" + name + "' (use --bind " + name + "=SPEC)");
@@ -47,7 +47,7 @@ ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int wid
     std::vector<const Texture*> leaf_texture(graph.size(), nullptr);
     for (ir::NodeId id : live) {
         const ir::Node& node = graph[id];
-        if (node.op == Op::Texture) leaf_texture[id] = &texture_for(bindings, node.name, width, height);
+        if (node.op == Op::Texture) leaf_texture[id] = &bound_texture(bindings, node.name, width, height);
         if (node.op == Op::PrimaryColor) leaf_texture[id] = &primary_for(bindings, width, height);
     }
     ImageF image{width, height, std::vector<double>(std::size_t(width) * std::size_t(height) * 4)};

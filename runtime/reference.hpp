@@ -19,6 +19,9 @@
 
 namespace passplan::runtime {
 
+// The bound texture `name`, checked to have the framebuffer's size (InputError otherwise).
+const Texture& bound_texture(const Bindings& bindings, const std::string& name, int width, int height);
+
 ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int width, int height);
 
 ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int width, int height);
