@@ -84,9 +84,13 @@ target_sources(passplan_compiler PRIVATE ${builtin_targets_cpp})
 passplan_library(runtime runtime)
 target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support PRIVATE passplan_oiio)
 
+# Scenes: the scene file, the renderer that draws its objects through the runtime.
+passplan_library(scene scene)
+target_link_libraries(passplan_scene PUBLIC passplan_runtime passplan_compiler passplan_support)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
 add_executable(passplan ${cli_sources})
-target_link_libraries(passplan PRIVATE passplan_runtime passplan_compiler passplan_grammar CLI11::CLI11)
+target_link_libraries(passplan PRIVATE passplan_scene passplan_runtime passplan_compiler passplan_grammar CLI11::CLI11)
 target_include_directories(passplan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(passplan PRIVATE PASSPLAN_VERSION="${PROJECT_VERSION}")
 passplan_warnings(passplan)

@@ -3,7 +3,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE passplan_runtime passplan_compiler passplan_grammar benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE passplan_scene passplan_runtime passplan_compiler passplan_grammar benchmark::benchmark)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   passplan_warnings(${name})
 endforeach()

@@ -9,5 +9,15 @@ namespace passplan::cli {
 void add_parse_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_analyze_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_stress_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+
+// Thrown by a command that ran to the end but whose result is a failure the caller must see
+// in the exit status (`stress` finding a bound violated: 1). Its report is already written.
+struct ExitStatus {
+    int status = 1;
+};
 
 } // namespace passplan::cli

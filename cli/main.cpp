@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
     passplan::cli::add_parse_command(app);
     passplan::cli::add_compile_command(app);
     passplan::cli::add_run_command(app);
+    passplan::cli::add_analyze_command(app);
+    passplan::cli::add_bench_command(app);
+    passplan::cli::add_stress_command(app);
+    passplan::cli::add_render_command(app);
 
     try {
         app.parse(argc, argv);
@@ -37,6 +41,9 @@ int main(int argc, char** argv) {
         std::cerr << "passplan: " << error.what() << "\n";
         std::cerr << "Run 'passplan --help' for the commands and their flags.\n";
         return 2;
+    } catch (const passplan::cli::ExitStatus& exit) {
+        std::cout.flush();
+        return exit.status;
     } catch (const passplan::InputError& error) {
         std::cout.flush();
         std::cerr << error.diagnostic().render();

@@ -2,13 +2,13 @@
 # so that a consumer writes find_package(passplan) and links passplan::runtime.
 include(CMakePackageConfigHelpers)
 
-install(TARGETS passplan_support passplan_grammar passplan_compiler passplan_runtime passplan
+install(TARGETS passplan_support passplan_grammar passplan_compiler passplan_runtime passplan_scene passplan
   EXPORT passplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-foreach(folder support grammar compiler runtime)
+foreach(folder support grammar compiler runtime scene)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/passplan/${folder}
     FILES_MATCHING PATTERN "*.hpp")
