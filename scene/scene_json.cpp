@@ -1,0 +1,241 @@
+// Scene files: the top level, the framebuffer, the clear values and the textures. Objects are
+// read in scene_json_objects.cpp once the textures they refer to are known.
+
+#include "scene/scene_json.hpp"
+
+#include "compiler/target.hpp"
+#include "runtime/sampler.hpp"
+#include "scene/scene_json_fields.hpp"
+#include "scene/scene_json_objects.hpp"
+#include "support/atomic_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <system_error>
+
+namespace passplan::scene {
+
+using namespace detail;
+
+namespace {
+
+constexpr std::string_view version_key = "passplan_scene";
+
+// Reserved words and function names of the language (docs/language.md, "Tokens").
+constexpr std::string_view reserved_words[] = {"let", "texture", "out", "color", "lerp",
+                                               "dot3", "min", "max", "rgb", "rgba"};
+
+// A name a material can use for a texture: texture letters (A, T0) or a long name (brick).
+bool is_texture_name(std::string_view name) {
+    if (name.empty()) return false;
+    auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+    if (name[0] >= 'A' && name[0] <= 'Z') return std::all_of(name.begin() + 1, name.end(), is_digit);
+    if (!((name[0] >= 'a' && name[0] <= 'z') || name[0] == '_')) return false;
+    if (!std::all_of(name.begin(), name.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
+        return false;
+    return std::find(std::begin(reserved_words), std::end(reserved_words), name) == std::end(reserved_words);
+}
+
+class SceneReader {
+public:
+    SceneReader(const JsonDocument& document, std::filesystem::path base_directory)
+        : document_(document), base_directory_(std::move(base_directory)) {}
+
+    Scene read() {
+        const Json& root = expect_object(document_, document_.root(), "", "a scene file");
+        check_version(root);
+        JsonObject top(document_, root, "", "the scene",
+                       {version_key, "description", "framebuffer", "target", "rounding", "clear", "textures",
+                        "objects"});
+        Scene scene;
+        scene.path = document_.where();
+        scene.description = top.string("description", "");
+        read_framebuffer(top, scene);
+        scene.target = read_target(top);
+        if (top.has("rounding")) scene.rounding = top.enumerator<RoundingModel>("rounding", RoundingModel::Exact);
+        if (top.has("clear")) read_clear(top, scene);
+        if (top.has("textures")) read_textures(top, scene);
+        const Json& objects = top.array("objects", true);
+        for (std::size_t i = 0; i < objects.size(); ++i) scene.objects.push_back(read_scene_object(document_, scene, i));
+        return scene;
+    }
+
+private:
+    const JsonDocument& document_;
+    std::filesystem::path base_directory_;
+
+    // The version comes first: a file of another kind should be told so, not have its fields
+    // reported one by one.
+    void check_version(const Json& root) const {
+        const std::string key(version_key);
+        const std::string expected = "this passplan reads scene version " + std::to_string(scene_format_version);
+        auto found = root.find(key);
+        if (found == root.end())
+            fail_at(document_, "", "missing field '" + key + "': a scene file starts with {\"" + key + "\": " +
+                                       std::to_string(scene_format_version) + ", ...}");
+        const std::string pointer = json_pointer_child("", key);
+        if (!found->is_number_integer())
+            fail_at(document_, pointer, "'" + key + "' must be an integer (" + expected + "), not " + type_phrase(*found));
+        if (*found != scene_format_version)
+            fail_at(document_, pointer, "scene version " + found->dump() + " is not supported; " + expected);
+    }
+
+    std::string resolve_path(const std::string& path) const {
+        const std::filesystem::path given(path);
+        if (given.is_absolute() || base_directory_.empty()) return path;
+        return (base_directory_ / given).lexically_normal().string();
+    }
+
+    void read_framebuffer(const JsonObject& top, Scene& scene) const {
+        const JsonObject framebuffer =
+            top.object("framebuffer", "the framebuffer", {"size", "format", "depth_bits", "stencil_bits", "dither"});
+        const auto size = size_at(document_, framebuffer.required("size"), framebuffer.child("size"), "'size'");
+        scene.width = size[0];
+        scene.height = size[1];
+        if (const Json* format = framebuffer.find("format")) {
+            if (!format->is_string())
+                framebuffer.fail("format", "'format' must be the name of a pixel format, not " + type_phrase(*format));
+            const std::string& name = format->get_ref<const std::string&>();
+            const auto found = pixel_format_from_name(name);
+            if (!found) {
+                std::vector<std::string> names;
+                for (const auto& entry : pixel_formats) names.emplace_back(entry.name);
+                framebuffer.fail("format", "unknown framebuffer format '" + name + "'; expected " + or_list(names));
+            }
+            scene.format = *found;
+        }
+        scene.depth_bits = int(framebuffer.integer("depth_bits", scene.depth_bits, 0, 32));
+        if (scene.depth_bits != 0 && scene.depth_bits != 16 && scene.depth_bits != 24)
+            framebuffer.fail("depth_bits", "'depth_bits' must be 0, 16 or 24, not " + std::to_string(scene.depth_bits));
+        scene.stencil_bits = int(framebuffer.integer("stencil_bits", scene.stencil_bits, 0, 32));
+        if (scene.stencil_bits != 0 && scene.stencil_bits != 8)
+            framebuffer.fail("stencil_bits", "'stencil_bits' must be 0 or 8, not " + std::to_string(scene.stencil_bits));
+        scene.dither = framebuffer.boolean("dither", scene.dither);
+    }
+
+    // A built-in target name, or a target file (loaded here so that its mistakes show at load).
+    std::string read_target(const JsonObject& top) const {
+        const std::string name = top.string("target", "gles11");
+        if (name.ends_with(".json")) {
+            const std::string path = resolve_path(name);
+            std::error_code error;
+            if (!std::filesystem::is_regular_file(path, error))
+                top.fail("target", "no such target file '" + name + "'" + (path != name ? " (" + path + ")" : ""));
+            compiler::load_target_file(path); // its errors are located in the target file
+            return path;
+        }
+        try {
+            compiler::builtin_target(name);
+        } catch (const InputError& unknown) {
+            top.fail("target", unknown.diagnostic().message);
+        }
+        return name;
+    }
+
+    void read_clear(const JsonObject& top, Scene& scene) const {
+        const JsonObject clear = top.object("clear", "the clear values", {"color", "depth", "stencil"});
+        if (const Json* color = clear.find("color"))
+            scene.clear.color = colour8_at(document_, *color, clear.child("color"), "'color'");
+        if (clear.has("depth") && scene.depth_bits == 0)
+            clear.fail("depth", "'depth' needs a depth buffer, but the framebuffer's 'depth_bits' is 0");
+        scene.clear.depth = clear.number("depth", scene.clear.depth, 0.0, 1.0);
+        if (clear.has("stencil") && scene.stencil_bits == 0)
+            clear.fail("stencil", "'stencil' needs a stencil buffer, but the framebuffer's 'stencil_bits' is 0");
+        scene.clear.stencil = std::uint32_t(clear.integer("stencil", 0, 0, (1 << scene.stencil_bits) - 1));
+    }
+
+    void read_textures(const JsonObject& top, Scene& scene) const {
+        const Json& textures = expect_object(document_, top.required("textures"), top.child("textures"), "'textures'");
+        for (auto it = textures.begin(); it != textures.end(); ++it) // nlohmann keeps keys sorted
+            scene.textures.push_back(read_texture(it.key(), it.value(), top.child("textures")));
+    }
+
+    SceneTexture read_texture(const std::string& name, const Json& value, const std::string& textures_pointer) const {
+        SceneTexture texture;
+        texture.name = name;
+        texture.json_pointer = json_pointer_child(textures_pointer, name);
+        if (!is_texture_name(name))
+            fail_at(document_, texture.json_pointer,
+                    "'" + name + "' is not a texture name a material can use: texture letters (A, T0) or a long "
+                    "name (brick, light_map) that is not a reserved word");
+        const std::string what = "texture '" + name + "'";
+        const JsonObject fields(document_, value, texture.json_pointer, what,
+                                {"source", "size", "format", "filter", "wrap", "set"});
+        const std::string spec = fields.string("source", "");
+        if (!fields.has("source")) fields.fail("missing field 'source' in " + what);
+        if (spec.empty()) fields.fail("source", "'source' must not be empty");
+        try {
+            texture.source = runtime::parse_texture_source(name, spec);
+        } catch (const InputError& error) {
+            std::string message = error.diagnostic().message;
+            const std::string prefix = "binding '" + name + "': ";
+            if (message.starts_with(prefix)) message.erase(0, prefix.size());
+            fields.fail("source", message);
+        }
+        if (auto* file = std::get_if<runtime::ImageFile>(&texture.source)) {
+            file->path = resolve_path(spec);
+            std::error_code error;
+            if (!std::filesystem::is_regular_file(file->path, error))
+                fields.fail("source", "no such image file '" + spec + "'" +
+                                          (file->path != spec ? " (" + file->path + ")" : ""));
+        }
+        if (const Json* size = fields.find("size")) {
+            const auto dimensions = size_at(document_, *size, fields.child("size"), "'size'");
+            texture.size = runtime::ImageSize{dimensions[0], dimensions[1]};
+        } else if (std::holds_alternative<runtime::ProceduralTexture>(texture.source)) {
+            fields.fail("procedural texture '" + spec + "' needs a 'size', such as \"64x64\"");
+        }
+        texture.base_format_from_file =
+            std::holds_alternative<runtime::ImageFile>(texture.source) && !fields.has("format");
+        texture.base_format = fields.enumerator<TextureFormat>("format", TextureFormat::Rgba);
+        texture.sampler = read_sampler(fields);
+        texture.coordinate_set = int(fields.integer("set", 0, 0, max_coordinate_sets - 1));
+        return texture;
+    }
+
+    runtime::SamplerState read_sampler(const JsonObject& fields) const {
+        runtime::SamplerState sampler;
+        if (const Json* filter = fields.find("filter")) {
+            if (!filter->is_string())
+                fields.fail("filter", "'filter' must be \"nearest\" or \"linear\", not " + type_phrase(*filter));
+            const std::string& name = filter->get_ref<const std::string&>();
+            const auto found = runtime::sample_filter_from_name(name);
+            if (!found) fields.fail("filter", "unknown filter '" + name + "'; expected nearest or linear");
+            sampler.filter = *found;
+        }
+        if (const Json* wrap = fields.find("wrap")) {
+            const std::string shape = "'wrap' must be \"repeat\", \"clamp_to_edge\" or [s, t] with one of those each";
+            auto mode_at = [&](const Json& value, const std::string& pointer) {
+                if (!value.is_string()) fail_at(document_, pointer, shape + ", not " + type_phrase(value));
+                const std::string& name = value.get_ref<const std::string&>();
+                const auto found = runtime::wrap_mode_from_name(name);
+                if (!found) fail_at(document_, pointer, "unknown wrap mode '" + name + "'; expected repeat or clamp_to_edge");
+                return *found;
+            };
+            if (wrap->is_array()) {
+                if (wrap->size() != 2) fields.fail("wrap", shape + ", not an array of " + std::to_string(wrap->size()));
+                sampler.wrap_s = mode_at((*wrap)[0], json_pointer_child(fields.child("wrap"), 0));
+                sampler.wrap_t = mode_at((*wrap)[1], json_pointer_child(fields.child("wrap"), 1));
+            } else {
+                sampler.wrap_s = sampler.wrap_t = mode_at(*wrap, fields.child("wrap"));
+            }
+        }
+        return sampler;
+    }
+};
+
+} // namespace
+
+Scene parse_scene(std::string_view text, std::string_view where, const std::filesystem::path& base_directory) {
+    const JsonDocument document{std::string(text), std::string(where)};
+    return SceneReader(document, base_directory).read();
+}
+
+Scene load_scene_file(const std::string& path) {
+    std::error_code error;
+    if (!std::filesystem::exists(path, error)) throw InputError(Diagnostic{path, std::nullopt, "no such scene file", ""});
+    return parse_scene(read_file(path), path, std::filesystem::path(path).parent_path());
+}
+
+} // namespace passplan::scene
