@@ -1,0 +1,283 @@
+#include "runtime/sampler.hpp"
+
+#include "runtime/prng.hpp"
+#include "support/diagnostic.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace passplan::runtime {
+namespace {
+
+double uniform(SplitMix64& random, double low, double high) {
+    return low + (high - low) * double(random.next() >> 11) * 0x1p-53;
+}
+
+// A W×H texture whose texel (x, y) has red x, green y and blue/alpha from the generator.
+Texture numbered_texture(int width, int height, std::uint64_t seed = 1) {
+    SplitMix64 random(seed);
+    Texture texture;
+    texture.width = width;
+    texture.height = height;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            texture.texels.push_back(Rgba8{std::uint8_t(x), std::uint8_t(y), std::uint8_t(random.next()), std::uint8_t(random.next())});
+    return texture;
+}
+
+Texture random_texture(int width, int height, std::uint64_t seed) {
+    SplitMix64 random(seed);
+    Texture texture;
+    texture.width = width;
+    texture.height = height;
+    for (int k = 0; k < width * height; ++k) {
+        const std::uint64_t bits = random.next();
+        texture.texels.push_back(Rgba8{std::uint8_t(bits), std::uint8_t(bits >> 8), std::uint8_t(bits >> 16), std::uint8_t(bits >> 24)});
+    }
+    return texture;
+}
+
+const SamplerState nearest_repeat{SampleFilter::Nearest, WrapMode::Repeat, WrapMode::Repeat};
+const SamplerState nearest_clamp{SampleFilter::Nearest, WrapMode::ClampToEdge, WrapMode::ClampToEdge};
+const SamplerState linear_repeat{SampleFilter::Linear, WrapMode::Repeat, WrapMode::Repeat};
+const SamplerState linear_clamp{SampleFilter::Linear, WrapMode::ClampToEdge, WrapMode::ClampToEdge};
+
+TEST(SamplerNames, RoundTripAndUnknownNames) {
+    for (SampleFilter filter : {SampleFilter::Nearest, SampleFilter::Linear})
+        EXPECT_EQ(sample_filter_from_name(name_of(filter)), filter);
+    for (WrapMode wrap : {WrapMode::Repeat, WrapMode::ClampToEdge}) EXPECT_EQ(wrap_mode_from_name(name_of(wrap)), wrap);
+    EXPECT_EQ(name_of(SampleFilter::Nearest), "nearest");
+    EXPECT_EQ(name_of(SampleFilter::Linear), "linear");
+    EXPECT_EQ(name_of(WrapMode::Repeat), "repeat");
+    EXPECT_EQ(name_of(WrapMode::ClampToEdge), "clamp_to_edge");
+    EXPECT_EQ(sample_filter_from_name("LINEAR"), std::nullopt);
+    EXPECT_EQ(wrap_mode_from_name("clamp"), std::nullopt);
+    EXPECT_EQ(sample_filter_from_name(""), std::nullopt);
+    EXPECT_EQ((SamplerState{}), nearest_repeat);
+    EXPECT_FALSE((SamplerState{SampleFilter::Nearest, WrapMode::Repeat, WrapMode::ClampToEdge}) == nearest_repeat);
+}
+
+TEST(SamplerWrap, IndicesForEveryModeIncludingExtremes) {
+    for (int index = -20; index <= 20; ++index) {
+        EXPECT_EQ(wrap_index(index, 4, WrapMode::Repeat), ((index % 4) + 4) % 4);
+        EXPECT_EQ(wrap_index(index, 4, WrapMode::ClampToEdge), std::clamp(index, 0, 3));
+        EXPECT_EQ(wrap_index(index, 1, WrapMode::Repeat), 0);
+    }
+    EXPECT_EQ(wrap_index(0x1p60 + 3 * 0x1p20, 8, WrapMode::Repeat), 0);
+    EXPECT_EQ(wrap_index(-0x1p60 - 8.0 * 7, 8, WrapMode::Repeat), 0);
+    EXPECT_EQ(wrap_index(1e300, 16, WrapMode::ClampToEdge), 15);
+    EXPECT_EQ(wrap_index(-1e300, 16, WrapMode::ClampToEdge), 0);
+    EXPECT_EQ(wrap_index(NAN, 16, WrapMode::ClampToEdge), 0);
+    EXPECT_EQ(wrap_index(NAN, 16, WrapMode::Repeat), 0);
+    EXPECT_EQ(wrap_index(INFINITY, 16, WrapMode::Repeat), 0);
+    EXPECT_EQ(wrap_index(INFINITY, 16, WrapMode::ClampToEdge), 15);
+}
+
+TEST(SamplerNearest, SelectsFloorOfUAndWraps) {
+    const Texture texture = numbered_texture(4, 2);
+    // u = 4s: s in [k/4, (k+1)/4) selects column k; t = 0 is the first (top) row.
+    const std::pair<double, int> repeat_columns[] = {{0.0, 0}, {0.2499, 0}, {0.25, 1}, {0.74, 2}, {0.99, 3},
+                                                     {-0.25, 3}, {-0.01, 3}, {1.0, 0}, {1.25, 1}, {-4.5, 2}};
+    for (const auto& [s, column] : repeat_columns) {
+        EXPECT_EQ(sample(texture, nearest_repeat, s, 0.25)[0], column) << "s " << s;
+        EXPECT_EQ(sample(texture, nearest_repeat, s, 0.25)[1], 0) << "s " << s;
+    }
+    const std::pair<double, int> clamp_columns[] = {{-0.25, 0}, {-100, 0}, {1.0, 3}, {1.25, 3}, {0.5, 2}};
+    for (const auto& [s, column] : clamp_columns) EXPECT_EQ(sample(texture, nearest_clamp, s, 0)[0], column) << "s " << s;
+    EXPECT_EQ(sample(texture, nearest_repeat, 0.1, 0.5)[1], 1);  // v = 1: the second row
+    EXPECT_EQ(sample(texture, nearest_repeat, 0.1, 1.25)[1], 0); // v = 2.5 → 2 mod 2
+    EXPECT_EQ(sample(texture, nearest_clamp, 0.1, 1.25)[1], 1);
+    EXPECT_EQ(sample(texture, nearest_repeat, 0.1, -0.25)[1], 1);
+    EXPECT_EQ(sample(texture, nearest_repeat, 0.6, 0.7), texture.at(2, 1));
+    // Coordinates far beyond the integer range still wrap exactly: u = 2^42 + 1.
+    EXPECT_EQ(sample(texture, nearest_repeat, 0x1p40 + 0.25, 0)[0], 1);
+    EXPECT_EQ(sample(texture, nearest_clamp, 0x1p40 + 0.25, 0)[0], 3);
+    EXPECT_EQ(sample(texture, linear_repeat, 0x1p40 + 0.375, 0.25)[0], 1); // u − ½ = 2^42 + 1, α = 0
+    EXPECT_EQ(sample(texture, linear_repeat, -0x1p40 + 0.375, 0.25)[0], 1);
+    EXPECT_EQ(sample(texture, linear_clamp, -0x1p40, 0.25)[0], 0);
+    EXPECT_EQ(sample(texture, linear_clamp, INFINITY, 0.25)[0], 3);
+    EXPECT_EQ(sample(texture, nearest_repeat, NAN, 0.25)[0], 0);
+    const auto exact = sample_exact(texture, nearest_repeat, 0.6, 0.7);
+    for (std::size_t channel = 0; channel < 4; ++channel) EXPECT_EQ(exact[channel], texture.at(2, 1)[channel] / 255.0);
+}
+
+// The documented one-axis rule with weight a of the second texel (real arithmetic, half up).
+int documented_linear(int first, int second, int a) {
+    return int(std::floor(((256.0 - a) * first + double(a) * second) / 256.0 + 0.5));
+}
+
+TEST(SamplerLinear, IntegerFormulaEqualsTheDocumentedRuleForEveryWeightAndTexelPair) {
+    // A 2×1 (and 1×2) texture: at u − ½ = a/256 + δ the filter mixes texel 0 and texel 1 with
+    // weight round(α·256) = a. Every weight a and every texel pair along s at α = a/256; the
+    // quantization (δ = ±0.49/256, a = 256 reached from α ≥ 255.5/256) and the t axis on every
+    // 17th first texel.
+    Texture across, down;
+    across.width = down.height = 2;
+    across.height = down.width = 1;
+    across.texels.resize(2);
+    down.texels.resize(2);
+    long mismatches = 0;
+    for (int a = 0; a <= 256; ++a) {
+        for (double delta : {-0.49, 0.0, 0.49}) {
+            const double fraction = (a + delta) / 256.0;
+            if (fraction < 0 || fraction >= 1) continue;
+            const double coordinate = (0.5 + fraction) / 2; // u = 2s, u − ½ = fraction
+            for (int first = 0; first < 256; ++first)
+                for (int second = 0; second < 256; ++second) {
+                    const bool sampled_pair = first % 17 == 0;
+                    if (delta != 0.0 && !sampled_pair) break;
+                    const Rgba8 pair0{std::uint8_t(first), std::uint8_t(second), std::uint8_t(255 - first), std::uint8_t(255 - second)};
+                    const Rgba8 pair1{std::uint8_t(second), std::uint8_t(first), std::uint8_t(255 - second), std::uint8_t(255 - first)};
+                    across.texels[0] = down.texels[0] = pair0;
+                    across.texels[1] = down.texels[1] = pair1;
+                    const Rgba8 expected{std::uint8_t(documented_linear(first, second, a)), std::uint8_t(documented_linear(second, first, a)),
+                                         std::uint8_t(documented_linear(255 - first, 255 - second, a)),
+                                         std::uint8_t(documented_linear(255 - second, 255 - first, a))};
+                    const bool across_ok = sample(across, linear_clamp, coordinate, 0.3) == expected;
+                    const bool down_ok = !sampled_pair || sample(down, linear_repeat, 0.8, coordinate) == expected;
+                    if (!across_ok || !down_ok) {
+                        if (mismatches++ == 0) ADD_FAILURE() << "first mismatch: a " << a << " texels " << first << ", " << second;
+                    }
+                }
+        }
+    }
+    EXPECT_EQ(mismatches, 0);
+    // a = 256 from the top of the last interval: texel 1 entirely.
+    across.texels = {Rgba8{10, 20, 30, 40}, Rgba8{200, 100, 50, 0}};
+    EXPECT_EQ(sample(across, linear_clamp, (0.5 + 255.6 / 256) / 2, 0), (Rgba8{200, 100, 50, 0}));
+    EXPECT_EQ(sample(across, linear_clamp, (0.5 + 255.4 / 256) / 2, 0), (Rgba8{199, 100, 50, 0})); // a = 255
+}
+
+TEST(SamplerLinear, FourTexelMixRoundsHalfUp) {
+    // At the centre of a 2×2 texture a = b = 128: every weight is 16384, the result round(Σ/4).
+    Texture texture;
+    texture.width = texture.height = 2;
+    texture.texels = {Rgba8{10, 10, 0, 255}, Rgba8{20, 20, 0, 255}, Rgba8{30, 30, 1, 255}, Rgba8{41, 42, 1, 0}};
+    EXPECT_EQ(sample(texture, linear_clamp, 0.5, 0.5), (Rgba8{25, 26, 1, 191})); // 101/4, 102/4 → 25.5 up, 2/4 → 0.5 up, 765/4
+    const auto exact = sample_exact(texture, linear_clamp, 0.5, 0.5);
+    EXPECT_DOUBLE_EQ(exact[0], 101.0 / 4 / 255);
+    EXPECT_DOUBLE_EQ(exact[3], 765.0 / 4 / 255);
+    // s = 3/8, t = 5/8: u − ½ = ¼, v − ½ = ¾: a = 64, b = 192. Red:
+    // (192·64·10 + 64·64·20 + 192·192·30 + 64·192·41 + 32768) >> 16 = 28 (27.69 exactly).
+    EXPECT_EQ(sample(texture, linear_clamp, 0.375, 0.625)[0], 28);
+    EXPECT_DOUBLE_EQ(sample_exact(texture, linear_clamp, 0.375, 0.625)[0],
+                     (0.75 * 0.25 * 10 + 0.25 * 0.25 * 20 + 0.75 * 0.75 * 30 + 0.25 * 0.75 * 41) / 255);
+}
+
+TEST(SamplerLinear, WrapModesAtTheEdges) {
+    const Texture texture = numbered_texture(4, 4, 9);
+    // Red is the column. s = −0.25: u − ½ = −1.5 → columns −2, −1 with α = ½;
+    // s = 1.0: 3.5 → columns 3, 4; s = 1.25: 4.5 → columns 4, 5.
+    struct Case {
+        double s;
+        int repeat_first, repeat_second, clamp_first, clamp_second;
+    };
+    for (const Case& c : {Case{-0.25, 2, 3, 0, 0}, Case{1.0, 3, 0, 3, 3}, Case{1.25, 0, 1, 3, 3}, Case{0.0, 3, 0, 0, 0}}) {
+        const int repeat = (128 * c.repeat_first + 128 * c.repeat_second + 128) >> 8;
+        const int clamp = (128 * c.clamp_first + 128 * c.clamp_second + 128) >> 8;
+        EXPECT_EQ(sample(texture, linear_repeat, c.s, 0.375)[0], repeat) << "s " << c.s;
+        EXPECT_EQ(sample(texture, linear_clamp, c.s, 0.375)[0], clamp) << "s " << c.s;
+        EXPECT_DOUBLE_EQ(sample_exact(texture, linear_repeat, c.s, 0.375)[0], (c.repeat_first + c.repeat_second) / 2.0 / 255);
+        EXPECT_DOUBLE_EQ(sample_exact(texture, linear_clamp, c.s, 0.375)[0], (c.clamp_first + c.clamp_second) / 2.0 / 255);
+    }
+    // The same along t (green is the row), mixing in s at a texel centre.
+    EXPECT_EQ(sample(texture, linear_repeat, 0.375, -0.25)[1], 3); // rows 2 and 3: 2.5 → 3
+    EXPECT_EQ(sample(texture, linear_clamp, 0.375, -0.25)[1], 0);
+    EXPECT_EQ(sample(texture, linear_repeat, 0.375, 1.0)[1], 2);   // rows 3 and 0: 1.5 → 2
+    EXPECT_EQ(sample(texture, linear_clamp, 0.375, 1.25)[1], 3);
+    // Mixed wrap modes per axis.
+    const SamplerState mixed{SampleFilter::Linear, WrapMode::ClampToEdge, WrapMode::Repeat};
+    EXPECT_EQ(sample(texture, mixed, 1.25, 1.0)[0], 3);
+    EXPECT_EQ(sample(texture, mixed, 1.25, 1.0)[1], 2);
+}
+
+TEST(SamplerExact, TexelCentresGiveTheTexelExactly) {
+    const Texture texture = random_texture(8, 4, 77);
+    for (const SamplerState& sampler : {nearest_repeat, nearest_clamp, linear_repeat, linear_clamp})
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 8; ++x) {
+                const double s = (x + 0.5) / 8, t = (y + 0.5) / 4;
+                const Rgba8& texel = texture.at(x, y);
+                ASSERT_EQ(sample(texture, sampler, s, t), texel);
+                ASSERT_EQ(sample(texture, sampler, s + 3, t - 2), sampler.wrap_s == WrapMode::Repeat ? texel : sample(texture, sampler, 1, t - 2));
+                const auto exact = sample_exact(texture, sampler, s, t);
+                for (std::size_t channel = 0; channel < 4; ++channel) ASSERT_EQ(exact[channel], texel[channel] / 255.0);
+            }
+}
+
+TEST(SamplerExact, EightBitResultIsWithinHalfAnLsbPlusTheWeightError) {
+    // Proven bound: |sample − 255·sample_exact| ≤ ½ + 255·(|a/256 − α| + |b/256 − β|) ≤ ½ + 255/256.
+    SplitMix64 random(31);
+    double largest = 0, largest_excess = -1;
+    for (int trial = 0; trial < 200000; ++trial) {
+        const int width = 1 << (random.next() % 4), height = 1 << (random.next() % 4);
+        const Texture texture = random_texture(width, height, trial);
+        const SamplerState sampler = trial % 2 ? linear_repeat : linear_clamp;
+        const double s = uniform(random, -1.5, 2.5), t = uniform(random, -1.5, 2.5);
+        const Rgba8 eight_bit = sample(texture, sampler, s, t);
+        const auto exact = sample_exact(texture, sampler, s, t);
+        const double alpha = s * width - 0.5 - std::floor(s * width - 0.5);
+        const double beta = t * height - 0.5 - std::floor(t * height - 0.5);
+        const double weight_error = std::abs(std::floor(alpha * 256 + 0.5) / 256 - alpha) + std::abs(std::floor(beta * 256 + 0.5) / 256 - beta);
+        for (std::size_t channel = 0; channel < 4; ++channel) {
+            const double error = std::abs(eight_bit[channel] - 255 * exact[channel]);
+            ASSERT_LE(error, 0.5 + 255 * weight_error + 1e-9) << "trial " << trial;
+            ASSERT_LE(error, 0.5 + 255.0 / 256 + 1e-9);
+            largest = std::max(largest, error);
+            largest_excess = std::max(largest_excess, error - 0.5);
+        }
+    }
+    EXPECT_GT(largest, 0.5); // the weight quantization does show beyond the final rounding
+    // Near the bound: texels 0 and 255, α = 129.4999/256 → a = 129: the sum is 128.496 → 128,
+    // while the exact value is 128.994.
+    Texture pair;
+    pair.width = 2;
+    pair.height = 1;
+    pair.texels = {Rgba8{0, 0, 0, 0}, Rgba8{255, 255, 255, 255}};
+    const double s = (0.5 + 129.4999 / 256) / 2;
+    EXPECT_EQ(sample(pair, linear_clamp, s, 0)[0], 128);
+    EXPECT_NEAR(255 * sample_exact(pair, linear_clamp, s, 0)[0], 255 * 129.4999 / 256, 1e-9);
+    EXPECT_GT(255 * sample_exact(pair, linear_clamp, s, 0)[0] - 128, 0.99);
+}
+
+TEST(SamplerSpan, LanesEqualSampleAndLanesBeyondCountAreUntouched) {
+    const Texture texture = random_texture(16, 8, 5);
+    SplitMix64 random(8);
+    double s[span_capacity], t[span_capacity];
+    for (int lane = 0; lane < span_capacity; ++lane) {
+        s[lane] = uniform(random, -2, 3);
+        t[lane] = uniform(random, -2, 3);
+    }
+    for (const SamplerState& sampler : {nearest_repeat, nearest_clamp, linear_repeat, linear_clamp})
+        for (int count : {span_capacity, 13, 0}) {
+            Lanes lanes;
+            for (auto& channel : lanes.channel) std::fill(std::begin(channel), std::end(channel), std::uint16_t(999));
+            sample_span(texture, sampler, s, t, count, lanes);
+            for (int lane = 0; lane < span_capacity; ++lane) {
+                const Rgba8 expected = sample(texture, sampler, s[lane], t[lane]);
+                for (std::size_t channel = 0; channel < 4; ++channel)
+                    ASSERT_EQ(lanes.channel[channel][lane], lane < count ? expected[channel] : 999) << lane;
+            }
+        }
+}
+
+TEST(SamplerErrors, TextureWithoutMatchingTexelsIsAnInputError) {
+    Texture texture;
+    texture.width = 2;
+    texture.height = 2;
+    texture.texels.resize(3);
+    try {
+        sample(texture, nearest_repeat, 0, 0);
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message, "sampler: the texture's size does not match its texels");
+    }
+    Lanes lanes;
+    const double zero = 0;
+    EXPECT_THROW(sample_span(Texture{}, linear_clamp, &zero, &zero, 1, lanes), InputError);
+    EXPECT_THROW(sample_exact(Texture{}, linear_clamp, 0, 0), InputError);
+}
+
+} // namespace
+} // namespace passplan::runtime
