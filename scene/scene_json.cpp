@@ -162,8 +162,8 @@ private:
         const std::string what = "texture '" + name + "'";
         const JsonObject fields(document_, value, texture.json_pointer, what,
                                 {"source", "size", "format", "filter", "wrap", "set"});
-        const std::string spec = fields.string("source", "");
         if (!fields.has("source")) fields.fail("missing field 'source' in " + what);
+        const std::string spec = fields.string("source", "");
         if (spec.empty()) fields.fail("source", "'source' must not be empty");
         try {
             texture.source = runtime::parse_texture_source(name, spec);

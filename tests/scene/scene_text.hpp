@@ -12,7 +12,7 @@ namespace passplan::scene {
 
 inline const std::string source_dir = PASSPLAN_SOURCE_DIR;
 
-// A small valid scene; tests splice one change into it.
+// One texture and one rect object covering the framebuffer.
 inline const std::string minimal = R"({
   "passplan_scene": 1,
   "framebuffer": {"size": "32x16"},
