@@ -159,7 +159,7 @@ struct Interpolants {
            coord_delta_c[max_coordinate_sets][2] = {};
 };
 
-// §3.5.5: o = m·factor + r·units, m = max(|∂z/∂x|, |∂z/∂y|) over the snapped triangle (the
+// §3.5.2: o = m·factor + r·units, m = max(|∂z/∂x|, |∂z/∂y|) over the snapped triangle (the
 // spec's permitted approximation of the gradient's length), r = one depth code.
 double polygon_offset(const TriangleSetup& setup, const PolygonOffset& offset, int depth_bits) {
     const RasterVertex& a = *setup.vertex[0];
@@ -245,6 +245,8 @@ void shade_span(const TriangleSetup& setup, const Interpolants& in, const Raster
             span.t[set][lane] = in.coord_base[set][1] + mu_b * in.coord_delta_b[set][1] + mu_c * in.coord_delta_c[set][1];
         }
     }
+    for (int set = options.coordinate_sets; set < max_coordinate_sets; ++set) // sets not interpolated read 0
+        for (int lane = 0; lane < count; ++lane) span.s[set][lane] = span.t[set][lane] = 0.0;
 }
 
 } // namespace
@@ -262,7 +264,7 @@ std::uint64_t rasterize_triangle(const RasterVertex& a, const RasterVertex& b, c
     if (box.first_row > box.last_row || box.first_column > box.last_column) return 0;
 
     const Interpolants interpolants = make_interpolants(setup, options);
-    FragmentSpan span{}; // zeroed once, so coordinate sets beyond coordinate_sets read 0
+    FragmentSpan span; // shade_span writes every lane it hands out
     std::uint64_t fragments = 0;
     for (std::int64_t row = box.first_row; row <= box.last_row; ++row) {
         const ColumnRange columns = covered_columns(setup, row, box.first_column, box.last_column);

@@ -33,7 +33,8 @@ struct RasterVertex {
     std::array<std::array<double, 2>, max_coordinate_sets> texcoord{}; // (s, t) per set
 };
 
-// POLYGON_OFFSET_FILL (§3.5.5): o = m·factor + r·units; both 0 means no offset.
+// POLYGON_OFFSET_FILL (ES 1.1 §3.5.2 depth offset; §3.5.5 in desktop GL): o = m·factor + r·units;
+// both 0 means no offset.
 struct PolygonOffset {
     double factor = 0, units = 0;
 };

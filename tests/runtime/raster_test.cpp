@@ -392,6 +392,35 @@ TEST(RasterAttributes, ColourIsClampedAndTexcoordsAreNot) {
     }
 }
 
+TEST(RasterDepth, WorkedExampleOfTheDocumentation) {
+    // docs/rasterizer.md: a = (0.5, 0.5, z 0), b = (4.5, 0.5, z 1), c = (0.5, 4.5, z 0).
+    RasterVertex a = at(0.5, 0.5, 0.0), b = at(4.5, 0.5, 1.0), c = at(0.5, 4.5, 0.0);
+    a.color[0] = 0;
+    b.color[0] = 1;
+    c.color[0] = 0.5;
+    RasterOptions options = options_for(large_region);
+    options.depth_bits = 16;
+    const auto fragments = collect(a, b, c, options);
+    EXPECT_EQ(fragments.size(), 10u);
+    auto find = [&](const std::vector<Fragment>& list, int x, int y) {
+        return std::find_if(list.begin(), list.end(), [&](const Fragment& f) { return f.x == x && f.y == y; });
+    };
+    const auto centre = find(fragments, 1, 1);
+    ASSERT_NE(centre, fragments.end());
+    EXPECT_EQ(centre->z, 0.25);
+    EXPECT_EQ(centre->color[0], 0.375);
+    EXPECT_EQ(centre->depth, 16384u);
+    EXPECT_NE(find(fragments, 3, 0), fragments.end()); // on the top edge
+    EXPECT_EQ(find(fragments, 4, 0), fragments.end()); // on vertex b, closed by the right edge
+    options.depth_bits = 24;
+    EXPECT_EQ(find(collect(a, b, c, options), 1, 1)->depth, 4194304u);
+    options.depth_bits = 16;
+    options.offset = {2, 1};
+    const auto offset = collect(a, b, c, options);
+    EXPECT_DOUBLE_EQ(find(offset, 1, 1)->z, 0.75 + 1.0 / 65535);
+    EXPECT_EQ(find(offset, 1, 1)->depth, 49152u);
+}
+
 TEST(RasterDepth, CodesFor16And24BitBuffers) {
     // A flat triangle at z = ¼: 0.25·65535 = 16383.75 → 16384; 0.25·16777215 = 4194303.75 → 4194304.
     const RasterVertex a = at(0, 0, 0.25), b = at(8, 0, 0.25), c = at(0, 8, 0.25);
