@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <tuple>
 
 namespace passplan::compiler {
 
@@ -289,6 +290,12 @@ std::vector<NodeId> Scheduler::spill_candidates(NodeId node, ChannelGroup) {
 
 // --- the search -------------------------------------------------------------------------
 
+bool cheaper(const ScheduleCost& a, const ScheduleCost& b, ScheduleObjective objective) {
+    if (objective == ScheduleObjective::Time) return a < b;
+    return std::tie(a.saturation_risks, a.rounding_steps, a.passes, a.copies, a.temporaries) <
+           std::tie(b.saturation_risks, b.rounding_steps, b.passes, b.copies, b.temporaries);
+}
+
 static void append(Schedule& schedule, const Schedule& more) {
     schedule.steps.insert(schedule.steps.end(), more.steps.begin(), more.steps.end());
     schedule.cost.passes += more.cost.passes;
@@ -357,7 +364,8 @@ std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
 
     std::optional<Schedule> best_schedule;
     auto consider = [&](std::optional<Schedule> candidate) {
-        if (candidate && (!best_schedule || candidate->cost < best_schedule->cost)) best_schedule = std::move(candidate);
+        if (candidate && (!best_schedule || cheaper(candidate->cost, best_schedule->cost, options_.objective)))
+            best_schedule = std::move(candidate);
     };
     if (auto chain = selector_.chain(node, group); chain && fits_alone(PassHalf{*chain, BlendForm::Replace, std::nullopt, node}, group)) {
         Schedule schedule;

@@ -31,6 +31,7 @@
 #include "compiler/select.hpp"
 #include "compiler/target.hpp"
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -71,9 +72,18 @@ struct Schedule {
     ScheduleCost cost;
 };
 
+// What the search minimises first. Time: passes, copies, temporaries, rounding steps, then
+// saturation risks (the order above). Error: saturation risks and rounding steps first, then
+// passes, copies and temporaries — plans that round and clamp less, even if they take longer.
+enum class ScheduleObjective : std::uint8_t { Time, Error };
+
+// True when `a` is cheaper than `b` under `objective`.
+bool cheaper(const ScheduleCost& a, const ScheduleCost& b, ScheduleObjective objective);
+
 struct ScheduleOptions {
     int exhaustive_operations = 12;
     RangeFacts facts; // what is known of the inputs' values (default: every input in [0,1])
+    ScheduleObjective objective = ScheduleObjective::Time;
 };
 
 // Counts the operations (non-leaf nodes) reachable from `node`.
