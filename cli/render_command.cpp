@@ -1,13 +1,122 @@
-// Placeholder registration of `passplan render`; replaced by the command's implementation.
+// passplan render SCENE.json -o OUT.png [--report FILE] [--no-skip] [-q]: draws a scene
+// through the 8-bit pipeline (scene/render.hpp), writes the image and, with --report, the
+// skip counters, the timing and the error against the exact render of the same scene.
+
 #include "cli/commands.hpp"
+#include "cli/metrics_json.hpp"
+#include "cli/report.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/image_io.hpp"
+#include "scene/exact_render.hpp"
+#include "scene/prepare.hpp"
+#include "scene/render.hpp"
+#include "scene/scene_json.hpp"
 #include "support/diagnostic.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <memory>
 
 namespace passplan::cli {
 
+namespace {
+
+struct RenderCommandOptions {
+    std::string scene;
+    std::string output;
+    std::string report;
+    bool no_skip = false;
+    bool quiet = false;
+};
+
+nlohmann::ordered_json fragments_json(const scene::FragmentCounters& fragments) {
+    nlohmann::ordered_json out;
+    out["rasterized"] = fragments.rasterized;
+    out["shaded"] = fragments.shaded;
+    out["early_z_rejected"] = fragments.early_z_rejected;
+    out["written"] = fragments.written;
+    out["tiles_rejected"] = fragments.tiles_rejected;
+    return out;
+}
+
+nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
+    nlohmann::ordered_json out;
+    out["planned"] = passes.planned;
+    out["run"] = passes.run;
+    out["skipped"] = passes.skipped;
+    out["folded"] = passes.folded;
+    return out;
+}
+
+void run_render(const RenderCommandOptions& options) {
+    const scene::Scene scene = scene::load_scene_file(options.scene);
+    const scene::PreparedScene prepared = scene::prepare_scene(scene);
+    scene::RenderOptions render_options;
+    render_options.skip = !options.no_skip;
+    const auto start = std::chrono::steady_clock::now();
+    const scene::RenderResult result = scene::render_scene(prepared, render_options);
+    const double render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    const runtime::Texture image = runtime::read_rgba8(result.framebuffer);
+    runtime::write_image_file(options.output, image.width, image.height, image.texels);
+    const scene::RenderCounters& counters = result.counters;
+    const double visible = double(std::max<std::uint64_t>(counters.visible_pixels, 1));
+    if (!options.quiet) {
+        std::cout << "passplan render: " << options.scene << ": " << scene.width << "x" << scene.height << ", "
+                  << prepared.objects.size() << " objects, " << counters.passes.run << " of " << counters.passes.planned
+                  << " passes run, " << counters.fragments.shaded << " fragments shaded of "
+                  << counters.fragments.rasterized << " rasterized (" << double(counters.fragments.shaded) / visible
+                  << " per visible pixel)\n";
+        std::cout << "wrote " << options.output << "\n";
+    }
+    if (options.report.empty()) return;
+
+    const runtime::ImageF exact = scene::render_exact(prepared);
+    const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, exact);
+    nlohmann::ordered_json report;
+    report["scene"] = options.scene;
+    report["size"] = std::to_string(scene.width) + "x" + std::to_string(scene.height);
+    report["target"] = prepared.target.name;
+    report["rounding"] = std::string(name_of(prepared.rounding));
+    report["framebuffer"] = std::string(info(scene.format).name);
+    report["skip"] = render_options.skip;
+    report["fragments"] = fragments_json(counters.fragments);
+    report["passes"] = passes_json(counters.passes);
+    nlohmann::ordered_json buffers;
+    buffers["allocated"] = counters.buffers_allocated.size();
+    buffers["names"] = counters.buffers_allocated;
+    buffers["clears_elided"] = counters.clears_elided;
+    report["buffers"] = buffers;
+    report["visible_pixels"] = counters.visible_pixels;
+    report["shaded_per_visible_pixel"] = double(counters.fragments.shaded) / visible;
+    nlohmann::ordered_json objects = nlohmann::ordered_json::array();
+    for (const scene::ObjectCounters& object : counters.objects) {
+        nlohmann::ordered_json entry;
+        entry["name"] = object.name;
+        entry["fragments"] = fragments_json(object.fragments);
+        entry["passes"] = passes_json(object.passes);
+        objects.push_back(entry);
+    }
+    report["objects"] = objects;
+    nlohmann::ordered_json timing;
+    timing["render_ms"] = render_ms;
+    report["timing"] = timing;
+    report["error"] = error_json(metrics);
+    write_report(options.report, report, "passplan render " + options.scene);
+    if (!options.quiet) std::cout << "wrote " << options.report << "\n";
+}
+
+} // namespace
+
 void add_render_command(CLI::App& app) {
+    auto options = std::make_shared<RenderCommandOptions>();
     CLI::App* command = app.add_subcommand("render", "Render a scene file through the 8-bit pipeline");
-    command->allow_extras();
-    command->callback([] { throw InputError("passplan render is not available in this build"); });
+    command->add_option("scene", options->scene, "The scene FILE.json (docs/scene-format.md)")->required();
+    command->add_option("-o,--output", options->output, "The image to write (.png, .ppm, …)")->required();
+    command->add_option("--report", options->report, "Write counters, timing and error: FILE.json, FILE.html, or text");
+    command->add_flag("--no-skip", options->no_skip, "Draw everything: no early depth, tile rejection or specialization");
+    command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
+    command->callback([options] { run_render(*options); });
 }
 
 } // namespace passplan::cli

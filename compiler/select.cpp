@@ -199,6 +199,17 @@ void Selector::add_combine_tiles(NodeId id, ChannelGroup group, int scale, std::
                 scale = saved;
             }
         }
+        // (p·q)·y = p·(q·y): a product of several factors may be taken in any order, so
+        // that the factors no unit needs to sample (the colour, constants) meet first.
+        for (auto [product, other] : {std::pair{a, b}, std::pair{b, a}}) {
+            const ir::Node inner = graph_[product];
+            if (inner.op != Op::Multiply) continue;
+            for (auto [p, q] : {std::pair{inner.operands[0], inner.operands[1]}, std::pair{inner.operands[1], inner.operands[0]}}) {
+                if (!is_leaf(p)) continue;
+                const NodeId rest = graph_.binary(Op::Multiply, q, other);
+                emit(CombineFunction::Modulate, {operand(p), operand(rest)});
+            }
+        }
         break;
     case Op::Add:
         emit(CombineFunction::Add, {operand(a), operand(b)});

@@ -89,7 +89,7 @@ public:
     bool may_saturate_in(ir::NodeId node, ChannelGroup group);
 
 private:
-    const ir::Graph& graph_;
+    ir::Graph& graph_; // re-associated products are added to it
     const Target& target_;
     ir::NodeId zero_;
     std::map<std::tuple<ir::NodeId, ChannelGroup, int>, std::optional<Chain>> memo_;

@@ -220,13 +220,9 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
     }
 }
 
-template <TextureFormat base_format> void sample(SpanState& span, const void* context) {
-    const auto& sample_context = *static_cast<const SampleContext*>(context);
-    const Texture& texture = *sample_context.texture;
-    const Rgba8* texels = &texture.texels[std::size_t(span.row) * std::size_t(texture.width) + std::size_t(span.x)];
-    Lanes& out = span.texel[std::size_t(sample_context.unit)];
-    widen_rgba8(texels, out, span.count);
-    const auto bytes = sizeof(std::uint16_t) * std::size_t(span.count);
+// Table 3.14: what a unit reads of a texture of each base format.
+template <TextureFormat base_format> void map_base_format(Lanes& out, int count) {
+    const auto bytes = sizeof(std::uint16_t) * std::size_t(count);
     if constexpr (base_format == TextureFormat::Alpha) {
         for (int channel = 0; channel < 3; ++channel) std::memset(out.channel[channel], 0, bytes);
     }
@@ -235,8 +231,22 @@ template <TextureFormat base_format> void sample(SpanState& span, const void* co
         std::memcpy(out.channel[2], out.channel[0], bytes);
     }
     if constexpr (base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb) {
-        std::fill_n(out.channel[3], span.count, std::uint16_t(255));
+        std::fill_n(out.channel[3], count, std::uint16_t(255));
     }
+}
+
+template <TextureFormat base_format> void sample(SpanState& span, const void* context) {
+    const auto& sample_context = *static_cast<const SampleContext*>(context);
+    const Texture& texture = *sample_context.texture;
+    const Rgba8* texels = &texture.texels[std::size_t(span.row) * std::size_t(texture.width) + std::size_t(span.x)];
+    Lanes& out = span.texel[std::size_t(sample_context.unit)];
+    widen_rgba8(texels, out, span.count);
+    map_base_format<base_format>(out, span.count);
+}
+
+template <TextureFormat base_format> void map_sampled(SpanState& span, const void* context) {
+    const auto& sample_context = *static_cast<const SampleContext*>(context);
+    map_base_format<base_format>(span.texel[std::size_t(sample_context.unit)], span.count);
 }
 
 } // namespace
@@ -254,6 +264,23 @@ StageFunction sample_stage(TextureFormat base_format) {
     case TextureFormat::Rgba: break;
     }
     return &sample<TextureFormat::Rgba>;
+}
+
+StageFunction texel_format_stage(TextureFormat base_format) {
+    switch (base_format) {
+    case TextureFormat::Alpha: return &map_sampled<TextureFormat::Alpha>;
+    case TextureFormat::Rgb: return &map_sampled<TextureFormat::Rgb>;
+    case TextureFormat::Luminance: return &map_sampled<TextureFormat::Luminance>;
+    case TextureFormat::LuminanceAlpha: return &map_sampled<TextureFormat::LuminanceAlpha>;
+    case TextureFormat::Rgba: break;
+    }
+    return &map_sampled<TextureFormat::Rgba>;
+}
+
+void primary_to_previous(SpanState& span, const void*) {
+    for (int channel = 0; channel < 4; ++channel)
+        std::memcpy(span.previous.channel[channel], span.primary.channel[channel],
+                    sizeof(std::uint16_t) * std::size_t(span.count));
 }
 
 void load_primary(SpanState& span, const void* context) {

@@ -77,6 +77,10 @@ struct SampleContext {
 };
 StageFunction sample_stage(TextureFormat base_format);
 
+// Geometry: texel[unit] already holds the unit's sampled RGBA8 texels (runtime/sampler.hpp);
+// maps them in place by base format as sample_stage does. Context: SampleContext.
+StageFunction texel_format_stage(TextureFormat base_format);
+
 // The primary colour Cf, per pixel from an image or one constant; it is also unit 0's
 // PREVIOUS. Context: PrimaryContext.
 struct PrimaryContext {
@@ -84,5 +88,8 @@ struct PrimaryContext {
     Rgba8 constant{255, 255, 255, 255};
 };
 void load_primary(SpanState& span, const void* context);
+
+// Geometry: `primary` already holds the interpolated colour; it becomes unit 0's PREVIOUS.
+void primary_to_previous(SpanState& span, const void* context);
 
 } // namespace passplan::runtime

@@ -68,11 +68,12 @@ void stencil_depth_test(SpanState& span, const void* context) {
             op = test.stencil_fail;
             passes = false;
         } else if (test.depth_test) {
-            if (!compare(test.depth_function, test.fragment_depth, framebuffer.depth[pixel])) {
+            const std::uint32_t depth = test.per_fragment_depth ? span.fragment_depth[i] : test.fragment_depth;
+            if (!compare(test.depth_function, depth, framebuffer.depth[pixel])) {
                 op = test.depth_fail;
                 passes = false;
             } else if (test.depth_write) {
-                framebuffer.depth[pixel] = test.fragment_depth;
+                framebuffer.depth[pixel] = depth;
             }
         }
         if (test.stencil_test) {

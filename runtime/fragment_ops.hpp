@@ -95,7 +95,8 @@ struct StencilDepthContext {
     bool depth_test = false; // enabled and the buffer exists
     CompareFunction depth_function = CompareFunction::Less;
     bool depth_write = false;
-    std::uint32_t fragment_depth = 0; // code
+    std::uint32_t fragment_depth = 0; // code, for every lane of a full-screen pass
+    bool per_fragment_depth = false;  // geometry: span.fragment_depth holds each lane's code
 };
 void stencil_depth_test(SpanState& span, const void* context);
 

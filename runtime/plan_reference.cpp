@@ -2,6 +2,7 @@
 
 #include "runtime/reference.hpp"
 
+#include "runtime/exact_fragment_ops.hpp"
 #include "support/diagnostic.hpp"
 
 #include <algorithm>
@@ -122,55 +123,6 @@ Vec4 run_classic(const plan::TextureStage& stage, TextureFormat format, const Ve
     return out;
 }
 
-double blend_factor(BlendFactor factor, int channel, const Vec4& source, const Vec4& destination,
-                    const plan::Rgba8& constant) {
-    bool alpha = channel == 3;
-    switch (factor) {
-    case BlendFactor::Zero: return 0;
-    case BlendFactor::One: return 1;
-    case BlendFactor::SrcColor: return source[channel];
-    case BlendFactor::OneMinusSrcColor: return 1 - source[channel];
-    case BlendFactor::SrcAlpha: return source[3];
-    case BlendFactor::OneMinusSrcAlpha: return 1 - source[3];
-    case BlendFactor::DstAlpha: return destination[3];
-    case BlendFactor::OneMinusDstAlpha: return 1 - destination[3];
-    case BlendFactor::DstColor: return destination[channel];
-    case BlendFactor::OneMinusDstColor: return 1 - destination[channel];
-    case BlendFactor::SrcAlphaSaturate: return alpha ? 1 : std::min(source[3], 1 - destination[3]);
-    case BlendFactor::ConstantColor: return constant[std::size_t(channel)] / 255.0;
-    case BlendFactor::OneMinusConstantColor: return 1 - constant[std::size_t(channel)] / 255.0;
-    case BlendFactor::ConstantAlpha: return constant[3] / 255.0;
-    case BlendFactor::OneMinusConstantAlpha: return 1 - constant[3] / 255.0;
-    }
-    return 0;
-}
-
-double blend_channel(BlendEquation equation, double source_term, double destination_term, double source,
-                     double destination) {
-    switch (equation) {
-    case BlendEquation::Add: return clamp01(source_term + destination_term);
-    case BlendEquation::Subtract: return clamp01(source_term - destination_term);
-    case BlendEquation::ReverseSubtract: return clamp01(destination_term - source_term);
-    case BlendEquation::Min: return std::min(source, destination);
-    case BlendEquation::Max: return std::max(source, destination);
-    }
-    return source_term;
-}
-
-bool alpha_test_passes(CompareFunction function, double alpha, double reference) {
-    switch (function) {
-    case CompareFunction::Never: return false;
-    case CompareFunction::Less: return alpha < reference;
-    case CompareFunction::Equal: return alpha == reference;
-    case CompareFunction::Lequal: return alpha <= reference;
-    case CompareFunction::Greater: return alpha > reference;
-    case CompareFunction::Notequal: return alpha != reference;
-    case CompareFunction::Gequal: return alpha >= reference;
-    case CompareFunction::Always: return true;
-    }
-    return true;
-}
-
 } // namespace
 
 ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int width, int height) {
@@ -262,18 +214,7 @@ ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int w
                     !alpha_test_passes(pass.alpha_test.function, value[3], pass.alpha_test.reference / 255.0))
                     continue;
                 Vec4& destination = framebuffer[index];
-                Vec4 result = value;
-                if (pass.blend.enabled && !pass.logic_op) {
-                    for (int k = 0; k < 4; ++k) {
-                        bool alpha = k == 3;
-                        BlendFactor s = alpha ? pass.blend.source_alpha : pass.blend.source_rgb;
-                        BlendFactor d = alpha ? pass.blend.destination_alpha : pass.blend.destination_rgb;
-                        BlendEquation e = alpha ? pass.blend.equation_alpha : pass.blend.equation_rgb;
-                        double source_term = value[k] * blend_factor(s, k, value, destination, pass.blend.constant);
-                        double destination_term = destination[k] * blend_factor(d, k, value, destination, pass.blend.constant);
-                        result[k] = blend_channel(e, source_term, destination_term, value[k], destination[k]);
-                    }
-                }
+                const Vec4 result = pass.blend.enabled && !pass.logic_op ? blend_exact(pass.blend, value, destination) : value;
                 for (int k = 0; k < 4; ++k)
                     if (pass.color_mask[std::size_t(k)]) destination[k] = clamp01(result[k]);
                 if (!stores_alpha) destination[3] = 1.0;

@@ -51,6 +51,9 @@ const Row pass_count_rows[] = {
     {"gles11", "A + B + C", 2, 0},
     {"gles11", "dot3(A, B)", 1, 0},
     {"gles11", "lerp(A, B, color)", 1, 0},
+    // The colour needs no unit: re-associated, (A·B)·color is A·(B·color) in two units.
+    {"gles11", "AB color", 1, 0},
+    {"gles11", "2 AB color", 1, 0},
     {"gles11", "1 - AC", 1, 0},
     {"gles11", "2AB", 1, 0},
     {"gles11", "4A", 1, 0},

@@ -1,0 +1,143 @@
+#include "scene/prepare.hpp"
+
+#include "runtime/clip.hpp"
+#include "scene/scene_textures.hpp"
+#include "support/diagnostic.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+namespace passplan::scene {
+
+namespace {
+
+compiler::Target scene_target(const Scene& scene) {
+    compiler::Target target = compiler::resolve_target(scene.target);
+    target.framebuffer.format = scene.format;
+    target.framebuffer.destination_alpha_bits = info(scene.format).bits[3];
+    target.framebuffer.depth_bits = scene.depth_bits;
+    target.framebuffer.stencil_bits = scene.stencil_bits;
+    return target;
+}
+
+runtime::RasterVertex raster_vertex(const SceneVertex& vertex) {
+    runtime::RasterVertex out;
+    out.x = vertex.position[0];
+    out.y = vertex.position[1];
+    out.z = vertex.position[2];
+    out.w = vertex.position[3];
+    out.color = vertex.color;
+    for (std::size_t set = 0; set < vertex.texcoords.size() && set < out.texcoord.size(); ++set)
+        out.texcoord[set] = vertex.texcoords[set];
+    return out;
+}
+
+runtime::ClipVertex clip_vertex(const SceneVertex& vertex) {
+    const runtime::RasterVertex raster = raster_vertex(vertex);
+    runtime::ClipVertex out;
+    out.x = raster.x;
+    out.y = raster.y;
+    out.z = raster.z;
+    out.w = raster.w;
+    out.color = raster.color;
+    out.texcoord = raster.texcoord;
+    return out;
+}
+
+std::vector<WindowTriangle> window_triangles(const Scene& scene, const SceneObject& object) {
+    std::vector<WindowTriangle> triangles;
+    for (const auto& triangle : object.triangles) {
+        const SceneVertex& a = object.vertices[std::size_t(triangle[0])];
+        const SceneVertex& b = object.vertices[std::size_t(triangle[1])];
+        const SceneVertex& c = object.vertices[std::size_t(triangle[2])];
+        if (object.space == CoordinateSpace::Pixels) {
+            triangles.push_back({raster_vertex(a), raster_vertex(b), raster_vertex(c)});
+        } else {
+            runtime::clip_to_window(clip_vertex(a), clip_vertex(b), clip_vertex(c), scene.width, scene.height, triangles);
+        }
+    }
+    return triangles;
+}
+
+// The passes of a compiled material with the object's state: the first pass tests and lays
+// depth as the object says, later ones shade only what it left (depth EQUAL, no writes).
+std::vector<plan::Pass> object_passes(const Scene& scene, const SceneObject& object, const plan::Plan& plan) {
+    std::vector<plan::Pass> passes;
+    for (const plan::Step& step : plan.steps) {
+        const auto* pass = std::get_if<plan::Pass>(&step);
+        if (!pass) {
+            const bool copy = std::holds_alternative<plan::Copy>(step);
+            throw InputError(object.material_where + ": material '" + object.material + "' needs " +
+                             (copy ? "a temporary texture" : "a clear") + " on target '" + plan.target +
+                             "'; a scene object's material must compile into passes alone");
+        }
+        passes.push_back(*pass);
+    }
+    if ((object.transparent || object.alpha_test.enabled) && passes.size() > 1)
+        throw InputError(object.material_where + ": material '" + object.material + "' needs " +
+                         std::to_string(passes.size()) + " passes on target '" + plan.target + "'; a " +
+                         (object.transparent ? "transparent" : "alpha-tested") + " object must be drawn in one pass");
+    const bool has_depth = scene.depth_bits > 0;
+    for (std::size_t index = 0; index < passes.size(); ++index) {
+        plan::Pass& pass = passes[index];
+        pass.dither = scene.dither;
+        pass.scissor.reset();
+        pass.depth = object.depth;
+        pass.depth.enabled = object.depth.enabled && has_depth;
+        if (index == 0) {
+            pass.stencil = object.stencil;
+            pass.alpha_test = object.alpha_test;
+            if (object.transparent) pass.blend = object.blend;
+        } else {
+            pass.depth.enabled = has_depth;
+            pass.depth.function = CompareFunction::Equal;
+            pass.depth.write = false;
+            pass.stencil = plan::StencilState{};
+        }
+    }
+    return passes;
+}
+
+} // namespace
+
+PreparedScene prepare_scene(const Scene& scene) {
+    PreparedScene prepared;
+    prepared.scene = &scene;
+    prepared.target = scene_target(scene);
+    prepared.rounding = scene.rounding.value_or(prepared.target.rounding);
+    prepared.textures = load_scene_textures(scene);
+
+    for (std::size_t index = 0; index < scene.objects.size(); ++index) {
+        const SceneObject& object = scene.objects[index];
+        PreparedObject out;
+        out.object = &object;
+        out.scene_index = int(index);
+        out.compiled = compiler::compile(object.material, object.material_where, prepared.target);
+        out.compiled.plan.rounding = prepared.rounding;
+        out.passes = object_passes(scene, object, out.compiled.plan);
+        for (const auto& [material_name, scene_name] : object.material_textures) {
+            const SceneTexture* texture = scene.find_texture(scene_name);
+            if (!texture) throw InputError(object.material_where + ": no scene texture '" + scene_name + "'");
+            out.textures[material_name] = ObjectTexture{&prepared.textures.at(scene_name), texture->sampler,
+                                                        texture->coordinate_set};
+            out.coordinate_sets = std::max(out.coordinate_sets, texture->coordinate_set + 1);
+        }
+        out.triangles = window_triangles(scene, object);
+        for (const WindowTriangle& triangle : out.triangles)
+            for (const auto& vertex : triangle) {
+                out.nearest_z = std::min(out.nearest_z, vertex.z);
+                out.farthest_z = std::max(out.farthest_z, vertex.z);
+            }
+        prepared.objects.push_back(std::move(out));
+    }
+    // Opaque front to back, then transparent back to front; ties keep the file's order.
+    std::stable_sort(prepared.objects.begin(), prepared.objects.end(),
+                     [](const PreparedObject& a, const PreparedObject& b) {
+                         if (a.object->transparent != b.object->transparent) return !a.object->transparent;
+                         if (!a.object->transparent) return a.nearest_z < b.nearest_z;
+                         return a.farthest_z > b.farthest_z;
+                     });
+    return prepared;
+}
+
+} // namespace passplan::scene

@@ -1,0 +1,64 @@
+#pragma once
+// A scene made ready to draw: every material compiled into a plan for the scene's target,
+// every object's passes given the depth, stencil and blend state of multi-pass rendering,
+// its vertices taken to window space, and the objects put in draw order.
+//
+// Multi-pass over geometry, as fixed-function hardware does it: an object's first pass
+// tests and lays depth with the object's own state; every later pass tests depth EQUAL
+// with depth writes off, so it shades exactly the fragments its first pass left visible.
+// (A depth pre-pass would cost one more pass per object, which only pays when several
+// passes shade fragments a later object hides; front-to-back order already prevents most
+// of that.) Opaque objects are drawn front to back (by their nearest depth), so that early
+// depth rejects what they hide; transparent ones after them, back to front (by their
+// farthest depth), each in one pass blended with the object's blend state. The order is
+// part of the scene's meaning: the exact render draws in the same order.
+//
+// What a scene object may not be (each an InputError naming the object's material): a
+// material whose plan needs temporaries or clears, a transparent or alpha-tested object
+// whose material needs more than one pass.
+
+#include "compiler/compile.hpp"
+#include "compiler/target.hpp"
+#include "runtime/raster.hpp"
+#include "runtime/sampler.hpp"
+#include "scene/scene.hpp"
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace passplan::scene {
+
+using WindowTriangle = std::array<runtime::RasterVertex, 3>;
+
+// What one material texture name reads.
+struct ObjectTexture {
+    const runtime::Texture* texture = nullptr;
+    runtime::SamplerState sampler;
+    int coordinate_set = 0;
+};
+
+struct PreparedObject {
+    const SceneObject* object = nullptr;
+    int scene_index = 0;                    // position in the scene file
+    compiler::Compiled compiled;            // the material's graph and plan
+    std::vector<plan::Pass> passes;         // the plan's passes with the object's per-pass state
+    std::vector<WindowTriangle> triangles;  // window space (clipped for clip-space objects)
+    std::map<std::string, ObjectTexture> textures; // by material texture name
+    int coordinate_sets = 0;                // sets the rasterizer interpolates
+    double nearest_z = 1.0, farthest_z = 0.0;
+};
+
+struct PreparedScene {
+    const Scene* scene = nullptr;
+    std::map<std::string, runtime::Texture> textures; // by scene texture name
+    compiler::Target target;                // the scene's target with its framebuffer
+    RoundingModel rounding = RoundingModel::Exact;
+    std::vector<PreparedObject> objects;    // in draw order
+};
+
+// Loads the textures and compiles every object. `scene` must outlive the result.
+PreparedScene prepare_scene(const Scene& scene);
+
+} // namespace passplan::scene

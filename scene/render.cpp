@@ -1,0 +1,361 @@
+#include "scene/render.hpp"
+
+#include "runtime/fragment_ops.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/pass_program.hpp"
+#include "runtime/sampler.hpp"
+#include "scene/depth_tiles.hpp"
+#include "scene/specialize.hpp"
+#include "support/diagnostic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+namespace passplan::scene {
+
+FragmentCounters& FragmentCounters::operator+=(const FragmentCounters& other) {
+    rasterized += other.rasterized;
+    shaded += other.shaded;
+    early_z_rejected += other.early_z_rejected;
+    written += other.written;
+    tiles_rejected += other.tiles_rejected;
+    return *this;
+}
+
+namespace {
+
+using runtime::FragmentSpan;
+using runtime::RasterVertex;
+
+bool uses_depth(const PreparedScene& scene) {
+    for (const PreparedObject& object : scene.objects)
+        for (const plan::Pass& pass : object.passes)
+            if (pass.depth.enabled) return true;
+    return false;
+}
+
+bool uses_stencil(const PreparedScene& scene) {
+    for (const PreparedObject& object : scene.objects)
+        for (const plan::Pass& pass : object.passes)
+            if (pass.stencil.enabled) return true;
+    return false;
+}
+
+runtime::RasterOptions raster_options(const PreparedObject& object, const plan::Pass& pass,
+                                      const runtime::Framebuffer& framebuffer) {
+    runtime::RasterOptions options;
+    options.region = runtime::RasterRegion{0, 0, framebuffer.width, framebuffer.height};
+    options.depth_bits = framebuffer.depth_bits;
+    options.offset = runtime::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
+    options.coordinate_sets = object.coordinate_sets;
+    return options;
+}
+
+// Conservative depth codes of a triangle's fragments, or empty when its polygon offset
+// depends on the slope (tile rejection then leaves it alone).
+std::optional<std::pair<std::uint32_t, std::uint32_t>> depth_code_range(const WindowTriangle& triangle,
+                                                                         const plan::Pass& pass, int bits) {
+    if (pass.depth.offset_factor != 0.0) return std::nullopt;
+    const double offset = pass.depth.offset_units / double(runtime::code_max(bits));
+    double low = 1.0, high = 0.0;
+    for (const RasterVertex& vertex : triangle) {
+        low = std::min(low, vertex.z);
+        high = std::max(high, vertex.z);
+    }
+    // One code of slack each way covers the rounding of interpolated depths.
+    const std::uint32_t code_low = runtime::depth_code(low + offset, bits);
+    const std::uint32_t code_high = runtime::depth_code(high + offset, bits);
+    return std::make_pair(code_low == 0 ? 0u : code_low - 1, std::min(code_high + 1, runtime::code_max(bits)));
+}
+
+// Whether a pass's hidden fragments have no effect at all, so they may be skipped unseen.
+bool hidden_fragments_inert(const plan::Pass& pass) {
+    if (!pass.depth.enabled) return false;
+    if (!pass.stencil.enabled) return true;
+    return pass.stencil.depth_fail == StencilOp::Keep;
+}
+
+std::uint8_t unit_code(double value) { return std::uint8_t(std::floor(std::clamp(value, 0.0, 1.0) * 255.0 + 0.5)); }
+
+// Everything one pass needs to shade a span of fragments.
+struct PassInputs {
+    struct Unit {
+        const ObjectTexture* texture = nullptr;
+        std::optional<plan::Rgba8> constant; // a constant texture: never sampled
+    };
+    std::vector<Unit> units;
+    bool interpolated_primary = false; // else `primary` everywhere
+    plan::Rgba8 primary{255, 255, 255, 255};
+};
+
+void fill_lanes(runtime::Lanes& lanes, plan::Rgba8 value, int count) {
+    for (int channel = 0; channel < 4; ++channel)
+        std::fill_n(lanes.channel[channel], count, std::uint16_t(value[std::size_t(channel)]));
+}
+
+void load_inputs(const PassInputs& inputs, const FragmentSpan& fragments, runtime::SpanState& span, bool all_alive) {
+    for (std::size_t unit = 0; unit < inputs.units.size(); ++unit) {
+        const PassInputs::Unit& input = inputs.units[unit];
+        if (!input.texture) continue;
+        runtime::Lanes& lanes = span.texel[unit];
+        if (input.constant) {
+            fill_lanes(lanes, *input.constant, span.count);
+            continue;
+        }
+        const ObjectTexture& texture = *input.texture;
+        const double* s = fragments.s[texture.coordinate_set];
+        const double* t = fragments.t[texture.coordinate_set];
+        if (all_alive) {
+            runtime::sample_span(*texture.texture, texture.sampler, s, t, span.count, lanes);
+            continue;
+        }
+        for (int i = 0; i < span.count; ++i) {
+            if (!span.alive[i]) continue;
+            const plan::Rgba8 texel = runtime::sample(*texture.texture, texture.sampler, s[i], t[i]);
+            for (int channel = 0; channel < 4; ++channel) lanes.channel[channel][i] = texel[std::size_t(channel)];
+        }
+    }
+    if (inputs.interpolated_primary) {
+        for (int channel = 0; channel < 4; ++channel)
+            for (int i = 0; i < span.count; ++i) span.primary.channel[channel][i] = unit_code(fragments.color[channel][i]);
+    } else {
+        fill_lanes(span.primary, inputs.primary, span.count);
+    }
+}
+
+// What the first object's first pass leaves of the clears: whether it writes every pixel
+// (the colour clear is then dead) and whether it covers each exactly once with every
+// fragment passing (the depth clear too, with the test made ALWAYS).
+struct ClearElision {
+    bool color = false;
+    bool depth = false;
+};
+
+ClearElision find_clear_elision(const PreparedScene& prepared, const runtime::Framebuffer& framebuffer,
+                                std::uint32_t clear_depth) {
+    ClearElision elision;
+    if (prepared.objects.empty()) return elision;
+    const PreparedObject& object = prepared.objects.front();
+    const plan::Pass& pass = object.passes.front();
+    const bool writes_everything = !pass.blend.enabled && !pass.alpha_test.enabled && !pass.stencil.enabled &&
+                                   !pass.logic_op && pass.color_mask == std::array<bool, 4>{true, true, true, true};
+    if (!writes_everything) return elision;
+    std::vector<std::uint8_t> coverage(std::size_t(framebuffer.width) * std::size_t(framebuffer.height), 0);
+    bool all_pass = true;
+    const bool depth_test = pass.depth.enabled && framebuffer.depth_bits > 0;
+    const runtime::RasterOptions options = raster_options(object, pass, framebuffer);
+    for (const WindowTriangle& triangle : object.triangles) {
+        runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, [&](const FragmentSpan& fragments) {
+            for (int i = 0; i < fragments.count; ++i) {
+                std::uint8_t& covered = coverage[std::size_t(fragments.row) * std::size_t(framebuffer.width) +
+                                                 std::size_t(fragments.x + i)];
+                covered = std::uint8_t(std::min(covered + 1, 2));
+                if (depth_test && !runtime::compare(pass.depth.function, fragments.depth[i], clear_depth))
+                    all_pass = false;
+            }
+        });
+    }
+    const bool covered = std::all_of(coverage.begin(), coverage.end(), [](std::uint8_t c) { return c >= 1; });
+    const bool once = std::all_of(coverage.begin(), coverage.end(), [](std::uint8_t c) { return c == 1; });
+    elision.color = covered && all_pass;
+    elision.depth = elision.color && once && depth_test && pass.depth.write;
+    return elision;
+}
+
+class SceneRenderer {
+public:
+    SceneRenderer(const PreparedScene& prepared, const RenderOptions& options)
+        : prepared_(prepared), scene_(*prepared.scene), options_(options) {}
+
+    RenderResult render() {
+        RenderResult result;
+        RenderCounters& counters = result.counters;
+        const bool need_depth = !options_.skip || uses_depth(prepared_);
+        const bool need_stencil = !options_.skip || uses_stencil(prepared_);
+        const int depth_bits = need_depth ? scene_.depth_bits : 0;
+        const int stencil_bits = need_stencil ? scene_.stencil_bits : 0;
+        result.framebuffer = runtime::make_framebuffer(scene_.width, scene_.height, scene_.format, depth_bits, stencil_bits);
+        runtime::Framebuffer& framebuffer = result.framebuffer;
+        counters.buffers_allocated.push_back("color");
+        if (depth_bits > 0) counters.buffers_allocated.push_back("depth");
+        if (stencil_bits > 0) counters.buffers_allocated.push_back("stencil");
+
+        plan::Clear clear;
+        clear.color = scene_.clear.color;
+        if (depth_bits > 0) clear.depth = scene_.clear.depth;
+        if (stencil_bits > 0) clear.stencil = scene_.clear.stencil;
+        ClearElision elision;
+        if (options_.skip) elision = find_clear_elision(prepared_, framebuffer, runtime::depth_code(scene_.clear.depth, std::max(depth_bits, 1)));
+        if (elision.color) {
+            clear.color.reset();
+            counters.clears_elided.push_back("color");
+        }
+        if (elision.depth) {
+            clear.depth.reset();
+            counters.clears_elided.push_back("depth");
+        }
+        if (clear.color || clear.depth || clear.stencil)
+            runtime::clear_framebuffer(framebuffer, clear, prepared_.rounding, scene_.dither);
+
+        std::unique_ptr<DepthTiles> tiles;
+        if (options_.skip && depth_bits > 0) tiles = std::make_unique<DepthTiles>(framebuffer);
+        std::vector<std::uint8_t> visible(std::size_t(scene_.width) * std::size_t(scene_.height), 0);
+        span_ = std::make_unique<runtime::SpanState>();
+
+        for (std::size_t index = 0; index < prepared_.objects.size(); ++index) {
+            const PreparedObject& object = prepared_.objects[index];
+            ObjectCounters object_counters;
+            object_counters.name = object.object->name;
+            for (std::size_t pass_index = 0; pass_index < object.passes.size(); ++pass_index) {
+                plan::Pass pass = object.passes[pass_index];
+                ++object_counters.passes.planned;
+                if (index == 0 && pass_index == 0 && elision.depth) pass.depth.function = CompareFunction::Always;
+                const PassInputs inputs = pass_inputs(object, pass);
+                if (options_.skip) {
+                    if (auto folded = fold_constant_pass(pass, constant_inputs(object, inputs), prepared_.rounding)) {
+                        if (pass_index > 0 && pass_is_identity(*folded, scene_.format, prepared_.rounding)) {
+                            ++object_counters.passes.skipped;
+                            continue;
+                        }
+                        pass = std::move(*folded);
+                        ++object_counters.passes.folded;
+                    }
+                }
+                ++object_counters.passes.run;
+                draw_pass(object, pass, int(pass_index) + 1, pass_inputs(object, pass), framebuffer, tiles.get(),
+                          visible, object_counters.fragments);
+            }
+            counters.fragments += object_counters.fragments;
+            counters.passes.planned += object_counters.passes.planned;
+            counters.passes.run += object_counters.passes.run;
+            counters.passes.skipped += object_counters.passes.skipped;
+            counters.passes.folded += object_counters.passes.folded;
+            counters.objects.push_back(std::move(object_counters));
+        }
+        counters.visible_pixels = std::uint64_t(std::count(visible.begin(), visible.end(), std::uint8_t(1)));
+        return result;
+    }
+
+private:
+    PassInputs pass_inputs(const PreparedObject& object, const plan::Pass& pass) const {
+        PassInputs inputs;
+        for (const plan::TextureStage& stage : pass.stages) {
+            PassInputs::Unit unit;
+            if (!stage.texture.empty()) {
+                const auto found = object.textures.find(stage.texture);
+                if (found == object.textures.end())
+                    throw InputError(object.object->material_where + ": no texture bound to '" + stage.texture + "'");
+                unit.texture = &found->second;
+                if (options_.skip) unit.constant = constant_texel(*found->second.texture);
+            }
+            inputs.units.push_back(unit);
+        }
+        // A material that never reads `color` compiles for GL's current colour, white.
+        if (object.compiled.plan.uses_primary_color) {
+            std::vector<std::array<double, 4>> colors;
+            for (const WindowTriangle& triangle : object.triangles)
+                for (const RasterVertex& vertex : triangle) colors.push_back(vertex.color);
+            const auto constant = options_.skip ? constant_vertex_color(colors) : std::nullopt;
+            inputs.interpolated_primary = !constant;
+            if (constant) inputs.primary = *constant;
+        }
+        return inputs;
+    }
+
+    static ConstantInputs constant_inputs(const PreparedObject& object, const PassInputs& inputs) {
+        ConstantInputs constants;
+        for (const auto& unit : inputs.units)
+            if (unit.texture && unit.constant)
+                for (const auto& [name, texture] : object.textures)
+                    if (&texture == unit.texture) constants.textures[name] = texture.texture;
+        if (!inputs.interpolated_primary) constants.primary = inputs.primary;
+        return constants;
+    }
+
+    void draw_pass(const PreparedObject& object, const plan::Pass& pass, int pass_number, const PassInputs& inputs,
+                   runtime::Framebuffer& framebuffer, DepthTiles* tiles, std::vector<std::uint8_t>& visible,
+                   FragmentCounters& counters) {
+        const runtime::TextureLookup find_texture = [&](const std::string& name) -> const runtime::Texture& {
+            return *object.textures.at(name).texture;
+        };
+        runtime::PassProgramOptions program_options;
+        program_options.model = prepared_.rounding;
+        program_options.dither = pass.dither;
+        program_options.fast_paths = false;
+        program_options.inputs = runtime::FragmentInputs::External;
+        program_options.early_tests = options_.skip;
+        const runtime::PassProgram program(object.compiled.plan, pass, pass_number, find_texture, runtime::Bindings{},
+                                           framebuffer, program_options);
+        const bool writes_depth = pass.depth.enabled && pass.depth.write && framebuffer.depth_bits > 0;
+        const bool reject_tiles = tiles && hidden_fragments_inert(pass) && framebuffer.depth_bits > 0;
+        runtime::SpanState& span = *span_;
+
+        auto shade = [&](const FragmentSpan& fragments) {
+            span.row = fragments.row;
+            span.x = fragments.x;
+            span.count = fragments.count;
+            span.window_y = framebuffer.height - 1 - fragments.row;
+            span.first_pixel = std::size_t(fragments.row) * std::size_t(framebuffer.width) + std::size_t(fragments.x);
+            std::memset(span.alive, 1, std::size_t(span.count));
+            std::memcpy(span.fragment_depth, fragments.depth, sizeof(std::uint32_t) * std::size_t(span.count));
+            counters.rasterized += std::uint64_t(span.count);
+            int alive = span.count;
+            if (program.tests_first()) {
+                program.run_tests(span);
+                alive = int(std::count(span.alive, span.alive + span.count, std::uint8_t(1)));
+                counters.early_z_rejected += std::uint64_t(span.count - alive);
+                if (alive == 0) return;
+            }
+            load_inputs(inputs, fragments, span, alive == span.count);
+            program.run(span);
+            counters.shaded += std::uint64_t(alive);
+            for (int i = 0; i < span.count; ++i) {
+                if (!span.alive[i]) continue;
+                ++counters.written;
+                visible[span.first_pixel + std::size_t(i)] = 1;
+            }
+            if (tiles && writes_depth) tiles->mark_written(span.row, span.x, span.x + span.count);
+        };
+
+        runtime::RasterOptions options = raster_options(object, pass, framebuffer);
+        for (const WindowTriangle& triangle : object.triangles) {
+            const auto range = reject_tiles ? depth_code_range(triangle, pass, framebuffer.depth_bits) : std::nullopt;
+            if (!range) {
+                runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
+                continue;
+            }
+            const runtime::RasterRegion bounds =
+                runtime::triangle_bounds(triangle[0], triangle[1], triangle[2], options.region);
+            if (bounds.x1 <= bounds.x0 || bounds.y1 <= bounds.y0) continue;
+            constexpr int size = DepthTiles::tile_size;
+            for (int row = bounds.y0 / size; row <= (bounds.y1 - 1) / size; ++row) {
+                for (int column = bounds.x0 / size; column <= (bounds.x1 - 1) / size; ++column) {
+                    if (tiles->all_fail(column, row, pass.depth.function, range->first, range->second)) {
+                        ++counters.tiles_rejected;
+                        continue;
+                    }
+                    runtime::RasterOptions tile = options;
+                    tile.region = runtime::RasterRegion{std::max(column * size, bounds.x0), std::max(row * size, bounds.y0),
+                                                        std::min((column + 1) * size, bounds.x1),
+                                                        std::min((row + 1) * size, bounds.y1)};
+                    runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], tile, shade);
+                }
+            }
+        }
+    }
+
+    const PreparedScene& prepared_;
+    const Scene& scene_;
+    RenderOptions options_;
+    std::unique_ptr<runtime::SpanState> span_;
+};
+
+} // namespace
+
+RenderResult render_scene(const PreparedScene& scene, const RenderOptions& options) {
+    return SceneRenderer(scene, options).render();
+}
+
+} // namespace passplan::scene

@@ -1,0 +1,71 @@
+#pragma once
+// Draws a prepared scene through the 8-bit pipeline, skipping what the image does not need
+// without changing a byte of it (RenderOptions::skip = false draws everything the naive way;
+// tests/scene/render_test.cpp renders every example scene both ways and compares):
+//
+//   - early depth: a pass without alpha test runs its depth and stencil tests before any
+//     texture unit samples or combines (runtime/pass_program.hpp);
+//   - tile rejection: the depth buffer keeps each 16×16 tile's depth range, and a triangle
+//     whose depth range fails the test against all of a tile is not rasterized there;
+//   - constant inputs: a pass whose inputs are all constant becomes one without units, and
+//     a later pass that such a constant makes an identity is dropped (scene/specialize.hpp);
+//     a constant texture is never sampled;
+//   - buffers: a depth or stencil buffer no pass uses is not allocated nor cleared;
+//   - clears: the colour clear is elided when the first object's first pass covers every
+//     pixel and writes it; the depth clear too when it also covers every pixel exactly once.
+//
+// Every skip is counted, for the scene and per object.
+
+#include "runtime/image.hpp"
+#include "scene/prepare.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace passplan::scene {
+
+struct RenderOptions {
+    bool skip = true;
+};
+
+struct FragmentCounters {
+    std::uint64_t rasterized = 0;       // fragments the rasterizer produced
+    std::uint64_t shaded = 0;           // fragments whose texture units and blending ran
+    std::uint64_t early_z_rejected = 0; // rejected by early depth/stencil before shading
+    std::uint64_t written = 0;          // passed every test and were stored
+    std::uint64_t tiles_rejected = 0;   // triangle × tile pairs not rasterized (hidden)
+
+    FragmentCounters& operator+=(const FragmentCounters& other);
+};
+
+struct PassCounters {
+    int planned = 0; // passes of the compiled plans
+    int run = 0;
+    int skipped = 0; // identities dropped
+    int folded = 0;  // run without units: every input constant
+};
+
+struct ObjectCounters {
+    std::string name;
+    FragmentCounters fragments;
+    PassCounters passes;
+};
+
+struct RenderCounters {
+    FragmentCounters fragments;
+    PassCounters passes;
+    std::vector<std::string> buffers_allocated; // "color", "depth", "stencil"
+    std::vector<std::string> clears_elided;     // buffers whose clear was elided
+    std::uint64_t visible_pixels = 0;           // pixels some fragment was stored into
+    std::vector<ObjectCounters> objects;        // in draw order
+};
+
+struct RenderResult {
+    runtime::Framebuffer framebuffer;
+    RenderCounters counters;
+};
+
+RenderResult render_scene(const PreparedScene& scene, const RenderOptions& options = {});
+
+} // namespace passplan::scene

@@ -1,0 +1,177 @@
+// The scene renderer: every example scene gives the same bytes with and without skipping,
+// the skips are counted, the glass example comes out as the book says, and a full-screen
+// scene equals the full-screen executor running the same plan.
+
+#include "compiler/compile.hpp"
+#include "runtime/binding_spec.hpp"
+#include "runtime/executor.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/metrics.hpp"
+#include "scene/exact_render.hpp"
+#include "scene/prepare.hpp"
+#include "scene/render.hpp"
+#include "scene/scene_json.hpp"
+#include "tests/scene/scene_text.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+namespace passplan::scene {
+namespace {
+
+const std::string examples_dir = source_dir + "/examples/scenes";
+
+RenderResult render(const Scene& scene, bool skip) {
+    const PreparedScene prepared = prepare_scene(scene);
+    RenderOptions options;
+    options.skip = skip;
+    return render_scene(prepared, options);
+}
+
+plan::Rgba8 pixel(const runtime::Framebuffer& framebuffer, int x, int y) {
+    return runtime::read_rgba8(framebuffer).at(x, y);
+}
+
+class EveryExampleScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryExampleScene, SkippingChangesNoByte) {
+    const Scene scene = load_scene_file(examples_dir + "/" + GetParam());
+    const RenderResult skipped = render(scene, true);
+    const RenderResult full = render(scene, false);
+    EXPECT_EQ(skipped.framebuffer.color, full.framebuffer.color);
+    // Skipping never shades more, and without it nothing is skipped.
+    EXPECT_LE(skipped.counters.fragments.shaded, full.counters.fragments.shaded);
+    EXPECT_EQ(full.counters.fragments.early_z_rejected, 0u);
+    EXPECT_EQ(full.counters.fragments.tiles_rejected, 0u);
+    EXPECT_EQ(full.counters.passes.skipped, 0);
+    EXPECT_EQ(full.counters.fragments.shaded, full.counters.fragments.rasterized);
+    EXPECT_EQ(skipped.counters.visible_pixels, full.counters.visible_pixels);
+}
+
+
+TEST(SceneRender, GlassComesOutAsTheBookSays) {
+    const Scene scene = load_scene_file(examples_dir + "/glass.json");
+    const PreparedScene prepared = prepare_scene(scene);
+    const RenderResult result = render_scene(prepared);
+    // White behind blue glass behind red glass, both 50 %: (0.75, 0.25, 0.5) exactly, and
+    // the 8-bit pipeline within the error the report states.
+    const runtime::ImageF exact = render_exact(prepared);
+    EXPECT_DOUBLE_EQ(exact.at(30, 30, 0), 0.75);
+    EXPECT_DOUBLE_EQ(exact.at(30, 30, 1), 0.25);
+    EXPECT_DOUBLE_EQ(exact.at(30, 30, 2), 0.5);
+    EXPECT_EQ(pixel(result.framebuffer, 30, 30), (plan::Rgba8{191, 63, 127, 159}));
+    const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, exact);
+    EXPECT_LE(std::abs(191 - 0.75 * 255), metrics.max_lsb);
+    EXPECT_LE(metrics.max_lsb, 1.0);
+    // The two glass quads are drawn after the opaque one, blue (farther) first.
+    ASSERT_EQ(result.counters.objects.size(), 3u);
+    EXPECT_EQ(result.counters.objects[0].name, prepared.objects[0].object->name);
+    EXPECT_FALSE(prepared.objects[0].object->transparent);
+    EXPECT_TRUE(prepared.objects[1].object->transparent);
+    EXPECT_GT(prepared.objects[1].farthest_z, prepared.objects[2].farthest_z);
+}
+
+TEST(SceneRender, OverdrawShadesEachVisiblePixelOnce) {
+    const Scene scene = load_scene_file(examples_dir + "/overdraw.json");
+    const RenderResult skipped = render(scene, true);
+    const RenderResult full = render(scene, false);
+    const std::uint64_t pixels = std::uint64_t(scene.width) * std::uint64_t(scene.height);
+    EXPECT_EQ(skipped.counters.visible_pixels, pixels);
+    // Front to back with tile rejection: only the front layer is even rasterized.
+    EXPECT_EQ(skipped.counters.fragments.shaded, pixels);
+    EXPECT_EQ(skipped.counters.fragments.rasterized, pixels);
+    // Each hidden layer is two triangles, each rejected in every 16×16 tile it touches.
+    EXPECT_EQ(skipped.counters.fragments.tiles_rejected, std::uint64_t(scene.objects.size() - 1) * 2 * (pixels / 256));
+    EXPECT_EQ(full.counters.fragments.shaded, pixels * scene.objects.size());
+}
+
+// A scene of its own: one full-screen `AB + CD` quad.
+std::string ab_plus_cd_scene(const std::string& c_source, int stencil_bits, const std::string& d_source = "noise:3") {
+    return R"({"passplan_scene": 1, "framebuffer": {"size": "64x32", "stencil_bits": )" + std::to_string(stencil_bits) +
+           R"(}, "textures": {"A": {"source": "gradient:x", "size": "64x32"}, "B": {"source": "gradient:y", "size": "64x32"},
+           "C": {"source": ")" + c_source + R"(", "size": "64x32"}, "D": {"source": ")" + d_source + R"(", "size": "64x32"}},
+           "objects": [{"name": "quad", "material": "AB + CD", "rect": [0, 0, 64, 32]}]})";
+}
+
+TEST(SceneRender, AFullScreenQuadEqualsTheFullScreenExecutor) {
+    const Scene scene = parse(ab_plus_cd_scene("checker:4", 0));
+    const RenderResult rendered = render(scene, true);
+    // The same plan, full screen: texel (x, y) of every texture feeds pixel (x, y), which is
+    // what nearest sampling of a texture of the framebuffer's size at pixel centres gives.
+    const compiler::Compiled compiled = compiler::compile("AB + CD", "<expr>", compiler::builtin_target("gles11"));
+    const runtime::Bindings bindings = runtime::build_bindings(
+        std::vector<std::string>{"A=gradient:x", "B=gradient:y", "C=checker:4", "D=noise:3"}, {64, 32});
+    runtime::Framebuffer framebuffer = runtime::make_framebuffer(64, 32, PixelFormat::Rgba8888);
+    runtime::execute(compiled.plan, bindings, framebuffer);
+    EXPECT_EQ(rendered.framebuffer.color, framebuffer.color);
+    EXPECT_EQ(rendered.counters.clears_elided, (std::vector<std::string>{"color", "depth"}));
+}
+
+TEST(SceneRender, APassThatAConstantInputMakesAnIdentityIsDropped) {
+    // C and D are constant and C is transparent black: the second pass adds C·D = 0, which leaves every
+    // destination unchanged.
+    const Scene scene = parse(ab_plus_cd_scene("#00000000", 0, "#ffffff"));
+    const RenderResult skipped = render(scene, true);
+    const RenderResult full = render(scene, false);
+    EXPECT_EQ(skipped.framebuffer.color, full.framebuffer.color);
+    EXPECT_EQ(skipped.counters.passes.planned, 2);
+    EXPECT_EQ(skipped.counters.passes.skipped, 1);
+    EXPECT_EQ(skipped.counters.passes.run, 1);
+    EXPECT_EQ(full.counters.passes.run, 2);
+    EXPECT_EQ(skipped.counters.fragments.shaded, 64u * 32u);
+}
+
+TEST(SceneRender, BuffersNoPassUsesAreNotAllocated) {
+    const Scene scene = parse(ab_plus_cd_scene("checker:4", 8));
+    EXPECT_EQ(render(scene, true).counters.buffers_allocated, (std::vector<std::string>{"color", "depth"}));
+    EXPECT_EQ(render(scene, false).counters.buffers_allocated, (std::vector<std::string>{"color", "depth", "stencil"}));
+}
+
+TEST(SceneRender, ConstantInputsFoldAPassIntoItsColour) {
+    // Every input constant: the pass runs without units, with the same bytes.
+    const Scene scene = parse(R"({"passplan_scene": 1, "framebuffer": {"size": "16x16"},
+        "textures": {"A": {"source": "#804020", "size": "4x4"}, "B": {"source": "#ff8000", "size": "4x4", "filter": "linear"}},
+        "objects": [{"name": "quad", "material": "AB color", "color": [0.4, 1, 1, 1], "rect": [0, 0, 16, 16]}]})");
+    const RenderResult skipped = render(scene, true);
+    const RenderResult full = render(scene, false);
+    EXPECT_EQ(skipped.framebuffer.color, full.framebuffer.color);
+    EXPECT_EQ(skipped.counters.passes.folded, 1);
+    // colour 0.4 → 102; red 102·255/255 = 102, ·128/255 = 51.2 → 51; green 128·64/255 → 32.
+    EXPECT_EQ(pixel(skipped.framebuffer, 5, 5), (plan::Rgba8{51, 32, 0, 255}));
+}
+
+TEST(SceneRender, EarlyDepthRejectsHiddenFragmentsBeforeShading) {
+    // A small quad behind a large one, drawn second: its fragments fail the depth test.
+    // With a slope-dependent polygon offset tile rejection leaves the triangles alone, so the
+    // early depth test sees them.
+    const Scene scene = parse(R"({"passplan_scene": 1, "framebuffer": {"size": "32x32"},
+        "textures": {"A": {"source": "checker:4", "size": "8x8"}},
+        "objects": [{"name": "front", "material": "A", "rect": [0, 0, 32, 32], "z": 0.25},
+                    {"name": "back", "material": "A", "rect": [4, 4, 12, 12], "z": 0.75,
+                     "depth": {"offset_factor": 1, "offset_units": 0}}]})");
+    const RenderResult skipped = render(scene, true);
+    const RenderResult full = render(scene, false);
+    EXPECT_EQ(skipped.framebuffer.color, full.framebuffer.color);
+    ASSERT_EQ(skipped.counters.objects.size(), 2u);
+    EXPECT_EQ(skipped.counters.objects[1].name, "back");
+    EXPECT_EQ(skipped.counters.objects[1].fragments.rasterized, 64u);
+    EXPECT_EQ(skipped.counters.objects[1].fragments.early_z_rejected, 64u);
+    EXPECT_EQ(skipped.counters.objects[1].fragments.shaded, 0u);
+    EXPECT_EQ(full.counters.objects[1].fragments.shaded, 64u);
+}
+
+std::vector<std::string> example_files() {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(examples_dir))
+        if (entry.path().extension() == ".json") names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, EveryExampleScene, ::testing::ValuesIn(example_files()),
+                         [](const auto& info) { return std::filesystem::path(info.param).stem().string(); });
+
+} // namespace
+} // namespace passplan::scene
