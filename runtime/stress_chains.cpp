@@ -360,6 +360,7 @@ StressCaseResult measure_stress_case(const StressCase& stress_case, const Stress
     if (stress_case.prefix) runs.emplace_back(stress_case.build(counts.back()), counts);
     else
         for (int count : counts) runs.emplace_back(stress_case.build(count), std::vector<int>{count});
+    for (auto& run : runs) run.first.framebuffer = options.format;
 
     const std::size_t setup = std::size_t(stress_case.setup_steps);
     for (const auto& [plan, observed] : runs) {

@@ -78,6 +78,7 @@ std::vector<StressCase> quick_stress_cases();
 struct StressOptions {
     int max_passes = 1000;
     RoundingModel rounding = RoundingModel::Exact;
+    PixelFormat format = PixelFormat::Rgba8888; // the framebuffer every chain runs into (integer formats)
     int stuck_window = 10; // k of "stuck"
     // Every bound is multiplied by this before the check. Only tests set it (below 1), to
     // inject a violation and see that it is caught.
