@@ -96,21 +96,23 @@ std::string key_text(const api::BenchKey& key) {
                        dither_name(key.dither));
 }
 
-// Each entry's Pareto front of run time (median) against measured max error, both to be
-// small: the plans of that expression no other plan of it beats on both. Plans of different
-// expressions compute different things, so they are not compared.
+// The Pareto front of run time (median) against measured max error, both to be small, of
+// each entry and framebuffer format: the plans no other plan of the group beats on both.
+// Different expressions compute different things, and errors of different formats are in
+// different LSB, so neither is compared.
 std::vector<std::vector<std::size_t>> fronts_of(const std::vector<api::BenchPoint>& points) {
     std::vector<std::vector<std::size_t>> fronts;
-    std::vector<std::string> entries;
+    std::vector<std::pair<std::string, PixelFormat>> groups;
     std::vector<std::vector<std::size_t>> members;
     for (std::size_t i = 0; i < points.size(); ++i) {
-        auto found = std::find(entries.begin(), entries.end(), points[i].key.entry);
-        if (found == entries.end()) {
-            entries.push_back(points[i].key.entry);
+        const std::pair<std::string, PixelFormat> group{points[i].key.entry, points[i].key.format};
+        auto found = std::find(groups.begin(), groups.end(), group);
+        if (found == groups.end()) {
+            groups.push_back(group);
             members.emplace_back();
-            found = entries.end() - 1;
+            found = groups.end() - 1;
         }
-        members[std::size_t(found - entries.begin())].push_back(i);
+        members[std::size_t(found - groups.begin())].push_back(i);
     }
     for (const auto& group : members) {
         std::vector<std::pair<double, double>> coordinates;
@@ -242,8 +244,9 @@ Plot time_against_error(const api::BenchResult& result, const std::vector<std::v
     for (const auto& front : fronts) {
         PlotLine line;
         line.style = front_style;
-        line.tooltip = "Pareto front of " + result.points[front.front()].key.entry +
-                       ": no other plan of it is both faster and more exact";
+        const api::BenchKey& key = result.points[front.front()].key;
+        line.tooltip = "Pareto front of " + key.entry + " into " + std::string(info(key.format).name) +
+                       ": no other such plan is both faster and more exact";
         for (std::size_t index : front) line.points.emplace_back(result.points[index].median_ms, result.points[index].error.max_lsb);
         plot.lines.push_back(std::move(line));
     }
@@ -256,7 +259,7 @@ Plot time_against_error(const api::BenchResult& result, const std::vector<std::v
                                style_of(point.key.rounding)});
     }
     for (RoundingModel model : config.roundings) plot.legend.push_back({std::string(name_of(model)), style_of(model), false, false});
-    plot.legend.push_back({"Pareto front of each entry", front_style, true, false});
+    plot.legend.push_back({"Pareto front (entry, format)", front_style, true, false});
     return plot;
 }
 
@@ -295,8 +298,8 @@ void run(const BenchCommandOptions& given, const CLI::App& command) {
         text += fmt::format("skipped: {} on {} ({}): {}\n", skip.entry, skip.target, info(skip.format).name, skip.reason);
     std::size_t over_bound = 0;
     for (const auto& point : result.points) over_bound += point.within_bound ? 0 : 1;
-    text += fmt::format("{} points in {:.2f} s; {} on their entry's Pareto front (*: no other plan of the entry is "
-                        "faster and more exact); {} over their bound\n",
+    text += fmt::format("{} points in {:.2f} s; {} on a Pareto front (*: no other plan of the entry into the same "
+                        "format is faster and more exact); {} over their bound\n",
                         result.points.size(), result.wall_ms / 1000, on_front.size(), over_bound);
 
     // Files first, so that a failure to write one leaves the terminal without a claim.

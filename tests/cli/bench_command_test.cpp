@@ -135,7 +135,7 @@ TEST(BenchCommand, QuickWritesTheTableTheCsvAndThePlotBesideIt) {
     EXPECT_EQ(check.problem, "");
     EXPECT_EQ(plotted_points(svg), 6);
     EXPECT_NE(svg.find("<title>AB gles11 exact rgba8888 dither off: "), std::string::npos);
-    EXPECT_NE(svg.find("Pareto front of AB: "), std::string::npos);
+    EXPECT_NE(svg.find("Pareto front of AB into rgba8888: "), std::string::npos);
 }
 
 TEST(BenchCommand, JsonReportHasTheDocumentedFields) {
