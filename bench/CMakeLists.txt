@@ -5,6 +5,7 @@ foreach(source ${bench_sources})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE passplan_scene passplan_runtime passplan_compiler passplan_grammar benchmark::benchmark)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE PASSPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   passplan_warnings(${name})
 endforeach()
 

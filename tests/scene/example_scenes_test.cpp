@@ -185,7 +185,7 @@ TEST(ExampleScenes, TheLightmappedRoomUsesThreeCoordinateSets) {
     EXPECT_EQ(scene.find_texture("B")->sampler.filter, runtime::SampleFilter::Linear);
     EXPECT_EQ(scene.find_texture("C")->coordinate_set, 2);
     for (const SceneObject& object : scene.objects) {
-        EXPECT_EQ(object.material, "AB(C + 0.5)") << object.name;
+        EXPECT_EQ(object.material, "AB(0.5 + 0.5C)") << object.name;
         for (const SceneVertex& vertex : object.vertices) EXPECT_EQ(vertex.texcoords.size(), 3u) << object.name;
     }
     EXPECT_EQ(object_named(scene, "floor").material_textures,

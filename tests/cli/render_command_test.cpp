@@ -1,0 +1,75 @@
+// passplan render: the image, the report's counters and error, --no-skip giving the same
+// bytes, and bad input (exit 2, no output file).
+
+#include "support/atomic_file.hpp"
+#include "tests/common/run_command.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace passplan::testing {
+namespace {
+
+const std::string examples = std::string(PASSPLAN_SOURCE_DIR) + "/examples/scenes/";
+
+TEST(RenderCommand, WritesTheImageAndAReportWithTheCounters) {
+    const std::string dir = scratch_directory("render_report");
+    const auto result = run_passplan("render " + shell_quote(examples + "overdraw.json") + " -o " +
+                                     shell_quote(dir + "/out.png") + " --report " + shell_quote(dir + "/r.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out.png"));
+    const auto report = nlohmann::json::parse(read_file(dir + "/r.json"));
+    EXPECT_EQ(report["fragments"]["shaded"], 128 * 128);
+    EXPECT_EQ(report["fragments"]["rasterized"], 128 * 128);
+    EXPECT_EQ(report["fragments"]["early_z_rejected"], 0);
+    EXPECT_EQ(report["passes"]["planned"], 32);
+    EXPECT_EQ(report["passes"]["skipped"], 0);
+    EXPECT_EQ(report["buffers"]["allocated"], 2);
+    EXPECT_EQ(report["shaded_per_visible_pixel"], 1.0);
+    EXPECT_EQ(report["objects"].size(), 32u);
+    EXPECT_EQ(report["error"]["max_lsb"], 0.0); // the front layer is white × gradient × white: exact
+    EXPECT_NE(result.out.find("1 per visible pixel"), std::string::npos) << result.out;
+}
+
+TEST(RenderCommand, NoSkipGivesTheSameBytes) {
+    const std::string dir = scratch_directory("render_no_skip");
+    for (const char* scene : {"glass.json", "lightmap_room.json"}) {
+        const std::string skipped = dir + "/skip.png", full = dir + "/full.png";
+        ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q -o " + shell_quote(skipped)).exit_status, 0);
+        ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q --no-skip -o " + shell_quote(full)).exit_status, 0);
+        EXPECT_EQ(read_file(skipped), read_file(full)) << scene;
+    }
+}
+
+TEST(RenderCommand, GlassReportStatesTheErrorOfTheBooksValue) {
+    const std::string dir = scratch_directory("render_glass");
+    const auto result = run_passplan("render " + shell_quote(examples + "glass.json") + " -q -o " +
+                                     shell_quote(dir + "/glass.png") + " --report " + shell_quote(dir + "/g.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const auto report = nlohmann::json::parse(read_file(dir + "/g.json"));
+    // (0.75, 0.25, 0.5) comes out as (191, 63, 127): 0.25, 0.75 and 0.5 LSB away.
+    EXPECT_DOUBLE_EQ(report["error"]["max_lsb"].get<double>(), 0.75);
+}
+
+TEST(RenderCommand, ABadSceneIsALocatedErrorAndWritesNothing) {
+    const std::string dir = scratch_directory("render_bad");
+    write_file_atomically(dir + "/bad.json", R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"},
+  "objects": [{"material": "A +", "rect": [0, 0, 8, 8]}]})");
+    const auto result = run_passplan("render " + shell_quote(dir + "/bad.json") + " -o " + shell_quote(dir + "/out.png"));
+    EXPECT_EQ(result.exit_status, 2);
+    EXPECT_NE(result.err.find("/objects/0/material"), std::string::npos) << result.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+
+    const auto missing = run_passplan("render " + shell_quote(dir + "/none.json") + " -o " + shell_quote(dir + "/out.png"));
+    EXPECT_EQ(missing.exit_status, 2);
+    EXPECT_NE(missing.err.find("no such scene file"), std::string::npos) << missing.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+
+    const auto no_output = run_passplan("render " + shell_quote(examples + "glass.json"));
+    EXPECT_EQ(no_output.exit_status, 2);
+}
+
+} // namespace
+} // namespace passplan::testing
