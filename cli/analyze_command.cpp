@@ -7,6 +7,7 @@
 #include "cli/analyze_report.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
+#include "cli/metrics_json.hpp"
 #include "cli/report.hpp"
 #include "compiler/compile.hpp"
 #include "compiler/plan_candidates.hpp"
@@ -112,22 +113,6 @@ std::string pass_blend(const plan::Pass& pass) {
         text += " / " + std::string(name_of(pass.blend.equation_alpha)) + "(" + std::string(name_of(pass.blend.source_alpha)) +
                 ", " + std::string(name_of(pass.blend.destination_alpha)) + ")";
     return text;
-}
-
-Json error_json(const runtime::ErrorMetrics& metrics) {
-    Json error;
-    error["max_lsb"] = metrics.max_lsb;
-    error["mean_lsb"] = metrics.mean_lsb;
-    error["rms_lsb"] = metrics.rms_lsb;
-    error["psnr_db"] = metrics.psnr_db ? report_number(*metrics.psnr_db) : nullptr;
-    error["saturated_pixels"] = metrics.saturated_pixels;
-    error["rounding_max_lsb"] = metrics.rounding_max_lsb;
-    error["saturation_max_lsb"] = metrics.saturation_max_lsb;
-    Json histogram = Json::array();
-    for (const auto& bin : metrics.histogram)
-        histogram.push_back({{"lower_lsb", bin.lower_lsb}, {"upper_lsb", report_number(bin.upper_lsb)}, {"samples", bin.samples}});
-    error["histogram"] = histogram;
-    return error;
 }
 
 // The pass number of each step (0 for copies and clears).
