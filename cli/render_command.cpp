@@ -45,6 +45,8 @@ nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
     out["run"] = passes.run;
     out["skipped"] = passes.skipped;
     out["folded"] = passes.folded;
+    out["stages_planned"] = passes.stages_planned;
+    out["stages_run"] = passes.stages_run;
     return out;
 }
 

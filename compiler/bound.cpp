@@ -32,6 +32,10 @@ std::string_view name_of(ErrorSourceKind kind) {
 
 namespace {
 
+// Both the framebuffer and the exact value lie in [0,1], so no error exceeds full scale
+// (one value unit): a bound past it says nothing more and is capped there.
+double full_scale_cap(double bound_lsb, double lsb_per_value) { return std::min(bound_lsb, lsb_per_value); }
+
 using Pixel = std::array<Value, 4>;
 
 constexpr TextureFormat all_base_formats[] = {TextureFormat::Rgba, TextureFormat::Rgb, TextureFormat::Alpha,
@@ -693,7 +697,7 @@ private:
             const Value& value = framebuffer_[std::size_t(k)];
             const double scale = format_.lsb_per_value(k);
             const double constant = constant_part(value.clamped_gap);
-            const double total = (value.rounding.total() + value.clamped_gap.total()) * scale;
+            const double total = full_scale_cap((value.rounding.total() + value.clamped_gap.total()) * scale, scale);
             entry.channel_bound_lsb[std::size_t(k)] = total;
             entry.bound_lsb = std::max(entry.bound_lsb, total);
             entry.rounding_lsb = std::max(entry.rounding_lsb, value.rounding.total() * scale);
@@ -714,7 +718,7 @@ private:
             const Value& value = framebuffer_[std::size_t(k)];
             const double scale = format_.lsb_per_value(k);
             const double constant = constant_part(value.clamped_gap);
-            const double total = (value.rounding.total() + value.clamped_gap.total()) * scale;
+            const double total = full_scale_cap((value.rounding.total() + value.clamped_gap.total()) * scale, scale);
             result_.channel_lsb[std::size_t(k)] = total;
             result_.max_lsb = std::max(result_.max_lsb, total);
             result_.rounding_lsb = std::max(result_.rounding_lsb, value.rounding.total() * scale);

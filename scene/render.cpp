@@ -211,6 +211,7 @@ public:
             for (std::size_t pass_index = 0; pass_index < object.passes.size(); ++pass_index) {
                 plan::Pass pass = object.passes[pass_index];
                 ++object_counters.passes.planned;
+                object_counters.passes.stages_planned += int(pass.stages.size());
                 if (index == 0 && pass_index == 0 && elision.depth) pass.depth.function = CompareFunction::Always;
                 const PassInputs inputs = pass_inputs(object, pass);
                 if (options_.skip) {
@@ -221,9 +222,13 @@ public:
                         }
                         pass = std::move(*folded);
                         ++object_counters.passes.folded;
+                    } else {
+                        pass = drop_constant_units(pass, constant_inputs(object, inputs), base_formats(object),
+                                                   prepared_.rounding);
                     }
                 }
                 ++object_counters.passes.run;
+                object_counters.passes.stages_run += int(pass.stages.size());
                 draw_pass(object, pass, int(pass_index) + 1, pass_inputs(object, pass), framebuffer, tiles.get(),
                           visible, object_counters.fragments);
             }
@@ -232,6 +237,8 @@ public:
             counters.passes.run += object_counters.passes.run;
             counters.passes.skipped += object_counters.passes.skipped;
             counters.passes.folded += object_counters.passes.folded;
+            counters.passes.stages_planned += object_counters.passes.stages_planned;
+            counters.passes.stages_run += object_counters.passes.stages_run;
             counters.objects.push_back(std::move(object_counters));
         }
         counters.visible_pixels = std::uint64_t(std::count(visible.begin(), visible.end(), std::uint8_t(1)));
@@ -262,6 +269,12 @@ private:
             if (constant) inputs.primary = *constant;
         }
         return inputs;
+    }
+
+    static std::map<std::string, TextureFormat> base_formats(const PreparedObject& object) {
+        std::map<std::string, TextureFormat> formats;
+        for (const auto& [name, texture] : object.textures) formats[name] = texture.texture->base_format;
+        return formats;
     }
 
     static ConstantInputs constant_inputs(const PreparedObject& object, const PassInputs& inputs) {

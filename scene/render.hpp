@@ -8,7 +8,8 @@
 //   - tile rejection: the depth buffer keeps each 16×16 tile's depth range, and a triangle
 //     whose depth range fails the test against all of a tile is not rasterized there;
 //   - constant inputs: a pass whose inputs are all constant becomes one without units, and
-//     a later pass that such a constant makes an identity is dropped (scene/specialize.hpp);
+//     a later pass that such a constant makes an identity is dropped, and so is a unit that
+//     returns its PREVIOUS unchanged or a leading run of constant units (scene/specialize.hpp);
 //     a constant texture is never sampled;
 //   - buffers: a depth or stencil buffer no pass uses is not allocated nor cleared;
 //   - clears: the colour clear is elided when the first object's first pass covers every
@@ -44,6 +45,8 @@ struct PassCounters {
     int run = 0;
     int skipped = 0; // identities dropped
     int folded = 0;  // run without units: every input constant
+    int stages_planned = 0; // texture units of the passes planned
+    int stages_run = 0;     // texture units of the passes run, after constant units were dropped
 };
 
 struct ObjectCounters {

@@ -1,5 +1,7 @@
 #include "scene/specialize.hpp"
 
+#include "compiler/classic_modes.hpp"
+#include "runtime/combine.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
 
@@ -75,6 +77,117 @@ std::optional<plan::Pass> fold_constant_pass(const plan::Pass& pass, const Const
     folded.stages.clear();
     folded.primary_color = colour;
     return folded;
+}
+
+namespace {
+
+// The combine stage a unit performs (classic modes rewritten for the texture's base format).
+plan::TextureStage as_combine_stage(const plan::TextureStage& stage, const std::map<std::string, TextureFormat>& formats) {
+    if (stage.mode == TexEnvMode::Combine) return stage;
+    const auto found = formats.find(stage.texture);
+    return classic_as_combine(stage, found == formats.end() ? TextureFormat::Rgba : found->second);
+}
+
+bool stage_reads(const plan::TextureStage& combine, CombineSource source) {
+    for (const plan::Combiner* half : {&combine.rgb, &combine.alpha})
+        for (int i = 0; i < runtime::argument_count(half->function); ++i)
+            if (half->arguments[std::size_t(i)].source == source) return true;
+    return false;
+}
+
+// Whether the unit's inputs other than PREVIOUS are all known constants.
+bool inputs_constant_but_previous(const plan::TextureStage& stage, const plan::TextureStage& combine,
+                                  const ConstantInputs& inputs) {
+    if (stage_reads(combine, CombineSource::TextureUnit)) return false;
+    if (stage_reads(combine, CombineSource::Texture) && !inputs.textures.contains(stage.texture)) return false;
+    if (stage_reads(combine, CombineSource::PrimaryColor) && !inputs.primary) return false;
+    return true;
+}
+
+// Runs `stage` over every PREVIOUS value (r = g = b = v, alpha u, for all 256² pairs) and
+// tells whether it returns PREVIOUS unchanged.
+bool unit_is_identity(const plan::TextureStage& stage, const plan::TextureStage& combine, const ConstantInputs& inputs,
+                      RoundingModel model) {
+    if (combine.rgb.function == CombineFunction::Dot3Rgb || combine.rgb.function == CombineFunction::Dot3Rgba) return false;
+    if (!inputs_constant_but_previous(stage, combine, inputs)) return false;
+    constexpr int size = 256;
+    runtime::Bindings bindings;
+    runtime::Texture previous;
+    previous.width = previous.height = size;
+    previous.texels.resize(std::size_t(size) * size);
+    for (int u = 0; u < size; ++u)
+        for (int v = 0; v < size; ++v)
+            previous.at(v, u) = plan::Rgba8{std::uint8_t(v), std::uint8_t(v), std::uint8_t(v), std::uint8_t(u)};
+    bindings.primary_color = previous;
+    plan::Pass pass;
+    plan::TextureStage unit = stage;
+    if (!stage.texture.empty()) {
+        const runtime::Texture& constant = *inputs.textures.at(stage.texture);
+        runtime::Texture texture;
+        texture.width = texture.height = size;
+        texture.base_format = constant.base_format;
+        texture.texels.assign(std::size_t(size) * size, constant.texels.front());
+        bindings.textures[stage.texture] = texture;
+    }
+    // The unit reads the constant primary colour, if at all, as its TEXTURE_ENV_COLOR would.
+    if (stage_reads(combine, CombineSource::PrimaryColor)) {
+        unit = combine;
+        unit.constant = *inputs.primary;
+        for (plan::Combiner* half : {&unit.rgb, &unit.alpha})
+            for (auto& argument : half->arguments) {
+                if (argument.source == CombineSource::Constant) return false; // both in one unit: leave it
+                if (argument.source == CombineSource::PrimaryColor) argument.source = CombineSource::Constant;
+            }
+    }
+    pass.stages = {unit};
+    plan::Plan plan;
+    plan.rounding = model;
+    plan.uses_primary_color = true;
+    plan.steps = {pass};
+    runtime::Framebuffer framebuffer = runtime::make_framebuffer(size, size, PixelFormat::Rgba8888);
+    runtime::ExecuteOptions options;
+    options.rounding = model;
+    runtime::execute(plan, bindings, framebuffer, options);
+    return runtime::read_rgba8(framebuffer).texels == previous.texels;
+}
+
+} // namespace
+
+plan::Pass drop_constant_units(const plan::Pass& pass, const ConstantInputs& inputs,
+                               const std::map<std::string, TextureFormat>& base_formats, RoundingModel model) {
+    std::vector<plan::TextureStage> combines;
+    for (const auto& stage : pass.stages) combines.push_back(as_combine_stage(stage, base_formats));
+    bool numbered = false; // a unit reads another's texture by number: indices must stay
+    for (const auto& combine : combines) numbered = numbered || stage_reads(combine, CombineSource::TextureUnit);
+    if (numbered) return pass;
+
+    plan::Pass out = pass;
+    // A leading run of constant units is one colour, when nothing after it reads the primary colour.
+    std::size_t constant_prefix = 0;
+    while (constant_prefix < pass.stages.size() &&
+           inputs_constant_but_previous(pass.stages[constant_prefix], combines[constant_prefix], inputs))
+        ++constant_prefix;
+    bool later_read_primary = false;
+    for (std::size_t unit = constant_prefix; unit < combines.size(); ++unit)
+        later_read_primary = later_read_primary || stage_reads(combines[unit], CombineSource::PrimaryColor);
+    const bool primary_known = pass.primary_color || inputs.primary;
+    if (constant_prefix > 0 && constant_prefix < pass.stages.size() && primary_known && !later_read_primary) {
+        plan::Pass prefix = pass;
+        prefix.stages.assign(pass.stages.begin(), pass.stages.begin() + std::ptrdiff_t(constant_prefix));
+        if (auto folded = fold_constant_pass(prefix, inputs, model)) {
+            out.primary_color = folded->primary_color;
+            out.stages.erase(out.stages.begin(), out.stages.begin() + std::ptrdiff_t(constant_prefix));
+            combines.erase(combines.begin(), combines.begin() + std::ptrdiff_t(constant_prefix));
+        }
+    }
+    // Units that give back their PREVIOUS; the last one standing stays if it is the only one.
+    for (std::size_t unit = out.stages.size(); unit-- > 0;) {
+        if (out.stages.size() == 1) break;
+        if (!unit_is_identity(out.stages[unit], combines[unit], inputs, model)) continue;
+        out.stages.erase(out.stages.begin() + std::ptrdiff_t(unit));
+        combines.erase(combines.begin() + std::ptrdiff_t(unit));
+    }
+    return out;
 }
 
 bool pass_is_identity(const plan::Pass& pass, PixelFormat format, RoundingModel model) {

@@ -16,6 +16,7 @@
 #include "runtime/image.hpp"
 
 #include <map>
+#include <vector>
 #include <optional>
 #include <string>
 
@@ -38,6 +39,14 @@ struct ConstantInputs {
 // constant; empty otherwise.
 std::optional<plan::Pass> fold_constant_pass(const plan::Pass& pass, const ConstantInputs& inputs,
                                              RoundingModel model);
+
+// `pass` with fewer texture units where that changes no byte: a leading run of units whose
+// inputs are all constant becomes the pass's colour (when no later unit reads the primary
+// colour or a unit's texture by number), and a unit that returns its PREVIOUS unchanged for
+// every possible PREVIOUS value (checked over all of them) is dropped. `base_formats` gives
+// each unit texture's base format by name.
+plan::Pass drop_constant_units(const plan::Pass& pass, const ConstantInputs& inputs,
+                               const std::map<std::string, TextureFormat>& base_formats, RoundingModel model);
 
 // Whether `pass` (units-free, see fold_constant_pass) leaves every colour the framebuffer
 // format can hold unchanged. Passes that write depth or stencil are never identities.

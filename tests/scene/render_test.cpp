@@ -162,6 +162,48 @@ TEST(SceneRender, EarlyDepthRejectsHiddenFragmentsBeforeShading) {
     EXPECT_EQ(full.counters.objects[1].fragments.shaded, 64u);
 }
 
+
+// One full-screen quad of `material` over 32×32, textures A (varying) and W (white).
+std::string constant_unit_scene(const std::string& material, const std::string& rounding) {
+    return R"({"passplan_scene": 1, "framebuffer": {"size": "32x32"}, "rounding": ")" + rounding + R"(",
+        "textures": {"A": {"source": "noise:5", "size": "32x32"}, "W": {"source": "#ffffffff", "size": "2x2"},
+                     "K": {"source": "#80604020", "size": "2x2"}},
+        "objects": [{"name": "quad", "material": ")" + material + R"(", "rect": [0, 0, 32, 32]}]})";
+}
+
+TEST(SceneRender, AUnitThatReturnsItsPreviousIsDropped) {
+    // Modulating by white is the identity under exact rounding (a·255/255 rounds to a).
+    const Scene scene = parse(constant_unit_scene("AW", "exact"));
+    const RenderResult skipped = render(scene, true);
+    const RenderResult full = render(scene, false);
+    EXPECT_EQ(skipped.framebuffer.color, full.framebuffer.color);
+    EXPECT_EQ(skipped.counters.passes.stages_planned, 2);
+    EXPECT_EQ(skipped.counters.passes.stages_run, 1);
+    EXPECT_EQ(full.counters.passes.stages_run, 2);
+}
+
+TEST(SceneRender, AUnitThatChangesItsPreviousIsKept) {
+    // Modulating by a constant other than white changes bytes under every model: the
+    // unit stays, and the result is the same either way.
+    for (const char* rounding : {"exact", "truncate", "llvmpipe", "swrast"}) {
+        const Scene scene = parse(constant_unit_scene("AK", rounding));
+        const RenderResult skipped = render(scene, true);
+        EXPECT_EQ(skipped.framebuffer.color, render(scene, false).framebuffer.color) << rounding;
+        EXPECT_EQ(skipped.counters.passes.stages_run, 2) << rounding;
+    }
+}
+
+TEST(SceneRender, LeadingConstantUnitsBecomeThePassColour) {
+    for (const char* rounding : {"exact", "truncate", "llvmpipe", "swrast"}) {
+        const Scene scene = parse(constant_unit_scene("KA", rounding));
+        const RenderResult skipped = render(scene, true);
+        const RenderResult full = render(scene, false);
+        EXPECT_EQ(skipped.framebuffer.color, full.framebuffer.color) << rounding;
+        EXPECT_EQ(skipped.counters.passes.stages_planned, 2) << rounding;
+        EXPECT_EQ(skipped.counters.passes.stages_run, 1) << rounding;
+    }
+}
+
 std::vector<std::string> example_files() {
     std::vector<std::string> names;
     for (const auto& entry : std::filesystem::directory_iterator(examples_dir))
