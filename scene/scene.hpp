@@ -12,6 +12,7 @@
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
 #include "runtime/binding_spec.hpp"
+#include "runtime/raster.hpp"
 #include "runtime/sampler.hpp"
 
 #include <array>
@@ -28,9 +29,8 @@ using plan::Rgba8;
 // The version this passplan reads and writes ("passplan_scene": 1).
 inline constexpr int scene_format_version = 1;
 
-// The most texture coordinate sets a vertex carries (one per texture unit of the largest
-// built-in target).
-inline constexpr int max_coordinate_sets = 4;
+// The most texture coordinate sets a vertex carries: as many as the rasterizer interpolates.
+inline constexpr int max_coordinate_sets = runtime::max_coordinate_sets;
 
 // How vertex positions are given.
 enum class CoordinateSpace : unsigned char {
