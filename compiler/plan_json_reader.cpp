@@ -139,37 +139,9 @@ private:
         document_.fail(pointer, message);
     }
 
-    // The offset of the name of the member whose value starts at `value_offset`: back over
-    // white space, the ':', white space, and the quoted name.
-    std::optional<std::size_t> member_name_offset(std::size_t value_offset) const {
-        const std::string& text = document_.text();
-        std::size_t i = value_offset;
-        auto skip_space_back = [&] {
-            while (i > 0 && std::string_view(" \t\r\n").find(text[i - 1]) != std::string_view::npos) --i;
-        };
-        skip_space_back();
-        if (i == 0 || text[i - 1] != ':') return std::nullopt;
-        --i;
-        skip_space_back();
-        if (i == 0 || text[i - 1] != '"') return std::nullopt;
-        --i; // at the closing quote
-        while (i > 0) {
-            --i;
-            if (text[i] != '"') continue;
-            std::size_t backslashes = 0;
-            while (backslashes < i && text[i - 1 - backslashes] == '\\') ++backslashes;
-            if (backslashes % 2 == 0) return i;
-        }
-        return std::nullopt;
-    }
-
     [[noreturn]] void fail_at_member_name(const std::string& pointer, const std::string& message) const {
-        SourceLocation value = document_.location_of(pointer);
-        if (auto offset = member_name_offset(value.offset)) {
-            throw InputError(make_diagnostic(document_.where(), document_.text(),
-                                             locate(document_.text(), *offset), message));
-        }
-        fail(pointer, message);
+        throw InputError(make_diagnostic(document_.where(), document_.text(), document_.member_name_location(pointer),
+                                         message));
     }
 
     std::string number_or_type(const Json& value) const {

@@ -30,37 +30,11 @@ std::string with_pointer(const std::string& pointer, const std::string& message)
     return pointer.empty() ? message : pointer + ": " + message;
 }
 
-// The offset of the quoted name of the member whose value starts at `value_offset`: back
-// over white space, the ':', white space and the name.
-std::optional<std::size_t> member_name_offset(const std::string& text, std::size_t value_offset) {
-    std::size_t i = value_offset;
-    auto skip_space_back = [&] {
-        while (i > 0 && std::string_view(" \t\r\n").find(text[i - 1]) != std::string_view::npos) --i;
-    };
-    skip_space_back();
-    if (i == 0 || text[i - 1] != ':') return std::nullopt;
-    --i;
-    skip_space_back();
-    if (i == 0 || text[i - 1] != '"') return std::nullopt;
-    --i; // at the closing quote
-    while (i > 0) {
-        --i;
-        if (text[i] != '"') continue;
-        std::size_t backslashes = 0;
-        while (backslashes < i && text[i - 1 - backslashes] == '\\') ++backslashes;
-        if (backslashes % 2 == 0) return i;
-    }
-    return std::nullopt;
-}
-
 // An unknown member is reported at its name, where the typo is.
 [[noreturn]] void fail_at_member_name(const JsonDocument& document, const std::string& pointer,
                                       const std::string& message) {
-    const SourceLocation value = document.location_of(pointer);
-    if (auto offset = member_name_offset(document.text(), value.offset))
-        throw InputError(make_diagnostic(document.where(), document.text(), locate(document.text(), *offset),
-                                         with_pointer(pointer, message)));
-    fail_at(document, pointer, message);
+    throw InputError(make_diagnostic(document.where(), document.text(), document.member_name_location(pointer),
+                                     with_pointer(pointer, message)));
 }
 
 std::string number_text(double value) {

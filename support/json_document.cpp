@@ -227,6 +227,29 @@ SourceLocation JsonDocument::location_of(const std::string& pointer) const {
     }
 }
 
+SourceLocation JsonDocument::member_name_location(const std::string& pointer) const {
+    const SourceLocation value = location_of(pointer);
+    // Back over white space, the ':', white space and the quoted name.
+    std::size_t i = value.offset;
+    auto skip_space_back = [&] {
+        while (i > 0 && std::string_view(" \t\r\n").find(text_[i - 1]) != std::string_view::npos) --i;
+    };
+    skip_space_back();
+    if (i == 0 || text_[i - 1] != ':') return value;
+    --i;
+    skip_space_back();
+    if (i == 0 || text_[i - 1] != '"') return value;
+    --i; // at the closing quote
+    while (i > 0) {
+        --i;
+        if (text_[i] != '"') continue;
+        std::size_t backslashes = 0;
+        while (backslashes < i && text_[i - 1 - backslashes] == '\\') ++backslashes;
+        if (backslashes % 2 == 0) return locate(text_, i);
+    }
+    return value;
+}
+
 void JsonDocument::fail(const std::string& pointer, const std::string& message) const {
     throw InputError(make_diagnostic(where_, text_, location_of(pointer), message));
 }

@@ -28,6 +28,10 @@ public:
     // The location of the value at `pointer` (or of its nearest parent that was recorded).
     SourceLocation location_of(const std::string& pointer) const;
 
+    // The location of the quoted name of the member whose value is at `pointer` (where a
+    // typo in the name is), or of the value when it is no object member.
+    SourceLocation member_name_location(const std::string& pointer) const;
+
     // Throws an InputError located at the value at `pointer`.
     [[noreturn]] void fail(const std::string& pointer, const std::string& message) const;
 
