@@ -1,5 +1,6 @@
 #include "cli/analyze_report.hpp"
 
+#include "support/markup.hpp"
 #include "support/png_encode.hpp"
 
 #include <algorithm>
@@ -29,20 +30,6 @@ std::string text_of(const Json& value) {
 std::string padded(std::string text, std::size_t width) {
     if (text.size() < width) text.append(width - text.size(), ' ');
     return text;
-}
-
-std::string escape_html(std::string_view text) {
-    std::string out;
-    for (char c : text) {
-        switch (c) {
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '&': out += "&amp;"; break;
-        case '"': out += "&quot;"; break;
-        default: out += c;
-        }
-    }
-    return out;
 }
 
 std::string bin_label(const Json& bin) {
@@ -150,21 +137,21 @@ std::string render_analyze_html(const Json& report, std::string_view heat_map_pn
     const Json& found = report.at("found");
     const Json& error = report.at("error");
     const std::string title = "passplan analyze: " + text_of(report.at("expression"));
-    out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(title) << "</title>\n"
+    out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_markup(title) << "</title>\n"
         << "<style>body{font:14px/1.4 system-ui,sans-serif;margin:2em;color:#222;max-width:70em}"
            "table{border-collapse:collapse;margin:4px 0 12px}th,td{border:1px solid #ccc;padding:2px 8px;"
            "text-align:left;vertical-align:top}th{background:#f4f4f4;font-weight:600}td.n{text-align:right;"
            "font-variant-numeric:tabular-nums}img{image-rendering:pixelated;border:1px solid #ccc}"
            ".interval{font-size:1.3em}pre{background:#f8f8f8;padding:8px;overflow:auto}</style></head><body>\n";
-    out << "<h1>" << escape_html(title) << "</h1>\n";
-    out << "<p>" << escape_html(text_of(report.at("target"))) << ", rounding " << escape_html(text_of(report.at("rounding")))
-        << ", framebuffer " << escape_html(text_of(report.at("framebuffer"))) << "; " << escape_html(plan_line(report))
-        << "; optimize " << escape_html(text_of(report.at("optimize"))) << ".</p>\n";
+    out << "<h1>" << escape_markup(title) << "</h1>\n";
+    out << "<p>" << escape_markup(text_of(report.at("target"))) << ", rounding " << escape_markup(text_of(report.at("rounding")))
+        << ", framebuffer " << escape_markup(text_of(report.at("framebuffer"))) << "; " << escape_markup(plan_line(report))
+        << "; optimize " << escape_markup(text_of(report.at("optimize"))) << ".</p>\n";
     out << "<p class=\"interval\">error interval [found, bound] = <b>[" << number(found.at("max_lsb")) << ", "
         << number(bound.at("max_lsb")) << "] LSB</b></p>\n";
-    out << "<p>found: " << escape_html(text_of(found.at("method"))) << ", " << found.at("samples").get<std::uint64_t>()
-        << " samples; worst in channel " << escape_html(text_of(found.at("channel"))) << " at "
-        << escape_html(worst_input_text(found.at("worst_input"))) << ".<br>bound: rounding " << number(bound.at("rounding_lsb"))
+    out << "<p>found: " << escape_markup(text_of(found.at("method"))) << ", " << found.at("samples").get<std::uint64_t>()
+        << " samples; worst in channel " << escape_markup(text_of(found.at("channel"))) << " at "
+        << escape_markup(worst_input_text(found.at("worst_input"))) << ".<br>bound: rounding " << number(bound.at("rounding_lsb"))
         << ", saturation " << number(bound.at("saturation_lsb")) << ", constants " << number(bound.at("constant_lsb"))
         << ", higher order " << number(bound.at("higher_order_lsb"), 6) << " LSB; " << bound.at("rounding_steps").get<int>()
         << " rounding steps.</p>\n";
@@ -173,8 +160,8 @@ std::string render_analyze_html(const Json& report, std::string_view heat_map_pn
            "<th>bound (LSB)</th><th>rounding bound</th><th>measured rounding max</th><th>measured rounding mean</th>"
            "<th>may saturate</th></tr>\n";
     for (const auto& pass : report.at("per_pass"))
-        out << "<tr><td class=\"n\">" << pass.at("pass").get<int>() << "</td><td>" << escape_html(text_of(pass.at("function")))
-            << "</td><td>" << escape_html(text_of(pass.at("blend"))) << "</td><td class=\"n\">"
+        out << "<tr><td class=\"n\">" << pass.at("pass").get<int>() << "</td><td>" << escape_markup(text_of(pass.at("function")))
+            << "</td><td>" << escape_markup(text_of(pass.at("blend"))) << "</td><td class=\"n\">"
             << pass.at("rounding_steps").get<int>() << "</td><td class=\"n\">" << number(pass.at("bound_lsb"))
             << "</td><td class=\"n\">" << number(pass.at("rounding_bound_lsb")) << "</td><td class=\"n\">"
             << number(pass.at("measured_rounding_max_lsb")) << "</td><td class=\"n\">"
@@ -184,8 +171,8 @@ std::string render_analyze_html(const Json& report, std::string_view heat_map_pn
 
     out << "<h2>Attribution</h2>\n<table><tr><th>share (LSB)</th><th>source</th><th>kind</th></tr>\n";
     for (const auto& entry : report.at("attribution"))
-        out << "<tr><td class=\"n\">" << number(entry.at("lsb")) << "</td><td>" << escape_html(text_of(entry.at("source")))
-            << "</td><td>" << escape_html(text_of(entry.at("kind"))) << "</td></tr>\n";
+        out << "<tr><td class=\"n\">" << number(entry.at("lsb")) << "</td><td>" << escape_markup(text_of(entry.at("source")))
+            << "</td><td>" << escape_markup(text_of(entry.at("kind"))) << "</td></tr>\n";
     out << "</table>\n";
     if (!bound.at("saturation_sites").empty()) {
         out << "<p>May clamp:</p><ul>";
@@ -197,7 +184,7 @@ std::string render_analyze_html(const Json& report, std::string_view heat_map_pn
     }
 
     out << "<h2>Measured on the bound inputs</h2>\n<p>" << report.at("width").get<int>() << "×"
-        << report.at("height").get<int>() << ", " << escape_html(bindings_text(report.at("bindings"))) << ": max "
+        << report.at("height").get<int>() << ", " << escape_markup(bindings_text(report.at("bindings"))) << ": max "
         << number(error.at("max_lsb")) << ", mean " << number(error.at("mean_lsb")) << ", rms " << number(error.at("rms_lsb"))
         << " LSB; saturated pixels " << error.at("saturated_pixels").get<std::uint64_t>() << ".</p>\n";
 
@@ -214,10 +201,10 @@ std::string render_analyze_html(const Json& report, std::string_view heat_map_pn
         const int height = samples == 0 ? 0 : std::max(1, int(std::lround(double(chart_height) * double(samples) / double(largest))));
         const int x = 10 + int(i) * bar;
         out << "<rect x=\"" << x + 2 << "\" y=\"" << 10 + chart_height - height << "\" width=\"" << bar - 4 << "\" height=\""
-            << height << "\" fill=\"#c0392b\"><title>" << escape_html(bin_label(histogram[i])) << " LSB: " << samples
+            << height << "\" fill=\"#c0392b\"><title>" << escape_markup(bin_label(histogram[i])) << " LSB: " << samples
             << " samples</title></rect>";
         out << "<text x=\"" << x + bar / 2 << "\" y=\"" << 10 + chart_height + 14 << "\" text-anchor=\"middle\">"
-            << escape_html(bin_label(histogram[i])) << "</text>";
+            << escape_markup(bin_label(histogram[i])) << "</text>";
         if (samples > 0)
             out << "<text x=\"" << x + bar / 2 << "\" y=\"" << 10 + chart_height - height - 2 << "\" text-anchor=\"middle\">"
                 << samples << "</text>";
@@ -241,11 +228,11 @@ std::string render_analyze_html(const Json& report, std::string_view heat_map_pn
             out << "<tr><td>" << (candidate.at("chosen").get<bool>() ? "chosen" : "") << "</td><td class=\"n\">"
                 << candidate.at("passes").get<int>() << "</td><td class=\"n\">" << candidate.at("copies").get<int>()
                 << "</td><td class=\"n\">" << candidate.at("stages").get<int>() << "</td><td class=\"n\">"
-                << number(candidate.at("bound_8bit_lsb")) << "</td><td>" << escape_html(text_of(candidate.at("framebuffer")))
-                << "</td><td>" << escape_html(text_of(candidate.at("objectives"))) << "</td></tr>\n";
+                << number(candidate.at("bound_8bit_lsb")) << "</td><td>" << escape_markup(text_of(candidate.at("framebuffer")))
+                << "</td><td>" << escape_markup(text_of(candidate.at("objectives"))) << "</td></tr>\n";
         out << "</table>\n";
     }
-    out << "<h2>Report (JSON)</h2>\n<details><summary>every field</summary><pre>" << escape_html(report.dump(2))
+    out << "<h2>Report (JSON)</h2>\n<details><summary>every field</summary><pre>" << escape_markup(report.dump(2))
         << "</pre></details>\n</body></html>\n";
     return out.str();
 }

@@ -1,6 +1,7 @@
 #include "cli/report.hpp"
 
 #include "support/atomic_file.hpp"
+#include "support/markup.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -51,25 +52,11 @@ void text_lines(const nlohmann::ordered_json& value, const std::string& prefix, 
     }
 }
 
-std::string escape_html(const std::string& text) {
-    std::string out;
-    for (char c : text) {
-        switch (c) {
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '&': out += "&amp;"; break;
-        case '"': out += "&quot;"; break;
-        default: out += c;
-        }
-    }
-    return out;
-}
-
 void html_value(const nlohmann::ordered_json& value, std::ostringstream& out) {
     if (value.is_object()) {
         out << "<table>";
         for (const auto& [key, item] : value.items()) {
-            out << "<tr><th>" << escape_html(key) << "</th><td>";
+            out << "<tr><th>" << escape_markup(key) << "</th><td>";
             html_value(item, out);
             out << "</td></tr>";
         }
@@ -79,7 +66,7 @@ void html_value(const nlohmann::ordered_json& value, std::ostringstream& out) {
         out << "<table class=\"rows\"><tr>";
         for (const auto& [key, item] : value[0].items()) {
             (void)item;
-            out << "<th>" << escape_html(key) << "</th>";
+            out << "<th>" << escape_markup(key) << "</th>";
         }
         out << "</tr>";
         for (const auto& record : value) {
@@ -96,9 +83,9 @@ void html_value(const nlohmann::ordered_json& value, std::ostringstream& out) {
     } else if (value.is_array()) {
         std::string joined;
         for (const auto& item : value) joined += (joined.empty() ? "" : ", ") + scalar_text(item);
-        out << escape_html(joined);
+        out << escape_markup(joined);
     } else {
-        out << escape_html(scalar_text(value));
+        out << escape_markup(scalar_text(value));
     }
 }
 
@@ -112,12 +99,12 @@ std::string render_report(const nlohmann::ordered_json& report, ReportFormat for
         text_lines(report, "", out);
         return out.str();
     }
-    out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_html(title) << "</title>\n"
+    out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << escape_markup(title) << "</title>\n"
         << "<style>body{font:14px/1.4 system-ui,sans-serif;margin:2em;color:#222}"
            "table{border-collapse:collapse;margin:2px 0}th,td{border:1px solid #ccc;padding:2px 6px;"
            "text-align:left;vertical-align:top}th{background:#f4f4f4;font-weight:600}"
            "img{image-rendering:pixelated;border:1px solid #ccc}</style></head><body>\n"
-        << "<h1>" << escape_html(title) << "</h1>\n";
+        << "<h1>" << escape_markup(title) << "</h1>\n";
     html_value(report, out);
     out << "\n</body></html>\n";
     return out.str();

@@ -2,6 +2,7 @@
 
 #include "compiler/builtin_targets.hpp"
 #include "support/json_document.hpp"
+#include "support/wording.hpp"
 
 #include <initializer_list>
 
@@ -14,16 +15,6 @@ constexpr std::pair<CombinerKind, std::string_view> combiner_kind_names[] = {
     {CombinerKind::Combine, "combine"},
     {CombinerKind::CombineCrossbar, "combine+crossbar"},
 };
-
-// "a, b or c".
-std::string or_list(const std::vector<std::string>& names) {
-    std::string list;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-        if (i > 0) list += (i + 1 == names.size()) ? " or " : ", ";
-        list += names[i];
-    }
-    return list;
-}
 
 std::string type_description(const nlohmann::json& value) {
     switch (value.type()) {

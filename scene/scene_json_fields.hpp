@@ -10,6 +10,7 @@
 #include "compiler/gl_enums.hpp"
 #include "compiler/plan.hpp"
 #include "support/json_document.hpp"
+#include "support/wording.hpp"
 
 #include <array>
 #include <cstdint>
@@ -25,8 +26,6 @@ using Json = nlohmann::json;
 // "an object", "a string", "an integer", ... for messages about wrong types.
 std::string type_phrase(const Json& value);
 
-// "a, b or c".
-std::string or_list(const std::vector<std::string>& names);
 
 // Throws an InputError at `pointer` whose message is "<pointer>: <message>".
 [[noreturn]] void fail_at(const JsonDocument& document, const std::string& pointer, const std::string& message);

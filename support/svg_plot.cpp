@@ -1,5 +1,7 @@
 #include "support/svg_plot.hpp"
 
+#include "support/markup.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -19,25 +21,6 @@ constexpr int margin_left = 80;
 constexpr int margin_right = 230; // the legend
 constexpr int margin_top = 48;
 constexpr int margin_bottom = 64;
-
-std::string escape_xml(const std::string& text) {
-    std::string out;
-    out.reserve(text.size());
-    for (char c : text) {
-        switch (c) {
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '&': out += "&amp;"; break;
-        case '"': out += "&quot;"; break;
-        case '\'': out += "&apos;"; break;
-        default:
-            // Control characters are not allowed in XML 1.0; tabs and newlines are.
-            if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') out += ' ';
-            else out += c;
-        }
-    }
-    return out;
-}
 
 std::string coordinate(double value) { return fmt::format("{:.2f}", value); }
 
@@ -163,10 +146,10 @@ std::string render_svg(const Plot& plot) {
     svg += fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
                        "font-family=\"sans-serif\" font-size=\"12\">\n",
                        plot.width, plot.height, plot.width, plot.height);
-    svg += "<title>" + escape_xml(plot.title) + "</title>\n";
+    svg += "<title>" + escape_markup(plot.title) + "</title>\n";
     svg += fmt::format("<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"white\"/>\n", plot.width, plot.height);
     svg += fmt::format("<text x=\"{}\" y=\"24\" font-size=\"15\" font-weight=\"bold\">{}</text>\n", margin_left,
-                       escape_xml(plot.title));
+                       escape_markup(plot.title));
 
     // Grid, ticks and tick labels.
     svg += "<g class=\"axes\" stroke=\"#ccc\" stroke-width=\"1\">\n";
@@ -186,23 +169,23 @@ std::string render_svg(const Plot& plot) {
     svg += "<g class=\"tick-labels\" fill=\"#333\">\n";
     for (double tick : x_map.ticks)
         svg += "<text x=\"" + coordinate(screen_x(tick)) + "\" y=\"" + coordinate(top + area_height + 16) +
-               "\" text-anchor=\"middle\">" + escape_xml(tick_label(tick)) + "</text>\n";
+               "\" text-anchor=\"middle\">" + escape_markup(tick_label(tick)) + "</text>\n";
     if (x_map.zero_lane)
         svg += "<text x=\"" + coordinate(left) + "\" y=\"" + coordinate(top + area_height + 16) +
                "\" text-anchor=\"middle\">0</text>\n";
     for (double tick : y_map.ticks)
         svg += "<text x=\"" + coordinate(left - 6) + "\" y=\"" + coordinate(screen_y(tick) + 4) +
-               "\" text-anchor=\"end\">" + escape_xml(tick_label(tick)) + "</text>\n";
+               "\" text-anchor=\"end\">" + escape_markup(tick_label(tick)) + "</text>\n";
     if (y_map.zero_lane)
         svg += "<text x=\"" + coordinate(left - 6) + "\" y=\"" + coordinate(top + area_height + 4) +
                "\" text-anchor=\"end\">0</text>\n";
     svg += "</g>\n";
     svg += "<text x=\"" + coordinate(left + area_width / 2) + "\" y=\"" + coordinate(plot.height - 18.0) +
-           "\" text-anchor=\"middle\">" + escape_xml(plot.x.label + (plot.x.log_scale ? " (log scale)" : "")) +
+           "\" text-anchor=\"middle\">" + escape_markup(plot.x.label + (plot.x.log_scale ? " (log scale)" : "")) +
            "</text>\n";
     svg += "<text transform=\"translate(20 " + coordinate(top + area_height / 2) +
            ") rotate(-90)\" text-anchor=\"middle\">" +
-           escape_xml(plot.y.label + (plot.y.log_scale ? " (log scale)" : "")) + "</text>\n";
+           escape_markup(plot.y.label + (plot.y.log_scale ? " (log scale)" : "")) + "</text>\n";
 
     // Lines under the points, so that every point stays visible and hoverable.
     svg += "<g class=\"lines\" fill=\"none\">\n";
@@ -212,7 +195,7 @@ std::string render_svg(const Plot& plot) {
             path += (path.empty() ? "" : " ") + coordinate(screen_x(x)) + "," + coordinate(screen_y(y));
         svg += "<polyline points=\"" + path + "\" stroke=\"" + plot_color(line.style) + "\" stroke-width=\"" +
                (line.thick ? "2.5" : "1.5") + "\"" + (line.dashed ? " stroke-dasharray=\"6 4\"" : "") + ">";
-        if (!line.tooltip.empty()) svg += "<title>" + escape_xml(line.tooltip) + "</title>";
+        if (!line.tooltip.empty()) svg += "<title>" + escape_markup(line.tooltip) + "</title>";
         svg += "</polyline>\n";
     }
     svg += "</g>\n";
@@ -220,7 +203,7 @@ std::string render_svg(const Plot& plot) {
     for (const auto& point : plot.points) {
         svg += "<circle cx=\"" + coordinate(screen_x(point.x)) + "\" cy=\"" + coordinate(screen_y(point.y)) +
                "\" r=\"4\" fill=\"" + plot_color(point.style) + "\">";
-        if (!point.tooltip.empty()) svg += "<title>" + escape_xml(point.tooltip) + "</title>";
+        if (!point.tooltip.empty()) svg += "<title>" + escape_markup(point.tooltip) + "</title>";
         svg += "</circle>\n";
     }
     svg += "</g>\n";
@@ -239,7 +222,7 @@ std::string render_svg(const Plot& plot) {
             svg += "<circle cx=\"" + coordinate(legend_x + 11) + "\" cy=\"" + coordinate(legend_y) +
                    "\" r=\"4\" fill=\"" + color + "\"/>\n";
         svg += "<text x=\"" + coordinate(legend_x + 28) + "\" y=\"" + coordinate(legend_y + 4) + "\">" +
-               escape_xml(entry.label) + "</text>\n";
+               escape_markup(entry.label) + "</text>\n";
         legend_y += 18;
     }
     svg += "</g>\n</svg>\n";
