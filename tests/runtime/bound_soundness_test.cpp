@@ -6,8 +6,8 @@
 //    clears, dithering, every framebuffer format) and plans compiled from random expressions
 //    on the built-in targets, run on random 8-bit textures under every rounding model: the
 //    measured |pipeline − exact| of every pixel and channel never exceeds the bound.
-//    The normal run checks well over 100,000 (plan, input) cases; PASSPLAN_LONG_TESTS=1
-//    runs ten times as many (over 10^6).
+//    The normal run checks 100,000 random plans (each on 4×4 random inputs, under every
+//    model) and the compiled ones; PASSPLAN_LONG_TESTS=1 runs 10^6 random plans.
 
 #include "compiler/bound.hpp"
 #include "compiler/compile.hpp"
@@ -589,8 +589,10 @@ TEST(BoundSoundness, RandomPlansNeverExceedTheBound) {
     constexpr TextureFormat input_formats[] = {TextureFormat::Rgba, TextureFormat::Rgba, TextureFormat::Rgb,
                                                TextureFormat::Alpha, TextureFormat::Luminance,
                                                TextureFormat::LuminanceAlpha};
-    const int plans = long_run() ? 10000 : 1000;
-    constexpr int size = 16;
+    // The contract: 100,000 random plans per run, 10^6 in the long run; each on a
+    // 4×4 image of random inputs under every rounding model.
+    const int plans = long_run() ? 1'000'000 : 100'000;
+    constexpr int size = 4;
     Random random(20240611);
     Check check;
     for (int index = 0; index < plans; ++index) {
