@@ -82,9 +82,8 @@ std::vector<PixelFormat> parse_formats(const std::string& list, PixelFormat firs
     std::vector<PixelFormat> formats{first};
     std::istringstream in(list);
     for (std::string name; std::getline(in, name, ',');) {
-        auto format = pixel_format_from_name(name);
-        if (!format) throw InputError("unknown framebuffer format '" + name + "' in --formats (use " + pixel_format_names_list() + ")");
-        if (std::find(formats.begin(), formats.end(), *format) == formats.end()) formats.push_back(*format);
+        const PixelFormat format = framebuffer_format_option(name, " in --formats");
+        if (std::find(formats.begin(), formats.end(), format) == formats.end()) formats.push_back(format);
     }
     return formats;
 }
@@ -215,19 +214,7 @@ std::string heat_map_path(const std::string& report) {
 void analyze(const AnalyzeCommandOptions& options) {
     // --- what to analyze: every check before anything runs
     compiler::Target target = compiler::resolve_target(options.target);
-    if (!options.framebuffer.empty()) {
-        auto format = pixel_format_from_name(options.framebuffer);
-        if (!format)
-            throw InputError("unknown framebuffer format '" + options.framebuffer + "' (use " + pixel_format_names_list() + ")");
-        target.framebuffer.format = *format;
-        target.framebuffer.destination_alpha_bits = info(*format).bits[3];
-    }
-    if (!options.rounding.empty()) {
-        auto model = enum_from_name<RoundingModel>(options.rounding);
-        if (!model)
-            throw InputError("unknown rounding model '" + options.rounding + "' (use " + enum_names_list<RoundingModel>() + ")");
-        target.rounding = *model;
-    }
+    apply_framebuffer_and_rounding(target, options.framebuffer, options.rounding);
     auto optimize = compiler::optimize_from_name(options.optimize);
     if (!optimize) throw InputError("unknown --optimize '" + options.optimize + "' (use time, error or balanced)");
     if (options.max_error && !(*options.max_error >= 0))

@@ -4,6 +4,7 @@
 
 #include "cli/bench_builtin_suites.hpp"
 #include "cli/bench_output.hpp"
+#include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "runtime/bench_suite.hpp"
@@ -70,17 +71,11 @@ api::BenchConfig parse_config(const BenchCommandOptions& options) {
     config.size = runtime::parse_size(options.size);
     config.targets = split_list(options.targets, "--targets");
     config.roundings.clear();
-    for (const std::string& name : split_list(options.roundings, "--rounding")) {
-        auto model = enum_from_name<RoundingModel>(name);
-        if (!model) throw InputError("unknown rounding model '" + name + "' (use " + enum_names_list<RoundingModel>() + ")");
-        config.roundings.push_back(*model);
-    }
+    for (const std::string& name : split_list(options.roundings, "--rounding"))
+        config.roundings.push_back(rounding_option(name));
     config.formats.clear();
-    for (const std::string& name : split_list(options.formats, "--formats")) {
-        auto format = pixel_format_from_name(name);
-        if (!format) throw InputError("unknown framebuffer format '" + name + "' (use " + pixel_format_names_list() + ")");
-        config.formats.push_back(*format);
-    }
+    for (const std::string& name : split_list(options.formats, "--formats"))
+        config.formats.push_back(framebuffer_format_option(name));
     config.dither.clear();
     for (const std::string& name : split_list(options.dither, "--dither")) {
         if (name != "off" && name != "on") throw InputError("unknown dither setting '" + name + "' (use off, on)");

@@ -8,6 +8,26 @@
 
 namespace passplan::cli {
 
+PixelFormat framebuffer_format_option(const std::string& name, std::string_view context) {
+    const auto format = pixel_format_from_name(name);
+    if (!format)
+        throw InputError("unknown framebuffer format '" + name + "'" + std::string(context) + " (use " +
+                         pixel_format_names_list() + ")");
+    return *format;
+}
+
+RoundingModel rounding_option(const std::string& name) {
+    const auto model = enum_from_name<RoundingModel>(name);
+    if (!model) throw InputError("unknown rounding model '" + name + "' (use " + enum_names_list<RoundingModel>() + ")");
+    return *model;
+}
+
+void apply_framebuffer_and_rounding(compiler::Target& target, const std::string& framebuffer,
+                                    const std::string& rounding) {
+    if (!framebuffer.empty()) compiler::use_framebuffer_format(target, framebuffer_format_option(framebuffer));
+    if (!rounding.empty()) target.rounding = rounding_option(rounding);
+}
+
 ProgramSource read_program_source(const std::string& expression, const std::string& file) {
     if (!expression.empty() && !file.empty())
         throw InputError("give either an expression or -f FILE, not both");

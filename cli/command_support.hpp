@@ -20,6 +20,16 @@ ProgramSource read_program_source(const std::string& expression, const std::stri
 // Writes `content` to `path` atomically, or to standard output when `path` is empty or "-".
 void write_output(const std::string& path, std::string_view content);
 
+// The values of --framebuffer and --rounding (and of their lists); an unknown name is an
+// InputError listing the known ones. `context` follows the quoted name in the message
+// (" in --formats").
+PixelFormat framebuffer_format_option(const std::string& name, std::string_view context = "");
+RoundingModel rounding_option(const std::string& name);
+
+// `target` as a command's --framebuffer and --rounding say (empty: as it is).
+void apply_framebuffer_and_rounding(compiler::Target& target, const std::string& framebuffer,
+                                    const std::string& rounding);
+
 // --verbose, or PASSPLAN_DEBUG=1 in the environment.
 bool verbose_requested(bool flag);
 

@@ -42,18 +42,7 @@ struct RunCommandOptions {
 void run(const RunCommandOptions& options) {
     // --- what to run
     compiler::Target target = compiler::resolve_target(options.target);
-    if (!options.framebuffer.empty()) {
-        auto format = pixel_format_from_name(options.framebuffer);
-        if (!format)
-            throw InputError("unknown framebuffer format '" + options.framebuffer + "' (use " + pixel_format_names_list() + ")");
-        target.framebuffer.format = *format;
-    }
-    if (!options.rounding.empty()) {
-        auto model = enum_from_name<RoundingModel>(options.rounding);
-        if (!model)
-            throw InputError("unknown rounding model '" + options.rounding + "' (use " + enum_names_list<RoundingModel>() + ")");
-        target.rounding = *model;
-    }
+    apply_framebuffer_and_rounding(target, options.framebuffer, options.rounding);
     runtime::ImageSize size = runtime::parse_size(options.size);
 
     plan::Plan plan;

@@ -4,6 +4,7 @@
 // Exit status 1 (after the report and the plot are written) when a bound is violated.
 
 #include "cli/bench_output.hpp"
+#include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "runtime/stress_chains.hpp"
 #include "support/atomic_file.hpp"
@@ -149,19 +150,17 @@ void run(const StressCommandOptions& given, const CLI::App& command) {
     if (options.quick && !command.count("--max-passes")) options.max_passes = quick_max_passes;
     if (options.max_passes < 1) throw InputError("--max-passes must be at least 1");
     if (!(options.bound_scale > 0)) throw InputError("--scale-bound must be positive");
-    auto model = enum_from_name<RoundingModel>(options.rounding);
-    if (!model) throw InputError("unknown rounding model '" + options.rounding + "' (use " + enum_names_list<RoundingModel>() + ")");
+    const RoundingModel model = rounding_option(options.rounding);
 
-    auto format = pixel_format_from_name(options.format);
-    if (!format) throw InputError("unknown framebuffer format '" + options.format + "' (use " + pixel_format_names_list() + ")");
-    if (info(*format).is_float || info(*format).bits[0] == 0)
+    const PixelFormat format = framebuffer_format_option(options.format);
+    if (info(format).is_float || info(format).bits[0] == 0)
         throw InputError("passplan stress measures colour codes: framebuffer format '" + options.format +
                          "' has none (use rgba8888, rgb888, rgb565, rgba4444, rgba5551, l8 or rgba16)");
 
     runtime::StressOptions stress_options;
     stress_options.max_passes = options.max_passes;
-    stress_options.rounding = *model;
-    stress_options.format = *format;
+    stress_options.rounding = model;
+    stress_options.format = format;
     stress_options.bound_scale = options.bound_scale;
     const std::vector<runtime::StressCase> cases =
         options.quick ? runtime::quick_stress_cases() : runtime::default_stress_cases(options.seed);

@@ -172,4 +172,18 @@ template <class Enum> std::string enum_names_list() {
     return list;
 }
 
+// What each kind of GL name is called in diagnostics ("unknown blend factor 'X'").
+template <class Enum> inline constexpr const char* enum_noun = "";
+template <> inline constexpr const char* enum_noun<TexEnvMode> = "texture environment mode";
+template <> inline constexpr const char* enum_noun<CombineFunction> = "combine function";
+template <> inline constexpr const char* enum_noun<CombineSource> = "combine source";
+template <> inline constexpr const char* enum_noun<CombineOperand> = "combine operand";
+template <> inline constexpr const char* enum_noun<BlendFactor> = "blend factor";
+template <> inline constexpr const char* enum_noun<BlendEquation> = "blend equation";
+template <> inline constexpr const char* enum_noun<CompareFunction> = "comparison function";
+template <> inline constexpr const char* enum_noun<StencilOp> = "stencil operation";
+template <> inline constexpr const char* enum_noun<LogicOp> = "logic op";
+template <> inline constexpr const char* enum_noun<TextureFormat> = "texture format";
+template <> inline constexpr const char* enum_noun<RoundingModel> = "rounding model";
+
 } // namespace passplan

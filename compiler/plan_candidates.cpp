@@ -48,8 +48,7 @@ std::vector<PlanCandidate> plan_candidates(std::string_view source, std::string_
     std::vector<PlanCandidate> candidates;
     for (std::size_t f = 0; f < formats.size(); ++f) {
         Target variant = target;
-        variant.framebuffer.format = formats[f];
-        variant.framebuffer.destination_alpha_bits = info(formats[f]).bits[3];
+        use_framebuffer_format(variant, formats[f]);
         for (ScheduleObjective objective : {ScheduleObjective::Time, ScheduleObjective::Error}) {
             CompileOptions compile_options;
             compile_options.log = options.log;

@@ -21,34 +21,6 @@ using Json = nlohmann::json;
 
 constexpr int max_texture_units = 32; // GL_TEXTURE0 .. GL_TEXTURE31
 
-// What a kind of GL name is called in messages.
-template <class Enum> constexpr const char* enum_kind = "";
-template <> constexpr const char* enum_kind<TexEnvMode> = "texture environment mode";
-template <> constexpr const char* enum_kind<CombineFunction> = "combine function";
-template <> constexpr const char* enum_kind<CombineSource> = "combine source";
-template <> constexpr const char* enum_kind<CombineOperand> = "combine operand";
-template <> constexpr const char* enum_kind<BlendFactor> = "blend factor";
-template <> constexpr const char* enum_kind<BlendEquation> = "blend equation";
-template <> constexpr const char* enum_kind<CompareFunction> = "comparison function";
-template <> constexpr const char* enum_kind<StencilOp> = "stencil operation";
-template <> constexpr const char* enum_kind<LogicOp> = "logic op";
-template <> constexpr const char* enum_kind<TextureFormat> = "texture format";
-template <> constexpr const char* enum_kind<RoundingModel> = "rounding model";
-
-// "a string", "an integer", ... for messages about wrong types.
-std::string type_phrase(const Json& value) {
-    switch (value.type()) {
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::null: return "null";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned: return "an integer";
-    default: return "a number";
-    }
-}
-
 std::string number_text(const Json& value) { return value.dump(); }
 
 // An object being read: its value, its JSON pointer, and what it is called in messages.
@@ -79,7 +51,7 @@ public:
                          std::to_string(format_version) + ")");
         if (!version->is_number_integer())
             fail(root.child("version"), "'version' must be an integer (this passplan reads version " +
-                                            std::to_string(format_version) + "), not " + type_phrase(*version));
+                                            std::to_string(format_version) + "), not " + json_type_phrase(*version));
         if (*version != format_version)
             fail(root.child("version"), "plan version " + number_text(*version) +
                                             " is not supported; this passplan reads version " +
@@ -122,7 +94,7 @@ private:
     }
 
     std::string number_or_type(const Json& value) const {
-        return value.is_number() ? number_text(value) : type_phrase(value);
+        return value.is_number() ? number_text(value) : json_type_phrase(value);
     }
 
     // --- structure -----------------------------------------------------------------------
@@ -131,11 +103,11 @@ private:
                      const std::string& message) const {
         bool matches = value.type() == type ||
                        (type == Json::value_t::number_integer && value.is_number_integer());
-        if (!matches) fail(pointer, message + ", not " + type_phrase(value));
+        if (!matches) fail(pointer, message + ", not " + json_type_phrase(value));
     }
 
     Node object(const Json& value, const std::string& pointer, const std::string& what) const {
-        if (!value.is_object()) fail(pointer, what + " must be a JSON object, not " + type_phrase(value));
+        if (!value.is_object()) fail(pointer, what + " must be a JSON object, not " + json_type_phrase(value));
         return Node{value, pointer, what};
     }
 
@@ -203,7 +175,7 @@ private:
     // `unit_interval`: the value is a depth, which GL clamps to [0,1]; outside it is a mistake.
     double number_value(const Json& value, const std::string& pointer, const std::string& key,
                         bool unit_interval) const {
-        if (!value.is_number()) fail(pointer, "'" + key + "' must be a number, not " + type_phrase(value));
+        if (!value.is_number()) fail(pointer, "'" + key + "' must be a number, not " + json_type_phrase(value));
         double number = value.get<double>();
         if (unit_interval && !(number >= 0.0 && number <= 1.0))
             fail(pointer, "'" + key + "' must be between 0 and 1, not " + number_text(value));
@@ -217,10 +189,10 @@ private:
 
     template <class Enum> Enum enum_value(const Json& value, const std::string& pointer, const std::string& key) const {
         expect_type(value, pointer, Json::value_t::string,
-                    "'" + key + "' must be the name of a " + enum_kind<Enum>);
+                    "'" + key + "' must be the name of a " + enum_noun<Enum>);
         const std::string& text = value.get_ref<const std::string&>();
         if (auto found = enum_from_name<Enum>(text)) return *found;
-        std::string message = std::string("unknown ") + enum_kind<Enum> + " '" + text + "'; expected " +
+        std::string message = std::string("unknown ") + enum_noun<Enum> + " '" + text + "'; expected " +
                               enum_names_list<Enum>();
         if constexpr (std::is_same_v<Enum, CombineSource>) {
             // GL spells the crossbar source GL_TEXTUREk; plans keep the unit number apart.
@@ -251,7 +223,7 @@ private:
 
     Rgba8 colour_value(const Json& value, const std::string& pointer, const std::string& key) const {
         const std::string shape = "'" + key + "' must be [r, g, b, a] with 8-bit integers 0..255";
-        if (!value.is_array()) fail(pointer, shape + ", not " + type_phrase(value));
+        if (!value.is_array()) fail(pointer, shape + ", not " + json_type_phrase(value));
         if (value.size() != 4)
             fail(pointer, shape + ", not an array of " + std::to_string(value.size()));
         Rgba8 colour{};
@@ -259,7 +231,7 @@ private:
             std::string component_pointer = json_pointer_child(pointer, i);
             const Json& component = value[i];
             if (!component.is_number_integer())
-                fail(component_pointer, "colour components must be integers 0..255, not " + type_phrase(component));
+                fail(component_pointer, "colour components must be integers 0..255, not " + json_type_phrase(component));
             std::int64_t number = component.get<std::int64_t>();
             if (number < 0 || number > 255)
                 fail(component_pointer, "colour component " + std::to_string(number) + " is out of range 0..255");
@@ -423,7 +395,7 @@ private:
             if (!arguments->is_array() || arguments->empty() || arguments->size() > 3)
                 fail(pointer, "'arguments' must be an array of 1 to 3 arguments (SRCn, OPERANDn), not " +
                                   (arguments->is_array() ? "an array of " + std::to_string(arguments->size())
-                                                         : type_phrase(*arguments)));
+                                                         : json_type_phrase(*arguments)));
             for (std::size_t i = 0; i < arguments->size(); ++i)
                 combiner.arguments[i] = argument(object((*arguments)[i], json_pointer_child(pointer, i),
                                                         "a combiner argument"),

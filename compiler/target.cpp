@@ -28,16 +28,6 @@ std::string type_description(const nlohmann::json& value) {
     }
 }
 
-// What each enum is called in diagnostics.
-template <class Enum> constexpr std::string_view enum_noun();
-template <> constexpr std::string_view enum_noun<TexEnvMode>() { return "texture environment mode"; }
-template <> constexpr std::string_view enum_noun<CombineFunction>() { return "combine function"; }
-template <> constexpr std::string_view enum_noun<CombineOperand>() { return "combine operand"; }
-template <> constexpr std::string_view enum_noun<CombineSource>() { return "combine source"; }
-template <> constexpr std::string_view enum_noun<BlendFactor>() { return "blend factor"; }
-template <> constexpr std::string_view enum_noun<BlendEquation>() { return "blend equation"; }
-template <> constexpr std::string_view enum_noun<RoundingModel>() { return "rounding model"; }
-
 // The names a target file may use for each enum. COMBINE is a TEXTURE_ENV_MODE, but a
 // target says whether it has GL_COMBINE through the combiner kind instead.
 template <class Enum> std::string accepted_names() { return enum_names_list<Enum>(); }
@@ -156,7 +146,7 @@ private:
         auto name = value.get<std::string>();
         auto entry = enum_from_name<Enum>(name);
         if (!entry)
-            document_.fail(where, "unknown " + std::string(enum_noun<Enum>()) + " '" + name +
+            document_.fail(where, "unknown " + std::string(enum_noun<Enum>) + " '" + name +
                                       "' (accepted: " + accepted_names<Enum>() + ")");
         return *entry;
     }
@@ -340,6 +330,11 @@ Target builtin_target(std::string_view name) {
     for (const auto& known : builtin_target_names()) list += (list.empty() ? "" : ", ") + known;
     throw InputError("unknown target '" + std::string(name) + "' (built-in targets: " + list +
                      "; or give a file ending in .json)");
+}
+
+void use_framebuffer_format(Target& target, PixelFormat format) {
+    target.framebuffer.format = format;
+    target.framebuffer.destination_alpha_bits = info(format).bits[3];
 }
 
 Target resolve_target(std::string_view name_or_path) {

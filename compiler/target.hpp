@@ -115,6 +115,11 @@ private:
 // The most texture units a target may declare.
 inline constexpr int max_texture_units = 8;
 
+// `target` drawing into `format` instead of its own framebuffer format (a command's
+// --framebuffer, a candidate format, a scene's framebuffer): the destination alpha it can
+// store follows the format.
+void use_framebuffer_format(Target& target, PixelFormat format);
+
 // Reads a target from a parsed JSON document; every error is located in it.
 Target load_target(const JsonDocument& document);
 

@@ -13,8 +13,7 @@ namespace {
 
 compiler::Target scene_target(const Scene& scene) {
     compiler::Target target = compiler::resolve_target(scene.target);
-    target.framebuffer.format = scene.format;
-    target.framebuffer.destination_alpha_bits = info(scene.format).bits[3];
+    compiler::use_framebuffer_format(target, scene.format);
     target.framebuffer.depth_bits = scene.depth_bits;
     target.framebuffer.stencil_bits = scene.stencil_bits;
     return target;

@@ -76,7 +76,7 @@ private:
                                        std::to_string(scene_format_version) + ", ...}");
         const std::string pointer = json_pointer_child("", key);
         if (!found->is_number_integer())
-            fail_at(document_, pointer, "'" + key + "' must be an integer (" + expected + "), not " + type_phrase(*found));
+            fail_at(document_, pointer, "'" + key + "' must be an integer (" + expected + "), not " + json_type_phrase(*found));
         if (*found != scene_format_version)
             fail_at(document_, pointer, "scene version " + found->dump() + " is not supported; " + expected);
     }
@@ -95,7 +95,7 @@ private:
         scene.height = size[1];
         if (const Json* format = framebuffer.find("format")) {
             if (!format->is_string())
-                framebuffer.fail("format", "'format' must be the name of a pixel format, not " + type_phrase(*format));
+                framebuffer.fail("format", "'format' must be the name of a pixel format, not " + json_type_phrase(*format));
             const std::string& name = format->get_ref<const std::string&>();
             const auto found = pixel_format_from_name(name);
             if (!found) {
@@ -198,7 +198,7 @@ private:
         runtime::SamplerState sampler;
         if (const Json* filter = fields.find("filter")) {
             if (!filter->is_string())
-                fields.fail("filter", "'filter' must be \"nearest\" or \"linear\", not " + type_phrase(*filter));
+                fields.fail("filter", "'filter' must be \"nearest\" or \"linear\", not " + json_type_phrase(*filter));
             const std::string& name = filter->get_ref<const std::string&>();
             const auto found = runtime::sample_filter_from_name(name);
             if (!found) fields.fail("filter", "unknown filter '" + name + "'; expected nearest or linear");
@@ -207,7 +207,7 @@ private:
         if (const Json* wrap = fields.find("wrap")) {
             const std::string shape = "'wrap' must be \"repeat\", \"clamp_to_edge\" or [s, t] with one of those each";
             auto mode_at = [&](const Json& value, const std::string& pointer) {
-                if (!value.is_string()) fail_at(document_, pointer, shape + ", not " + type_phrase(value));
+                if (!value.is_string()) fail_at(document_, pointer, shape + ", not " + json_type_phrase(value));
                 const std::string& name = value.get_ref<const std::string&>();
                 const auto found = runtime::wrap_mode_from_name(name);
                 if (!found) fail_at(document_, pointer, "unknown wrap mode '" + name + "'; expected repeat or clamp_to_edge");

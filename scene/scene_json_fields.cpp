@@ -38,26 +38,13 @@ int hex_digit(char c) {
 
 } // namespace
 
-std::string type_phrase(const Json& value) {
-    switch (value.type()) {
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::null: return "null";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned: return "an integer";
-    default: return "a number";
-    }
-}
-
 void fail_at(const JsonDocument& document, const std::string& pointer, const std::string& message) {
     document.fail(pointer, with_pointer(pointer, message));
 }
 
 const Json& expect_object(const JsonDocument& document, const Json& value, const std::string& pointer,
                           const std::string& what) {
-    if (!value.is_object()) fail_at(document, pointer, what + " must be a JSON object, not " + type_phrase(value));
+    if (!value.is_object()) fail_at(document, pointer, what + " must be a JSON object, not " + json_type_phrase(value));
     return value;
 }
 
@@ -103,14 +90,14 @@ JsonObject JsonObject::object(const std::string& key, std::string what,
 std::string JsonObject::string(const std::string& key, const std::string& fallback) const {
     const Json* value = find(key);
     if (!value) return fallback;
-    if (!value->is_string()) fail(key, "'" + key + "' must be a string, not " + type_phrase(*value));
+    if (!value->is_string()) fail(key, "'" + key + "' must be a string, not " + json_type_phrase(*value));
     return value->get<std::string>();
 }
 
 bool JsonObject::boolean(const std::string& key, bool fallback) const {
     const Json* value = find(key);
     if (!value) return fallback;
-    if (!value->is_boolean()) fail(key, "'" + key + "' must be true or false, not " + type_phrase(*value));
+    if (!value->is_boolean()) fail(key, "'" + key + "' must be true or false, not " + json_type_phrase(*value));
     return value->get<bool>();
 }
 
@@ -127,14 +114,14 @@ double JsonObject::number(const std::string& key, double fallback, double lowest
 
 const Json& JsonObject::array(const std::string& key, bool allow_empty) const {
     const Json& value = required(key);
-    if (!value.is_array()) fail(key, "'" + key + "' must be an array, not " + type_phrase(value));
+    if (!value.is_array()) fail(key, "'" + key + "' must be an array, not " + json_type_phrase(value));
     if (!allow_empty && value.empty()) fail(key, "'" + key + "' must not be empty");
     return value;
 }
 
 double number_at(const JsonDocument& document, const Json& value, const std::string& pointer,
                  const std::string& what, double lowest, double highest) {
-    if (!value.is_number()) fail_at(document, pointer, what + " must be a number, not " + type_phrase(value));
+    if (!value.is_number()) fail_at(document, pointer, what + " must be a number, not " + json_type_phrase(value));
     const double number = value.get<double>();
     if (!(number >= lowest && number <= highest))
         fail_at(document, pointer, what + " must be between " + number_text(lowest) + " and " + number_text(highest) +
@@ -145,7 +132,7 @@ double number_at(const JsonDocument& document, const Json& value, const std::str
 std::int64_t integer_at(const JsonDocument& document, const Json& value, const std::string& pointer,
                         const std::string& what, std::int64_t lowest, std::int64_t highest) {
     if (!value.is_number_integer())
-        fail_at(document, pointer, what + " must be an integer, not " + type_phrase(value));
+        fail_at(document, pointer, what + " must be an integer, not " + json_type_phrase(value));
     if (value.is_number_unsigned() && value.get<std::uint64_t>() > std::uint64_t(highest))
         fail_at(document, pointer, what + " must be between " + std::to_string(lowest) + " and " +
                                        std::to_string(highest) + ", not " + value.dump());
@@ -169,7 +156,7 @@ std::array<double, 4> colour_at(const JsonDocument& document, const Json& value,
             colour[channel] = (hex_digit(text[channel * 2 + 1]) * 16 + hex_digit(text[channel * 2 + 2])) / 255.0;
         return colour;
     }
-    if (!value.is_array()) fail_at(document, pointer, shape + ", not " + type_phrase(value));
+    if (!value.is_array()) fail_at(document, pointer, shape + ", not " + json_type_phrase(value));
     if (value.size() != 3 && value.size() != 4)
         fail_at(document, pointer, shape + ", not an array of " + std::to_string(value.size()));
     for (std::size_t i = 0; i < value.size(); ++i)
@@ -188,7 +175,7 @@ plan::Rgba8 colour8_at(const JsonDocument& document, const Json& value, const st
 std::array<int, 2> size_at(const JsonDocument& document, const Json& value, const std::string& pointer,
                            const std::string& what) {
     const std::string shape = what + " must be a string \"WxH\", such as \"256x256\"";
-    if (!value.is_string()) fail_at(document, pointer, shape + ", not " + type_phrase(value));
+    if (!value.is_string()) fail_at(document, pointer, shape + ", not " + json_type_phrase(value));
     const std::string& text = value.get_ref<const std::string&>();
     const std::size_t x = text.find('x');
     auto dimension = [&](std::string_view digits) -> std::optional<long long> {

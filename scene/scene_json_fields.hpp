@@ -23,21 +23,10 @@ namespace passplan::scene::detail {
 
 using Json = nlohmann::json;
 
-// "an object", "a string", "an integer", ... for messages about wrong types.
-std::string type_phrase(const Json& value);
 
 
 // Throws an InputError at `pointer` whose message is "<pointer>: <message>".
 [[noreturn]] void fail_at(const JsonDocument& document, const std::string& pointer, const std::string& message);
-
-// What each GL enum is called in messages.
-template <class Enum> constexpr const char* enum_noun = "";
-template <> constexpr const char* enum_noun<BlendFactor> = "blend factor";
-template <> constexpr const char* enum_noun<BlendEquation> = "blend equation";
-template <> constexpr const char* enum_noun<CompareFunction> = "comparison function";
-template <> constexpr const char* enum_noun<StencilOp> = "stencil operation";
-template <> constexpr const char* enum_noun<TextureFormat> = "texture format";
-template <> constexpr const char* enum_noun<RoundingModel> = "rounding model";
 
 class JsonObject {
 public:
@@ -71,7 +60,7 @@ public:
         const Json* value = find(key);
         if (!value) return fallback;
         if (!value->is_string())
-            fail(key, "'" + key + "' must be the name of a " + enum_noun<Enum> + ", not " + type_phrase(*value));
+            fail(key, "'" + key + "' must be the name of a " + enum_noun<Enum> + ", not " + json_type_phrase(*value));
         const std::string& name = value->get_ref<const std::string&>();
         if (auto found = enum_from_name<Enum>(name)) return *found;
         fail(key, std::string("unknown ") + enum_noun<Enum> + " '" + name + "'; expected " + enum_names_list<Enum>());

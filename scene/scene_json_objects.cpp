@@ -84,7 +84,7 @@ private:
                     fail_at(document_, entry_pointer, "the material does not read a texture '" + it.key() + "'");
                 if (!it.value().is_string())
                     fail_at(document_, entry_pointer,
-                            "'" + it.key() + "' must name a scene texture, not " + type_phrase(it.value()));
+                            "'" + it.key() + "' must name a scene texture, not " + json_type_phrase(it.value()));
                 const std::string& target = it.value().get_ref<const std::string&>();
                 if (!scene_.find_texture(target))
                     fail_at(document_, entry_pointer, "no scene texture '" + target + "' (" + texture_list(scene_) + ")");
@@ -117,7 +117,7 @@ private:
     // A fixed-length array of numbers, each within ±max_coordinate.
     std::vector<double> numbers_at(const Json& value, const std::string& pointer, const std::string& what,
                                    std::size_t lowest_count, std::size_t highest_count, const std::string& shape) const {
-        if (!value.is_array()) fail_at(document_, pointer, what + " must be " + shape + ", not " + type_phrase(value));
+        if (!value.is_array()) fail_at(document_, pointer, what + " must be " + shape + ", not " + json_type_phrase(value));
         if (value.size() < lowest_count || value.size() > highest_count)
             fail_at(document_, pointer, what + " must be " + shape + ", not an array of " + std::to_string(value.size()));
         std::vector<double> numbers;
@@ -142,7 +142,7 @@ private:
         if (const Json* list = fields_.find("uv_rects")) {
             const std::string list_pointer = fields_.child("uv_rects");
             const std::string shape = "an array of 1 to 4 [s0, t0, s1, t1]";
-            if (!list->is_array()) fail_at(document_, list_pointer, "'uv_rects' must be " + shape + ", not " + type_phrase(*list));
+            if (!list->is_array()) fail_at(document_, list_pointer, "'uv_rects' must be " + shape + ", not " + json_type_phrase(*list));
             if (list->empty() || list->size() > std::size_t(max_coordinate_sets))
                 fail_at(document_, list_pointer, "'uv_rects' must be " + shape + ", not an array of " + std::to_string(list->size()));
             for (std::size_t i = 0; i < list->size(); ++i) {
@@ -189,7 +189,7 @@ private:
             const std::string triangle_pointer = json_pointer_child(fields_.child("triangles"), i);
             const Json& triangle = triangles[i];
             const std::string shape = "each triangle must be [i, j, k] with three vertex indices";
-            if (!triangle.is_array()) fail_at(document_, triangle_pointer, shape + ", not " + type_phrase(triangle));
+            if (!triangle.is_array()) fail_at(document_, triangle_pointer, shape + ", not " + json_type_phrase(triangle));
             if (triangle.size() != 3)
                 fail_at(document_, triangle_pointer, shape + ", not an array of " + std::to_string(triangle.size()));
             std::array<int, 3> indices{};
@@ -197,7 +197,7 @@ private:
                 const std::string index_pointer = json_pointer_child(triangle_pointer, corner);
                 const Json& index = triangle[corner];
                 if (!index.is_number_integer())
-                    fail_at(document_, index_pointer, "a vertex index must be an integer, not " + type_phrase(index));
+                    fail_at(document_, index_pointer, "a vertex index must be an integer, not " + json_type_phrase(index));
                 const bool in_range = index.is_number_unsigned() ? index.get<std::uint64_t>() < vertices.size()
                                                                  : index.get<std::int64_t>() >= 0 &&
                                                                        std::uint64_t(index.get<std::int64_t>()) < vertices.size();
@@ -236,7 +236,7 @@ private:
                 const auto st = numbers_at(*uv, uv_pointer, "'uv'", 2, 2, shape);
                 vertex.texcoords.push_back({st[0], st[1]});
             } else {
-                if (!uv->is_array()) fail_at(document_, uv_pointer, "'uv' must be " + shape + ", not " + type_phrase(*uv));
+                if (!uv->is_array()) fail_at(document_, uv_pointer, "'uv' must be " + shape + ", not " + json_type_phrase(*uv));
                 if (uv->empty() || uv->size() > std::size_t(max_coordinate_sets))
                     fail_at(document_, uv_pointer, "'uv' must be " + shape + ", not an array of " + std::to_string(uv->size()));
                 for (std::size_t set = 0; set < uv->size(); ++set) {

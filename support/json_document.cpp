@@ -254,6 +254,19 @@ void JsonDocument::fail(const std::string& pointer, const std::string& message) 
     throw InputError(make_diagnostic(where_, text_, location_of(pointer), message));
 }
 
+std::string json_type_phrase(const nlohmann::json& value) {
+    switch (value.type()) {
+    case nlohmann::json::value_t::object: return "an object";
+    case nlohmann::json::value_t::array: return "an array";
+    case nlohmann::json::value_t::string: return "a string";
+    case nlohmann::json::value_t::boolean: return "a boolean";
+    case nlohmann::json::value_t::null: return "null";
+    case nlohmann::json::value_t::number_integer:
+    case nlohmann::json::value_t::number_unsigned: return "an integer";
+    default: return "a number";
+    }
+}
+
 JsonDocument read_json_file(const std::string& path) { return JsonDocument(read_file(path), path); }
 
 } // namespace passplan

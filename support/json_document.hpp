@@ -48,6 +48,9 @@ private:
 JsonDocument read_json_file(const std::string& path);
 
 // Appends a key or index to a JSON pointer, escaping as RFC 6901 says.
+// "a string", "an integer", "an object", … for messages about a value of the wrong type.
+std::string json_type_phrase(const nlohmann::json& value);
+
 std::string json_pointer_child(const std::string& pointer, const std::string& key);
 std::string json_pointer_child(const std::string& pointer, std::size_t index);
 
