@@ -688,21 +688,31 @@ private:
         return sum;
     }
 
+    // The framebuffer's bound in channel k, in LSB: the total (capped at full scale) and its
+    // rounding, constant and saturation parts.
+    struct ChannelParts {
+        double total = 0, rounding = 0, constant = 0, saturation = 0;
+    };
+    ChannelParts channel_parts(int k) const {
+        const Value& value = framebuffer_[std::size_t(k)];
+        const double scale = format_.lsb_per_value(k);
+        const double constant = constant_part(value.clamped_gap);
+        return {full_scale_cap((value.rounding.total() + value.clamped_gap.total()) * scale, scale),
+                value.rounding.total() * scale, constant * scale, (value.clamped_gap.total() - constant) * scale};
+    }
+
     void record_step(const std::string& what) {
         StepBound entry;
         entry.step = step_;
         entry.what = what;
         for (int k = 0; k < 4; ++k) {
             if (!stored(k)) continue;
-            const Value& value = framebuffer_[std::size_t(k)];
-            const double scale = format_.lsb_per_value(k);
-            const double constant = constant_part(value.clamped_gap);
-            const double total = full_scale_cap((value.rounding.total() + value.clamped_gap.total()) * scale, scale);
-            entry.channel_bound_lsb[std::size_t(k)] = total;
-            entry.bound_lsb = std::max(entry.bound_lsb, total);
-            entry.rounding_lsb = std::max(entry.rounding_lsb, value.rounding.total() * scale);
-            entry.constant_lsb = std::max(entry.constant_lsb, constant * scale);
-            entry.saturation_lsb = std::max(entry.saturation_lsb, (value.clamped_gap.total() - constant) * scale);
+            const ChannelParts parts = channel_parts(k);
+            entry.channel_bound_lsb[std::size_t(k)] = parts.total;
+            entry.bound_lsb = std::max(entry.bound_lsb, parts.total);
+            entry.rounding_lsb = std::max(entry.rounding_lsb, parts.rounding);
+            entry.constant_lsb = std::max(entry.constant_lsb, parts.constant);
+            entry.saturation_lsb = std::max(entry.saturation_lsb, parts.saturation);
         }
         entry.may_saturate = step_may_saturate_;
         entry.rounding_steps = step_rounding_steps_;
@@ -717,13 +727,12 @@ private:
             if (!stored(k)) continue;
             const Value& value = framebuffer_[std::size_t(k)];
             const double scale = format_.lsb_per_value(k);
-            const double constant = constant_part(value.clamped_gap);
-            const double total = full_scale_cap((value.rounding.total() + value.clamped_gap.total()) * scale, scale);
-            result_.channel_lsb[std::size_t(k)] = total;
-            result_.max_lsb = std::max(result_.max_lsb, total);
-            result_.rounding_lsb = std::max(result_.rounding_lsb, value.rounding.total() * scale);
-            result_.constant_lsb = std::max(result_.constant_lsb, constant * scale);
-            result_.saturation_lsb = std::max(result_.saturation_lsb, (value.clamped_gap.total() - constant) * scale);
+            const ChannelParts parts = channel_parts(k);
+            result_.channel_lsb[std::size_t(k)] = parts.total;
+            result_.max_lsb = std::max(result_.max_lsb, parts.total);
+            result_.rounding_lsb = std::max(result_.rounding_lsb, parts.rounding);
+            result_.constant_lsb = std::max(result_.constant_lsb, parts.constant);
+            result_.saturation_lsb = std::max(result_.saturation_lsb, parts.saturation);
             result_.higher_order_lsb = std::max(
                 result_.higher_order_lsb, (value.rounding.higher_order + value.clamped_gap.higher_order) * scale);
             for (std::size_t id = 0; id < shares.size(); ++id) {
