@@ -2,6 +2,7 @@
 
 #include "runtime/clip.hpp"
 #include "scene/scene_textures.hpp"
+#include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"
 
 #include <algorithm>
@@ -105,6 +106,8 @@ PreparedScene prepare_scene(const Scene& scene) {
     prepared.target = scene_target(scene);
     prepared.rounding = scene.rounding.value_or(prepared.target.rounding);
     prepared.textures = load_scene_textures(scene);
+    std::map<std::string, std::optional<plan::Rgba8>> constant_texels; // each scene texture scanned once
+    for (const auto& [name, texture] : prepared.textures) constant_texels[name] = constant_texel(texture);
 
     for (std::size_t index = 0; index < scene.objects.size(); ++index) {
         const SceneObject& object = scene.objects[index];
@@ -118,10 +121,16 @@ PreparedScene prepare_scene(const Scene& scene) {
             const SceneTexture* texture = scene.find_texture(scene_name);
             if (!texture) throw InputError(object.material_where + ": no scene texture '" + scene_name + "'");
             out.textures[material_name] = ObjectTexture{&prepared.textures.at(scene_name), texture->sampler,
-                                                        texture->coordinate_set};
+                                                        texture->coordinate_set, constant_texels.at(scene_name)};
             out.coordinate_sets = std::max(out.coordinate_sets, texture->coordinate_set + 1);
         }
         out.triangles = window_triangles(scene, object);
+        if (out.compiled.plan.uses_primary_color) {
+            std::vector<std::array<double, 4>> colors;
+            for (const WindowTriangle& triangle : out.triangles)
+                for (const auto& vertex : triangle) colors.push_back(vertex.color);
+            out.constant_color = constant_vertex_color(colors);
+        }
         for (const WindowTriangle& triangle : out.triangles)
             for (const auto& vertex : triangle) {
                 out.nearest_z = std::min(out.nearest_z, vertex.z);

@@ -25,6 +25,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct ObjectTexture {
     const runtime::Texture* texture = nullptr;
     runtime::SamplerState sampler;
     int coordinate_set = 0;
+    std::optional<plan::Rgba8> constant; // the value of every texel, when they are all equal
 };
 
 struct PreparedObject {
@@ -47,6 +49,9 @@ struct PreparedObject {
     std::vector<WindowTriangle> triangles;  // window space (clipped for clip-space objects)
     std::map<std::string, ObjectTexture> textures; // by material texture name
     int coordinate_sets = 0;                // sets the rasterizer interpolates
+    // The 8-bit colour every fragment interpolates to, when the material reads `color` and
+    // the vertices give it one value (scene/specialize.hpp, constant_vertex_color).
+    std::optional<plan::Rgba8> constant_color;
     double nearest_z = 1.0, farthest_z = 0.0;
 };
 

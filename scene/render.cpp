@@ -208,14 +208,15 @@ public:
             const PreparedObject& object = prepared_.objects[index];
             ObjectCounters object_counters;
             object_counters.name = object.object->name;
+            const ConstantInputs constants = constant_inputs(object);
+            const std::map<std::string, TextureFormat> formats = base_formats(object);
             for (std::size_t pass_index = 0; pass_index < object.passes.size(); ++pass_index) {
                 plan::Pass pass = object.passes[pass_index];
                 ++object_counters.passes.planned;
                 object_counters.passes.stages_planned += int(pass.stages.size());
                 if (index == 0 && pass_index == 0 && elision.depth) pass.depth.function = CompareFunction::Always;
-                const PassInputs inputs = pass_inputs(object, pass);
                 if (options_.skip) {
-                    if (auto folded = fold_constant_pass(pass, constant_inputs(object, inputs), prepared_.rounding)) {
+                    if (auto folded = fold_constant_pass(pass, constants, prepared_.rounding)) {
                         if (pass_index > 0 && pass_is_identity(*folded, scene_.format, prepared_.rounding)) {
                             ++object_counters.passes.skipped;
                             continue;
@@ -223,13 +224,12 @@ public:
                         pass = std::move(*folded);
                         ++object_counters.passes.folded;
                     } else {
-                        pass = drop_constant_units(pass, constant_inputs(object, inputs), base_formats(object),
-                                                   prepared_.rounding);
+                        pass = drop_constant_units(pass, constants, formats, prepared_.rounding);
                     }
                 }
                 ++object_counters.passes.run;
                 object_counters.passes.stages_run += int(pass.stages.size());
-                draw_pass(object, pass, int(pass_index) + 1, pass_inputs(object, pass), framebuffer, tiles.get(),
+                draw_pass(object, pass, int(pass_index) + 1, pass_inputs(object, pass, constants), framebuffer, tiles.get(),
                           visible, object_counters.fragments);
             }
             counters.fragments += object_counters.fragments;
@@ -246,7 +246,20 @@ public:
     }
 
 private:
-    PassInputs pass_inputs(const PreparedObject& object, const plan::Pass& pass) const {
+    // What the object's passes may treat as constant: GL's current colour, white, for a
+    // material that never reads `color` (the colour it was compiled for); with skipping also
+    // constant textures and a vertex colour that is one value everywhere.
+    ConstantInputs constant_inputs(const PreparedObject& object) const {
+        ConstantInputs constants;
+        if (!object.compiled.plan.uses_primary_color) constants.primary = plan::Rgba8{255, 255, 255, 255};
+        if (!options_.skip) return constants;
+        if (object.constant_color) constants.primary = object.constant_color;
+        for (const auto& [name, texture] : object.textures)
+            if (texture.constant) constants.textures[name] = texture.texture;
+        return constants;
+    }
+
+    static PassInputs pass_inputs(const PreparedObject& object, const plan::Pass& pass, const ConstantInputs& constants) {
         PassInputs inputs;
         for (const plan::TextureStage& stage : pass.stages) {
             PassInputs::Unit unit;
@@ -255,19 +268,12 @@ private:
                 if (found == object.textures.end())
                     throw InputError(object.object->material_where + ": no texture bound to '" + stage.texture + "'");
                 unit.texture = &found->second;
-                if (options_.skip) unit.constant = constant_texel(*found->second.texture);
+                if (constants.textures.contains(stage.texture)) unit.constant = found->second.constant;
             }
             inputs.units.push_back(unit);
         }
-        // A material that never reads `color` compiles for GL's current colour, white.
-        if (object.compiled.plan.uses_primary_color) {
-            std::vector<std::array<double, 4>> colors;
-            for (const WindowTriangle& triangle : object.triangles)
-                for (const RasterVertex& vertex : triangle) colors.push_back(vertex.color);
-            const auto constant = options_.skip ? constant_vertex_color(colors) : std::nullopt;
-            inputs.interpolated_primary = !constant;
-            if (constant) inputs.primary = *constant;
-        }
+        inputs.interpolated_primary = !constants.primary;
+        if (constants.primary) inputs.primary = *constants.primary;
         return inputs;
     }
 
@@ -275,16 +281,6 @@ private:
         std::map<std::string, TextureFormat> formats;
         for (const auto& [name, texture] : object.textures) formats[name] = texture.texture->base_format;
         return formats;
-    }
-
-    static ConstantInputs constant_inputs(const PreparedObject& object, const PassInputs& inputs) {
-        ConstantInputs constants;
-        for (const auto& unit : inputs.units)
-            if (unit.texture && unit.constant)
-                for (const auto& [name, texture] : object.textures)
-                    if (&texture == unit.texture) constants.textures[name] = texture.texture;
-        if (!inputs.interpolated_primary) constants.primary = inputs.primary;
-        return constants;
     }
 
     void draw_pass(const PreparedObject& object, const plan::Pass& pass, int pass_number, const PassInputs& inputs,

@@ -43,10 +43,8 @@ std::optional<plan::Pass> fold_constant_pass(const plan::Pass& pass, const Const
         if (stage.texture.empty()) continue;
         const auto found = inputs.textures.find(stage.texture);
         if (found == inputs.textures.end()) return std::nullopt;
-        runtime::Texture texel = *found->second;
-        texel.width = texel.height = 1;
-        texel.texels.resize(1);
-        bindings.textures[stage.texture] = texel;
+        const runtime::Texture& constant = *found->second;
+        bindings.textures[stage.texture] = runtime::Texture{1, 1, constant.base_format, {constant.texels.front()}};
     }
     plan::Pass unblended = pass;
     unblended.blend = plan::BlendState{};
