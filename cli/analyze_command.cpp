@@ -17,8 +17,8 @@
 #include "runtime/metrics.hpp"
 #include "runtime/reference.hpp"
 #include "runtime/worst_case_search.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/output_files.hpp"
 #include "support/png_encode.hpp"
 
 #include <algorithm>
@@ -236,6 +236,10 @@ void analyze(const AnalyzeCommandOptions& options) {
     const auto binding_arguments = complete_bindings(options.bindings, plan);
     const runtime::Bindings bindings = runtime::build_bindings(binding_arguments, size);
     runtime::check_bindings_cover(bindings, plan.textures, plan.uses_primary_color);
+    if (!options.report.empty()) {
+        OutputFiles::check_destination(options.report);
+        OutputFiles::check_destination(heat_map_path(options.report));
+    }
 
     // --- measured on the bound inputs, whole and after every pass
     runtime::Framebuffer framebuffer =
@@ -314,11 +318,13 @@ void analyze(const AnalyzeCommandOptions& options) {
     // --- outputs: the heat map, then the report, each whole or not at all
     const std::string text = render_analyze_text(report);
     if (!options.report.empty()) {
-        write_file_atomically(heat_map_path(options.report), heat_png);
+        OutputFiles outputs;
         const ReportFormat format = report_format_for(options.report);
-        write_file_atomically(options.report, format == ReportFormat::Json   ? report.dump(2) + "\n"
-                                              : format == ReportFormat::Html ? render_analyze_html(report, heat_png)
-                                                                             : text);
+        outputs.add(options.report, format == ReportFormat::Json   ? report.dump(2) + "\n"
+                                    : format == ReportFormat::Html ? render_analyze_html(report, heat_png)
+                                                                   : text);
+        outputs.add(heat_map_path(options.report), std::move(heat_png));
+        outputs.commit();
     }
     if (options.quiet) return;
     if (options.report.empty() || report_format_for(options.report) == ReportFormat::Text) {

@@ -8,8 +8,9 @@
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
 #include "runtime/bench_suite.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 #include "support/svg_plot.hpp"
 
 #include <fmt/format.h>
@@ -273,6 +274,8 @@ void run(const BenchCommandOptions& given, const CLI::App& command) {
     api::BenchSuite suite = load_suite(options.suite);
     if (options.quick && suite.entries.size() > quick.entries) suite.entries.resize(quick.entries);
     const std::string plot_path = plot_path_for(options.plot, options.report, "passplan-bench.svg");
+    OutputFiles::check_destination(plot_path);
+    if (!options.report.empty()) OutputFiles::check_destination(options.report);
 
     api::BenchResult result;
     {
@@ -298,16 +301,18 @@ void run(const BenchCommandOptions& given, const CLI::App& command) {
                         result.points.size(), result.wall_ms / 1000, on_front.size(), over_bound);
 
     // Files first, so that a failure to write one leaves the terminal without a claim.
-    write_file_atomically(plot_path, render_svg(time_against_error(result, fronts, config)));
+    OutputFiles outputs;
+    outputs.add(plot_path, render_svg(time_against_error(result, fronts, config)));
     if (!options.report.empty()) {
         switch (table_report_kind(options.report)) {
-        case TableReportKind::Csv: write_file_atomically(options.report, render_csv(csv_table(result.points, on_front))); break;
+        case TableReportKind::Csv: outputs.add(options.report, render_csv(csv_table(result.points, on_front))); break;
         case TableReportKind::Json:
-            write_file_atomically(options.report, json_report(suite, config, result, on_front, plot_path).dump(2) + "\n");
+            outputs.add(options.report, json_report(suite, config, result, on_front, plot_path).dump(2) + "\n");
             break;
-        case TableReportKind::Text: write_file_atomically(options.report, text); break;
+        case TableReportKind::Text: outputs.add(options.report, text); break;
         }
     }
+    outputs.commit();
     std::cout << text << "plot: " << plot_path << "\n";
     if (!options.report.empty()) std::cout << "report: " << options.report << "\n";
 }

@@ -1,7 +1,8 @@
 #include "cli/command_support.hpp"
 
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 
 #include <cstdlib>
 #include <iostream>
@@ -31,7 +32,7 @@ void apply_framebuffer_and_rounding(compiler::Target& target, const std::string&
 ProgramSource read_program_source(const std::string& expression, const std::string& file) {
     if (!expression.empty() && !file.empty())
         throw InputError("give either an expression or -f FILE, not both");
-    if (!file.empty()) return ProgramSource{read_file(file), file};
+    if (!file.empty()) return ProgramSource{read_file(file), file == "-" ? "<stdin>" : file};
     if (expression.empty()) throw InputError("no expression given (pass one, or -f FILE)");
     return ProgramSource{expression, "<expr>"};
 }
@@ -39,7 +40,7 @@ ProgramSource read_program_source(const std::string& expression, const std::stri
 void write_output(const std::string& path, std::string_view content) {
     if (path.empty() || path == "-") {
         std::cout << content;
-        std::cout.flush();
+        flush_standard_output();
         return;
     }
     write_file_atomically(path, content);

@@ -3,6 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "support/diagnostic.hpp"
+#include "support/output_files.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
+        passplan::flush_standard_output();
     } catch (const CLI::CallForHelp&) {
         std::cout << app.help();
         return 0;

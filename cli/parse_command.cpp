@@ -1,11 +1,11 @@
 // passplan parse: reads a program and prints its canonical fully parenthesised form, or its
 // AST as JSON. Errors in the program exit with status 2 and a located diagnostic.
 
+#include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "grammar/ast_json.hpp"
 #include "grammar/parse.hpp"
 #include "grammar/printer.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
 
 #include <iostream>
@@ -23,12 +23,8 @@ struct ParseOptions {
 };
 
 void run_parse(const ParseOptions& options) {
-    if (options.expression.empty() == options.file.empty()) {
-        throw InputError("parse needs an expression or -f FILE (one of them)");
-    }
-    std::string source = options.file.empty() ? options.expression : read_file(options.file);
-    std::string where = options.file.empty() ? "<expr>" : options.file;
-    ast::Program program = grammar::parse_program(source, where);
+    const ProgramSource source = read_program_source(options.expression, options.file);
+    ast::Program program = grammar::parse_program(source.text, source.where);
     if (options.format == "json") {
         std::cout << grammar::program_to_json(program);
     } else {

@@ -12,6 +12,7 @@
 #include "scene/render.hpp"
 #include "scene/scene_json.hpp"
 #include "support/diagnostic.hpp"
+#include "support/output_files.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -53,6 +54,9 @@ nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
 void run_render(const RenderCommandOptions& options) {
     const scene::Scene scene = scene::load_scene_file(options.scene);
     const scene::PreparedScene prepared = scene::prepare_scene(scene);
+    for (const std::string& path : {options.output, options.report})
+        if (!path.empty()) OutputFiles::check_destination(path);
+    OutputFiles outputs;
     scene::RenderOptions render_options;
     render_options.skip = !options.no_skip;
     const auto start = std::chrono::steady_clock::now();
@@ -60,18 +64,23 @@ void run_render(const RenderCommandOptions& options) {
     const double render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     const runtime::Texture image = runtime::read_rgba8(result.framebuffer);
-    runtime::write_image_file(options.output, image.width, image.height, image.texels);
+    outputs.add(options.output, runtime::encode_image(options.output, image.width, image.height, image.texels));
     const scene::RenderCounters& counters = result.counters;
     const double visible = double(std::max<std::uint64_t>(counters.visible_pixels, 1));
-    if (!options.quiet) {
+    auto print_summary = [&] {
+        if (options.quiet) return;
         std::cout << "passplan render: " << options.scene << ": " << scene.width << "x" << scene.height << ", "
                   << prepared.objects.size() << " objects, " << counters.passes.run << " of " << counters.passes.planned
                   << " passes run, " << counters.fragments.shaded << " fragments shaded of "
                   << counters.fragments.rasterized << " rasterized (" << double(counters.fragments.shaded) / visible
                   << " per visible pixel)\n";
         std::cout << "wrote " << options.output << "\n";
+    };
+    if (options.report.empty()) {
+        outputs.commit();
+        print_summary();
+        return;
     }
-    if (options.report.empty()) return;
 
     const runtime::ImageF exact = scene::render_exact(prepared);
     const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, exact);
@@ -104,7 +113,9 @@ void run_render(const RenderCommandOptions& options) {
     timing["render_ms"] = render_ms;
     report["timing"] = timing;
     report["error"] = error_json(metrics);
-    write_report(options.report, report, "passplan render " + options.scene);
+    outputs.add(options.report, render_report(report, report_format_for(options.report), "passplan render " + options.scene));
+    outputs.commit();
+    print_summary();
     if (!options.quiet) std::cout << "wrote " << options.report << "\n";
 }
 

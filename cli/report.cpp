@@ -1,6 +1,5 @@
 #include "cli/report.hpp"
 
-#include "support/atomic_file.hpp"
 #include "support/markup.hpp"
 
 #include <cmath>
@@ -108,10 +107,6 @@ std::string render_report(const nlohmann::ordered_json& report, ReportFormat for
     html_value(report, out);
     out << "\n</body></html>\n";
     return out.str();
-}
-
-void write_report(const std::string& path, const nlohmann::ordered_json& report, const std::string& title) {
-    write_file_atomically(path, render_report(report, report_format_for(path), title));
 }
 
 } // namespace passplan::cli

@@ -17,9 +17,6 @@ ReportFormat report_format_for(const std::string& path);
 // `title` heads the text and HTML forms.
 std::string render_report(const nlohmann::ordered_json& report, ReportFormat format, const std::string& title);
 
-// Renders by extension and writes atomically.
-void write_report(const std::string& path, const nlohmann::ordered_json& report, const std::string& title);
-
 // A double for a report: finite values as they are, others (infinite PSNR) as null.
 nlohmann::ordered_json report_number(double value);
 

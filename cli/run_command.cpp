@@ -13,6 +13,7 @@
 #include "runtime/image_io.hpp"
 #include "runtime/metrics.hpp"
 #include "runtime/reference.hpp"
+#include "support/output_files.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -66,6 +67,8 @@ void run(const RunCommandOptions& options) {
     // --- inputs, checked before anything runs or is written
     runtime::Bindings bindings = runtime::build_bindings(options.bindings, size);
     runtime::check_bindings_cover(bindings, plan.textures, plan.uses_primary_color);
+    for (const std::string& path : {options.output, options.report})
+        if (!path.empty()) OutputFiles::check_destination(path);
 
     // --- execute
     runtime::Framebuffer framebuffer =
@@ -119,8 +122,10 @@ void run(const RunCommandOptions& options) {
         runtime::execute(plan, bindings, replay, replay_options);
     }
 
-    // --- outputs
-    if (!options.output.empty()) runtime::write_texture_file(options.output, runtime::read_rgba8(framebuffer));
+    // --- outputs, all or none
+    OutputFiles outputs;
+    if (!options.output.empty())
+        outputs.add(options.output, runtime::encode_texture(options.output, runtime::read_rgba8(framebuffer)));
     auto summary = plan::summarize(plan);
     if (!options.report.empty()) {
         nlohmann::ordered_json report;
@@ -144,8 +149,9 @@ void run(const RunCommandOptions& options) {
         report["counters"]["fragments_written"] = counters.fragments_written;
         report["counters"]["stage_evaluations"] = counters.stage_evaluations;
         if (!options.output.empty()) report["output"] = options.output;
-        write_report(options.report, report, "passplan run: " + plan.expression);
+        outputs.add(options.report, render_report(report, report_format_for(options.report), "passplan run: " + plan.expression));
     }
+    outputs.commit();
     if (!options.quiet) {
         std::cout << "passplan run: " << plan.expression << " on " << plan.target << " (" << name_of(plan.rounding)
                   << ", " << info(plan.framebuffer).name << "): " << summary.passes << " passes, " << summary.copies

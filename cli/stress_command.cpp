@@ -7,8 +7,8 @@
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "runtime/stress_chains.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/output_files.hpp"
 #include "support/svg_plot.hpp"
 
 #include <fmt/format.h>
@@ -165,6 +165,8 @@ void run(const StressCommandOptions& given, const CLI::App& command) {
     const std::vector<runtime::StressCase> cases =
         options.quick ? runtime::quick_stress_cases() : runtime::default_stress_cases(options.seed);
     const std::string plot_path = plot_path_for(options.plot, options.report, "passplan-stress.svg");
+    OutputFiles::check_destination(plot_path);
+    if (!options.report.empty()) OutputFiles::check_destination(options.report);
 
     const auto started = std::chrono::steady_clock::now();
     runtime::StressResult result;
@@ -178,11 +180,12 @@ void run(const StressCommandOptions& given, const CLI::App& command) {
     const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
     const std::string text = text_tables(result, stress_options, wall_ms);
 
-    write_file_atomically(plot_path, render_svg(growth_plot(result, stress_options)));
+    OutputFiles outputs;
+    outputs.add(plot_path, render_svg(growth_plot(result, stress_options)));
     if (!options.report.empty()) {
         switch (table_report_kind(options.report)) {
-        case TableReportKind::Csv: write_file_atomically(options.report, render_csv(csv_table(result))); break;
-        case TableReportKind::Text: write_file_atomically(options.report, text); break;
+        case TableReportKind::Csv: outputs.add(options.report, render_csv(csv_table(result))); break;
+        case TableReportKind::Text: outputs.add(options.report, text); break;
         case TableReportKind::Json: {
             nlohmann::ordered_json report;
             report["command"] = "stress";
@@ -215,11 +218,12 @@ void run(const StressCommandOptions& given, const CLI::App& command) {
                                       {"bound_lsb", violation.bound_lsb}});
             report["violations"] = violations;
             report["plot"] = plot_path;
-            write_file_atomically(options.report, report.dump(2) + "\n");
+            outputs.add(options.report, report.dump(2) + "\n");
             break;
         }
         }
     }
+    outputs.commit();
     std::cout << text << "plot: " << plot_path << "\n";
     if (!options.report.empty()) std::cout << "report: " << options.report << "\n";
     if (!result.violations.empty()) {

@@ -3,7 +3,7 @@
 
 #include "compiler/plan_json.hpp"
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 #include "support/json_document.hpp"
 #include "support/wording.hpp"
 

@@ -1,8 +1,10 @@
 #include "runtime/image_io.hpp"
 
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -43,14 +45,6 @@ std::string extensions_list() {
     return list;
 }
 
-// OpenImageIO's messages name the temporary file; users know only the destination.
-std::string mention_destination(std::string message, const std::string& temporary, const std::string& path) {
-    for (std::size_t at = message.find(temporary); at != std::string::npos; at = message.find(temporary, at + path.size()))
-        message.replace(at, temporary.size(), path);
-    while (!message.empty() && (message.back() == '\n' || message.back() == '.')) message.pop_back();
-    return message.empty() ? "unknown error" : message;
-}
-
 // Texels from `channels` interleaved 8-bit samples per pixel.
 Texture texture_from_samples(int width, int height, int channels, const std::vector<std::uint8_t>& samples) {
     Texture texture;
@@ -73,24 +67,35 @@ Texture texture_from_samples(int width, int height, int channels, const std::vec
     return texture;
 }
 
-// Writes interleaved samples of `format` through a PendingFile.
-void write_samples(const std::string& path, const std::string& extension, int width, int height, int channels,
-                   OIIO::TypeDesc format, const void* samples) {
-    auto output = OIIO::ImageOutput::create(extension.substr(1));
+// Encodes interleaved samples of `format` in memory, in the format `extension` names.
+std::string encode_samples(const std::string& path, const std::string& extension, int width, int height, int channels,
+                           OIIO::TypeDesc format, const void* samples) {
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    auto output = OIIO::ImageOutput::create(extension.substr(1), &memory);
     if (!output) throw InputError(path + ": cannot write: " + OIIO::geterror());
     OIIO::ImageSpec spec(width, height, channels, format);
     // Samples are written as given: no premultiplication, no colour conversion.
     spec.attribute("oiio:UnassociatedAlpha", 1);
     if (extension == ".jpg" || extension == ".jpeg") spec.attribute("Compression", "jpeg:100");
-    PendingFile pending(path);
-    const std::string& temporary = pending.temporary_path();
-    if (!output->open(temporary, spec) || !output->write_image(format, samples) || !output->close())
-        throw InputError(path + ": cannot write: " + mention_destination(output->geterror(), temporary, path));
-    pending.commit();
+    if (!output->open(path, spec) || !output->write_image(format, samples) || !output->close()) {
+        std::string reason = output->geterror();
+        while (!reason.empty() && (reason.back() == '\n' || reason.back() == '.')) reason.pop_back();
+        throw InputError(path + ": cannot write: " + (reason.empty() ? "unknown error" : reason));
+    }
+    return std::string(bytes.begin(), bytes.end());
+}
+
+// Whether `path` is a device or a FIFO, which is written in place (/dev/stdout, a pipe).
+bool is_stream(const std::string& path) {
+    std::error_code error;
+    const auto type = std::filesystem::status(path, error).type();
+    return type == std::filesystem::file_type::character || type == std::filesystem::file_type::fifo;
 }
 
 std::string checked_extension(const std::string& path) {
     const std::string extension = lower_extension(path);
+    if (extension.empty() && is_stream(path)) return ".png"; // -o /dev/stdout, -o /dev/null
     const auto& known = writable_image_extensions();
     if (std::find(known.begin(), known.end(), extension) == known.end()) {
         if (extension.empty())
@@ -100,7 +105,7 @@ std::string checked_extension(const std::string& path) {
     return extension;
 }
 
-void write_pixels(const std::string& path, int width, int height, std::span<const Rgba8> pixels, int channels) {
+std::string encode_pixels(const std::string& path, int width, int height, std::span<const Rgba8> pixels, int channels) {
     if (width < 1 || height < 1 || pixels.size() != std::size_t(width) * std::size_t(height))
         throw std::invalid_argument("write_image_file: " + std::to_string(pixels.size()) + " pixels for " +
                                     std::to_string(width) + "x" + std::to_string(height));
@@ -111,8 +116,7 @@ void write_pixels(const std::string& path, int width, int height, std::span<cons
         image.rgba.reserve(pixels.size() * 4);
         for (const Rgba8& pixel : pixels)
             for (std::uint8_t code : pixel) image.rgba.push_back(code / 255.0);
-        write_exr_file(path, image);
-        return;
+        return encode_exr_image(path, image);
     }
     const auto probe = OIIO::ImageOutput::create(extension.substr(1));
     if (!probe) throw InputError(path + ": cannot write: " + OIIO::geterror());
@@ -129,7 +133,7 @@ void write_pixels(const std::string& path, int width, int height, std::span<cons
         default: samples.insert(samples.end(), pixel.begin(), pixel.end()); break;
         }
     }
-    write_samples(path, extension, width, height, channels, OIIO::TypeDesc::UINT8, samples.data());
+    return encode_samples(path, extension, width, height, channels, OIIO::TypeDesc::UINT8, samples.data());
 }
 
 // Binary PGM/PPM (P5, P6) whose maxval is not 255 are read here: OpenImageIO 2.4 rescales
@@ -185,9 +189,7 @@ const std::vector<std::string>& writable_image_extensions() {
 }
 
 Texture read_image_file(const std::string& path) {
-    std::error_code error;
-    if (!std::filesystem::exists(path, error)) throw InputError(path + ": no such file");
-    if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory");
+    check_input_file(path);
     if (auto deep = read_deep_netpbm(path)) return *deep;
 
     OIIO::ImageSpec config;
@@ -220,11 +222,11 @@ Texture read_image_file(const std::string& path) {
     return texture_from_samples(width, height, kept, samples);
 }
 
-void write_image_file(const std::string& path, int width, int height, std::span<const Rgba8> pixels) {
-    write_pixels(path, width, height, pixels, 4);
+std::string encode_image(const std::string& path, int width, int height, std::span<const Rgba8> pixels) {
+    return encode_pixels(path, width, height, pixels, 4);
 }
 
-void write_texture_file(const std::string& path, const Texture& texture) {
+std::string encode_texture(const std::string& path, const Texture& texture) {
     int channels = 4;
     switch (texture.base_format) {
     case TextureFormat::Luminance: channels = 1; break;
@@ -233,17 +235,27 @@ void write_texture_file(const std::string& path, const Texture& texture) {
     case TextureFormat::Rgba:
     case TextureFormat::Alpha: channels = 4; break;
     }
-    write_pixels(path, texture.width, texture.height, texture.texels, channels);
+    return encode_pixels(path, texture.width, texture.height, texture.texels, channels);
 }
 
-void write_exr_file(const std::string& path, const ImageF& image) {
+std::string encode_exr_image(const std::string& path, const ImageF& image) {
     if (lower_extension(path) != ".exr") throw InputError(path + ": a float image is written as OpenEXR (.exr)");
     const std::size_t pixel_count = std::size_t(image.width) * std::size_t(image.height);
     if (image.width < 1 || image.height < 1 || image.rgba.size() != pixel_count * 4)
-        throw std::invalid_argument("write_exr_file: " + std::to_string(image.rgba.size()) + " values for " +
+        throw std::invalid_argument("encode_exr_image: " + std::to_string(image.rgba.size()) + " values for " +
                                     std::to_string(image.width) + "x" + std::to_string(image.height));
     std::vector<float> samples(image.rgba.begin(), image.rgba.end());
-    write_samples(path, ".exr", image.width, image.height, 4, OIIO::TypeDesc::FLOAT, samples.data());
+    return encode_samples(path, ".exr", image.width, image.height, 4, OIIO::TypeDesc::FLOAT, samples.data());
 }
+
+void write_image_file(const std::string& path, int width, int height, std::span<const Rgba8> pixels) {
+    write_file_atomically(path, encode_image(path, width, height, pixels));
+}
+
+void write_texture_file(const std::string& path, const Texture& texture) {
+    write_file_atomically(path, encode_texture(path, texture));
+}
+
+void write_exr_file(const std::string& path, const ImageF& image) { write_file_atomically(path, encode_exr_image(path, image)); }
 
 } // namespace passplan::runtime

@@ -9,8 +9,10 @@
 // Channels: 1 → LUMINANCE (r = g = b, alpha 255), 2 → LUMINANCE_ALPHA, 3 → RGB (alpha 255),
 // 4 or more → RGBA from the first four.
 //
-// Writing picks the format from the destination's extension and goes through a PendingFile
-// (support/atomic_file.hpp), so a failed write leaves no file behind.
+// Writing picks the format from the destination's extension; a device or FIFO without one
+// (/dev/stdout, a pipe) receives PNG. Images are encoded in memory
+// (encode_*), so that a command can write them with its other outputs, all or nothing
+// (support/output_files.hpp); write_* encode and write one file so.
 
 #include "runtime/image.hpp"
 
@@ -20,9 +22,16 @@
 
 namespace passplan::runtime {
 
-// Reads `path` into an 8-bit texture. Throws InputError "<path>: no such file" or
+// Reads `path`, a regular file (support/input_file.hpp), into an 8-bit texture. Throws
+// InputError "<path>: no such file", "<path>: is not a regular file (…)" or
 // "<path>: cannot read image: <reason>".
 Texture read_image_file(const std::string& path);
+
+// The bytes of an image file of the format `path`'s extension names, as write_image_file,
+// write_texture_file and write_exr_file write them.
+std::string encode_image(const std::string& path, int width, int height, std::span<const Rgba8> pixels);
+std::string encode_texture(const std::string& path, const Texture& texture);
+std::string encode_exr_image(const std::string& path, const ImageF& image);
 
 // Writes width × height RGBA8 pixels (top row first) to `path`; formats without alpha
 // (.ppm, .jpg, …) receive r, g, b only. Throws InputError for an unknown extension or a

@@ -7,7 +7,7 @@
 #include "runtime/sampler.hpp"
 #include "scene/scene_json_fields.hpp"
 #include "scene/scene_json_objects.hpp"
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,6 +1,6 @@
 #include "support/json_document.hpp"
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 
 #include <cmath>
 #include <cstdlib>

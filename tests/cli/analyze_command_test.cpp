@@ -5,7 +5,7 @@
 
 #include "runtime/binding_spec.hpp"
 #include "runtime/image_io.hpp"
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -22,16 +22,12 @@ namespace passplan::cli {
 namespace {
 
 using passplan::testing::run_passplan;
+using passplan::testing::files_in;
 using passplan::testing::scratch_directory;
 using passplan::testing::shell_quote;
 
 int modulate(int a, int b) { return (a * b + 127) / 255; }
 
-std::set<std::string> files_in(const std::string& folder) {
-    std::set<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(folder)) names.insert(entry.path().filename().string());
-    return names;
-}
 
 // Standard base64, for the heat map embedded in the HTML.
 std::string decode_base64(const std::string& text) {

@@ -3,7 +3,8 @@
 // point per plan) and where it goes, a suite of one's own, and every bad input (exit 2, the
 // exact message, no file written).
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 #include "tests/support/well_formed_xml.hpp"
 

@@ -3,7 +3,7 @@
 
 #include "compiler/plan.hpp"
 #include "compiler/plan_json.hpp"
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 
 #include "grammar/ast_json.hpp"
 #include "grammar/parse.hpp"
-#include "support/atomic_file.hpp"
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -60,7 +60,7 @@ TEST(ParseCommand, MissingFileIsACleanError) {
     EXPECT_EQ(result.exit_status, 2);
     EXPECT_EQ(result.out, "");
     EXPECT_EQ(result.err,
-              "passplan: error: " + missing + ": cannot read: No such file or directory\n");
+              "passplan: error: " + missing + ": no such file\n");
 }
 
 TEST(ParseCommand, JsonFormatPrintsTheAst) {
@@ -95,13 +95,13 @@ TEST(ParseCommand, UnknownFlagExitsTwo) {
 TEST(ParseCommand, NeedsExactlyOneSource) {
     auto neither = run_passplan("parse");
     EXPECT_EQ(neither.exit_status, 2);
-    EXPECT_EQ(neither.err, "passplan: error: parse needs an expression or -f FILE (one of them)\n");
+    EXPECT_EQ(neither.err, "passplan: error: no expression given (pass one, or -f FILE)\n");
 
     std::string file = scratch_directory("parse-command-both") + "/a.pp";
     write_file_atomically(file, "A");
     auto both = run_passplan("parse A -f " + shell_quote(file));
     EXPECT_EQ(both.exit_status, 2);
-    EXPECT_EQ(both.err, "passplan: error: parse needs an expression or -f FILE (one of them)\n");
+    EXPECT_EQ(both.err, "passplan: error: give either an expression or -f FILE, not both\n");
 }
 
 TEST(ParseCommand, HelpListsTheFlags) {

@@ -1,7 +1,8 @@
 // passplan render: the image, the report's counters and error, --no-skip giving the same
 // bytes, and bad input (exit 2, no output file).
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>

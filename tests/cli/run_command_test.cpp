@@ -3,7 +3,8 @@
 // exit status, message and absence of output files for every bad input.
 
 #include "runtime/image_io.hpp"
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@ namespace passplan::cli {
 namespace {
 
 using passplan::testing::run_passplan;
+using passplan::testing::files_in;
 using passplan::testing::scratch_directory;
 using passplan::testing::shell_quote;
 
@@ -27,12 +29,6 @@ const std::string gradient_pairs = " --bind A=gradient:x --bind B=gradient:y --s
 // round(a·b/255) for codes: a product of two 8-bit values never ties.
 int modulate(int a, int b) { return (a * b + 127) / 255; }
 
-// The names of the files in `folder`, temporaries included.
-std::set<std::string> files_in(const std::string& folder) {
-    std::set<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(folder)) names.insert(entry.path().filename().string());
-    return names;
-}
 
 // Checks every channel of every pixel of a 256×256 gradient-pairs image against expected(a, b).
 template <class Expected> void expect_every_pair(const std::string& image_path, Expected expected) {
@@ -342,7 +338,7 @@ TEST(RunCommandErrors, BadPlanFile) {
 
     const std::string absent = folder + "/absent.json";
     expect_failure(run_failing(folder, "run --plan " + shell_quote(absent) + gradient_pairs),
-                   "passplan: error: " + absent + ": cannot read: No such file or directory\n", {"bad.json"});
+                   "passplan: error: " + absent + ": no such file\n", {"bad.json"});
 }
 
 TEST(RunCommandErrors, ExpressionAndPlanTogether) {

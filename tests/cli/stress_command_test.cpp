@@ -2,7 +2,7 @@
 // the blend formula, JSON fields, the plot, the progress lines), exit status 1 with the case
 // and N named when a bound is violated (an injected bound too small), and bad input.
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 #include "tests/common/run_command.hpp"
 #include "tests/support/well_formed_xml.hpp"
 

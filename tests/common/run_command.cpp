@@ -1,6 +1,6 @@
 #include "tests/common/run_command.hpp"
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -26,12 +26,18 @@ std::string scratch_directory(const std::string& name) {
     return path.string();
 }
 
-CommandResult run_passplan(const std::string& arguments) {
+std::set<std::string> files_in(const std::string& folder) {
+    std::set<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) names.insert(entry.path().filename().string());
+    return names;
+}
+
+CommandResult run_shell(const std::string& script) {
     static int counter = 0;
-    std::string directory = scratch_directory("run" + std::to_string(counter++));
+    std::string directory = scratch_directory("shell" + std::to_string(counter++));
     std::string out_path = directory + "/stdout", err_path = directory + "/stderr";
-    std::string command = shell_quote(PASSPLAN_EXECUTABLE) + " " + arguments + " >" +
-                          shell_quote(out_path) + " 2>" + shell_quote(err_path) + " </dev/null";
+    std::string command = "PASSPLAN=" + shell_quote(PASSPLAN_EXECUTABLE) + "; export PASSPLAN; { " + script + "\n} >" +
+                          shell_quote(out_path) + " 2>" + shell_quote(err_path);
     int status = std::system(command.c_str());
     CommandResult result;
     result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -40,5 +46,7 @@ CommandResult run_passplan(const std::string& arguments) {
     std::filesystem::remove_all(directory);
     return result;
 }
+
+CommandResult run_passplan(const std::string& arguments) { return run_shell("\"$PASSPLAN\" " + arguments + " </dev/null"); }
 
 } // namespace passplan::testing

@@ -3,8 +3,9 @@
 #include "compiler/compile.hpp"
 
 #include "compiler/plan_json.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,9 @@
 #include "compiler/emit_text.hpp"
 
 #include "compiler/plan_json.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 
 #include <gtest/gtest.h>
 

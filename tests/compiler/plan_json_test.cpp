@@ -2,8 +2,9 @@
 
 #include "compiler/compile.hpp"
 
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 
 #include <gtest/gtest.h>
 

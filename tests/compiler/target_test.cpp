@@ -1,7 +1,7 @@
 #include "compiler/target.hpp"
 
 #include "compiler/builtin_targets.hpp"
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 #include "support/json_document.hpp"
 
 #include <gtest/gtest.h>

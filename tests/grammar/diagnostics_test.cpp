@@ -2,8 +2,8 @@
 // Longer programs live in tests/golden/diagnostics/ (NAME.pp and the expected NAME.txt).
 
 #include "grammar/parse.hpp"
-#include "support/atomic_file.hpp"
 #include "support/diagnostic.hpp"
+#include "support/input_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -14,6 +14,8 @@
 namespace passplan::runtime {
 namespace {
 
+using passplan::testing::files_in;
+
 template <class Action> std::string error_message(Action action) {
     try {
         action();
@@ -23,12 +25,6 @@ template <class Action> std::string error_message(Action action) {
     return "";
 }
 
-std::vector<std::string> files_in(const std::string& folder) {
-    std::vector<std::string> names;
-    for (const auto& entry : std::filesystem::directory_iterator(folder)) names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
 
 // Every (colour, alpha) pair once: r = x, g = y, b = x xor y, a = y. Alpha 0 with a non-zero
 // colour shows that nothing is premultiplied on the way.
@@ -64,7 +60,7 @@ TEST_F(ImageIo, RgbaRoundTripsExactlyThroughPngTgaTiffBmpAndExr) {
         EXPECT_TRUE(read.texels == texture.texels) << extension;
     }
     // Only the finished files remain: no temporaries beside them.
-    EXPECT_EQ(files_in(folder), (std::vector<std::string>{"pairs.bmp", "pairs.exr", "pairs.png", "pairs.tga", "pairs.tif"}));
+    EXPECT_EQ(files_in(folder), (std::set<std::string>{"pairs.bmp", "pairs.exr", "pairs.png", "pairs.tga", "pairs.tif"}));
 }
 
 TEST_F(ImageIo, FormatsWithoutAlphaKeepRgbAndReadAlphaAsOne) {
@@ -206,17 +202,17 @@ TEST_F(ImageIo, UnknownExtensionIsAnInputErrorAndWritesNothing) {
 }
 
 TEST_F(ImageIo, FailedWriteLeavesNoFile) {
-    // The destination is a folder: the image is written, but cannot replace it.
+    // The destination is a folder: the image is encoded, but cannot replace it.
     std::filesystem::create_directory(folder + "/taken.png");
     const std::vector<Rgba8> pixels(4, Rgba8{1, 2, 3, 4});
-    const std::string message = error_message([&] { write_image_file(folder + "/taken.png", 2, 2, pixels); });
-    EXPECT_EQ(message.substr(0, message.find(": cannot write: ") + 16), folder + "/taken.png: cannot write: ");
-    EXPECT_EQ(files_in(folder), std::vector<std::string>{"taken.png"});
+    EXPECT_EQ(error_message([&] { write_image_file(folder + "/taken.png", 2, 2, pixels); }),
+              folder + "/taken.png: is a directory");
+    EXPECT_EQ(files_in(folder), std::set<std::string>{"taken.png"});
 
     const std::string missing_folder = folder + "/no/such/folder/out.png";
-    const std::string missing = error_message([&] { write_image_file(missing_folder, 2, 2, pixels); });
-    EXPECT_EQ(missing.substr(0, missing_folder.size() + 16), missing_folder + ": cannot write: ");
-    EXPECT_EQ(missing.find(".tmp"), std::string::npos) << missing; // names the destination, not the temporary
+    EXPECT_EQ(error_message([&] { write_image_file(missing_folder, 2, 2, pixels); }),
+              missing_folder + ": no such folder '" + folder + "/no/such/folder'");
+    EXPECT_EQ(files_in(folder), std::set<std::string>{"taken.png"});
 }
 
 TEST_F(ImageIo, ReadErrorsNameTheFile) {

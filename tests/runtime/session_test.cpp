@@ -4,7 +4,8 @@
 
 #include <passplan/passplan.hpp>
 
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -289,7 +290,7 @@ TEST(Session, BadProgramsTargetsAndPlansAreLocatedInputErrors) {
         EXPECT_EQ(error.diagnostic().render(), "p.json:1:1: error: expected a value\nnot json\n^\n");
     }
     EXPECT_EQ(message_of([] { load_plan_file("/nonexistent/plan.json"); }),
-              "/nonexistent/plan.json: cannot read: No such file or directory");
+              "/nonexistent/plan.json: no such file");
 }
 
 // docs/api.md promises that its complete example is examples/api/main.cpp, which CTest runs

@@ -5,7 +5,7 @@
 #include "compiler/target.hpp"
 #include "scene/scene_json.hpp"
 #include "scene/scene_textures.hpp"
-#include "support/atomic_file.hpp"
+#include "support/input_file.hpp"
 #include "tests/scene/scene_text.hpp"
 
 #include <gtest/gtest.h>
