@@ -1,6 +1,6 @@
 // passplan analyze: the precision of a compiled expression as an interval [found, bound] —
 // the static bound of the plan (compiler/bound.hpp), the worst error a search of its inputs
-// reaches (runtime/worst_case_search.hpp) — with the error measured on bound inputs, per pass
+// reaches (analysis/worst_case_search.hpp) — with the error measured on bound inputs, per pass
 // and per error source, a heat map, and a choice between plans by passes and bound
 // (compiler/plan_candidates.hpp). The report's fields are listed in docs/cli.md.
 
@@ -16,7 +16,7 @@
 #include "runtime/framebuffer.hpp"
 #include "runtime/metrics.hpp"
 #include "runtime/reference.hpp"
-#include "runtime/worst_case_search.hpp"
+#include "analysis/worst_case_search.hpp"
 #include "support/diagnostic.hpp"
 #include "support/output_files.hpp"
 #include "support/png_encode.hpp"
@@ -174,11 +174,11 @@ Json candidate_json(const compiler::PlanCandidate& candidate, bool chosen) {
 
 // The worst error seen: the search's, or the bound inputs' where they did worse (a sampled
 // search can miss what a given image holds).
-Json found_json(const runtime::WorstCase& worst, const runtime::ErrorMetrics& metrics, const runtime::ImageF& error_image,
+Json found_json(const analysis::WorstCase& worst, const runtime::ErrorMetrics& metrics, const runtime::ImageF& error_image,
                 const runtime::Bindings& bindings, std::uint64_t seed) {
     Json found;
     found["max_lsb"] = std::max(worst.max_lsb, metrics.max_lsb);
-    found["method"] = runtime::name_of(worst.method);
+    found["method"] = analysis::name_of(worst.method);
     found["samples"] = worst.samples;
     found["seed"] = seed;
     Json worst_input = Json::object();
@@ -262,10 +262,10 @@ void analyze(const AnalyzeCommandOptions& options) {
     const runtime::ImageF error_image = runtime::error_image_lsb(framebuffer, exact);
 
     // --- the worst case the inputs can reach
-    runtime::WorstCaseOptions search_options;
+    analysis::WorstCaseOptions search_options;
     search_options.seed = options.seed;
     search_options.random_samples = options.samples;
-    const runtime::WorstCase worst = runtime::search_worst_case(plan, graph, search_options);
+    const analysis::WorstCase worst = analysis::search_worst_case(plan, graph, search_options);
 
     // --- the report
     const compiler::ErrorBound& bound = chosen.bound;
@@ -332,7 +332,7 @@ void analyze(const AnalyzeCommandOptions& options) {
     } else {
         std::cout << "passplan analyze: " << plan.expression << " on " << plan.target << ": " << chosen.passes
                   << " passes, bound " << bound.max_lsb << " LSB, found " << std::max(worst.max_lsb, metrics.max_lsb) << " LSB ("
-                  << runtime::name_of(worst.method) << "), measured " << metrics.max_lsb << " LSB; wrote " << options.report
+                  << analysis::name_of(worst.method) << "), measured " << metrics.max_lsb << " LSB; wrote " << options.report
                   << ", " << heat_map_path(options.report) << "\n";
     }
 }

@@ -2,12 +2,12 @@
 // models × framebuffer formats × dithering. Prints a table, writes it as CSV, JSON or text
 // with --report, and plots run time against error (SVG) with the Pareto front.
 
-#include "cli/bench_builtin_suites.hpp"
+#include "analysis/builtin_suites.hpp"
 #include "cli/bench_output.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
-#include "runtime/bench_suite.hpp"
+#include "analysis/bench_suite.hpp"
 #include "support/diagnostic.hpp"
 #include "support/input_file.hpp"
 #include "support/output_files.hpp"
@@ -55,18 +55,18 @@ bool is_file_name(const std::string& name) {
            (name.size() >= 5 && name.compare(name.size() - 5, 5, ".json") == 0);
 }
 
-api::BenchSuite load_suite(const std::string& name) {
-    if (is_file_name(name)) return api::parse_bench_suite(read_file(name), name);
+analysis::BenchSuite load_suite(const std::string& name) {
+    if (is_file_name(name)) return analysis::parse_bench_suite(read_file(name), name);
     std::string names;
-    for (const auto& builtin : builtin_bench_suites()) {
-        if (builtin.name == name) return api::parse_bench_suite(std::string(builtin.json), name + ".json (built in)");
+    for (const auto& builtin : analysis::builtin_bench_suites()) {
+        if (builtin.name == name) return analysis::parse_bench_suite(std::string(builtin.json), name + ".json (built in)");
         names += (names.empty() ? "" : ", ") + std::string(builtin.name);
     }
     throw InputError("unknown bench suite '" + name + "' (built-in suites: " + names + "; or give a FILE.json)");
 }
 
-api::BenchConfig parse_config(const BenchCommandOptions& options) {
-    api::BenchConfig config;
+analysis::BenchConfig parse_config(const BenchCommandOptions& options) {
+    analysis::BenchConfig config;
     if (options.repeat < 1) throw InputError("--repeat must be at least 1");
     config.repeat = options.repeat;
     config.size = runtime::parse_size(options.size);
@@ -87,7 +87,7 @@ api::BenchConfig parse_config(const BenchCommandOptions& options) {
 
 std::string dither_name(bool dither) { return dither ? "on" : "off"; }
 
-std::string key_text(const api::BenchKey& key) {
+std::string key_text(const analysis::BenchKey& key) {
     return fmt::format("{} {} {} {} dither {}", key.entry, key.target, name_of(key.rounding), info(key.format).name,
                        dither_name(key.dither));
 }
@@ -96,7 +96,7 @@ std::string key_text(const api::BenchKey& key) {
 // each entry and framebuffer format: the plans no other plan of the group beats on both.
 // Different expressions compute different things, and errors of different formats are in
 // different LSB, so neither is compared.
-std::vector<std::vector<std::size_t>> fronts_of(const std::vector<api::BenchPoint>& points) {
+std::vector<std::vector<std::size_t>> fronts_of(const std::vector<analysis::BenchPoint>& points) {
     std::vector<std::vector<std::size_t>> fronts;
     std::vector<std::pair<std::string, PixelFormat>> groups;
     std::vector<std::vector<std::size_t>> members;
@@ -120,7 +120,7 @@ std::vector<std::vector<std::size_t>> fronts_of(const std::vector<api::BenchPoin
     return fronts;
 }
 
-Table point_table(const std::vector<api::BenchPoint>& points, const std::set<std::size_t>& front) {
+Table point_table(const std::vector<analysis::BenchPoint>& points, const std::set<std::size_t>& front) {
     Table table;
     table.header = {"entry", "target", "rounding", "format", "dither", "passes", "ms", "Mpix/s", "Mpix/s min..max",
                     "max LSB", "rms LSB", "bound LSB", "front"};
@@ -143,7 +143,7 @@ const std::vector<std::string> csv_header{
     "max_lsb",       "mean_lsb",      "rms_lsb",          "rounding_max_lsb", "saturation_max_lsb",
     "bound_lsb",     "within_bound",  "pareto"};
 
-Table csv_table(const std::vector<api::BenchPoint>& points, const std::set<std::size_t>& front) {
+Table csv_table(const std::vector<analysis::BenchPoint>& points, const std::set<std::size_t>& front) {
     Table table;
     table.header = csv_header;
     auto number = [](double value) { return fmt::format("{}", value); };
@@ -162,8 +162,8 @@ Table csv_table(const std::vector<api::BenchPoint>& points, const std::set<std::
     return table;
 }
 
-nlohmann::ordered_json json_report(const api::BenchSuite& suite, const api::BenchConfig& config,
-                                   const api::BenchResult& result, const std::set<std::size_t>& front,
+nlohmann::ordered_json json_report(const analysis::BenchSuite& suite, const analysis::BenchConfig& config,
+                                   const analysis::BenchResult& result, const std::set<std::size_t>& front,
                                    const std::string& plot_path) {
     nlohmann::ordered_json report;
     report["command"] = "bench";
@@ -223,8 +223,8 @@ nlohmann::ordered_json json_report(const api::BenchSuite& suite, const api::Benc
     return report;
 }
 
-Plot time_against_error(const api::BenchResult& result, const std::vector<std::vector<std::size_t>>& fronts,
-                        const api::BenchConfig& config) {
+Plot time_against_error(const analysis::BenchResult& result, const std::vector<std::vector<std::size_t>>& fronts,
+                        const analysis::BenchConfig& config) {
     Plot plot;
     plot.title = fmt::format("passplan bench: run time against error ({}x{}, median of {})", config.size.width,
                              config.size.height, config.repeat);
@@ -240,7 +240,7 @@ Plot time_against_error(const api::BenchResult& result, const std::vector<std::v
     for (const auto& front : fronts) {
         PlotLine line;
         line.style = front_style;
-        const api::BenchKey& key = result.points[front.front()].key;
+        const analysis::BenchKey& key = result.points[front.front()].key;
         line.tooltip = "Pareto front of " + key.entry + " into " + std::string(info(key.format).name) +
                        ": no other such plan is both faster and more exact";
         for (std::size_t index : front) line.points.emplace_back(result.points[index].median_ms, result.points[index].error.max_lsb);
@@ -270,17 +270,17 @@ void run(const BenchCommandOptions& given, const CLI::App& command) {
         if (!command.count("--formats")) options.formats = quick.formats;
         if (!command.count("--dither")) options.dither = quick.dither;
     }
-    const api::BenchConfig config = parse_config(options);
-    api::BenchSuite suite = load_suite(options.suite);
+    const analysis::BenchConfig config = parse_config(options);
+    analysis::BenchSuite suite = load_suite(options.suite);
     if (options.quick && suite.entries.size() > quick.entries) suite.entries.resize(quick.entries);
     const std::string plot_path = plot_path_for(options.plot, options.report, "passplan-bench.svg");
     OutputFiles::check_destination(plot_path);
     if (!options.report.empty()) OutputFiles::check_destination(options.report);
 
-    api::BenchResult result;
+    analysis::BenchResult result;
     {
         ProgressLine progress(options.quiet);
-        result = api::run_bench(suite, config, [&](std::size_t index, std::size_t count, const api::BenchKey& key) {
+        result = analysis::run_bench(suite, config, [&](std::size_t index, std::size_t count, const analysis::BenchKey& key) {
             progress.update(index, count, key_text(key));
         });
     }

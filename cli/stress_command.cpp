@@ -6,7 +6,7 @@
 #include "cli/bench_output.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
-#include "runtime/stress_chains.hpp"
+#include "analysis/stress_chains.hpp"
 #include "support/diagnostic.hpp"
 #include "support/output_files.hpp"
 #include "support/svg_plot.hpp"
@@ -44,7 +44,7 @@ const std::vector<std::string> csv_header{"case",          "passes",           "
 
 std::string number(double value) { return fmt::format("{}", value); }
 
-Table csv_table(const runtime::StressResult& result) {
+Table csv_table(const analysis::StressResult& result) {
     Table table;
     table.header = csv_header;
     for (const auto& stress_case : result.cases)
@@ -57,7 +57,7 @@ Table csv_table(const runtime::StressResult& result) {
     return table;
 }
 
-nlohmann::ordered_json row_json(const runtime::StressRow& row) {
+nlohmann::ordered_json row_json(const analysis::StressRow& row) {
     nlohmann::ordered_json json;
     json["passes"] = row.passes;
     json["max_lsb"] = row.max_lsb;
@@ -75,8 +75,8 @@ nlohmann::ordered_json row_json(const runtime::StressRow& row) {
 }
 
 // Where dithering trades a smaller mean for a larger maximum, at the longest chain.
-std::string dither_note(const runtime::StressCaseResult& stress_case) {
-    const runtime::StressRow& last = stress_case.rows.back();
+std::string dither_note(const analysis::StressCaseResult& stress_case) {
+    const analysis::StressRow& last = stress_case.rows.back();
     std::string verdict;
     if (last.dithered_mean_lsb < last.mean_lsb && last.dithered_max_lsb > last.max_lsb)
         verdict = "smaller mean, larger max";
@@ -90,7 +90,7 @@ std::string dither_note(const runtime::StressCaseResult& stress_case) {
                        last.drift_lsb, last.dithered_drift_lsb, verdict);
 }
 
-std::string text_tables(const runtime::StressResult& result, const runtime::StressOptions& options, double wall_ms) {
+std::string text_tables(const analysis::StressResult& result, const analysis::StressOptions& options, double wall_ms) {
     std::string text =
         fmt::format("passplan stress: {} chains, N up to {}, rounding {}, framebuffer {}, stuck window {} passes\n",
                     result.cases.size(), options.max_passes, name_of(options.rounding), info(options.format).name,
@@ -113,7 +113,7 @@ std::string text_tables(const runtime::StressResult& result, const runtime::Stre
     return text;
 }
 
-Plot growth_plot(const runtime::StressResult& result, const runtime::StressOptions& options) {
+Plot growth_plot(const analysis::StressResult& result, const analysis::StressOptions& options) {
     Plot plot;
     plot.title = fmt::format("passplan stress: error against passes ({}, {})", name_of(options.rounding),
                              info(options.format).name);
@@ -157,23 +157,23 @@ void run(const StressCommandOptions& given, const CLI::App& command) {
         throw InputError("passplan stress measures colour codes: framebuffer format '" + options.format +
                          "' has none (use rgba8888, rgb888, rgb565, rgba4444, rgba5551, l8 or rgba16)");
 
-    runtime::StressOptions stress_options;
+    analysis::StressOptions stress_options;
     stress_options.max_passes = options.max_passes;
     stress_options.rounding = model;
     stress_options.format = format;
     stress_options.bound_scale = options.bound_scale;
-    const std::vector<runtime::StressCase> cases =
-        options.quick ? runtime::quick_stress_cases() : runtime::default_stress_cases(options.seed);
+    const std::vector<analysis::StressCase> cases =
+        options.quick ? analysis::quick_stress_cases() : analysis::default_stress_cases(options.seed);
     const std::string plot_path = plot_path_for(options.plot, options.report, "passplan-stress.svg");
     OutputFiles::check_destination(plot_path);
     if (!options.report.empty()) OutputFiles::check_destination(options.report);
 
     const auto started = std::chrono::steady_clock::now();
-    runtime::StressResult result;
+    analysis::StressResult result;
     {
         ProgressLine progress(options.quiet);
-        result = runtime::run_stress(cases, stress_options,
-                                     [&](std::size_t index, std::size_t count, const runtime::StressCase& stress_case) {
+        result = analysis::run_stress(cases, stress_options,
+                                     [&](std::size_t index, std::size_t count, const analysis::StressCase& stress_case) {
                                          progress.update(index, count, stress_case.name);
                                      });
     }
@@ -194,7 +194,7 @@ void run(const StressCommandOptions& given, const CLI::App& command) {
             report["max_passes"] = stress_options.max_passes;
             report["seed"] = options.seed;
             report["stuck_window"] = stress_options.stuck_window;
-            report["pass_counts"] = runtime::stress_pass_counts(stress_options.max_passes);
+            report["pass_counts"] = analysis::stress_pass_counts(stress_options.max_passes);
             report["wall_ms"] = wall_ms;
             nlohmann::ordered_json cases_json = nlohmann::ordered_json::array();
             for (const auto& stress_case : result.cases) {

@@ -77,7 +77,7 @@ struct SampleContext {
 };
 StageFunction sample_stage(TextureFormat base_format);
 
-// Geometry: texel[unit] already holds the unit's sampled RGBA8 texels (runtime/sampler.hpp);
+// Geometry: texel[unit] already holds the unit's sampled RGBA8 texels (raster/sampler.hpp);
 // maps them in place by base format as sample_stage does. Context: SampleContext.
 StageFunction texel_format_stage(TextureFormat base_format);
 

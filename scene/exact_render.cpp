@@ -3,8 +3,8 @@
 #include "compiler/evaluate.hpp"
 #include "runtime/exact_fragment_ops.hpp"
 #include "runtime/fragment_ops.hpp"
-#include "runtime/raster.hpp"
-#include "runtime/sampler.hpp"
+#include "raster/raster.hpp"
+#include "raster/sampler.hpp"
 
 #include <algorithm>
 
@@ -91,12 +91,12 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
             leaf_textures.push_back(graph[leaf].op == ir::Op::Texture ? &object.textures.at(graph[leaf].name) : nullptr);
         std::vector<ir::Vec4> leaf_values(leaf_textures.size());
 
-        runtime::RasterOptions options;
-        options.region = runtime::RasterRegion{0, 0, scene.width, scene.height};
+        raster::RasterOptions options;
+        options.region = raster::RasterRegion{0, 0, scene.width, scene.height};
         options.depth_bits = scene.depth_bits;
-        options.offset = runtime::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
+        options.offset = raster::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
         options.coordinate_sets = object.coordinate_sets;
-        auto shade = [&](const runtime::FragmentSpan& fragments) {
+        auto shade = [&](const raster::FragmentSpan& fragments) {
             for (int i = 0; i < fragments.count; ++i) {
                 const std::size_t pixel =
                     std::size_t(fragments.row) * std::size_t(scene.width) + std::size_t(fragments.x + i);
@@ -104,7 +104,7 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
                     if (const ObjectTexture* texture = leaf_textures[leaf]) {
                         const int set = texture->coordinate_set;
                         leaf_values[leaf] = as_base_format(
-                            runtime::sample_exact(*texture->texture, texture->sampler, fragments.s[set][i], fragments.t[set][i]),
+                            raster::sample_exact(*texture->texture, texture->sampler, fragments.s[set][i], fragments.t[set][i]),
                             texture->texture->base_format);
                     } else {
                         leaf_values[leaf] = {fragments.color[0][i], fragments.color[1][i], fragments.color[2][i],
@@ -125,7 +125,7 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
             }
         };
         for (const WindowTriangle& triangle : object.triangles)
-            runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
+            raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
     }
     return buffers.color;
 }

@@ -1,6 +1,6 @@
 #include "scene/prepare.hpp"
 
-#include "runtime/clip.hpp"
+#include "raster/clip.hpp"
 #include "scene/scene_textures.hpp"
 #include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"
@@ -20,8 +20,8 @@ compiler::Target scene_target(const Scene& scene) {
     return target;
 }
 
-runtime::RasterVertex raster_vertex(const SceneVertex& vertex) {
-    runtime::RasterVertex out;
+raster::RasterVertex raster_vertex(const SceneVertex& vertex) {
+    raster::RasterVertex out;
     out.x = vertex.position[0];
     out.y = vertex.position[1];
     out.z = vertex.position[2];
@@ -32,9 +32,9 @@ runtime::RasterVertex raster_vertex(const SceneVertex& vertex) {
     return out;
 }
 
-runtime::ClipVertex clip_vertex(const SceneVertex& vertex) {
-    const runtime::RasterVertex raster = raster_vertex(vertex);
-    runtime::ClipVertex out;
+raster::ClipVertex clip_vertex(const SceneVertex& vertex) {
+    const raster::RasterVertex raster = raster_vertex(vertex);
+    raster::ClipVertex out;
     out.x = raster.x;
     out.y = raster.y;
     out.z = raster.z;
@@ -53,7 +53,7 @@ std::vector<WindowTriangle> window_triangles(const Scene& scene, const SceneObje
         if (object.space == CoordinateSpace::Pixels) {
             triangles.push_back({raster_vertex(a), raster_vertex(b), raster_vertex(c)});
         } else {
-            runtime::clip_to_window(clip_vertex(a), clip_vertex(b), clip_vertex(c), scene.width, scene.height, triangles);
+            raster::clip_to_window(clip_vertex(a), clip_vertex(b), clip_vertex(c), scene.width, scene.height, triangles);
         }
     }
     return triangles;

@@ -19,8 +19,8 @@
 
 #include "compiler/compile.hpp"
 #include "compiler/target.hpp"
-#include "runtime/raster.hpp"
-#include "runtime/sampler.hpp"
+#include "raster/raster.hpp"
+#include "raster/sampler.hpp"
 #include "scene/scene.hpp"
 
 #include <array>
@@ -31,12 +31,12 @@
 
 namespace passplan::scene {
 
-using WindowTriangle = std::array<runtime::RasterVertex, 3>;
+using WindowTriangle = std::array<raster::RasterVertex, 3>;
 
 // What one material texture name reads.
 struct ObjectTexture {
     const runtime::Texture* texture = nullptr;
-    runtime::SamplerState sampler;
+    raster::SamplerState sampler;
     int coordinate_set = 0;
     std::optional<plan::Rgba8> constant; // the value of every texel, when they are all equal
 };

@@ -3,7 +3,7 @@
 #include "runtime/fragment_ops.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/pass_program.hpp"
-#include "runtime/sampler.hpp"
+#include "raster/sampler.hpp"
 #include "scene/depth_tiles.hpp"
 #include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"
@@ -26,8 +26,8 @@ FragmentCounters& FragmentCounters::operator+=(const FragmentCounters& other) {
 
 namespace {
 
-using runtime::FragmentSpan;
-using runtime::RasterVertex;
+using raster::FragmentSpan;
+using raster::RasterVertex;
 
 bool uses_depth(const PreparedScene& scene) {
     for (const PreparedObject& object : scene.objects)
@@ -43,12 +43,12 @@ bool uses_stencil(const PreparedScene& scene) {
     return false;
 }
 
-runtime::RasterOptions raster_options(const PreparedObject& object, const plan::Pass& pass,
+raster::RasterOptions raster_options(const PreparedObject& object, const plan::Pass& pass,
                                       const runtime::Framebuffer& framebuffer) {
-    runtime::RasterOptions options;
-    options.region = runtime::RasterRegion{0, 0, framebuffer.width, framebuffer.height};
+    raster::RasterOptions options;
+    options.region = raster::RasterRegion{0, 0, framebuffer.width, framebuffer.height};
     options.depth_bits = framebuffer.depth_bits;
-    options.offset = runtime::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
+    options.offset = raster::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
     options.coordinate_sets = object.coordinate_sets;
     return options;
 }
@@ -108,12 +108,12 @@ void load_inputs(const PassInputs& inputs, const FragmentSpan& fragments, runtim
         const double* s = fragments.s[texture.coordinate_set];
         const double* t = fragments.t[texture.coordinate_set];
         if (all_alive) {
-            runtime::sample_span(*texture.texture, texture.sampler, s, t, span.count, lanes);
+            raster::sample_span(*texture.texture, texture.sampler, s, t, span.count, lanes);
             continue;
         }
         for (int i = 0; i < span.count; ++i) {
             if (!span.alive[i]) continue;
-            const plan::Rgba8 texel = runtime::sample(*texture.texture, texture.sampler, s[i], t[i]);
+            const plan::Rgba8 texel = raster::sample(*texture.texture, texture.sampler, s[i], t[i]);
             for (int channel = 0; channel < 4; ++channel) lanes.channel[channel][i] = texel[std::size_t(channel)];
         }
     }
@@ -145,9 +145,9 @@ ClearElision find_clear_elision(const PreparedScene& prepared, const runtime::Fr
     std::vector<std::uint8_t> coverage(std::size_t(framebuffer.width) * std::size_t(framebuffer.height), 0);
     bool all_pass = true;
     const bool depth_test = pass.depth.enabled && framebuffer.depth_bits > 0;
-    const runtime::RasterOptions options = raster_options(object, pass, framebuffer);
+    const raster::RasterOptions options = raster_options(object, pass, framebuffer);
     for (const WindowTriangle& triangle : object.triangles) {
-        runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, [&](const FragmentSpan& fragments) {
+        raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, [&](const FragmentSpan& fragments) {
             for (int i = 0; i < fragments.count; ++i) {
                 std::uint8_t& covered = coverage[std::size_t(fragments.row) * std::size_t(framebuffer.width) +
                                                  std::size_t(fragments.x + i)];
@@ -328,15 +328,15 @@ private:
             if (tiles && writes_depth) tiles->mark_written(span.row, span.x, span.x + span.count);
         };
 
-        runtime::RasterOptions options = raster_options(object, pass, framebuffer);
+        raster::RasterOptions options = raster_options(object, pass, framebuffer);
         for (const WindowTriangle& triangle : object.triangles) {
             const auto range = reject_tiles ? depth_code_range(triangle, pass, framebuffer.depth_bits) : std::nullopt;
             if (!range) {
-                runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
+                raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
                 continue;
             }
-            const runtime::RasterRegion bounds =
-                runtime::triangle_bounds(triangle[0], triangle[1], triangle[2], options.region);
+            const raster::RasterRegion bounds =
+                raster::triangle_bounds(triangle[0], triangle[1], triangle[2], options.region);
             if (bounds.x1 <= bounds.x0 || bounds.y1 <= bounds.y0) continue;
             constexpr int size = DepthTiles::tile_size;
             for (int row = bounds.y0 / size; row <= (bounds.y1 - 1) / size; ++row) {
@@ -345,11 +345,11 @@ private:
                         ++counters.tiles_rejected;
                         continue;
                     }
-                    runtime::RasterOptions tile = options;
-                    tile.region = runtime::RasterRegion{std::max(column * size, bounds.x0), std::max(row * size, bounds.y0),
+                    raster::RasterOptions tile = options;
+                    tile.region = raster::RasterRegion{std::max(column * size, bounds.x0), std::max(row * size, bounds.y0),
                                                         std::min((column + 1) * size, bounds.x1),
                                                         std::min((row + 1) * size, bounds.y1)};
-                    runtime::rasterize_triangle(triangle[0], triangle[1], triangle[2], tile, shade);
+                    raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], tile, shade);
                 }
             }
         }

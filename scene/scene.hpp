@@ -12,8 +12,8 @@
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
 #include "runtime/binding_spec.hpp"
-#include "runtime/raster.hpp"
-#include "runtime/sampler.hpp"
+#include "raster/raster.hpp"
+#include "raster/sampler.hpp"
 
 #include <array>
 #include <cstdint>
@@ -30,7 +30,7 @@ using plan::Rgba8;
 inline constexpr int scene_format_version = 1;
 
 // The most texture coordinate sets a vertex carries: as many as the rasterizer interpolates.
-inline constexpr int max_coordinate_sets = runtime::max_coordinate_sets;
+inline constexpr int max_coordinate_sets = raster::max_coordinate_sets;
 
 // How vertex positions are given.
 enum class CoordinateSpace : unsigned char {
@@ -44,7 +44,7 @@ struct SceneTexture {
     std::optional<runtime::ImageSize> size; // always set for procedural sources; for files, the size the file must have
     TextureFormat base_format = TextureFormat::Rgba; // what the texture units read (ES 1.1 Table 3.14)
     bool base_format_from_file = false;     // an image file without "format": its channel count decides
-    runtime::SamplerState sampler;
+    raster::SamplerState sampler;
     int coordinate_set = 0;                 // which of the vertices' texcoord sets it reads (0..3)
     std::string json_pointer;               // "/textures/A", for messages
 };

@@ -4,7 +4,7 @@
 #include "scene/scene_json.hpp"
 
 #include "compiler/target.hpp"
-#include "runtime/sampler.hpp"
+#include "raster/sampler.hpp"
 #include "scene/scene_json_fields.hpp"
 #include "scene/scene_json_objects.hpp"
 #include "support/input_file.hpp"
@@ -194,13 +194,13 @@ private:
         return texture;
     }
 
-    runtime::SamplerState read_sampler(const JsonObject& fields) const {
-        runtime::SamplerState sampler;
+    raster::SamplerState read_sampler(const JsonObject& fields) const {
+        raster::SamplerState sampler;
         if (const Json* filter = fields.find("filter")) {
             if (!filter->is_string())
                 fields.fail("filter", "'filter' must be \"nearest\" or \"linear\", not " + json_type_phrase(*filter));
             const std::string& name = filter->get_ref<const std::string&>();
-            const auto found = runtime::sample_filter_from_name(name);
+            const auto found = raster::sample_filter_from_name(name);
             if (!found) fields.fail("filter", "unknown filter '" + name + "'; expected nearest or linear");
             sampler.filter = *found;
         }
@@ -209,7 +209,7 @@ private:
             auto mode_at = [&](const Json& value, const std::string& pointer) {
                 if (!value.is_string()) fail_at(document_, pointer, shape + ", not " + json_type_phrase(value));
                 const std::string& name = value.get_ref<const std::string&>();
-                const auto found = runtime::wrap_mode_from_name(name);
+                const auto found = raster::wrap_mode_from_name(name);
                 if (!found) fail_at(document_, pointer, "unknown wrap mode '" + name + "'; expected repeat or clamp_to_edge");
                 return *found;
             };

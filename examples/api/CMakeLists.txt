@@ -4,14 +4,14 @@
 cmake_minimum_required(VERSION 3.20)
 project(passplan_api_example LANGUAGES CXX)
 
-if(NOT TARGET passplan::runtime)
+if(NOT TARGET passplan::api)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   find_package(passplan 0.1 REQUIRED)
 endif()
 
 add_executable(passplan_api_example main.cpp)
-target_link_libraries(passplan_api_example PRIVATE passplan::runtime)
+target_link_libraries(passplan_api_example PRIVATE passplan::api)
 if(COMMAND passplan_warnings)
   passplan_warnings(passplan_api_example)
 endif()

@@ -6,4 +6,4 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(passplan 0.1 REQUIRED)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE passplan::runtime)
+target_link_libraries(consumer PRIVATE passplan::api)

@@ -35,7 +35,7 @@ TEST(SceneJson, TheMinimalSceneHasEveryDefault) {
     EXPECT_EQ(texture.size, (runtime::ImageSize{8, 8}));
     EXPECT_EQ(texture.base_format, TextureFormat::Rgba);
     EXPECT_FALSE(texture.base_format_from_file);
-    EXPECT_EQ(texture.sampler, runtime::SamplerState{});
+    EXPECT_EQ(texture.sampler, raster::SamplerState{});
     EXPECT_EQ(texture.coordinate_set, 0);
     EXPECT_EQ(texture.json_pointer, "/textures/A");
 
@@ -181,15 +181,15 @@ TEST(SceneJson, TexturesReadEveryField) {
     EXPECT_EQ(t1.size, (runtime::ImageSize{1, 2}));
     EXPECT_EQ(t1.base_format, TextureFormat::LuminanceAlpha);
     EXPECT_EQ(t1.sampler,
-              (runtime::SamplerState{runtime::SampleFilter::Linear, runtime::WrapMode::ClampToEdge, runtime::WrapMode::Repeat}));
+              (raster::SamplerState{raster::SampleFilter::Linear, raster::WrapMode::ClampToEdge, raster::WrapMode::Repeat}));
     EXPECT_EQ(t1.coordinate_set, 3);
     const SceneTexture& brick = scene.textures[2];
     EXPECT_EQ(brick.name, "brick");
     EXPECT_EQ(brick.source, runtime::TextureSource(runtime::ImageFile{source_dir + "/tests/scene/rgb_2x1.ppm"}));
     EXPECT_FALSE(brick.size);
     EXPECT_TRUE(brick.base_format_from_file);
-    EXPECT_EQ(brick.sampler, (runtime::SamplerState{runtime::SampleFilter::Nearest, runtime::WrapMode::ClampToEdge,
-                                                    runtime::WrapMode::ClampToEdge}));
+    EXPECT_EQ(brick.sampler, (raster::SamplerState{raster::SampleFilter::Nearest, raster::WrapMode::ClampToEdge,
+                                                    raster::WrapMode::ClampToEdge}));
     const SceneTexture& grey = scene.textures[3];
     EXPECT_EQ(grey.size, (runtime::ImageSize{2, 1}));
     EXPECT_FALSE(grey.base_format_from_file);

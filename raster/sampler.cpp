@@ -1,18 +1,18 @@
-#include "runtime/sampler.hpp"
+#include "raster/sampler.hpp"
 
 #include "support/diagnostic.hpp"
 
 #include <cmath>
 #include <cstdint>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 namespace {
 
 constexpr std::uint32_t weight_one = 1u << filter_weight_bits;                  // 256
 constexpr std::uint32_t weight_product_half = (weight_one * weight_one) / 2;    // 32768
 constexpr int weight_product_shift = 2 * filter_weight_bits;                    // 16
 
-void check_texture(const Texture& texture) {
+void check_texture(const runtime::Texture& texture) {
     if (texture.width <= 0 || texture.height <= 0 ||
         texture.texels.size() != std::size_t(texture.width) * std::size_t(texture.height))
         throw InputError("sampler: the texture's size does not match its texels");
@@ -64,23 +64,23 @@ inline std::uint32_t quantized_weight(double fraction) {
     return std::uint32_t(std::floor(fraction * double(weight_one) + 0.5));
 }
 
-inline Rgba8 sample_nearest(const Texture& texture, const SamplerState& sampler, double s, double t) {
+inline runtime::Rgba8 sample_nearest(const runtime::Texture& texture, const SamplerState& sampler, double s, double t) {
     return texture.at(nearest_index(s, texture.width, sampler.wrap_s), nearest_index(t, texture.height, sampler.wrap_t));
 }
 
 // passplan's bilinear rule: Σ weight·texel over the four texels with integer weights
 // (256−a)(256−b), a(256−b), (256−a)b, ab (sum 65536), rounded once: (sum + 32768) >> 16.
-inline Rgba8 sample_linear(const Texture& texture, const SamplerState& sampler, double s, double t) {
+inline runtime::Rgba8 sample_linear(const runtime::Texture& texture, const SamplerState& sampler, double s, double t) {
     const LinearAxis across = linear_axis(s, texture.width, sampler.wrap_s);
     const LinearAxis down = linear_axis(t, texture.height, sampler.wrap_t);
     const std::uint32_t a = quantized_weight(across.fraction), b = quantized_weight(down.fraction);
     const std::uint32_t w00 = (weight_one - a) * (weight_one - b), w10 = a * (weight_one - b);
     const std::uint32_t w01 = (weight_one - a) * b, w11 = a * b;
-    const Rgba8& t00 = texture.at(across.first, down.first);
-    const Rgba8& t10 = texture.at(across.second, down.first);
-    const Rgba8& t01 = texture.at(across.first, down.second);
-    const Rgba8& t11 = texture.at(across.second, down.second);
-    Rgba8 result{};
+    const runtime::Rgba8& t00 = texture.at(across.first, down.first);
+    const runtime::Rgba8& t10 = texture.at(across.second, down.first);
+    const runtime::Rgba8& t01 = texture.at(across.first, down.second);
+    const runtime::Rgba8& t11 = texture.at(across.second, down.second);
+    runtime::Rgba8 result{};
     for (std::size_t channel = 0; channel < 4; ++channel) {
         const std::uint32_t sum = w00 * t00[channel] + w10 * t10[channel] + w01 * t01[channel] + w11 * t11[channel];
         result[channel] = std::uint8_t((sum + weight_product_half) >> weight_product_shift);
@@ -130,17 +130,17 @@ int wrap_index(double index, int size, WrapMode wrap) {
     return int(index);
 }
 
-Rgba8 sample(const Texture& texture, const SamplerState& sampler, double s, double t) {
+runtime::Rgba8 sample(const runtime::Texture& texture, const SamplerState& sampler, double s, double t) {
     check_texture(texture);
     return sampler.filter == SampleFilter::Nearest ? sample_nearest(texture, sampler, s, t)
                                                    : sample_linear(texture, sampler, s, t);
 }
 
-std::array<double, 4> sample_exact(const Texture& texture, const SamplerState& sampler, double s, double t) {
+std::array<double, 4> sample_exact(const runtime::Texture& texture, const SamplerState& sampler, double s, double t) {
     check_texture(texture);
     std::array<double, 4> result{};
     if (sampler.filter == SampleFilter::Nearest) {
-        const Rgba8 texel = sample_nearest(texture, sampler, s, t);
+        const runtime::Rgba8 texel = sample_nearest(texture, sampler, s, t);
         for (std::size_t channel = 0; channel < 4; ++channel) result[channel] = double(texel[channel]) / 255.0;
         return result;
     }
@@ -148,20 +148,20 @@ std::array<double, 4> sample_exact(const Texture& texture, const SamplerState& s
     const LinearAxis down = linear_axis(t, texture.height, sampler.wrap_t);
     const double alpha = across.fraction, beta = down.fraction;
     const double w00 = (1 - alpha) * (1 - beta), w10 = alpha * (1 - beta), w01 = (1 - alpha) * beta, w11 = alpha * beta;
-    const Rgba8& t00 = texture.at(across.first, down.first);
-    const Rgba8& t10 = texture.at(across.second, down.first);
-    const Rgba8& t01 = texture.at(across.first, down.second);
-    const Rgba8& t11 = texture.at(across.second, down.second);
+    const runtime::Rgba8& t00 = texture.at(across.first, down.first);
+    const runtime::Rgba8& t10 = texture.at(across.second, down.first);
+    const runtime::Rgba8& t01 = texture.at(across.first, down.second);
+    const runtime::Rgba8& t11 = texture.at(across.second, down.second);
     for (std::size_t channel = 0; channel < 4; ++channel)
         result[channel] = w00 * (double(t00[channel]) / 255.0) + w10 * (double(t10[channel]) / 255.0) +
                           w01 * (double(t01[channel]) / 255.0) + w11 * (double(t11[channel]) / 255.0);
     return result;
 }
 
-void sample_span(const Texture& texture, const SamplerState& sampler, const double* s, const double* t, int count,
-                 Lanes& out) {
+void sample_span(const runtime::Texture& texture, const SamplerState& sampler, const double* s, const double* t, int count,
+                 runtime::Lanes& out) {
     check_texture(texture);
-    auto store = [&out](int lane, const Rgba8& texel) {
+    auto store = [&out](int lane, const runtime::Rgba8& texel) {
         for (std::size_t channel = 0; channel < 4; ++channel) out.channel[channel][lane] = texel[channel];
     };
     if (sampler.filter == SampleFilter::Nearest) {
@@ -171,4 +171,4 @@ void sample_span(const Texture& texture, const SamplerState& sampler, const doub
     }
 }
 
-} // namespace passplan::runtime
+} // namespace passplan::raster

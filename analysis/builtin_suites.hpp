@@ -5,7 +5,7 @@
 #include <span>
 #include <string_view>
 
-namespace passplan::cli {
+namespace passplan::analysis {
 
 struct BuiltinSuiteText {
     std::string_view name; // the file name without ".json": "default"
@@ -15,4 +15,4 @@ struct BuiltinSuiteText {
 // Sorted by name.
 std::span<const BuiltinSuiteText> builtin_bench_suites();
 
-} // namespace passplan::cli
+} // namespace passplan::analysis

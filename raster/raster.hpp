@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <functional>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 
 inline constexpr int max_coordinate_sets = 4;
 
@@ -58,11 +58,11 @@ struct RasterOptions {
 // pixel (x + i, row).
 struct FragmentSpan {
     int row = 0, x = 0, count = 0;
-    alignas(64) std::uint32_t depth[span_capacity];   // depth codes after polygon offset
-    alignas(64) double z[span_capacity];              // window z after offset, clamped to [0,1]
-    alignas(64) double color[4][span_capacity];       // perspective-correct, clamped to [0,1]
-    alignas(64) double s[max_coordinate_sets][span_capacity];
-    alignas(64) double t[max_coordinate_sets][span_capacity];
+    alignas(64) std::uint32_t depth[runtime::span_capacity];   // depth codes after polygon offset
+    alignas(64) double z[runtime::span_capacity];              // window z after offset, clamped to [0,1]
+    alignas(64) double color[4][runtime::span_capacity];       // perspective-correct, clamped to [0,1]
+    alignas(64) double s[max_coordinate_sets][runtime::span_capacity];
+    alignas(64) double t[max_coordinate_sets][runtime::span_capacity];
 };
 
 // Rasterizes one triangle (either winding; zero-area: nothing), calling `emit` for each span,
@@ -79,4 +79,4 @@ RasterRegion triangle_bounds(const RasterVertex& a, const RasterVertex& b, const
 // The snapped fixed-point coordinate of a window coordinate: round(v·256), half up.
 std::int64_t snap_to_subpixel(double coordinate);
 
-} // namespace passplan::runtime
+} // namespace passplan::raster

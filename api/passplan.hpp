@@ -2,13 +2,13 @@
 // <passplan/passplan.hpp>: everything a program needs to compile or load a plan, bind its
 // textures, execute it on the exact 8-bit pipeline and read the error it made.
 //
-// The facade (runtime/session.hpp, namespace passplan::api) is the one obvious way through;
+// The facade (api/session.hpp, namespace passplan::api) is the one obvious way through;
 // the headers below it are the libraries it is built on, for callers who want a stage of
 // their own (a listing or C source of a plan, image files, per-step metrics). docs/api.md
-// documents the facade with a complete example. Link passplan::runtime
-// (find_package(passplan) then target_link_libraries(... passplan::runtime)).
+// documents the facade with a complete example. Link passplan::api
+// (find_package(passplan) then target_link_libraries(... passplan::api)).
 
-#include "runtime/session.hpp"
+#include "api/session.hpp"
 
 // Errors: every bad input is a passplan::InputError.
 #include "support/diagnostic.hpp"

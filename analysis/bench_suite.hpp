@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-namespace passplan::api {
+namespace passplan::analysis {
 
 struct BenchEntry {
     std::string name;
@@ -107,4 +107,4 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
 // The median of `values` (the mean of the two middle ones for an even count); 0 when empty.
 double median_of(std::vector<double> values);
 
-} // namespace passplan::api
+} // namespace passplan::analysis

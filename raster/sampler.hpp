@@ -15,7 +15,7 @@
 #include <optional>
 #include <string_view>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 
 enum class SampleFilter : unsigned char { Nearest, Linear };
 enum class WrapMode : unsigned char { Repeat, ClampToEdge };
@@ -42,14 +42,14 @@ int wrap_index(double index, int size, WrapMode wrap);
 
 // The 8-bit pipeline's texel at (s, t): s across the width, t down the rows (t = 0 is the
 // texture's first, top row, as GL sees an image uploaded without flipping). u = s·W, v = t·H.
-Rgba8 sample(const Texture& texture, const SamplerState& sampler, double s, double t);
+runtime::Rgba8 sample(const runtime::Texture& texture, const SamplerState& sampler, double s, double t);
 
 // The same selection with real weights and no rounding: the exact reference's texel (each
 // channel k/255 mixed in double).
-std::array<double, 4> sample_exact(const Texture& texture, const SamplerState& sampler, double s, double t);
+std::array<double, 4> sample_exact(const runtime::Texture& texture, const SamplerState& sampler, double s, double t);
 
 // Fills lanes 0..count−1 of `out` (8-bit values in uint16 lanes) with sample() at (s[i], t[i]).
-void sample_span(const Texture& texture, const SamplerState& sampler, const double* s, const double* t, int count,
-                 Lanes& out);
+void sample_span(const runtime::Texture& texture, const SamplerState& sampler, const double* s, const double* t, int count,
+                 runtime::Lanes& out);
 
-} // namespace passplan::runtime
+} // namespace passplan::raster

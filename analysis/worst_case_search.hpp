@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-namespace passplan::runtime {
+namespace passplan::analysis {
 
 // Channel `channel` (0 = r … 3 = a) of the input `input` (a texture name, or "color").
 struct InputChannel {
@@ -63,7 +63,7 @@ struct WorstCaseOptions {
 struct WorstCase {
     double max_lsb = 0;                          // the largest error seen, LSB of the output format
     int channel = 0;                             // the output channel where it occurs
-    std::map<std::string, Rgba8> worst_input;    // every input's value there
+    std::map<std::string, runtime::Rgba8> worst_input;    // every input's value there
     std::uint64_t samples = 0;                   // input combinations evaluated
     SearchMethod method = SearchMethod::Sampled;
 };
@@ -73,4 +73,4 @@ struct WorstCase {
 // InputErrors, as for runtime::execute.
 WorstCase search_worst_case(const plan::Plan& plan, const ir::Graph& graph, const WorstCaseOptions& options = {});
 
-} // namespace passplan::runtime
+} // namespace passplan::analysis

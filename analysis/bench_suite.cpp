@@ -1,4 +1,4 @@
-#include "runtime/bench_suite.hpp"
+#include "analysis/bench_suite.hpp"
 
 #include "compiler/bound.hpp"
 #include "compiler/compile.hpp"
@@ -14,7 +14,7 @@
 #include <optional>
 #include <set>
 
-namespace passplan::api {
+namespace passplan::analysis {
 
 namespace {
 
@@ -268,4 +268,4 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
     return result;
 }
 
-} // namespace passplan::api
+} // namespace passplan::analysis

@@ -1,4 +1,4 @@
-#include "runtime/session.hpp"
+#include "api/session.hpp"
 
 #include "compiler/compile.hpp"
 #include "compiler/plan_json.hpp"

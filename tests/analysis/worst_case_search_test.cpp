@@ -2,7 +2,7 @@
 // against brute-force loops over all 65,536 pairs, the sampled search staying below the
 // static bound and finding the worst case of AB + CD, and determinism for a seed.
 
-#include "runtime/worst_case_search.hpp"
+#include "analysis/worst_case_search.hpp"
 
 #include "compiler/bound.hpp"
 #include "compiler/compile.hpp"
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace passplan::runtime {
+namespace passplan::analysis {
 namespace {
 
 compiler::Compiled compile_for_gles11(const std::string& source) {
@@ -130,4 +130,4 @@ TEST(WorstCaseSearch, SameSeedSameResult) {
 }
 
 } // namespace
-} // namespace passplan::runtime
+} // namespace passplan::analysis

@@ -1,4 +1,4 @@
-#include "runtime/sampler.hpp"
+#include "raster/sampler.hpp"
 
 #include "runtime/prng.hpp"
 #include "support/diagnostic.hpp"
@@ -7,33 +7,33 @@
 
 #include <cmath>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 namespace {
 
-double uniform(SplitMix64& random, double low, double high) {
+double uniform(runtime::SplitMix64& random, double low, double high) {
     return low + (high - low) * double(random.next() >> 11) * 0x1p-53;
 }
 
 // A W×H texture whose texel (x, y) has red x, green y and blue/alpha from the generator.
-Texture numbered_texture(int width, int height, std::uint64_t seed = 1) {
-    SplitMix64 random(seed);
-    Texture texture;
+runtime::Texture numbered_texture(int width, int height, std::uint64_t seed = 1) {
+    runtime::SplitMix64 random(seed);
+    runtime::Texture texture;
     texture.width = width;
     texture.height = height;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
-            texture.texels.push_back(Rgba8{std::uint8_t(x), std::uint8_t(y), std::uint8_t(random.next()), std::uint8_t(random.next())});
+            texture.texels.push_back(runtime::Rgba8{std::uint8_t(x), std::uint8_t(y), std::uint8_t(random.next()), std::uint8_t(random.next())});
     return texture;
 }
 
-Texture random_texture(int width, int height, std::uint64_t seed) {
-    SplitMix64 random(seed);
-    Texture texture;
+runtime::Texture random_texture(int width, int height, std::uint64_t seed) {
+    runtime::SplitMix64 random(seed);
+    runtime::Texture texture;
     texture.width = width;
     texture.height = height;
     for (int k = 0; k < width * height; ++k) {
         const std::uint64_t bits = random.next();
-        texture.texels.push_back(Rgba8{std::uint8_t(bits), std::uint8_t(bits >> 8), std::uint8_t(bits >> 16), std::uint8_t(bits >> 24)});
+        texture.texels.push_back(runtime::Rgba8{std::uint8_t(bits), std::uint8_t(bits >> 8), std::uint8_t(bits >> 16), std::uint8_t(bits >> 24)});
     }
     return texture;
 }
@@ -75,7 +75,7 @@ TEST(SamplerWrap, IndicesForEveryModeIncludingExtremes) {
 }
 
 TEST(SamplerNearest, SelectsFloorOfUAndWraps) {
-    const Texture texture = numbered_texture(4, 2);
+    const runtime::Texture texture = numbered_texture(4, 2);
     // u = 4s: s in [k/4, (k+1)/4) selects column k; t = 0 is the first (top) row.
     const std::pair<double, int> repeat_columns[] = {{0.0, 0}, {0.2499, 0}, {0.25, 1}, {0.74, 2}, {0.99, 3},
                                                      {-0.25, 3}, {-0.01, 3}, {1.0, 0}, {1.25, 1}, {-4.5, 2}};
@@ -112,7 +112,7 @@ TEST(SamplerLinear, IntegerFormulaEqualsTheDocumentedRuleForEveryWeightAndTexelP
     // weight round(α·256) = a. Every weight a and every texel pair along s at α = a/256; the
     // quantization (δ = ±0.49/256, a = 256 reached from α ≥ 255.5/256) and the t axis on every
     // 17th first texel.
-    Texture across, down;
+    runtime::Texture across, down;
     across.width = down.height = 2;
     across.height = down.width = 1;
     across.texels.resize(2);
@@ -127,11 +127,11 @@ TEST(SamplerLinear, IntegerFormulaEqualsTheDocumentedRuleForEveryWeightAndTexelP
                 for (int second = 0; second < 256; ++second) {
                     const bool sampled_pair = first % 17 == 0;
                     if (delta != 0.0 && !sampled_pair) break;
-                    const Rgba8 pair0{std::uint8_t(first), std::uint8_t(second), std::uint8_t(255 - first), std::uint8_t(255 - second)};
-                    const Rgba8 pair1{std::uint8_t(second), std::uint8_t(first), std::uint8_t(255 - second), std::uint8_t(255 - first)};
+                    const runtime::Rgba8 pair0{std::uint8_t(first), std::uint8_t(second), std::uint8_t(255 - first), std::uint8_t(255 - second)};
+                    const runtime::Rgba8 pair1{std::uint8_t(second), std::uint8_t(first), std::uint8_t(255 - second), std::uint8_t(255 - first)};
                     across.texels[0] = down.texels[0] = pair0;
                     across.texels[1] = down.texels[1] = pair1;
-                    const Rgba8 expected{std::uint8_t(documented_linear(first, second, a)), std::uint8_t(documented_linear(second, first, a)),
+                    const runtime::Rgba8 expected{std::uint8_t(documented_linear(first, second, a)), std::uint8_t(documented_linear(second, first, a)),
                                          std::uint8_t(documented_linear(255 - first, 255 - second, a)),
                                          std::uint8_t(documented_linear(255 - second, 255 - first, a))};
                     const bool across_ok = sample(across, linear_clamp, coordinate, 0.3) == expected;
@@ -144,17 +144,17 @@ TEST(SamplerLinear, IntegerFormulaEqualsTheDocumentedRuleForEveryWeightAndTexelP
     }
     EXPECT_EQ(mismatches, 0);
     // a = 256 from the top of the last interval: texel 1 entirely.
-    across.texels = {Rgba8{10, 20, 30, 40}, Rgba8{200, 100, 50, 0}};
-    EXPECT_EQ(sample(across, linear_clamp, (0.5 + 255.6 / 256) / 2, 0), (Rgba8{200, 100, 50, 0}));
-    EXPECT_EQ(sample(across, linear_clamp, (0.5 + 255.4 / 256) / 2, 0), (Rgba8{199, 100, 50, 0})); // a = 255
+    across.texels = {runtime::Rgba8{10, 20, 30, 40}, runtime::Rgba8{200, 100, 50, 0}};
+    EXPECT_EQ(sample(across, linear_clamp, (0.5 + 255.6 / 256) / 2, 0), (runtime::Rgba8{200, 100, 50, 0}));
+    EXPECT_EQ(sample(across, linear_clamp, (0.5 + 255.4 / 256) / 2, 0), (runtime::Rgba8{199, 100, 50, 0})); // a = 255
 }
 
 TEST(SamplerLinear, FourTexelMixRoundsHalfUp) {
     // At the centre of a 2×2 texture a = b = 128: every weight is 16384, the result round(Σ/4).
-    Texture texture;
+    runtime::Texture texture;
     texture.width = texture.height = 2;
-    texture.texels = {Rgba8{10, 10, 0, 255}, Rgba8{20, 20, 0, 255}, Rgba8{30, 30, 1, 255}, Rgba8{41, 42, 1, 0}};
-    EXPECT_EQ(sample(texture, linear_clamp, 0.5, 0.5), (Rgba8{25, 26, 1, 191})); // 101/4, 102/4 → 25.5 up, 2/4 → 0.5 up, 765/4
+    texture.texels = {runtime::Rgba8{10, 10, 0, 255}, runtime::Rgba8{20, 20, 0, 255}, runtime::Rgba8{30, 30, 1, 255}, runtime::Rgba8{41, 42, 1, 0}};
+    EXPECT_EQ(sample(texture, linear_clamp, 0.5, 0.5), (runtime::Rgba8{25, 26, 1, 191})); // 101/4, 102/4 → 25.5 up, 2/4 → 0.5 up, 765/4
     const auto exact = sample_exact(texture, linear_clamp, 0.5, 0.5);
     EXPECT_DOUBLE_EQ(exact[0], 101.0 / 4 / 255);
     EXPECT_DOUBLE_EQ(exact[3], 765.0 / 4 / 255);
@@ -166,7 +166,7 @@ TEST(SamplerLinear, FourTexelMixRoundsHalfUp) {
 }
 
 TEST(SamplerLinear, WrapModesAtTheEdges) {
-    const Texture texture = numbered_texture(4, 4, 9);
+    const runtime::Texture texture = numbered_texture(4, 4, 9);
     // Red is the column. s = −0.25: u − ½ = −1.5 → columns −2, −1 with α = ½;
     // s = 1.0: 3.5 → columns 3, 4; s = 1.25: 4.5 → columns 4, 5.
     struct Case {
@@ -193,12 +193,12 @@ TEST(SamplerLinear, WrapModesAtTheEdges) {
 }
 
 TEST(SamplerExact, TexelCentresGiveTheTexelExactly) {
-    const Texture texture = random_texture(8, 4, 77);
+    const runtime::Texture texture = random_texture(8, 4, 77);
     for (const SamplerState& sampler : {nearest_repeat, nearest_clamp, linear_repeat, linear_clamp})
         for (int y = 0; y < 4; ++y)
             for (int x = 0; x < 8; ++x) {
                 const double s = (x + 0.5) / 8, t = (y + 0.5) / 4;
-                const Rgba8& texel = texture.at(x, y);
+                const runtime::Rgba8& texel = texture.at(x, y);
                 ASSERT_EQ(sample(texture, sampler, s, t), texel);
                 ASSERT_EQ(sample(texture, sampler, s + 3, t - 2), sampler.wrap_s == WrapMode::Repeat ? texel : sample(texture, sampler, 1, t - 2));
                 const auto exact = sample_exact(texture, sampler, s, t);
@@ -208,14 +208,14 @@ TEST(SamplerExact, TexelCentresGiveTheTexelExactly) {
 
 TEST(SamplerExact, EightBitResultIsWithinHalfAnLsbPlusTheWeightError) {
     // Proven bound: |sample − 255·sample_exact| ≤ ½ + 255·(|a/256 − α| + |b/256 − β|) ≤ ½ + 255/256.
-    SplitMix64 random(31);
+    runtime::SplitMix64 random(31);
     double largest = 0, largest_excess = -1;
     for (int trial = 0; trial < 200000; ++trial) {
         const int width = 1 << (random.next() % 4), height = 1 << (random.next() % 4);
-        const Texture texture = random_texture(width, height, trial);
+        const runtime::Texture texture = random_texture(width, height, trial);
         const SamplerState sampler = trial % 2 ? linear_repeat : linear_clamp;
         const double s = uniform(random, -1.5, 2.5), t = uniform(random, -1.5, 2.5);
-        const Rgba8 eight_bit = sample(texture, sampler, s, t);
+        const runtime::Rgba8 eight_bit = sample(texture, sampler, s, t);
         const auto exact = sample_exact(texture, sampler, s, t);
         const double alpha = s * width - 0.5 - std::floor(s * width - 0.5);
         const double beta = t * height - 0.5 - std::floor(t * height - 0.5);
@@ -231,10 +231,10 @@ TEST(SamplerExact, EightBitResultIsWithinHalfAnLsbPlusTheWeightError) {
     EXPECT_GT(largest, 0.5); // the weight quantization does show beyond the final rounding
     // Near the bound: texels 0 and 255, α = 129.4999/256 → a = 129: the sum is 128.496 → 128,
     // while the exact value is 128.994.
-    Texture pair;
+    runtime::Texture pair;
     pair.width = 2;
     pair.height = 1;
-    pair.texels = {Rgba8{0, 0, 0, 0}, Rgba8{255, 255, 255, 255}};
+    pair.texels = {runtime::Rgba8{0, 0, 0, 0}, runtime::Rgba8{255, 255, 255, 255}};
     const double s = (0.5 + 129.4999 / 256) / 2;
     EXPECT_EQ(sample(pair, linear_clamp, s, 0)[0], 128);
     EXPECT_NEAR(255 * sample_exact(pair, linear_clamp, s, 0)[0], 255 * 129.4999 / 256, 1e-9);
@@ -242,20 +242,20 @@ TEST(SamplerExact, EightBitResultIsWithinHalfAnLsbPlusTheWeightError) {
 }
 
 TEST(SamplerSpan, LanesEqualSampleAndLanesBeyondCountAreUntouched) {
-    const Texture texture = random_texture(16, 8, 5);
-    SplitMix64 random(8);
-    double s[span_capacity], t[span_capacity];
-    for (int lane = 0; lane < span_capacity; ++lane) {
+    const runtime::Texture texture = random_texture(16, 8, 5);
+    runtime::SplitMix64 random(8);
+    double s[runtime::span_capacity], t[runtime::span_capacity];
+    for (int lane = 0; lane < runtime::span_capacity; ++lane) {
         s[lane] = uniform(random, -2, 3);
         t[lane] = uniform(random, -2, 3);
     }
     for (const SamplerState& sampler : {nearest_repeat, nearest_clamp, linear_repeat, linear_clamp})
-        for (int count : {span_capacity, 13, 0}) {
-            Lanes lanes;
+        for (int count : {runtime::span_capacity, 13, 0}) {
+            runtime::Lanes lanes;
             for (auto& channel : lanes.channel) std::fill(std::begin(channel), std::end(channel), std::uint16_t(999));
             sample_span(texture, sampler, s, t, count, lanes);
-            for (int lane = 0; lane < span_capacity; ++lane) {
-                const Rgba8 expected = sample(texture, sampler, s[lane], t[lane]);
+            for (int lane = 0; lane < runtime::span_capacity; ++lane) {
+                const runtime::Rgba8 expected = sample(texture, sampler, s[lane], t[lane]);
                 for (std::size_t channel = 0; channel < 4; ++channel)
                     ASSERT_EQ(lanes.channel[channel][lane], lane < count ? expected[channel] : 999) << lane;
             }
@@ -263,7 +263,7 @@ TEST(SamplerSpan, LanesEqualSampleAndLanesBeyondCountAreUntouched) {
 }
 
 TEST(SamplerErrors, TextureWithoutMatchingTexelsIsAnInputError) {
-    Texture texture;
+    runtime::Texture texture;
     texture.width = 2;
     texture.height = 2;
     texture.texels.resize(3);
@@ -273,11 +273,11 @@ TEST(SamplerErrors, TextureWithoutMatchingTexelsIsAnInputError) {
     } catch (const InputError& error) {
         EXPECT_EQ(error.diagnostic().message, "sampler: the texture's size does not match its texels");
     }
-    Lanes lanes;
+    runtime::Lanes lanes;
     const double zero = 0;
-    EXPECT_THROW(sample_span(Texture{}, linear_clamp, &zero, &zero, 1, lanes), InputError);
-    EXPECT_THROW(sample_exact(Texture{}, linear_clamp, 0, 0), InputError);
+    EXPECT_THROW(sample_span(runtime::Texture{}, linear_clamp, &zero, &zero, 1, lanes), InputError);
+    EXPECT_THROW(sample_exact(runtime::Texture{}, linear_clamp, 0, 0), InputError);
 }
 
 } // namespace
-} // namespace passplan::runtime
+} // namespace passplan::raster

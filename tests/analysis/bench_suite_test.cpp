@@ -2,7 +2,7 @@
 // run whose figures are computed here: AB over all pairs of 16×16 gradients, the points'
 // order, progress calls, skipped entries and the repeat count.
 
-#include "runtime/bench_suite.hpp"
+#include "analysis/bench_suite.hpp"
 
 #include "support/diagnostic.hpp"
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace passplan::api {
+namespace passplan::analysis {
 namespace {
 
 std::string message_of(const std::string& text) {
@@ -114,4 +114,4 @@ TEST(BenchSuite, RunMeasuresEveryPointAgainstTheExactValue) {
 }
 
 } // namespace
-} // namespace passplan::api
+} // namespace passplan::analysis

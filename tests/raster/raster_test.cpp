@@ -1,4 +1,4 @@
-#include "runtime/raster.hpp"
+#include "raster/raster.hpp"
 
 #include "runtime/fragment_ops.hpp"
 #include "runtime/prng.hpp"
@@ -12,7 +12,7 @@
 #include <tuple>
 #include <vector>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 namespace {
 
 struct Fragment {
@@ -48,7 +48,7 @@ std::vector<Fragment> collect(const RasterVertex& a, const RasterVertex& b, cons
     int last_row = std::numeric_limits<int>::min(), next_x = std::numeric_limits<int>::min();
     const std::uint64_t count = rasterize_triangle(a, b, c, options, [&](const FragmentSpan& span) {
         EXPECT_GE(span.count, 1);
-        EXPECT_LE(span.count, span_capacity);
+        EXPECT_LE(span.count, runtime::span_capacity);
         EXPECT_GE(span.row, last_row);
         if (span.row == last_row) {
             EXPECT_GE(span.x, next_x);
@@ -97,7 +97,7 @@ CoverageCount rectangle_coverage(double x0, double y0, double x1, double y1, con
 }
 
 // A uniform double in [low, high) from the documented generator.
-double uniform(SplitMix64& random, double low, double high) {
+double uniform(runtime::SplitMix64& random, double low, double high) {
     return low + (high - low) * double(random.next() >> 11) * 0x1p-53;
 }
 
@@ -159,7 +159,7 @@ TEST(RasterFillRule, SquareSplitAlongEitherDiagonalCoversEachPixelOnce) {
 }
 
 TEST(RasterFillRule, FansAroundAVertexCoverTheirRectangleOnce) {
-    SplitMix64 random(7);
+    runtime::SplitMix64 random(7);
     for (int trial = 0; trial < 200; ++trial) {
         // Half-pixel positions on even trials (centres exactly on edges and vertices), free
         // sub-pixel positions on odd ones.
@@ -203,7 +203,7 @@ TEST(RasterFillRule, FansAroundAVertexCoverTheirRectangleOnce) {
 
 TEST(RasterFillRule, RandomSharedVertexMeshesCoverTheirRectangleOnce) {
     for (std::uint64_t seed = 1; seed <= 60; ++seed) {
-        SplitMix64 random(seed);
+        runtime::SplitMix64 random(seed);
         const bool half_pixel_grid = seed % 3 == 0; // many centres exactly on edges and vertices
         const int cells = 3 + int(random.next() % 6);
         const double spacing = half_pixel_grid ? 4.0 : uniform(random, 1.5, 6.0);
@@ -248,7 +248,7 @@ TEST(RasterFillRule, RandomSharedVertexMeshesCoverTheirRectangleOnce) {
 
 TEST(RasterFillRule, ConvexPolygonTriangulatedTwoWaysCoversTheSamePixelsOnce) {
     for (std::uint64_t seed = 1; seed <= 100; ++seed) {
-        SplitMix64 random(seed * 977);
+        runtime::SplitMix64 random(seed * 977);
         const int sides = 3 + int(random.next() % 9);
         // Angles spread around the ellipse, so that snapping cannot make the polygon concave.
         const double step = 6.283185307179586 / sides;
@@ -296,7 +296,7 @@ bool reference_covers(const RasterVertex& a, const RasterVertex& b, const Raster
 }
 
 TEST(RasterCoverage, MatchesPerPixelEdgeFunctionsOnRandomTriangles) {
-    SplitMix64 random(2024);
+    runtime::SplitMix64 random(2024);
     const RasterRegion region{-3, -2, 40, 33};
     for (int trial = 0; trial < 3000; ++trial) {
         const double scale = trial % 3 == 0 ? 2.0 : 30.0; // small triangles too, most covering few pixels
@@ -460,7 +460,7 @@ TEST(RasterDepth, SlopedTriangleCodesAndSlopeOffset) {
         const Fragment plain = only(options);
         EXPECT_DOUBLE_EQ(plain.z, 10.5 / 256);
         EXPECT_EQ(plain.depth, code_without);
-        EXPECT_EQ(plain.depth, depth_code(10.5 / 256, bits));
+        EXPECT_EQ(plain.depth, runtime::depth_code(10.5 / 256, bits));
         options.offset.factor = 2;
         const Fragment offset = only(options);
         EXPECT_DOUBLE_EQ(offset.z, 12.5 / 256);
@@ -482,7 +482,7 @@ TEST(RasterDepth, OffsetSlopeIsTheLargerOfTheTwoPartialDerivatives) {
     const double expected = 4 * 3.0 / 512 - 2.0 / double((1u << 24) - 1);
     for (std::size_t k = 0; k < plain.size(); ++k) {
         ASSERT_NEAR(offset[k].z - plain[k].z, expected, 1e-15);
-        ASSERT_EQ(offset[k].depth, depth_code(offset[k].z, 24));
+        ASSERT_EQ(offset[k].depth, runtime::depth_code(offset[k].z, 24));
     }
     // Either winding gives the same slope.
     options.offset.units = 0;
@@ -524,7 +524,7 @@ TEST(RasterSpans, RowsSplitAtSpanCapacity) {
 }
 
 TEST(RasterRegion, TilesGiveExactlyTheFullRasterizationBitForBit) {
-    SplitMix64 random(99);
+    runtime::SplitMix64 random(99);
     const RasterRegion full{0, 0, 97, 61};
     for (int trial = 0; trial < 150; ++trial) {
         RasterVertex v[3];
@@ -558,7 +558,7 @@ TEST(RasterRegion, TilesGiveExactlyTheFullRasterizationBitForBit) {
 }
 
 TEST(RasterRegion, BoundsAreTheBoxOfTheCoveredPixels) {
-    SplitMix64 random(5);
+    runtime::SplitMix64 random(5);
     for (int trial = 0; trial < 1000; ++trial) {
         const RasterVertex a = at(uniform(random, -10, 50), uniform(random, -10, 50));
         const RasterVertex b = at(uniform(random, -10, 50), uniform(random, -10, 50));
@@ -618,4 +618,4 @@ TEST(RasterErrors, BadVerticesAndOptionsAreInputErrors) {
 }
 
 } // namespace
-} // namespace passplan::runtime
+} // namespace passplan::raster

@@ -1,4 +1,4 @@
-#include "runtime/stress_chains.hpp"
+#include "analysis/stress_chains.hpp"
 
 #include "compiler/bound.hpp"
 #include "runtime/executor.hpp"
@@ -14,15 +14,15 @@
 #include <map>
 #include <stdexcept>
 
-namespace passplan::runtime {
+namespace passplan::analysis {
 
 namespace {
 
 constexpr std::array<bool, 4> colour_only{true, true, true, false};
 constexpr int measured_channels = 3; // r, g, b: the chains keep alpha as loaded
 
-Texture texture_of(int width, int height, const std::function<std::uint8_t(int, int)>& code) {
-    Texture texture;
+runtime::Texture texture_of(int width, int height, const std::function<std::uint8_t(int, int)>& code) {
+    runtime::Texture texture;
     texture.width = width;
     texture.height = height;
     texture.texels.resize(std::size_t(width) * std::size_t(height));
@@ -98,13 +98,13 @@ plan::Plan prefix_of(const plan::Plan& plan, std::size_t steps) {
     return prefix;
 }
 
-double quantized(double error_lsb) { return std::round(error_lsb / error_resolution_lsb) * error_resolution_lsb; }
+double quantized(double error_lsb) { return std::round(error_lsb / runtime::error_resolution_lsb) * runtime::error_resolution_lsb; }
 
 // What one execution of a chain is observed for.
 struct Observation {
     int passes = 0;
-    ImageF reference;        // after `passes`
-    ImageF reference_before; // after passes − k
+    runtime::ImageF reference;        // after `passes`
+    runtime::ImageF reference_before; // after passes − k
     int window = 1;          // k
 };
 
@@ -130,10 +130,10 @@ std::vector<Measured> observe(const StressCase& stress_case, const plan::Plan& p
     std::size_t next = 0;
     const int setup = stress_case.setup_steps;
 
-    ExecuteOptions options;
+    runtime::ExecuteOptions options;
     options.rounding = rounding;
     options.dither_override = dither;
-    options.after_step = [&](std::size_t step_index, const Framebuffer& framebuffer) {
+    options.after_step = [&](std::size_t step_index, const runtime::Framebuffer& framebuffer) {
         const int pass = int(step_index) - setup + 1; // 0: the setup's result
         if (pass < 0) return;
         if (pass > 0) {
@@ -168,7 +168,7 @@ std::vector<Measured> observe(const StressCase& stress_case, const plan::Plan& p
         measured.drift_lsb = signed_sum / samples;
         ++next;
     };
-    Framebuffer framebuffer = make_framebuffer(stress_case.width, stress_case.height, plan.framebuffer);
+    runtime::Framebuffer framebuffer = runtime::make_framebuffer(stress_case.width, stress_case.height, plan.framebuffer);
     execute(plan, stress_case.bindings, framebuffer, options);
     return results;
 }
@@ -199,16 +199,16 @@ std::vector<int> stress_pass_counts(int max_passes) {
     return counts;
 }
 
-Texture every_code_texture(int height) {
+runtime::Texture every_code_texture(int height) {
     return texture_of(256, height, [](int x, int) { return std::uint8_t(x); });
 }
 
-Texture extreme_rows_texture(int width) {
+runtime::Texture extreme_rows_texture(int width) {
     constexpr std::uint8_t extremes[] = {0, 1, 254, 255};
     return texture_of(width, 4, [&](int, int y) { return extremes[y]; });
 }
 
-StressCase feedback_case(Texture start, Texture source, std::uint8_t alpha) {
+StressCase feedback_case(runtime::Texture start, runtime::Texture source, std::uint8_t alpha) {
     StressCase stress_case;
     stress_case.name = "feedback";
     stress_case.description =
@@ -229,7 +229,7 @@ StressCase feedback_case(Texture start, Texture source, std::uint8_t alpha) {
     return stress_case;
 }
 
-StressCase equal_mix_case(Texture source) {
+StressCase equal_mix_case(runtime::Texture source) {
     StressCase stress_case;
     stress_case.name = "equal-mix";
     stress_case.description = "sum of n layers a*A, a = round(255/n)/255, n = N; blend (SRC_ALPHA, ONE) from 0";
@@ -249,7 +249,7 @@ StressCase equal_mix_case(Texture source) {
     return stress_case;
 }
 
-StressCase modulation_case(Texture start, Texture source) {
+StressCase modulation_case(runtime::Texture start, runtime::Texture source) {
     StressCase stress_case;
     stress_case.name = "modulation";
     stress_case.description = "fb <- fb*A; blend (DST_COLOR, ZERO)";
@@ -267,7 +267,7 @@ StressCase modulation_case(Texture start, Texture source) {
     return stress_case;
 }
 
-StressCase accumulation_case(Texture start, Texture term) {
+StressCase accumulation_case(runtime::Texture start, runtime::Texture term) {
     StressCase stress_case;
     stress_case.name = "accumulation";
     stress_case.description = "fb <- fb + T; blend (ONE, ONE)";
@@ -295,13 +295,13 @@ StressCase random_case(std::uint64_t seed, int width, int height) {
     stress_case.height = height;
     const std::string names[] = {"R0", "R1", "R2", "R3"};
     for (std::uint64_t t = 0; t < 4; ++t)
-        stress_case.bindings.textures[names[t]] = noise_texture(seed * 4 + t, width, height);
+        stress_case.bindings.textures[names[t]] = runtime::noise_texture(seed * 4 + t, width, height);
     stress_case.build = [seed, names](int passes) {
         plan::Plan plan = chain_plan(fmt::format("random-{}", seed), {"R0", "R1", "R2", "R3"});
         plan.steps.push_back(load_pass("R0"));
         for (int i = 0; i < passes; ++i) {
             // Pass i depends on output i of its own stream only, so plans of every length agree.
-            const std::uint64_t bits = SplitMix64::output_at(~seed, std::uint64_t(i));
+            const std::uint64_t bits = runtime::SplitMix64::output_at(~seed, std::uint64_t(i));
             const std::string& texture = names[(bits >> 8) & 3];
             const auto alpha = std::uint8_t(1 + ((bits >> 16) & 0xFF) % 254);
             const int kind = int((bits & 0xFF) % 100);
@@ -369,10 +369,10 @@ StressCaseResult measure_stress_case(const StressCase& stress_case, const Stress
             Observation observation;
             observation.passes = count;
             observation.window = std::max(1, std::min(options.stuck_window, count));
-            observation.reference = reference_clamped(prefix_of(plan, setup + std::size_t(count)), stress_case.bindings,
+            observation.reference = runtime::reference_clamped(prefix_of(plan, setup + std::size_t(count)), stress_case.bindings,
                                                       stress_case.width, stress_case.height);
             observation.reference_before =
-                reference_clamped(prefix_of(plan, setup + std::size_t(count - observation.window)),
+                runtime::reference_clamped(prefix_of(plan, setup + std::size_t(count - observation.window)),
                                   stress_case.bindings, stress_case.width, stress_case.height);
             observations.push_back(std::move(observation));
         }
@@ -426,16 +426,16 @@ std::vector<std::vector<std::uint16_t>> chain_codes(const StressCase& stress_cas
     std::map<int, std::vector<std::size_t>> wanted; // pass count → indices into counts
     for (std::size_t i = 0; i < counts.size(); ++i) wanted[counts[i]].push_back(i);
     auto run = [&](const plan::Plan& plan) {
-        ExecuteOptions options;
+        runtime::ExecuteOptions options;
         options.rounding = rounding;
         options.dither_override = dither;
-        options.after_step = [&](std::size_t step_index, const Framebuffer& framebuffer) {
+        options.after_step = [&](std::size_t step_index, const runtime::Framebuffer& framebuffer) {
             const int pass = int(step_index) - stress_case.setup_steps + 1;
             if (auto found = wanted.find(pass); found != wanted.end())
                 for (std::size_t index : found->second)
                     if (codes[index].empty()) codes[index] = framebuffer.color;
         };
-        Framebuffer framebuffer = make_framebuffer(stress_case.width, stress_case.height, plan.framebuffer);
+        runtime::Framebuffer framebuffer = runtime::make_framebuffer(stress_case.width, stress_case.height, plan.framebuffer);
         execute(plan, stress_case.bindings, framebuffer, options);
     };
     if (counts.empty()) return codes;
@@ -451,4 +451,4 @@ std::vector<std::vector<std::uint16_t>> chain_codes(const StressCase& stress_cas
     return codes;
 }
 
-} // namespace passplan::runtime
+} // namespace passplan::analysis

@@ -9,12 +9,12 @@
 // them perspective-correct with the kept w. A cut point is always computed from the inside
 // vertex of the cut edge, so an edge shared by two triangles is cut at the same point in both.
 
-#include "runtime/raster.hpp"
+#include "raster/raster.hpp"
 
 #include <array>
 #include <vector>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 
 // The smallest w a clipped vertex may have (the extra clip plane w ≥ min_clip_w).
 inline constexpr double min_clip_w = 1e-12;
@@ -36,4 +36,4 @@ void clip_to_window(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
 // The viewport transform of one vertex that is inside the view volume (w > 0).
 RasterVertex to_window(const ClipVertex& vertex, int width, int height);
 
-} // namespace passplan::runtime
+} // namespace passplan::raster

@@ -1,11 +1,11 @@
-#include "runtime/clip.hpp"
+#include "raster/clip.hpp"
 
 #include "support/diagnostic.hpp"
 
 #include <cmath>
 #include <cstdint>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 namespace {
 
 // The clip planes as signed distances d(v) ≥ 0 inside: w − min_clip_w first (so the side
@@ -141,4 +141,4 @@ void clip_to_window(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     }
 }
 
-} // namespace passplan::runtime
+} // namespace passplan::raster

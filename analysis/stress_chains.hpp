@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-namespace passplan::runtime {
+namespace passplan::analysis {
 
 // The pass counts measured: 1, 2, 5, 10, 20, 50, 100, … (1-2-5 steps) up to max_passes,
 // which is always included. max_passes ≥ 1.
@@ -40,7 +40,7 @@ struct StressCase {
     std::string description; // the recurrence and its blend state
     int width = 0;
     int height = 0;
-    Bindings bindings;
+    runtime::Bindings bindings;
     int setup_steps = 1; // steps before the first chain pass
     // The plan of `passes` chain passes (setup_steps + passes steps).
     std::function<plan::Plan(int passes)> build;
@@ -51,19 +51,19 @@ struct StressCase {
 };
 
 // Inputs of the default cases, 256 × 4: column x holds code x (every 8-bit value) ...
-Texture every_code_texture(int height = 4);
+runtime::Texture every_code_texture(int height = 4);
 // ... and row y holds one extreme input: 0, 1, 254, 255 (0, 1/255, 254/255, 1) for y = 0..3.
-Texture extreme_rows_texture(int width = 256);
+runtime::Texture extreme_rows_texture(int width = 256);
 
 // fb ← (1 − α)·fb + α·A: the framebuffer loaded from `start`, then passes whose fragment is
 // A's colour with alpha `alpha` (TEXTURE_ENV_COLOR), blended (SRC_ALPHA, ONE_MINUS_SRC_ALPHA).
-StressCase feedback_case(Texture start, Texture source, std::uint8_t alpha);
+StressCase feedback_case(runtime::Texture start, runtime::Texture source, std::uint8_t alpha);
 // The equal mix of n layers of A, (SRC_ALPHA, ONE) with alpha round(255/n)/255, from 0.
-StressCase equal_mix_case(Texture source);
+StressCase equal_mix_case(runtime::Texture source);
 // fb ← fb·A: loaded from `start`, then (DST_COLOR, ZERO) passes of A.
-StressCase modulation_case(Texture start, Texture source);
+StressCase modulation_case(runtime::Texture start, runtime::Texture source);
 // fb ← fb + T: loaded from `start`, then (ONE, ONE) passes of the small terms T.
-StressCase accumulation_case(Texture start, Texture term);
+StressCase accumulation_case(runtime::Texture start, runtime::Texture term);
 // A random chain: each pass one of OVER with a random alpha, premultiplied OVER, screen,
 // modulation by a constant near 1, or the addition of a small constant, over four noise
 // textures; the same seed gives the same plan and inputs.
@@ -135,4 +135,4 @@ std::vector<std::vector<std::uint16_t>> chain_codes(const StressCase& stress_cas
                                                     RoundingModel rounding = RoundingModel::Exact,
                                                     bool dither = false);
 
-} // namespace passplan::runtime
+} // namespace passplan::analysis

@@ -1,4 +1,4 @@
-// The public facade (runtime/session.hpp through <passplan/passplan.hpp>): compile or load,
+// The public facade (api/session.hpp through <passplan/passplan.hpp>): compile or load,
 // bind from memory and from specs, execute into the caller's buffer, metrics, and the exact
 // message of every bad input. Also checks that docs/api.md shows examples/api/main.cpp as it is.
 

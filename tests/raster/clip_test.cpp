@@ -1,4 +1,4 @@
-#include "runtime/clip.hpp"
+#include "raster/clip.hpp"
 
 #include "runtime/prng.hpp"
 #include "support/diagnostic.hpp"
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <map>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 namespace {
 
 ClipVertex clip(double x, double y, double z, double w) {
@@ -21,7 +21,7 @@ ClipVertex clip(double x, double y, double z, double w) {
     return v;
 }
 
-double uniform(SplitMix64& random, double low, double high) {
+double uniform(runtime::SplitMix64& random, double low, double high) {
     return low + (high - low) * double(random.next() >> 11) * 0x1p-53;
 }
 
@@ -159,7 +159,7 @@ TEST(ClipSharedEdge, BothTrianglesCutTheEdgeAtTheSamePoint) {
     // plane (or behind the eye), split along that diagonal. The near-plane cut point of the
     // shared edge must be bit-identical in both halves, and the rasterized halves must not
     // overlap.
-    SplitMix64 random(3);
+    runtime::SplitMix64 random(3);
     for (int trial = 0; trial < 500; ++trial) {
         const double p0[3] = {uniform(random, -0.4, 0.4), uniform(random, -0.4, 0.4), -3};
         const double p2[3] = {uniform(random, -0.4, 0.4), uniform(random, -0.4, 0.4), uniform(random, -0.9, 2)};
@@ -206,7 +206,7 @@ TEST(ClipSharedEdge, BothTrianglesCutTheEdgeAtTheSamePoint) {
 }
 
 TEST(ClipWinding, OutputKeepsTheInputWinding) {
-    SplitMix64 random(11);
+    runtime::SplitMix64 random(11);
     int clipped = 0;
     for (int trial = 0; trial < 2000; ++trial) {
         ClipVertex v[3];
@@ -244,4 +244,4 @@ TEST(ClipErrors, NonFiniteValuesAreInputErrors) {
 }
 
 } // namespace
-} // namespace passplan::runtime
+} // namespace passplan::raster

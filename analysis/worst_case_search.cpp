@@ -1,4 +1,4 @@
-#include "runtime/worst_case_search.hpp"
+#include "analysis/worst_case_search.hpp"
 
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
@@ -10,7 +10,7 @@
 #include <deque>
 #include <set>
 
-namespace passplan::runtime {
+namespace passplan::analysis {
 
 namespace {
 
@@ -47,10 +47,10 @@ public:
     }
 
     // Fills one texture per input, sample i at pixel i (the rest repeat the last sample).
-    Bindings bindings_for(const std::vector<Sample>& samples, int width, int height) const {
-        Bindings bindings;
+    runtime::Bindings bindings_for(const std::vector<Sample>& samples, int width, int height) const {
+        runtime::Bindings bindings;
         for (std::size_t input = 0; input < inputs_.size(); ++input) {
-            Texture texture;
+            runtime::Texture texture;
             texture.width = width;
             texture.height = height;
             texture.texels.resize(std::size_t(width) * std::size_t(height));
@@ -65,8 +65,8 @@ public:
         return bindings;
     }
 
-    std::map<std::string, Rgba8> values_of(const Sample& sample) const {
-        std::map<std::string, Rgba8> values;
+    std::map<std::string, runtime::Rgba8> values_of(const Sample& sample) const {
+        std::map<std::string, runtime::Rgba8> values;
         for (std::size_t input = 0; input < inputs_.size(); ++input)
             for (int channel = 0; channel < 4; ++channel)
                 values[inputs_[input]][std::size_t(channel)] = sample[input * 4 + std::size_t(channel)];
@@ -93,11 +93,11 @@ public:
 
     // The error of every sample, in a batch of width × height pixels (≥ samples.size()).
     std::vector<Evaluated> evaluate(const std::vector<Sample>& samples, int width, int height) {
-        Bindings bindings = space_.bindings_for(samples, width, height);
-        Framebuffer framebuffer = make_framebuffer(width, height, plan_.framebuffer, plan_.depth_bits, plan_.stencil_bits);
+        runtime::Bindings bindings = space_.bindings_for(samples, width, height);
+        runtime::Framebuffer framebuffer = runtime::make_framebuffer(width, height, plan_.framebuffer, plan_.depth_bits, plan_.stencil_bits);
         execute(plan_, bindings, framebuffer, execute_options_);
-        ImageF exact = reference_exact(graph_, bindings, width, height);
-        ImageF error = error_image_lsb(framebuffer, exact);
+        runtime::ImageF exact = runtime::reference_exact(graph_, bindings, width, height);
+        runtime::ImageF error = error_image_lsb(framebuffer, exact);
         std::vector<Evaluated> results(samples.size());
         for (std::size_t i = 0; i < samples.size(); ++i)
             for (int channel = 0; channel < 4; ++channel) {
@@ -114,7 +114,7 @@ private:
     const plan::Plan& plan_;
     const ir::Graph& graph_;
     const SearchSpace& space_;
-    ExecuteOptions execute_options_;
+    runtime::ExecuteOptions execute_options_;
     std::array<bool, 4> measured_{};
     std::uint64_t evaluated_ = 0;
 };
@@ -186,7 +186,7 @@ WorstCase finish(const Best& best, const SearchSpace& space, std::uint64_t sampl
     return result;
 }
 
-std::uint8_t random_code(SplitMix64& random) {
+std::uint8_t random_code(runtime::SplitMix64& random) {
     const std::uint64_t bits = random.next();
     if ((bits & 3) == 0) return edge_codes[(bits >> 8) % std::size(edge_codes)];
     return std::uint8_t(bits >> 16);
@@ -257,7 +257,7 @@ WorstCase search_worst_case(const plan::Plan& plan, const ir::Graph& graph, cons
     // --- random phase: keep the worst `climb_starts` points (first found first on ties)
     const std::size_t batch = std::size_t(options.batch_width) * std::size_t(options.batch_height);
     const std::size_t starts = std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(options.climb_starts), batch));
-    SplitMix64 random(options.seed);
+    runtime::SplitMix64 random(options.seed);
     std::vector<std::pair<Evaluated, Sample>> worst;
     auto keep_worst = [&](std::vector<std::pair<Evaluated, Sample>>& points) {
         std::stable_sort(points.begin(), points.end(),
@@ -316,4 +316,4 @@ WorstCase search_worst_case(const plan::Plan& plan, const ir::Graph& graph, cons
     return finish(best, space, evaluator.evaluated(), SearchMethod::Sampled);
 }
 
-} // namespace passplan::runtime
+} // namespace passplan::analysis

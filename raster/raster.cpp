@@ -1,4 +1,4 @@
-#include "runtime/raster.hpp"
+#include "raster/raster.hpp"
 
 #include "runtime/fragment_ops.hpp"
 #include "runtime/unorm.hpp"
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-namespace passplan::runtime {
+namespace passplan::raster {
 namespace {
 
 constexpr std::int64_t subpixel_one = std::int64_t(1) << subpixel_bits; // one pixel, 256
@@ -172,7 +172,7 @@ double polygon_offset(const TriangleSetup& setup, const PolygonOffset& offset, i
     const double dz_dx = (zb * yc - zc * yb) * per_pixel;
     const double dz_dy = (zc * xb - zb * xc) * per_pixel;
     const double slope = std::max(std::abs(dz_dx), std::abs(dz_dy));
-    const double resolution = depth_bits > 0 ? 1.0 / double(code_max(depth_bits)) : 0.0;
+    const double resolution = depth_bits > 0 ? 1.0 / double(runtime::code_max(depth_bits)) : 0.0;
     return slope * offset.factor + resolution * offset.units;
 }
 
@@ -230,7 +230,7 @@ void shade_span(const TriangleSetup& setup, const Interpolants& in, const Raster
         const double z = in.z_base + (eb / area) * in.z_delta_b + (ec / area) * in.z_delta_c;
         const double z_offset = std::clamp(z + in.offset, 0.0, 1.0);
         span.z[lane] = z_offset;
-        span.depth[lane] = options.depth_bits > 0 ? depth_code(z_offset, options.depth_bits) : 0;
+        span.depth[lane] = options.depth_bits > 0 ? runtime::depth_code(z_offset, options.depth_bits) : 0;
 
         // Perspective-correct weights μk = (λk/wk) / Σ λj/wj (the 1/(2·area) cancels).
         const double pa = ea * in.inverse_w[0], pb = eb * in.inverse_w[1], pc = ec * in.inverse_w[2];
@@ -268,8 +268,8 @@ std::uint64_t rasterize_triangle(const RasterVertex& a, const RasterVertex& b, c
     std::uint64_t fragments = 0;
     for (std::int64_t row = box.first_row; row <= box.last_row; ++row) {
         const ColumnRange columns = covered_columns(setup, row, box.first_column, box.last_column);
-        for (std::int64_t start = columns.first; start <= columns.last; start += span_capacity) {
-            const int count = int(std::min<std::int64_t>(span_capacity, columns.last - start + 1));
+        for (std::int64_t start = columns.first; start <= columns.last; start += runtime::span_capacity) {
+            const int count = int(std::min<std::int64_t>(runtime::span_capacity, columns.last - start + 1));
             span.row = int(row);
             span.x = int(start);
             span.count = count;
@@ -298,4 +298,4 @@ RasterRegion triangle_bounds(const RasterVertex& a, const RasterVertex& b, const
     return RasterRegion{int(first_column), int(first_row), int(last_column + 1), int(last_row + 1)};
 }
 
-} // namespace passplan::runtime
+} // namespace passplan::raster

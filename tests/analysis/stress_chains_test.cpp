@@ -2,7 +2,7 @@
 // formula (fixed points included), stuck pixels, zero error where the arithmetic is whole,
 // bound ≥ measured at every N, and an injected violation being caught.
 
-#include "runtime/stress_chains.hpp"
+#include "analysis/stress_chains.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace passplan::runtime {
+namespace passplan::analysis {
 namespace {
 
 // The red code of pixel (x, y) in a framebuffer of `width` columns.
@@ -18,8 +18,8 @@ int red(const std::vector<std::uint16_t>& codes, int width, int x, int y) {
     return codes[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4];
 }
 
-Texture solid(std::uint8_t code, int width = 1, int height = 1) {
-    Texture texture;
+runtime::Texture solid(std::uint8_t code, int width = 1, int height = 1) {
+    runtime::Texture texture;
     texture.width = width;
     texture.height = height;
     texture.texels.assign(std::size_t(width) * std::size_t(height), {code, code, code, code});
@@ -34,10 +34,10 @@ TEST(StressPassCounts, AreOneTwoFiveStepsEndingAtTheMaximum) {
 }
 
 TEST(StressInputs, HoldEveryCodeAndTheExtremes) {
-    const Texture codes = every_code_texture();
+    const runtime::Texture codes = every_code_texture();
     ASSERT_EQ(codes.width, 256);
     for (int x = 0; x < 256; ++x) EXPECT_EQ(codes.at(x, 3)[0], x);
-    const Texture extremes = extreme_rows_texture();
+    const runtime::Texture extremes = extreme_rows_texture();
     EXPECT_EQ(extremes.at(7, 0)[0], 0);
     EXPECT_EQ(extremes.at(7, 1)[0], 1);
     EXPECT_EQ(extremes.at(7, 2)[0], 254);
@@ -46,7 +46,7 @@ TEST(StressInputs, HoldEveryCodeAndTheExtremes) {
 
 TEST(AccumulationChain, AddsSmallTermsExactlyUpToSaturation) {
     // Terms 1/255 in rows 0 and 1, 2/255 in rows 2 and 3, onto every start code.
-    Texture terms = solid(1, 256, 4);
+    runtime::Texture terms = solid(1, 256, 4);
     for (int x = 0; x < 256; ++x) terms.at(x, 2) = terms.at(x, 3) = {2, 2, 2, 2};
     const StressCase chain = accumulation_case(every_code_texture(), terms);
     const std::vector<int> counts{1, 2, 100, 254, 255, 256, 1000};
@@ -168,4 +168,4 @@ TEST(RandomChain, IsTheSamePlanForTheSameSeedAndPrefixesAgree) {
 }
 
 } // namespace
-} // namespace passplan::runtime
+} // namespace passplan::analysis
