@@ -1,5 +1,6 @@
 #include "api/session.hpp"
 
+#include "compiler/base_format.hpp"
 #include "compiler/compile.hpp"
 #include "compiler/plan_json.hpp"
 #include "runtime/binding_spec.hpp"
@@ -42,15 +43,7 @@ Program program_of_plan(plan::Plan plan, const std::string& where) {
 // Keeps only what the base format lets the texture units read, so that every consumer of
 // the texture (pipeline, references) sees the same values.
 void normalize_to_base_format(runtime::Texture& texture) {
-    for (plan::Rgba8& texel : texture.texels) {
-        switch (texture.base_format) {
-        case TextureFormat::Rgba: break;
-        case TextureFormat::Rgb: texel[3] = 255; break;
-        case TextureFormat::Luminance: texel = {texel[0], texel[0], texel[0], 255}; break;
-        case TextureFormat::LuminanceAlpha: texel = {texel[0], texel[0], texel[0], texel[3]}; break;
-        case TextureFormat::Alpha: texel = {0, 0, 0, texel[3]}; break;
-        }
-    }
+    for (plan::Rgba8& texel : texture.texels) texel = texel_as_read<std::uint8_t>(texture.base_format, texel, 0, 255);
 }
 
 } // namespace

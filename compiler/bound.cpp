@@ -1,5 +1,6 @@
 #include "compiler/bound.hpp"
 
+#include "compiler/base_format.hpp"
 #include "compiler/classic_modes.hpp"
 
 #include "compiler/bound_rules.hpp"
@@ -67,17 +68,9 @@ FormatFacts format_facts(PixelFormat format) {
     return facts;
 }
 
-// What a stage samples from a texel of `format` (ES 1.1 Table 3.14).
+// What a stage samples from a texel of `format`.
 Pixel sampled(const Pixel& texel, TextureFormat format) {
-    const Value zero = exact_value(point(0)), one = exact_value(point(1));
-    switch (format) {
-    case TextureFormat::Alpha: return {zero, zero, zero, texel[3]};
-    case TextureFormat::Luminance: return {texel[0], texel[0], texel[0], one};
-    case TextureFormat::LuminanceAlpha: return {texel[0], texel[0], texel[0], texel[3]};
-    case TextureFormat::Rgb: return {texel[0], texel[1], texel[2], one};
-    case TextureFormat::Rgba: break;
-    }
-    return texel;
+    return texel_as_read(format, texel, exact_value(point(0)), exact_value(point(1)));
 }
 
 Pixel either(const Pixel& a, const Pixel& b) {

@@ -1,4 +1,5 @@
 #include "compiler/classic_modes.hpp"
+#include "compiler/base_format.hpp"
 
 #include <initializer_list>
 
@@ -31,7 +32,7 @@ plan::TextureStage classic_as_combine(const plan::TextureStage& stage, TextureFo
 
     const bool alpha_format = base_format == TextureFormat::Alpha;
     // Formats whose alpha the texture does not supply: the unit passes Ap through.
-    const bool opaque_format = base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb;
+    const bool opaque_format = !reads_texel_alpha(base_format);
 
     const plan::Combiner pass_color = combiner(Replace, {previous_color});
     const plan::Combiner pass_alpha = combiner(Replace, {previous_alpha});

@@ -3,6 +3,8 @@
 
 #include "compiler/plan_json.hpp"
 
+#include "compiler/base_format.hpp"
+
 #include "support/input_file.hpp"
 #include "support/json_document.hpp"
 #include "support/wording.hpp"
@@ -517,20 +519,11 @@ private:
         return copy;
     }
 
-    // Table 3.9: a copy may drop components of the colour buffer but never add any.
+    // A copy may drop components of the colour buffer but never add any (can_copy).
     void check_copy_format(TextureFormat format, const std::string& pointer) const {
-        std::vector<TextureFormat> legal;
-        switch (framebuffer_) {
-        case PixelFormat::L8: legal = {TextureFormat::Luminance}; break;
-        case PixelFormat::A8: legal = {TextureFormat::Alpha}; break;
-        default:
-            if (has_alpha(framebuffer_))
-                return; // RGBA buffers give every format
-            legal = {TextureFormat::Luminance, TextureFormat::Rgb};
-        }
-        if (std::find(legal.begin(), legal.end(), format) != legal.end()) return;
+        if (can_copy(framebuffer_, format)) return;
         std::vector<std::string> names;
-        for (auto entry : legal) names.emplace_back(name_of(entry));
+        for (TextureFormat legal : copy_formats(framebuffer_)) names.emplace_back(name_of(legal));
         fail(pointer, "a copy from the " + std::string(info(framebuffer_).name) + " framebuffer cannot make " +
                           std::string(name_of(format)) + " (a copy may drop components, not add them); expected " +
                           or_list(names));

@@ -1,5 +1,6 @@
 #include "runtime/combine.hpp"
 
+#include "compiler/base_format.hpp"
 #include "compiler/classic_modes.hpp"
 
 #include "runtime/lane_io.hpp"
@@ -230,7 +231,7 @@ template <TextureFormat base_format> void map_base_format(Lanes& out, int count)
         std::memcpy(out.channel[1], out.channel[0], bytes); // L is the red texel
         std::memcpy(out.channel[2], out.channel[0], bytes);
     }
-    if constexpr (base_format == TextureFormat::Luminance || base_format == TextureFormat::Rgb) {
+    if constexpr (!reads_texel_alpha(base_format)) {
         std::fill_n(out.channel[3], count, std::uint16_t(255));
     }
 }

@@ -1,5 +1,6 @@
 #include "runtime/framebuffer.hpp"
 
+#include "compiler/base_format.hpp"
 #include "runtime/fragment_ops.hpp"
 #include "runtime/pixel_convert.hpp"
 #include "support/diagnostic.hpp"
@@ -69,21 +70,14 @@ void clear_framebuffer(Framebuffer& framebuffer, const plan::Clear& clear, Round
     clear_rectangle(framebuffer, clear, model, dither, 0, 0, framebuffer.width, framebuffer.height);
 }
 
-bool can_copy(PixelFormat framebuffer_format, TextureFormat format) {
-    if (framebuffer_format == PixelFormat::L8) return format == TextureFormat::Luminance;
-    if (framebuffer_format == PixelFormat::A8) return format == TextureFormat::Alpha;
-    if (!has_alpha(framebuffer_format)) return format == TextureFormat::Luminance || format == TextureFormat::Rgb;
-    return true;
-}
 
 namespace {
 
 std::string legal_copy_formats(PixelFormat framebuffer_format) {
     std::string list;
-    for (const auto& [format, name] : EnumNames<TextureFormat>::table) {
-        if (!can_copy(framebuffer_format, format)) continue;
+    for (TextureFormat format : copy_formats(framebuffer_format)) {
         if (!list.empty()) list += ", ";
-        list += name;
+        list += name_of(format);
     }
     return list;
 }
@@ -121,15 +115,8 @@ Texture copy_to_texture(const Framebuffer& framebuffer, TextureFormat format, Ro
     texture.base_format = format;
     texture.texels.resize(std::size_t(framebuffer.width) * std::size_t(framebuffer.height));
     for (std::size_t pixel = 0; pixel < texture.texels.size(); ++pixel) {
-        const Rgba8 rgba = pixel_as_8(framebuffer, layout, pixel, model);
-        Rgba8& texel = texture.texels[pixel];
-        switch (format) {
-        case TextureFormat::Alpha: texel = {0, 0, 0, rgba[3]}; break;
-        case TextureFormat::Luminance: texel = {rgba[0], rgba[0], rgba[0], 255}; break;
-        case TextureFormat::LuminanceAlpha: texel = {rgba[0], rgba[0], rgba[0], rgba[3]}; break;
-        case TextureFormat::Rgb: texel = {rgba[0], rgba[1], rgba[2], 255}; break;
-        case TextureFormat::Rgba: texel = rgba; break;
-        }
+        texture.texels[pixel] =
+            texel_as_read<std::uint8_t>(format, pixel_as_8(framebuffer, layout, pixel, model), 0, 255);
     }
     return texture;
 }

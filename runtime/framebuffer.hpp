@@ -8,6 +8,7 @@
 // luminance takes red, and the value is rounded to 8 bits. Read-backs for image files and
 // metrics are exact conversions, independent of the rounding model.
 
+#include "compiler/base_format.hpp"
 #include "compiler/gl_enums.hpp"
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
@@ -27,10 +28,6 @@ Framebuffer make_framebuffer(int width, int height, PixelFormat format, int dept
 void clear_rectangle(Framebuffer& framebuffer, const plan::Clear& clear, RoundingModel model, bool dither, int x0,
                      int y0, int x1, int y1);
 void clear_framebuffer(Framebuffer& framebuffer, const plan::Clear& clear, RoundingModel model, bool dither);
-
-// Whether CopyTexImage may produce `format` from this framebuffer (components may be
-// dropped, never added: ES 1.1 Table 3.9).
-bool can_copy(PixelFormat framebuffer_format, TextureFormat format);
 
 // The framebuffer as a texture of `format` (CopyTexImage2D). Conversions to 8 bits follow
 // the rounding model (read_to_8). An illegal pairing is an InputError naming `temporary`.

@@ -2,6 +2,7 @@
 
 #include "runtime/reference.hpp"
 
+#include "compiler/base_format.hpp"
 #include "runtime/exact_fragment_ops.hpp"
 #include "support/diagnostic.hpp"
 
@@ -97,7 +98,7 @@ Vec4 run_classic(const plan::TextureStage& stage, TextureFormat format, const Ve
     switch (stage.mode) {
     case TexEnvMode::Replace:
         if (format == TextureFormat::Alpha) out = {p[0], p[1], p[2], t[3]};
-        else if (format == TextureFormat::Rgb || format == TextureFormat::Luminance) out = {t[0], t[1], t[2], p[3]};
+        else if (!reads_texel_alpha(format)) out = {t[0], t[1], t[2], p[3]};
         else out = t;
         break;
     case TexEnvMode::Modulate:
@@ -156,15 +157,7 @@ ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int w
         }
         if (const auto* copy = std::get_if<plan::Copy>(&step)) {
             std::vector<Vec4> texels = framebuffer;
-            for (auto& texel : texels) {
-                switch (copy->format) {
-                case TextureFormat::Rgba: break;
-                case TextureFormat::Rgb: texel[3] = 1; break;
-                case TextureFormat::Luminance: texel = {texel[0], texel[0], texel[0], 1}; break;
-                case TextureFormat::LuminanceAlpha: texel = {texel[0], texel[0], texel[0], texel[3]}; break;
-                case TextureFormat::Alpha: texel = {0, 0, 0, texel[3]}; break;
-                }
-            }
+            for (auto& texel : texels) texel = texel_as_read(copy->format, texel, 0.0, 1.0);
             temporaries[copy->temporary] = std::move(texels);
             temporary_formats[copy->temporary] = copy->format;
             continue;

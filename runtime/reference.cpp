@@ -1,5 +1,6 @@
 #include "runtime/reference.hpp"
 
+#include "compiler/base_format.hpp"
 #include "compiler/evaluate.hpp"
 #include "support/diagnostic.hpp"
 
@@ -13,15 +14,8 @@ using ir::Vec4;
 
 ir::Vec4 texel_value(const Texture& texture, int x, int y) {
     const Rgba8& texel = texture.at(x, y);
-    Vec4 value{texel[0] / 255.0, texel[1] / 255.0, texel[2] / 255.0, texel[3] / 255.0};
-    switch (texture.base_format) {
-    case TextureFormat::Rgba: break;
-    case TextureFormat::Rgb: value[3] = 1.0; break;
-    case TextureFormat::Luminance: value = {value[0], value[0], value[0], 1.0}; break;
-    case TextureFormat::LuminanceAlpha: value = {value[0], value[0], value[0], value[3]}; break;
-    case TextureFormat::Alpha: value = {0.0, 0.0, 0.0, value[3]}; break;
-    }
-    return value;
+    const Vec4 value{texel[0] / 255.0, texel[1] / 255.0, texel[2] / 255.0, texel[3] / 255.0};
+    return texel_as_read(texture.base_format, value, 0.0, 1.0);
 }
 
 const Texture& bound_texture(const Bindings& bindings, const std::string& name, int width, int height) {

@@ -1,5 +1,6 @@
 #include "scene/exact_render.hpp"
 
+#include "compiler/base_format.hpp"
 #include "compiler/evaluate.hpp"
 #include "runtime/exact_fragment_ops.hpp"
 #include "runtime/fragment_ops.hpp"
@@ -12,16 +13,9 @@ namespace passplan::scene {
 
 namespace {
 
-// What a unit reads of a texel of each base format (ES 1.1 Table 3.14).
+// What a unit reads of a texel of each base format.
 ir::Vec4 as_base_format(const std::array<double, 4>& texel, TextureFormat format) {
-    switch (format) {
-    case TextureFormat::Rgba: return texel;
-    case TextureFormat::Rgb: return {texel[0], texel[1], texel[2], 1.0};
-    case TextureFormat::Luminance: return {texel[0], texel[0], texel[0], 1.0};
-    case TextureFormat::LuminanceAlpha: return {texel[0], texel[0], texel[0], texel[3]};
-    case TextureFormat::Alpha: return {0.0, 0.0, 0.0, texel[3]};
-    }
-    return texel;
+    return texel_as_read(format, texel, 0.0, 1.0);
 }
 
 struct ExactBuffers {

@@ -262,7 +262,7 @@ TEST(Executor, BadInputsAreInputErrors) {
     bad_copy.steps = {copy};
     Framebuffer rgb = make_framebuffer(8, 8, PixelFormat::Rgb888);
     EXPECT_EQ(error_of([&] { execute(bad_copy, {}, rgb); }),
-              "copy to 'T' as ALPHA: a rgb888 framebuffer allows only RGB, LUMINANCE");
+              "copy to 'T' as ALPHA: a rgb888 framebuffer allows only LUMINANCE, RGB");
 
     Plan logic;
     Pass logic_pass;

@@ -76,7 +76,7 @@ TEST(Framebuffer, CopyReadsLikeReadPixels) {
     EXPECT_EQ(luminance.base_format, TextureFormat::Luminance);
     EXPECT_EQ(luminance.texels[1], (Rgba8{131, 131, 131, 255})); // L takes R
     EXPECT_EQ(error_of([&] { copy_to_texture(framebuffer, TextureFormat::Rgba, RoundingModel::Exact, "T1"); }),
-              "copy to 'T1' as RGBA: a rgb565 framebuffer allows only RGB, LUMINANCE");
+              "copy to 'T1' as RGBA: a rgb565 framebuffer allows only LUMINANCE, RGB");
 
     Framebuffer rgba = make_framebuffer(1, 1, PixelFormat::Rgba4444);
     rgba.color = {15, 0, 7, 8};
