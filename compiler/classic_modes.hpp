@@ -1,7 +1,7 @@
 #pragma once
 // The classic texture environments (REPLACE, MODULATE, DECAL, BLEND, ADD) as the GL_COMBINE
-// stage each performs for a texture's base format (ES 1.1 Table 3.14, Mesa's mapping; see
-// REFERENCE §2). The runtime executes classic stages through it and the static bound
+// stage each performs for a texture's base format (the ES 1.1 texture environment tables, as
+// Mesa maps them; docs/targets.md). The runtime executes classic stages through it and the static bound
 // analyses them through it, so both read one table.
 
 #include "compiler/gl_enums.hpp"

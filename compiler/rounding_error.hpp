@@ -54,7 +54,7 @@ double read_error_lsb(RoundingModel model, int bits);
 inline constexpr double float32_store_error = 0x1p-25 + 1e-12;
 
 // A real constant in [0,1] given to the hardware as an 8-bit code rounds half up (Mesa's
-// rule, DESIGN.md): an input error of up to half an LSB.
+// rule; docs/precision.md): an input error of up to half an LSB.
 inline constexpr double constant_error_lsb = 0.5;
 
 } // namespace passplan::compiler

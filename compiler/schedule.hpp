@@ -22,7 +22,7 @@
 // over all these plans; larger expressions are scheduled greedily in the order above
 // (first feasible split, the last term as the pass), which is linear in their size.
 //
-// RGB and alpha are scheduled apart; compiler/merge.hpp then lets them share passes.
+// RGB and alpha are scheduled apart; assemble (compiler/assemble.hpp) then lets them share passes.
 
 #include "compiler/blend_forms.hpp"
 #include "compiler/channel_group.hpp"

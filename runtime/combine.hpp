@@ -3,7 +3,7 @@
 // the crossbar, evaluated over a span.
 //
 // A classic mode is first rewritten as the COMBINE stage it is equivalent to for the
-// texture's base format (Mesa's mapping, REFERENCE §2), so only COMBINE is executed. Every
+// texture's base format (compiler/classic_modes.hpp), so only COMBINE is executed. Every
 // unit computes as its rounding model says (runtime/rounding.hpp): the result of F times the
 // scale is clamped and rounded once, at the unit's output.
 //

@@ -46,7 +46,7 @@ constexpr std::uint32_t masked_stencil_write(std::uint32_t old_value, std::uint3
 }
 
 // A logic op on b-bit codes: bit i of (op & 0xF) is the result for (s,d) = (1,1), (1,0),
-// (0,1), (0,0), i = 0..3 (REFERENCE §4.8).
+// (0,1), (0,0), i = 0..3, as GL encodes its LogicOp enums.
 constexpr std::uint32_t logic_op_result(LogicOp op, std::uint32_t source, std::uint32_t destination,
                                         std::uint32_t max_code) {
     const std::uint32_t table = std::uint32_t(op) & 0xFu;

@@ -3,8 +3,8 @@
 // container itself).
 //
 // Clear follows ES 1.1 §4.2.3: the colour is converted like a fragment (per rounding model,
-// dithered if asked), depth as window z, stencil masked to s bits. Copies follow §3.7.2 /
-// REFERENCE §6: each channel is read as k/(2^b − 1), a buffer without alpha gives A = 1,
+// dithered if asked), depth as window z, stencil masked to s bits. Copies follow §3.7.2
+// (docs/precision.md, "Pixel formats"): each channel is read as k/(2^b − 1), a buffer without alpha gives A = 1,
 // luminance takes red, and the value is rounded to 8 bits. Read-backs for image files and
 // metrics are exact conversions, independent of the rounding model.
 

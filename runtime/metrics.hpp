@@ -3,7 +3,7 @@
 // format: 1 LSB of a channel stored in b bits is 1/(2^b − 1) (1/255 for 8 bits, 1/31 for
 // rgb565 red). float32 output has no LSB of its own and is measured in 8-bit LSB (1/255).
 //
-// Three images take part (DESIGN.md, "Semantics"):
+// Three images take part (docs/bindings.md, "Metrics"):
 //   pipeline — what the fixed-function units produced (codes of the framebuffer format);
 //   exact    — the expression's real value, clamped once at the output;
 //   clamped  — optional: clamped wherever the plan's units clamp, but never rounded.

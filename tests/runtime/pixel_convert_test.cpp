@@ -57,7 +57,7 @@ TEST(PixelConvert, StoreFromEightBitsPerModel) {
                                     RoundingModel::Swrast})
             ASSERT_EQ(store_from_8(model, value, 8, true, 15), value);
     }
-    // Rounding and truncation disagree on 52 of the 256 inputs narrowed to 5 bits (REFERENCE §1.2).
+    // Rounding and truncation disagree on 52 of the 256 inputs narrowed to 5 bits (docs/precision.md, "Pixel formats").
     int disagreements = 0;
     for (std::uint32_t value = 0; value < 256; ++value)
         if (store_from_8(RoundingModel::Exact, value, 5, false, 0) != (value >> 3)) ++disagreements;

@@ -207,7 +207,7 @@ template <RoundingModel model> void check_blend() {
         EXPECT_EQ(off_exact, 0u);
     }
     if (model == Llvmpipe) {
-        // DESIGN.md: 1 LSB off exact on about a quarter of the triples.
+        // docs/precision.md, llvmpipe: 1 LSB off exact on about a quarter of the triples.
         EXPECT_GT(off_exact, 16777216u / 5);
         EXPECT_LT(off_exact, 16777216u / 3);
     }

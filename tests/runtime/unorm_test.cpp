@@ -55,7 +55,7 @@ TEST(Unorm, WideningAndNarrowingMatchRealArithmetic) {
     EXPECT_EQ(narrow_from_8_shift(7, 5), 0u);
     EXPECT_EQ(narrow_from_8_shift(200, 6), 50u);
     EXPECT_EQ(narrow_from_8_shift(3, 16), 771u);
-    // Widening 5 bits by rounding differs from bit replication at k = 3, 7, 24, 28 (REFERENCE §1.2).
+    // Widening 5 bits by rounding differs from bit replication at k = 3, 7, 24, 28 (docs/precision.md, "Pixel formats").
     int replication_differences = 0;
     for (std::uint32_t k = 0; k < 32; ++k)
         if (widen_to_8(k, 5) != ((k << 3) | (k >> 2))) ++replication_differences;
