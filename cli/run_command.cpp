@@ -1,6 +1,7 @@
 // passplan run: execute a plan (compiled from an expression, or loaded) on the 8-bit
 // pipeline, write the image, and report the error against the exact evaluation.
 
+#include "analysis/pass_replay.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "cli/metrics_json.hpp"
@@ -92,34 +93,23 @@ void run(const RunCommandOptions& options) {
         metrics = runtime::measure_error(framebuffer, exact, metrics_options);
     }
 
-    // --- per pass: the framebuffer after each pass against the plan so far in real
-    // arithmetic, i.e. the rounding error accumulated up to that pass.
+    // --- per pass: the rounding error accumulated up to each pass (analysis/pass_replay.hpp)
     nlohmann::ordered_json per_pass = nlohmann::ordered_json::array();
     constexpr std::size_t max_steps_measured_per_pass = 64;
     if (!options.report.empty() && plan.steps.size() <= max_steps_measured_per_pass) {
-        runtime::Framebuffer replay =
-            runtime::make_framebuffer(size.width, size.height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
-        runtime::ExecuteOptions replay_options = execute_options;
-        int pass_number = 0;
-        replay_options.after_step = [&](std::size_t step_index, const runtime::Framebuffer& state) {
-            const auto* pass = std::get_if<plan::Pass>(&plan.steps[step_index]);
-            if (!pass) return;
-            plan::Plan prefix = plan;
-            prefix.steps.resize(step_index + 1);
-            runtime::ImageF so_far = runtime::reference_clamped(prefix, bindings, size.width, size.height);
-            runtime::ErrorMetrics pass_error = runtime::measure_error(state, so_far);
+        for (const analysis::PassMeasurement& measured : analysis::replay_passes(plan, bindings, size, execute_options).passes) {
+            const auto& pass = std::get<plan::Pass>(plan.steps[measured.step]);
             nlohmann::ordered_json entry;
-            entry["pass"] = ++pass_number;
-            entry["step"] = step_index + 1;
-            entry["result"] = pass->result;
-            entry["stages"] = pass->stages.size();
-            entry["blend"] = pass->blend.enabled;
-            entry["rounding_max_lsb"] = pass_error.max_lsb;
-            entry["rounding_mean_lsb"] = pass_error.mean_lsb;
-            entry["rounding_rms_lsb"] = pass_error.rms_lsb;
+            entry["pass"] = measured.pass;
+            entry["step"] = measured.step + 1;
+            entry["result"] = pass.result;
+            entry["stages"] = pass.stages.size();
+            entry["blend"] = pass.blend.enabled;
+            entry["rounding_max_lsb"] = measured.error.max_lsb;
+            entry["rounding_mean_lsb"] = measured.error.mean_lsb;
+            entry["rounding_rms_lsb"] = measured.error.rms_lsb;
             per_pass.push_back(entry);
-        };
-        runtime::execute(plan, bindings, replay, replay_options);
+        }
     }
 
     // --- outputs, all or none

@@ -1,0 +1,88 @@
+#include "analysis/analyze.hpp"
+
+#include "compiler/compile.hpp"
+#include "runtime/reference.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace passplan::analysis {
+
+namespace {
+
+std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan) {
+    std::vector<runtime::BindingArgument> bindings;
+    std::set<std::string> bound;
+    for (const auto& text : given) {
+        bindings.push_back(runtime::parse_binding_argument(text));
+        bound.insert(bindings.back().name);
+    }
+    std::vector<std::string> inputs = plan.textures;
+    if (plan.uses_primary_color) inputs.emplace_back(runtime::primary_color_name);
+    std::size_t defaults = 0;
+    for (const auto& input : inputs)
+        if (!bound.count(input)) bindings.push_back({input, default_binding(defaults++)});
+    return bindings;
+}
+
+Found found_of(const WorstCase& worst, const runtime::ErrorMetrics& error, const runtime::ImageF& error_image,
+               const runtime::Bindings& inputs) {
+    Found found;
+    found.max_lsb = std::max(worst.max_lsb, error.max_lsb);
+    if (!(error.max_lsb > worst.max_lsb)) {
+        found.channel = worst.channel;
+        found.worst_input = worst.worst_input;
+        return found;
+    }
+    const auto at = std::size_t(std::max_element(error_image.rgba.begin(), error_image.rgba.end()) - error_image.rgba.begin());
+    const int x = int(at / 4 % std::size_t(error_image.width)), y = int(at / 4 / std::size_t(error_image.width));
+    found.from_bound_inputs = true;
+    found.channel = int(at % 4);
+    found.pixel = std::array<int, 2>{x, y};
+    for (const auto& [name, texture] : inputs.textures) found.worst_input[name] = texture.at(x, y);
+    if (inputs.primary_color) {
+        const auto& color = *inputs.primary_color;
+        found.worst_input[std::string(runtime::primary_color_name)] =
+            color.width == 1 && color.height == 1 ? color.at(0, 0) : color.at(x, y);
+    }
+    return found;
+}
+
+} // namespace
+
+std::string default_binding(std::size_t index) {
+    if (index == 0) return "gradient:x";
+    if (index == 1) return "gradient:y";
+    return "noise:" + std::to_string(index - 1);
+}
+
+AnalysisResult analyze_plan(const AnalyzeRequest& request) {
+    AnalysisResult result;
+    compiler::CandidateOptions candidate_options;
+    candidate_options.formats = request.formats;
+    candidate_options.log = request.log;
+    result.candidates = compiler::plan_candidates(request.source, request.where, request.target, candidate_options);
+    result.chosen = compiler::choose_candidate(result.candidates, request.optimize, request.max_error_lsb, request.named,
+                                               request.target.name);
+    const plan::Plan& plan = result.plan();
+    result.graph = compiler::lower_source(request.source, request.where);
+
+    result.bindings = complete_bindings(request.bindings, plan);
+    result.inputs = runtime::build_bindings(result.bindings, request.size);
+    runtime::check_bindings_cover(result.inputs, plan.textures, plan.uses_primary_color);
+
+    result.replay = replay_passes(plan, result.inputs, request.size, {});
+    const int width = request.size.width, height = request.size.height;
+    const runtime::ImageF exact = runtime::reference_exact(result.graph, result.inputs, width, height);
+    const runtime::ImageF clamped = runtime::reference_clamped(plan, result.inputs, width, height);
+    runtime::MetricsOptions metrics_options;
+    metrics_options.clamped_reference = &clamped;
+    result.error = runtime::measure_error(result.replay.framebuffer, exact, metrics_options);
+    result.error_image = runtime::error_image_lsb(result.replay.framebuffer, exact);
+
+    result.worst = search_worst_case(plan, result.graph, request.search);
+    result.found = found_of(result.worst, result.error, result.error_image, result.inputs);
+    return result;
+}
+
+} // namespace passplan::analysis
