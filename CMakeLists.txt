@@ -82,7 +82,21 @@ endif()
 target_sources(passplan_compiler PRIVATE ${builtin_targets_cpp})
 
 passplan_library(runtime runtime)
-target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support PRIVATE passplan_oiio)
+target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support PRIVATE ${CMAKE_DL_LIBS})
+# The image library (OpenImageIO) is a module the runtime loads on first use
+# (runtime/image_codec.hpp), so that a program which reads and writes no image does not load
+# it at start.
+add_library(passplan_image_codec MODULE ${PROJECT_SOURCE_DIR}/runtime/codec/oiio_codec.cpp)
+target_include_directories(passplan_image_codec PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(passplan_image_codec PRIVATE passplan_oiio)
+set_target_properties(passplan_image_codec PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+passplan_warnings(passplan_image_codec)
+target_compile_definitions(passplan_runtime PRIVATE
+  PASSPLAN_IMAGE_CODEC_BUILD_PATH="$<TARGET_FILE:passplan_image_codec>"
+  PASSPLAN_IMAGE_CODEC_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/libpassplan_image_codec.so")
+# Whatever links the runtime can read images: build the module with it.
+add_dependencies(passplan_runtime passplan_image_codec)
+install(TARGETS passplan_image_codec LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # The rasterizer, clipper and texture sampler that scenes draw with.
 passplan_library(raster raster)

@@ -1,11 +1,9 @@
 #include "runtime/image_io.hpp"
 
+#include "runtime/image_codec.hpp"
 #include "support/diagnostic.hpp"
 #include "support/input_file.hpp"
 #include "support/output_files.hpp"
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cctype>
@@ -21,13 +19,6 @@ namespace {
 
 // Larger images are refused before any allocation (16384 × 16384).
 constexpr std::int64_t max_image_pixels = 16384LL * 16384LL;
-
-// round(clamp(v, 0, 1)·255), half up; NaN and negatives give 0.
-std::uint8_t code_from_unit(float value) {
-    if (!(value > 0.0f)) return 0;
-    if (value >= 1.0f) return 255;
-    return std::uint8_t(std::floor(double(value) * 255.0 + 0.5));
-}
 
 std::string lower_extension(const std::string& path) {
     std::string extension = std::filesystem::path(path).extension().string();
@@ -67,22 +58,14 @@ Texture texture_from_samples(int width, int height, int channels, const std::vec
     return texture;
 }
 
-// Encodes interleaved samples of `format` in memory, in the format `extension` names.
+// Encodes interleaved samples in memory, in the format `extension` names.
 std::string encode_samples(const std::string& path, const std::string& extension, int width, int height, int channels,
-                           OIIO::TypeDesc format, const void* samples) {
+                           bool float_samples, const void* samples) {
     std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput memory(bytes);
-    auto output = OIIO::ImageOutput::create(extension.substr(1), &memory);
-    if (!output) throw InputError(path + ": cannot write: " + OIIO::geterror());
-    OIIO::ImageSpec spec(width, height, channels, format);
-    // Samples are written as given: no premultiplication, no colour conversion.
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (extension == ".jpg" || extension == ".jpeg") spec.attribute("Compression", "jpeg:100");
-    if (!output->open(path, spec) || !output->write_image(format, samples) || !output->close()) {
-        std::string reason = output->geterror();
-        while (!reason.empty() && (reason.back() == '\n' || reason.back() == '.')) reason.pop_back();
-        throw InputError(path + ": cannot write: " + (reason.empty() ? "unknown error" : reason));
-    }
+    std::string reason;
+    if (!image_codec().encode(extension.substr(1).c_str(), path.c_str(), width, height, channels, float_samples, samples,
+                              &bytes, &reason))
+        throw InputError(path + ": cannot write: " + reason);
     return std::string(bytes.begin(), bytes.end());
 }
 
@@ -118,9 +101,7 @@ std::string encode_pixels(const std::string& path, int width, int height, std::s
             for (std::uint8_t code : pixel) image.rgba.push_back(code / 255.0);
         return encode_exr_image(path, image);
     }
-    const auto probe = OIIO::ImageOutput::create(extension.substr(1));
-    if (!probe) throw InputError(path + ": cannot write: " + OIIO::geterror());
-    const bool stores_alpha = probe->supports("alpha") != 0;
+    const bool stores_alpha = image_codec().stores_alpha(extension.substr(1).c_str());
     if (!stores_alpha && channels == 4) channels = 3;
     if (!stores_alpha && channels == 2) channels = 1;
     std::vector<std::uint8_t> samples;
@@ -133,7 +114,7 @@ std::string encode_pixels(const std::string& path, int width, int height, std::s
         default: samples.insert(samples.end(), pixel.begin(), pixel.end()); break;
         }
     }
-    return encode_samples(path, extension, width, height, channels, OIIO::TypeDesc::UINT8, samples.data());
+    return encode_samples(path, extension, width, height, channels, false, samples.data());
 }
 
 // Binary PGM/PPM (P5, P6) whose maxval is not 255 are read here: OpenImageIO 2.4 rescales
@@ -192,34 +173,12 @@ Texture read_image_file(const std::string& path) {
     check_input_file(path);
     if (auto deep = read_deep_netpbm(path)) return *deep;
 
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1); // keep stored colours, never premultiply
-    auto input = OIIO::ImageInput::open(path, &config);
-    if (!input) {
-        std::string reason = OIIO::geterror();
-        throw InputError(path + ": cannot read image: " + (reason.empty() ? "unknown format" : reason));
-    }
-    const OIIO::ImageSpec& spec = input->spec();
-    const int width = spec.width, height = spec.height, channels = spec.nchannels;
-    if (width < 1 || height < 1 || channels < 1 || std::int64_t(width) * height > max_image_pixels)
-        throw InputError(path + ": cannot read image: unsupported size " + std::to_string(width) + "x" +
-                         std::to_string(height) + " with " + std::to_string(channels) + " channels");
-
-    const int kept = std::min(channels, 4);
-    const std::size_t sample_count = std::size_t(width) * std::size_t(height) * std::size_t(kept);
-    std::vector<std::uint8_t> samples(sample_count);
-    const bool eight_bit = spec.channelformats.empty() && spec.format == OIIO::TypeDesc::UINT8;
-    bool read = false;
-    if (eight_bit) {
-        read = input->read_image(0, 0, 0, kept, OIIO::TypeDesc::UINT8, samples.data());
-    } else {
-        std::vector<float> values(sample_count);
-        read = input->read_image(0, 0, 0, kept, OIIO::TypeDesc::FLOAT, values.data());
-        std::transform(values.begin(), values.end(), samples.begin(), code_from_unit);
-    }
-    if (!read) throw InputError(path + ": cannot read image: " + input->geterror());
-    input->close();
-    return texture_from_samples(width, height, kept, samples);
+    int width = 0, height = 0, channels = 0;
+    std::vector<std::uint8_t> samples;
+    std::string reason;
+    if (!image_codec().read(path.c_str(), max_image_pixels, &width, &height, &channels, &samples, &reason))
+        throw InputError(path + ": cannot read image: " + reason);
+    return texture_from_samples(width, height, channels, samples);
 }
 
 std::string encode_image(const std::string& path, int width, int height, std::span<const Rgba8> pixels) {
@@ -245,7 +204,7 @@ std::string encode_exr_image(const std::string& path, const ImageF& image) {
         throw std::invalid_argument("encode_exr_image: " + std::to_string(image.rgba.size()) + " values for " +
                                     std::to_string(image.width) + "x" + std::to_string(image.height));
     std::vector<float> samples(image.rgba.begin(), image.rgba.end());
-    return encode_samples(path, ".exr", image.width, image.height, 4, OIIO::TypeDesc::FLOAT, samples.data());
+    return encode_samples(path, ".exr", image.width, image.height, 4, true, samples.data());
 }
 
 void write_image_file(const std::string& path, int width, int height, std::span<const Rgba8> pixels) {

@@ -1,5 +1,6 @@
 #pragma once
-// Image files in and out, through OpenImageIO (PNG, TGA, PPM/PGM, BMP, TIFF, JPEG, EXR, …).
+// Image files in and out, through OpenImageIO (PNG, TGA, PPM/PGM, BMP, TIFF, JPEG, EXR, …),
+// which is loaded on first use (runtime/image_codec.hpp).
 //
 // Reading makes a Texture whose texels are 8-bit codes (docs/bindings.md, "Image files"):
 // 8-bit files are taken as stored, without colour-space or alpha conversion; every other

@@ -132,5 +132,19 @@ TEST(ParseCommand, OversizedInputExitsTwo) {
                                  "bytes (1 MiB)\n");
 }
 
+// Commands that read and write no image start without the image library (runtime/image_codec.hpp);
+// the first image loads it.
+TEST(ParseCommand, StartsWithoutTheImageLibrary) {
+    using passplan::testing::run_shell;
+    const auto parse = run_shell("LD_DEBUG=libs \"$PASSPLAN\" parse AB 2>&1 >/dev/null | grep -c 'libOpenImageIO.so'");
+    EXPECT_EQ(parse.out, "0\n");
+    const auto version = run_shell("LD_DEBUG=libs \"$PASSPLAN\" --version 2>&1 >/dev/null | grep -c 'libOpenImageIO.so'");
+    EXPECT_EQ(version.out, "0\n");
+    const std::string image = scratch_directory("parse-command-codec") + "/ab.png";
+    const auto run = run_shell("LD_DEBUG=libs \"$PASSPLAN\" run AB -b A=gradient:x -b B=gradient:y -q -o " +
+                               shell_quote(image) + " 2>&1 >/dev/null | grep -c 'calling init: .*libOpenImageIO.so'");
+    EXPECT_EQ(run.out, "1\n");
+}
+
 } // namespace
 } // namespace passplan::cli
