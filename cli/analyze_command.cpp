@@ -35,8 +35,8 @@ struct AnalyzeCommandOptions {
     std::string optimize = "time";
     std::optional<double> max_error;
     bool pareto = false;
-    std::uint64_t seed = 1;
-    std::uint64_t samples = 262144;
+    std::string seed = "1";
+    std::string samples = "262144";
     bool verbose = false;
     bool quiet = false;
 };
@@ -69,8 +69,8 @@ void analyze(const AnalyzeCommandOptions& options) {
     request.source = std::move(source.text);
     request.where = std::move(source.where);
     request.bindings = options.bindings;
-    request.search.seed = options.seed;
-    request.search.random_samples = options.samples;
+    request.search.seed = whole_number_option(options.seed, "--seed", 0, UINT64_MAX);
+    request.search.random_samples = whole_number_option(options.samples, "--samples", 1, max_search_samples);
     if (verbose_requested(options.verbose)) request.log = &std::cerr;
     if (!options.report.empty()) {
         OutputFiles::check_destination(options.report);
@@ -113,7 +113,7 @@ void add_analyze_command(CLI::App& app) {
     CLI::App* command = app.add_subcommand("analyze", "Bound and measure the precision of a compiled expression");
     command->add_option("expression", options->expression, "The expression or program to analyze");
     command->add_option("-f,--file", options->file, "Read the program from FILE");
-    command->add_option("-t,--target", options->target, target_option_help)->capture_default_str();
+    command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
     command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast (default: the target's)");
     command->add_option("--framebuffer", options->framebuffer, "Framebuffer format (default: the target's)");
     command->add_option("--formats", options->formats, "Also consider plans for these framebuffer formats, e.g. rgba16,float32");

@@ -37,6 +37,11 @@ ProgramSource read_program_source(const std::string& expression, const std::stri
     return ProgramSource{expression, "<expr>"};
 }
 
+void require_bindings(const runtime::Bindings& bindings, const plan::Plan& plan) {
+    if (const auto name = runtime::first_unbound_input(bindings, plan.textures, plan.uses_primary_color))
+        throw InputError(runtime::unbound_input_message(*name) + " (use --bind " + *name + "=SPEC)");
+}
+
 void write_output(const std::string& path, std::string_view content) {
     if (path.empty() || path == "-") {
         std::cout << content;
@@ -44,6 +49,27 @@ void write_output(const std::string& path, std::string_view content) {
         return;
     }
     write_file_atomically(path, content);
+}
+
+std::string target_option_help() {
+    std::string names;
+    for (const std::string& name : compiler::builtin_target_names()) names += (names.empty() ? "" : ", ") + name;
+    return "Built-in target (" + names + ") or a target FILE.json";
+}
+
+std::uint64_t whole_number_option(const std::string& text, std::string_view flag, std::uint64_t min, std::uint64_t max) {
+    std::uint64_t value = 0;
+    bool valid = !text.empty() && text.size() <= 20;
+    for (char c : text) {
+        if (!valid) break;
+        const auto digit = std::uint64_t(c - '0');
+        if (c < '0' || c > '9' || value > (UINT64_MAX - digit) / 10) valid = false;
+        else value = value * 10 + digit;
+    }
+    if (!valid || value < min || value > max)
+        throw InputError(std::string(flag) + " must be a whole number from " + std::to_string(min) + " to " +
+                         std::to_string(max) + " (got '" + text + "')");
+    return value;
 }
 
 bool verbose_requested(bool flag) {

@@ -2,8 +2,11 @@
 // What the commands share: reading a program from the command line or a file, resolving
 // the target, writing results to standard output or atomically to a file.
 
+#include "compiler/plan.hpp"
 #include "compiler/target.hpp"
+#include "runtime/binding_spec.hpp"
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -16,6 +19,10 @@ struct ProgramSource {
 
 // Exactly one of `expression` and `file` must be given (InputError otherwise).
 ProgramSource read_program_source(const std::string& expression, const std::string& file);
+
+// Every input of `plan` bound, or an InputError with the flag that binds it:
+// "no binding for texture 'C' (use --bind C=SPEC)".
+void require_bindings(const runtime::Bindings& bindings, const plan::Plan& plan);
 
 // Writes `content` to `path` atomically, or to standard output when `path` is empty or "-".
 void write_output(const std::string& path, std::string_view content);
@@ -30,11 +37,19 @@ RoundingModel rounding_option(const std::string& name);
 void apply_framebuffer_and_rounding(compiler::Target& target, const std::string& framebuffer,
                                     const std::string& rounding);
 
+// The value of a count or seed flag: decimal digits only, within [min, max]; anything else
+// is an InputError "--samples must be a whole number from 1 to 100000000 (got '-1')".
+std::uint64_t whole_number_option(const std::string& text, std::string_view flag, std::uint64_t min, std::uint64_t max);
+
+// The limits on counts (docs/cli.md, "Limits").
+inline constexpr std::uint64_t max_search_samples = 100'000'000;
+inline constexpr std::uint64_t max_bench_repeats = 1000;
+inline constexpr std::uint64_t max_stress_passes = 100'000;
+
 // --verbose, or PASSPLAN_DEBUG=1 in the environment.
 bool verbose_requested(bool flag);
 
 // The option text shared by every command that takes --target.
-inline constexpr const char* target_option_help =
-    "Built-in target (gl11, gl13, gl14, gles11, gles11-ext) or a target FILE.json";
+std::string target_option_help();
 
 } // namespace passplan::cli

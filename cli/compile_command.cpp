@@ -43,7 +43,7 @@ void add_compile_command(CLI::App& app) {
     CLI::App* command = app.add_subcommand("compile", "Compile an expression into the fewest passes a target allows");
     command->add_option("expression", options->expression, "The expression or program, e.g. 'AB + CD'");
     command->add_option("-f,--file", options->file, "Read the program from FILE instead");
-    command->add_option("-t,--target", options->target, target_option_help)->capture_default_str();
+    command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
     command->add_option("--format", options->format, "Output: text (a listing), json (the plan) or c (GL ES 1.1 calls)")
         ->check(CLI::IsMember({"text", "json", "c"}))
         ->capture_default_str();

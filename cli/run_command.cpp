@@ -67,7 +67,7 @@ void run(const RunCommandOptions& options) {
 
     // --- inputs, checked before anything runs or is written
     runtime::Bindings bindings = runtime::build_bindings(options.bindings, size);
-    runtime::check_bindings_cover(bindings, plan.textures, plan.uses_primary_color);
+    require_bindings(bindings, plan);
     for (const std::string& path : {options.output, options.report})
         if (!path.empty()) OutputFiles::check_destination(path);
 
@@ -161,7 +161,7 @@ void add_run_command(CLI::App& app) {
     command->add_option("expression", options->expression, "The expression or program to compile and run");
     command->add_option("-f,--file", options->file, "Read the program from FILE");
     command->add_option("--plan", options->plan_file, "Run a plan FILE.json (from passplan compile --format json)");
-    command->add_option("-t,--target", options->target, target_option_help)->capture_default_str();
+    command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
     command->add_option("-b,--bind", options->bindings, "NAME=SPEC: a texture (or color) from a file or gradient:x, gradient:y, const:r,g,b[,a], #rrggbb[aa], checker:N, noise:SEED");
     command->add_option("-s,--size", options->size, "Framebuffer size WxH")->capture_default_str();
     command->add_option("-o,--output", options->output, "Write the image to FILE (.png, .tga, .ppm, ...)");

@@ -222,13 +222,4 @@ Bindings build_bindings(const std::vector<std::string>& arguments, ImageSize siz
     return build_bindings(parsed, size);
 }
 
-void check_bindings_cover(const Bindings& bindings, const std::vector<std::string>& texture_names,
-                          bool needs_primary_color) {
-    for (const std::string& name : texture_names)
-        if (!bindings.textures.contains(name))
-            throw InputError("no binding for texture '" + name + "' (use --bind " + name + "=SPEC)");
-    if (needs_primary_color && !bindings.primary_color)
-        throw InputError("no binding for the primary colour (use --bind color=SPEC)");
-}
-
 } // namespace passplan::runtime

@@ -7,6 +7,7 @@
 // colour. Every mistake is an InputError whose message names the binding; docs/bindings.md
 // lists the specs with examples.
 
+#include "runtime/binding_check.hpp"
 #include "runtime/image.hpp"
 #include "runtime/procedural.hpp"
 
@@ -18,7 +19,6 @@
 namespace passplan::runtime {
 
 // The name that binds the primary colour instead of a texture.
-inline constexpr std::string_view primary_color_name = "color";
 
 struct ImageSize {
     int width = 0;
@@ -61,10 +61,5 @@ Texture load_texture(const BindingArgument& binding, ImageSize size);
 // Syntax and duplicates are checked for every argument before any file is read.
 Bindings build_bindings(const std::vector<BindingArgument>& arguments, ImageSize size);
 Bindings build_bindings(const std::vector<std::string>& arguments, ImageSize size);
-
-// Throws InputError "no binding for texture 'C' (use --bind C=SPEC)" for the first name of
-// `texture_names` without a texture, or for a missing primary colour when it is needed.
-void check_bindings_cover(const Bindings& bindings, const std::vector<std::string>& texture_names,
-                          bool needs_primary_color);
 
 } // namespace passplan::runtime

@@ -1,5 +1,6 @@
 #include "runtime/executor.hpp"
 
+#include "runtime/binding_check.hpp"
 #include "runtime/fragment_ops.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/pass_program.hpp"
@@ -33,7 +34,7 @@ public:
     const Texture& find(const std::string& name) const {
         if (auto temporary = temporaries_.find(name); temporary != temporaries_.end()) return temporary->second;
         auto bound = bindings_.textures.find(name);
-        if (bound == bindings_.textures.end()) throw InputError("no binding for texture '" + name + "'");
+        if (bound == bindings_.textures.end()) throw InputError(unbound_input_message(name));
         const Texture& texture = bound->second;
         if (texture.width != framebuffer_.width || texture.height != framebuffer_.height)
             throw InputError("texture '" + name + "' is " + size_text(texture.width, texture.height) +

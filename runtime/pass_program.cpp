@@ -1,5 +1,6 @@
 #include "runtime/pass_program.hpp"
 
+#include "runtime/binding_check.hpp"
 #include "runtime/framebuffer.hpp"
 #include "support/diagnostic.hpp"
 
@@ -32,7 +33,7 @@ PrimaryContext resolve_primary(const plan::Plan& plan, const plan::Pass& pass, c
                              " but the framebuffer is " + size_text(framebuffer.width, framebuffer.height));
         }
     } else if (plan.uses_primary_color) {
-        throw InputError("no binding for the primary colour 'color'");
+        throw InputError(unbound_input_message(primary_color_name));
     }
     return primary;
 }

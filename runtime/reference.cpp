@@ -1,5 +1,6 @@
 #include "runtime/reference.hpp"
 
+#include "runtime/binding_check.hpp"
 #include "compiler/base_format.hpp"
 #include "compiler/evaluate.hpp"
 #include "support/diagnostic.hpp"
@@ -21,7 +22,7 @@ ir::Vec4 texel_value(const Texture& texture, int x, int y) {
 const Texture& bound_texture(const Bindings& bindings, const std::string& name, int width, int height) {
     auto found = bindings.textures.find(name);
     if (found == bindings.textures.end())
-        throw InputError("no binding for texture '" + name + "' (use --bind " + name + "=SPEC)");
+        throw InputError(unbound_input_message(name));
     if (found->second.width != width || found->second.height != height)
         throw InputError("texture '" + name + "' is " + std::to_string(found->second.width) + "x" +
                          std::to_string(found->second.height) + ", the framebuffer " + std::to_string(width) + "x" +
@@ -30,7 +31,7 @@ const Texture& bound_texture(const Bindings& bindings, const std::string& name, 
 }
 
 static const Texture& primary_for(const Bindings& bindings, int width, int height) {
-    if (!bindings.primary_color) throw InputError("no binding for the vertex colour (use --bind color=SPEC)");
+    if (!bindings.primary_color) throw InputError(unbound_input_message(primary_color_name));
     if (bindings.primary_color->width != width || bindings.primary_color->height != height)
         throw InputError("the vertex colour binding does not have the framebuffer's size");
     return *bindings.primary_color;

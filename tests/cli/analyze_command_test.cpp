@@ -298,6 +298,12 @@ TEST(AnalyzeCommand, BadInputExitsTwoAndWritesNothing) {
         {"AB --formats rgba9", "passplan: error: unknown framebuffer format 'rgba9' in --formats (use rgba8888, rgb888, "
                                "rgb565, rgba4444, rgba5551, l8, a8, rgba16, float32)\n"},
         {"AB --max-error -1", "passplan: error: --max-error must be a number of LSB ≥ 0\n"},
+        {"AB --samples -1", "passplan: error: --samples must be a whole number from 1 to 100000000 (got '-1')\n"},
+        {"AB --samples 4000000000000",
+         "passplan: error: --samples must be a whole number from 1 to 100000000 (got '4000000000000')\n"},
+        {"AB --seed -1", "passplan: error: --seed must be a whole number from 0 to 18446744073709551615 (got '-1')\n"},
+        {"AB --seed 18446744073709551616",
+         "passplan: error: --seed must be a whole number from 0 to 18446744073709551615 (got '18446744073709551616')\n"},
         {"AB --bind A=gradient:x --bind A=gradient:y", "--bind:1:1: error: binding 'A' is given twice\nA=gradient:y\n^\n"},
         {"'A +'", "<expr>:1:4: error: expected an operand after '+'\nA +\n   ^\n"},
         {"'dot3(A, B)' -t gl11", "<expr>:1:1: error: target 'gl11' has no DOT3 combiner (DOT3_RGB)\ndot3(A, B)\n^\n"},

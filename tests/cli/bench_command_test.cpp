@@ -245,7 +245,10 @@ TEST(BenchCommand, BadFlagsAreInputErrors) {
     expect_input_error("bench-target", "--quick --targets gles11,nosuch",
                        "passplan: error: unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, "
                        "gles11-ext; or give a file ending in .json)\n");
-    expect_input_error("bench-repeat", "--quick --repeat 0", "passplan: error: --repeat must be at least 1\n");
+    expect_input_error("bench-repeat", "--quick --repeat 0",
+                       "passplan: error: --repeat must be a whole number from 1 to 1000 (got '0')\n");
+    expect_input_error("bench-repeat-huge", "--quick --repeat 1000000000",
+                       "passplan: error: --repeat must be a whole number from 1 to 1000 (got '1000000000')\n");
     expect_input_error("bench-rounding", "--quick --rounding exact,nearest",
                        "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate or swrast)\n");
     expect_input_error("bench-empty-item", "--quick --formats rgba8888,",

@@ -178,7 +178,12 @@ void expect_input_error(const std::string& name, const std::string& arguments, c
 }
 
 TEST(StressCommand, BadFlagsAreInputErrors) {
-    expect_input_error("stress-passes", "--max-passes 0", "passplan: error: --max-passes must be at least 1\n");
+    expect_input_error("stress-passes", "--max-passes 0",
+                       "passplan: error: --max-passes must be a whole number from 1 to 100000 (got '0')\n");
+    expect_input_error("stress-passes-huge", "--max-passes 1000000000",
+                       "passplan: error: --max-passes must be a whole number from 1 to 100000 (got '1000000000')\n");
+    expect_input_error("stress-seed", "--seed -1",
+                       "passplan: error: --seed must be a whole number from 0 to 18446744073709551615 (got '-1')\n");
     expect_input_error("stress-rounding", "--quick --rounding nearest",
                        "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate or swrast)\n");
     expect_input_error("stress-format", "--quick --format a8",

@@ -215,9 +215,9 @@ TEST(CheckBindingsCover, NamesTheFirstMissingTexture) {
     const Bindings bindings = build_bindings(std::vector<std::string>{"A=gradient:x", "B=gradient:y"}, ImageSize{2, 2});
     EXPECT_NO_THROW(check_bindings_cover(bindings, {"A", "B"}, false));
     EXPECT_EQ(error_message([&] { check_bindings_cover(bindings, {"A", "C", "D"}, false); }),
-              "no binding for texture 'C' (use --bind C=SPEC)");
+              "no binding for texture 'C'");
     EXPECT_EQ(error_message([&] { check_bindings_cover(bindings, {"A"}, true); }),
-              "no binding for the primary colour (use --bind color=SPEC)");
+              "no binding for the primary colour");
     Bindings with_colour = bindings;
     with_colour.primary_color = solid_color_texture({1, 2, 3, 4}, 2, 2);
     EXPECT_NO_THROW(check_bindings_cover(with_colour, {"B"}, true));

@@ -239,7 +239,7 @@ TEST(Executor, BadInputsAreInputErrors) {
     Plan uses_color;
     uses_color.uses_primary_color = true;
     uses_color.steps = {Pass{}};
-    EXPECT_EQ(error_of([&] { execute(uses_color, {}, framebuffer); }), "no binding for the primary colour 'color'");
+    EXPECT_EQ(error_of([&] { execute(uses_color, {}, framebuffer); }), "no binding for the primary colour");
     Bindings wrong_color;
     wrong_color.primary_color = texture_of(2, 2, [](int, int) { return gray(1); });
     EXPECT_EQ(error_of([&] { execute(uses_color, wrong_color, framebuffer); }),

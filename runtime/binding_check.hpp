@@ -1,0 +1,29 @@
+#pragma once
+// Whether bindings cover what a plan reads, and the one wording of a missing binding that
+// the executor, the references and the checks before a run share.
+
+#include "runtime/image.hpp"
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace passplan::runtime {
+
+// The name that binds the primary (vertex) colour.
+inline constexpr std::string_view primary_color_name = "color";
+
+// The first of `texture_names` (then `color`, when needed) that `bindings` lacks.
+std::optional<std::string> first_unbound_input(const Bindings& bindings, const std::vector<std::string>& texture_names,
+                                               bool needs_primary_color);
+
+// "no binding for texture 'C'", "no binding for the primary colour" (for `color`).
+std::string unbound_input_message(std::string_view name);
+
+// Throws InputError "no binding for texture 'C'" for the first name of
+// `texture_names` without a texture, or for a missing primary colour when it is needed.
+void check_bindings_cover(const Bindings& bindings, const std::vector<std::string>& texture_names,
+                          bool needs_primary_color);
+
+} // namespace passplan::runtime
