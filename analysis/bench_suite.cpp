@@ -7,6 +7,7 @@
 #include "runtime/framebuffer.hpp"
 #include "runtime/reference.hpp"
 #include "support/json_document.hpp"
+#include "support/json_object_reader.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -18,22 +19,14 @@ namespace passplan::analysis {
 
 namespace {
 
-const std::set<std::string> suite_fields{"description", "entries"};
-const std::set<std::string> entry_fields{"name", "expression", "bindings", "description"};
+const JsonWording bench_wording{};
 
-std::string field_list(const std::set<std::string>& fields) {
-    std::string list;
-    for (const auto& field : fields) list += (list.empty() ? "" : ", ") + field;
-    return list;
-}
-
-const nlohmann::json& string_field(const JsonDocument& document, const nlohmann::json& object,
-                                   const std::string& pointer, const std::string& field) {
-    if (!object.contains(field)) document.fail(pointer, "a suite entry needs a \"" + field + "\" string");
-    const nlohmann::json& value = object.at(field);
-    if (!value.is_string() || value.get<std::string>().empty())
-        document.fail(json_pointer_child(pointer, field), "\"" + field + "\" must be a non-empty string");
-    return value;
+const std::string& string_field(const JsonObjectReader& entry, const std::string& field) {
+    const nlohmann::json* value = entry.find(field);
+    if (!value) entry.fail("a suite entry needs a \"" + field + "\" string");
+    if (!value->is_string() || value->get_ref<const std::string&>().empty())
+        entry.fail(field, "\"" + field + "\" must be a non-empty string");
+    return value->get_ref<const std::string&>();
 }
 
 // An error in an expression, moved from the expression's own text into the suite file: the
@@ -65,15 +58,11 @@ std::pair<std::set<std::string>, bool> inputs_of(const ir::Graph& graph) {
 
 BenchEntry parse_entry(const JsonDocument& document, const nlohmann::json& value, const std::string& pointer) {
     if (!value.is_object()) document.fail(pointer, "a suite entry is an object with name, expression and bindings");
-    for (const auto& [key, item] : value.items()) {
-        (void)item;
-        if (!entry_fields.contains(key))
-            document.fail(json_pointer_child(pointer, key),
-                          "unknown field '" + key + "' in a suite entry (use " + field_list(entry_fields) + ")");
-    }
+    const JsonObjectReader fields(document, bench_wording, value, pointer, "a suite entry",
+                                  {"name", "expression", "bindings", "description"});
     BenchEntry entry;
-    entry.name = string_field(document, value, pointer, "name").get<std::string>();
-    entry.expression = string_field(document, value, pointer, "expression").get<std::string>();
+    entry.name = string_field(fields, "name");
+    entry.expression = string_field(fields, "expression");
     const std::string bindings_pointer = json_pointer_child(pointer, "bindings");
     if (value.contains("bindings")) {
         const nlohmann::json& bindings = value.at("bindings");
@@ -135,24 +124,20 @@ BenchSuite parse_bench_suite(std::string text, std::string where) {
     const JsonDocument document(std::move(text), where);
     const nlohmann::json& root = document.root();
     if (!root.is_object()) document.fail("", "a bench suite is an object with an \"entries\" array");
-    for (const auto& [key, item] : root.items()) {
-        (void)item;
-        if (!suite_fields.contains(key))
-            document.fail("/" + key, "unknown field '" + key + "' in a bench suite (use " + field_list(suite_fields) + ")");
-    }
+    const JsonObjectReader fields(document, bench_wording, root, "", "a bench suite", {"description", "entries"});
     BenchSuite suite;
     suite.where = where;
-    if (root.contains("description")) {
-        if (!root.at("description").is_string()) document.fail("/description", "\"description\" must be a string");
-        suite.description = root.at("description").get<std::string>();
+    if (const nlohmann::json* description = fields.find("description")) {
+        if (!description->is_string()) fields.fail("description", "\"description\" must be a string");
+        suite.description = description->get<std::string>();
     }
-    if (!root.contains("entries")) document.fail("", "a bench suite needs an \"entries\" array");
-    const nlohmann::json& entries = root.at("entries");
-    if (!entries.is_array() || entries.empty()) document.fail("/entries", "\"entries\" must be a non-empty array");
+    const nlohmann::json* entries = fields.find("entries");
+    if (!entries) fields.fail("a bench suite needs an \"entries\" array");
+    if (!entries->is_array() || entries->empty()) fields.fail("entries", "\"entries\" must be a non-empty array");
     std::set<std::string> names;
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-        const std::string pointer = json_pointer_child("/entries", i);
-        BenchEntry entry = parse_entry(document, entries[i], pointer);
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+        const std::string pointer = json_pointer_child(fields.child("entries"), i);
+        BenchEntry entry = parse_entry(document, (*entries)[i], pointer);
         if (!names.insert(entry.name).second)
             document.fail(json_pointer_child(pointer, "name"), "duplicate entry name '" + entry.name + "'");
         suite.entries.push_back(std::move(entry));

@@ -4,152 +4,55 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <optional>
+#include <tuple>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
 namespace passplan::plan {
 namespace {
 
 using Json = nlohmann::ordered_json; // keeps the field order we write
 
-template <class Enum> Json name(Enum value) { return std::string(name_of(value)); }
+template <class T> Json value_json(const T& value);
 
-Json colour(const Rgba8& value) { return Json::array({value[0], value[1], value[2], value[3]}); }
-
-template <class T, class Write> Json optional(const std::optional<T>& value, Write write) {
-    return value ? write(*value) : Json(nullptr);
-}
-
-Json argument_json(const CombineArgument& argument) {
-    Json json;
-    json["source"] = name(argument.source);
-    if (argument.source == CombineSource::TextureUnit) json["unit"] = argument.unit;
-    json["operand"] = name(argument.operand);
+// `json` holds what comes before the fields (a step's kind).
+template <class S> Json object_json(const S& object, Json json = Json::object()) {
+    auto write = [&](const auto& field) {
+        if (!field.written || field.written(object)) json[std::string(field.name)] = value_json(object.*field.member);
+    };
+    std::apply([&](const auto&... field) { (write(field), ...); }, Fields<S>::table);
     return json;
 }
 
-Json combiner_json(const Combiner& combiner) {
-    Json json;
-    json["function"] = name(combiner.function);
-    json["arguments"] = Json::array();
-    for (const auto& argument : combiner.arguments) json["arguments"].push_back(argument_json(argument));
-    json["scale"] = combiner.scale;
-    return json;
+template <class S> Json step_json(const S& step) {
+    return object_json(step, Json::object({{"kind", std::string(Fields<S>::kind)}}));
 }
 
-Json stage_json(const TextureStage& stage) {
-    Json json;
-    json["texture"] = stage.texture;
-    json["mode"] = name(stage.mode);
-    json["rgb"] = combiner_json(stage.rgb);
-    json["alpha"] = combiner_json(stage.alpha);
-    json["constant"] = colour(stage.constant);
-    return json;
-}
+template <class T> struct IsOptional : std::false_type {};
+template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
+template <class T> struct IsSequence : std::false_type {};
+template <class T> struct IsSequence<std::vector<T>> : std::true_type {};
+template <class T, std::size_t N> struct IsSequence<std::array<T, N>> : std::true_type {};
 
-Json blend_json(const BlendState& blend) {
-    Json json;
-    json["enabled"] = blend.enabled;
-    json["source_rgb"] = name(blend.source_rgb);
-    json["destination_rgb"] = name(blend.destination_rgb);
-    json["source_alpha"] = name(blend.source_alpha);
-    json["destination_alpha"] = name(blend.destination_alpha);
-    json["equation_rgb"] = name(blend.equation_rgb);
-    json["equation_alpha"] = name(blend.equation_alpha);
-    json["constant"] = colour(blend.constant);
-    return json;
-}
-
-Json alpha_test_json(const AlphaTest& test) {
-    Json json;
-    json["enabled"] = test.enabled;
-    json["function"] = name(test.function);
-    json["reference"] = test.reference;
-    return json;
-}
-
-Json stencil_json(const StencilState& stencil) {
-    Json json;
-    json["enabled"] = stencil.enabled;
-    json["function"] = name(stencil.function);
-    json["reference"] = stencil.reference;
-    json["value_mask"] = stencil.value_mask;
-    json["write_mask"] = stencil.write_mask;
-    json["fail"] = name(stencil.fail);
-    json["depth_fail"] = name(stencil.depth_fail);
-    json["depth_pass"] = name(stencil.depth_pass);
-    return json;
-}
-
-Json depth_json(const DepthState& depth) {
-    Json json;
-    json["enabled"] = depth.enabled;
-    json["function"] = name(depth.function);
-    json["write"] = depth.write;
-    json["offset_factor"] = depth.offset_factor;
-    json["offset_units"] = depth.offset_units;
-    json["quad_depth"] = depth.quad_depth;
-    return json;
-}
-
-Json scissor_json(const Scissor& scissor) {
-    Json json;
-    json["x"] = scissor.x;
-    json["y"] = scissor.y;
-    json["width"] = scissor.width;
-    json["height"] = scissor.height;
-    return json;
-}
-
-Json step_json(const Pass& pass) {
-    Json json;
-    json["kind"] = "pass";
-    json["result"] = pass.result;
-    json["stages"] = Json::array();
-    for (const auto& stage : pass.stages) json["stages"].push_back(stage_json(stage));
-    json["primary_color"] = optional(pass.primary_color, colour);
-    json["blend"] = blend_json(pass.blend);
-    json["alpha_test"] = alpha_test_json(pass.alpha_test);
-    json["stencil"] = stencil_json(pass.stencil);
-    json["depth"] = depth_json(pass.depth);
-    json["scissor"] = optional(pass.scissor, scissor_json);
-    json["dither"] = pass.dither;
-    json["logic_op"] = optional(pass.logic_op, [](LogicOp op) { return name(op); });
-    json["color_mask"] = Json::array();
-    for (bool channel : pass.color_mask) json["color_mask"].push_back(channel);
-    return json;
-}
-
-Json step_json(const Copy& copy) {
-    Json json;
-    json["kind"] = "copy";
-    json["result"] = copy.result;
-    json["temporary"] = copy.temporary;
-    json["format"] = name(copy.format);
-    return json;
-}
-
-Json step_json(const Clear& clear) {
-    Json json;
-    json["kind"] = "clear";
-    json["color"] = optional(clear.color, colour);
-    json["depth"] = optional(clear.depth, [](double depth) { return Json(depth); });
-    json["stencil"] = optional(clear.stencil, [](std::uint32_t stencil) { return Json(stencil); });
-    return json;
-}
-
-Json plan_json(const Plan& plan) {
-    Json json;
-    json["version"] = plan.version;
-    json["target"] = plan.target;
-    json["expression"] = plan.expression;
-    json["framebuffer"] = std::string(info(plan.framebuffer).name);
-    json["rounding"] = name(plan.rounding);
-    json["depth_bits"] = plan.depth_bits;
-    json["stencil_bits"] = plan.stencil_bits;
-    json["textures"] = plan.textures;
-    json["uses_primary_color"] = plan.uses_primary_color;
-    json["steps"] = Json::array();
-    for (const auto& step : plan.steps)
-        json["steps"].push_back(std::visit([](const auto& s) { return step_json(s); }, step));
-    return json;
+// Names for enums (pixel formats by their table), numbers, strings, and lists, optionals
+// (null when empty), steps and objects by their fields.
+template <class T> Json value_json(const T& value) {
+    if constexpr (std::is_same_v<T, PixelFormat>) return std::string(info(value).name);
+    else if constexpr (std::is_enum_v<T>) return std::string(name_of(value));
+    else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) return value;
+    else if constexpr (IsOptional<T>::value) return value ? value_json(*value) : Json(nullptr);
+    else if constexpr (std::is_same_v<T, Step>)
+        return std::visit([](const auto& step) { return step_json(step); }, value);
+    else if constexpr (IsSequence<T>::value) {
+        Json json = Json::array();
+        for (const auto& entry : value) json.push_back(value_json(entry));
+        return json;
+    } else {
+        return object_json(value);
+    }
 }
 
 // --- pretty printing ----------------------------------------------------------------------
@@ -208,7 +111,7 @@ void write_value(std::string& out, const Json& value, std::size_t indent, std::s
 
 std::string plan_to_json(const Plan& plan) {
     std::string out;
-    write_value(out, plan_json(plan), 0, 0);
+    write_value(out, object_json(plan), 0, 0);
     return out + "\n";
 }
 

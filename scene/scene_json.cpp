@@ -8,6 +8,7 @@
 #include "scene/scene_json_fields.hpp"
 #include "scene/scene_json_objects.hpp"
 #include "support/input_file.hpp"
+#include "support/wording.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -40,20 +41,20 @@ bool is_texture_name(std::string_view name) {
 class SceneReader {
 public:
     SceneReader(const JsonDocument& document, std::filesystem::path base_directory)
-        : document_(document), base_directory_(std::move(base_directory)) {}
+        : document_(document), values_(document, scene_wording), base_directory_(std::move(base_directory)) {}
 
     Scene read() {
-        const Json& root = expect_object(document_, document_.root(), "", "a scene file");
+        const Json& root = values_.object_at(document_.root(), "", "a scene file");
         check_version(root);
-        JsonObject top(document_, root, "", "the scene",
-                       {version_key, "description", "framebuffer", "target", "rounding", "clear", "textures",
-                        "objects"});
+        const JsonObjectReader top = scene_object(document_, root, "", "the scene",
+                                                  {std::string(version_key), "description", "framebuffer", "target",
+                                                   "rounding", "clear", "textures", "objects"});
         Scene scene;
         scene.path = document_.where();
         scene.description = top.string("description", "");
         read_framebuffer(top, scene);
         scene.target = read_target(top);
-        if (top.has("rounding")) scene.rounding = top.enumerator<RoundingModel>("rounding", RoundingModel::Exact);
+        if (top.has("rounding")) scene.rounding = enumerator<RoundingModel>(top, "rounding", RoundingModel::Exact);
         if (top.has("clear")) read_clear(top, scene);
         if (top.has("textures")) read_textures(top, scene);
         const Json& objects = top.array("objects", true);
@@ -63,6 +64,7 @@ public:
 
 private:
     const JsonDocument& document_;
+    JsonValueReader values_;
     std::filesystem::path base_directory_;
 
     // The version comes first: a file of another kind should be told so, not have its fields
@@ -72,13 +74,13 @@ private:
         const std::string expected = "this passplan reads scene version " + std::to_string(scene_format_version);
         auto found = root.find(key);
         if (found == root.end())
-            fail_at(document_, "", "missing field '" + key + "': a scene file starts with {\"" + key + "\": " +
+            values_.fail_at("", "missing field '" + key + "': a scene file starts with {\"" + key + "\": " +
                                        std::to_string(scene_format_version) + ", ...}");
         const std::string pointer = json_pointer_child("", key);
         if (!found->is_number_integer())
-            fail_at(document_, pointer, "'" + key + "' must be an integer (" + expected + "), not " + json_type_phrase(*found));
+            values_.fail_at(pointer, "'" + key + "' must be an integer (" + expected + "), not " + json_type_phrase(*found));
         if (*found != scene_format_version)
-            fail_at(document_, pointer, "scene version " + found->dump() + " is not supported; " + expected);
+            values_.fail_at(pointer, "scene version " + found->dump() + " is not supported; " + expected);
     }
 
     std::string resolve_path(const std::string& path) const {
@@ -87,10 +89,10 @@ private:
         return (base_directory_ / given).lexically_normal().string();
     }
 
-    void read_framebuffer(const JsonObject& top, Scene& scene) const {
-        const JsonObject framebuffer =
+    void read_framebuffer(const JsonObjectReader& top, Scene& scene) const {
+        const JsonObjectReader framebuffer =
             top.object("framebuffer", "the framebuffer", {"size", "format", "depth_bits", "stencil_bits", "dither"});
-        const auto size = size_at(document_, framebuffer.required("size"), framebuffer.child("size"), "'size'");
+        const auto size = size_at(values_, framebuffer.required("size"), framebuffer.child("size"), "'size'");
         scene.width = size[0];
         scene.height = size[1];
         if (const Json* format = framebuffer.find("format")) {
@@ -115,7 +117,7 @@ private:
     }
 
     // A built-in target name, or a target file (loaded here so that its mistakes show at load).
-    std::string read_target(const JsonObject& top) const {
+    std::string read_target(const JsonObjectReader& top) const {
         const std::string name = top.string("target", "gles11");
         if (name.ends_with(".json")) {
             const std::string path = resolve_path(name);
@@ -133,10 +135,10 @@ private:
         return name;
     }
 
-    void read_clear(const JsonObject& top, Scene& scene) const {
-        const JsonObject clear = top.object("clear", "the clear values", {"color", "depth", "stencil"});
+    void read_clear(const JsonObjectReader& top, Scene& scene) const {
+        const JsonObjectReader clear = top.object("clear", "the clear values", {"color", "depth", "stencil"});
         if (const Json* color = clear.find("color"))
-            scene.clear.color = colour8_at(document_, *color, clear.child("color"), "'color'");
+            scene.clear.color = colour8_at(values_, *color, clear.child("color"), "'color'");
         if (clear.has("depth") && scene.depth_bits == 0)
             clear.fail("depth", "'depth' needs a depth buffer, but the framebuffer's 'depth_bits' is 0");
         scene.clear.depth = clear.number("depth", scene.clear.depth, 0.0, 1.0);
@@ -145,8 +147,8 @@ private:
         scene.clear.stencil = std::uint32_t(clear.integer("stencil", 0, 0, (1 << scene.stencil_bits) - 1));
     }
 
-    void read_textures(const JsonObject& top, Scene& scene) const {
-        const Json& textures = expect_object(document_, top.required("textures"), top.child("textures"), "'textures'");
+    void read_textures(const JsonObjectReader& top, Scene& scene) const {
+        const Json& textures = values_.object_at(top.required("textures"), top.child("textures"), "'textures'");
         for (auto it = textures.begin(); it != textures.end(); ++it) // nlohmann keeps keys sorted
             scene.textures.push_back(read_texture(it.key(), it.value(), top.child("textures")));
     }
@@ -156,12 +158,12 @@ private:
         texture.name = name;
         texture.json_pointer = json_pointer_child(textures_pointer, name);
         if (!is_texture_name(name))
-            fail_at(document_, texture.json_pointer,
+            values_.fail_at(texture.json_pointer,
                     "'" + name + "' is not a texture name a material can use: texture letters (A, T0) or a long "
                     "name (brick, light_map) that is not a reserved word");
         const std::string what = "texture '" + name + "'";
-        const JsonObject fields(document_, value, texture.json_pointer, what,
-                                {"source", "size", "format", "filter", "wrap", "set"});
+        const JsonObjectReader fields = scene_object(document_, value, texture.json_pointer, what,
+                                                     {"source", "size", "format", "filter", "wrap", "set"});
         if (!fields.has("source")) fields.fail("missing field 'source' in " + what);
         const std::string spec = fields.string("source", "");
         if (spec.empty()) fields.fail("source", "'source' must not be empty");
@@ -181,20 +183,20 @@ private:
                                           (file->path != spec ? " (" + file->path + ")" : ""));
         }
         if (const Json* size = fields.find("size")) {
-            const auto dimensions = size_at(document_, *size, fields.child("size"), "'size'");
+            const auto dimensions = size_at(values_, *size, fields.child("size"), "'size'");
             texture.size = runtime::ImageSize{dimensions[0], dimensions[1]};
         } else if (std::holds_alternative<runtime::ProceduralTexture>(texture.source)) {
             fields.fail("procedural texture '" + spec + "' needs a 'size', such as \"64x64\"");
         }
         texture.base_format_from_file =
             std::holds_alternative<runtime::ImageFile>(texture.source) && !fields.has("format");
-        texture.base_format = fields.enumerator<TextureFormat>("format", TextureFormat::Rgba);
+        texture.base_format = enumerator<TextureFormat>(fields, "format", TextureFormat::Rgba);
         texture.sampler = read_sampler(fields);
         texture.coordinate_set = int(fields.integer("set", 0, 0, max_coordinate_sets - 1));
         return texture;
     }
 
-    raster::SamplerState read_sampler(const JsonObject& fields) const {
+    raster::SamplerState read_sampler(const JsonObjectReader& fields) const {
         raster::SamplerState sampler;
         if (const Json* filter = fields.find("filter")) {
             if (!filter->is_string())
@@ -207,10 +209,10 @@ private:
         if (const Json* wrap = fields.find("wrap")) {
             const std::string shape = "'wrap' must be \"repeat\", \"clamp_to_edge\" or [s, t] with one of those each";
             auto mode_at = [&](const Json& value, const std::string& pointer) {
-                if (!value.is_string()) fail_at(document_, pointer, shape + ", not " + json_type_phrase(value));
+                if (!value.is_string()) values_.fail_at(pointer, shape + ", not " + json_type_phrase(value));
                 const std::string& name = value.get_ref<const std::string&>();
                 const auto found = raster::wrap_mode_from_name(name);
-                if (!found) fail_at(document_, pointer, "unknown wrap mode '" + name + "'; expected repeat or clamp_to_edge");
+                if (!found) values_.fail_at(pointer, "unknown wrap mode '" + name + "'; expected repeat or clamp_to_edge");
                 return *found;
             };
             if (wrap->is_array()) {

@@ -39,9 +39,9 @@ public:
     ObjectReader(const JsonDocument& document, const Scene& scene, std::size_t index)
         : document_(document), scene_(scene), index_(index),
           pointer_(json_pointer_child(json_pointer_child("", "objects"), index)),
-          fields_(document, document.root().at("objects").at(index), pointer_, "an object",
-                  {"name", "material", "textures", "space", "color", "vertices", "triangles", "rect", "z",
-                   "uv_rects", "transparent", "blend", "depth", "stencil", "alpha_test"}) {}
+          fields_(scene_object(document, document.root().at("objects").at(index), pointer_, "an object",
+                               {"name", "material", "textures", "space", "color", "vertices", "triangles", "rect",
+                                "z", "uv_rects", "transparent", "blend", "depth", "stencil", "alpha_test"})) {}
 
     SceneObject read() {
         SceneObject object;
@@ -65,7 +65,7 @@ private:
     const Scene& scene_;
     std::size_t index_;
     std::string pointer_;
-    JsonObject fields_;
+    JsonObjectReader fields_;
     bool from_rect_ = false;
 
     void read_material(SceneObject& object) const {
@@ -77,17 +77,17 @@ private:
 
         if (const Json* mapping = fields_.find("textures")) {
             const std::string mapping_pointer = fields_.child("textures");
-            expect_object(document_, *mapping, mapping_pointer, "'textures'");
+            fields_.object_at(*mapping, mapping_pointer, "'textures'");
             for (auto it = mapping->begin(); it != mapping->end(); ++it) {
                 const std::string entry_pointer = json_pointer_child(mapping_pointer, it.key());
                 if (!names.contains(it.key()))
-                    fail_at(document_, entry_pointer, "the material does not read a texture '" + it.key() + "'");
+                    fields_.fail_at(entry_pointer, "the material does not read a texture '" + it.key() + "'");
                 if (!it.value().is_string())
-                    fail_at(document_, entry_pointer,
+                    fields_.fail_at(entry_pointer,
                             "'" + it.key() + "' must name a scene texture, not " + json_type_phrase(it.value()));
                 const std::string& target = it.value().get_ref<const std::string&>();
                 if (!scene_.find_texture(target))
-                    fail_at(document_, entry_pointer, "no scene texture '" + target + "' (" + texture_list(scene_) + ")");
+                    fields_.fail_at(entry_pointer, "no scene texture '" + target + "' (" + texture_list(scene_) + ")");
                 object.texture_names.emplace(it.key(), target);
             }
         }
@@ -110,19 +110,19 @@ private:
     }
 
     std::array<double, 4> default_colour() const {
-        if (const Json* colour = fields_.find("color")) return colour_at(document_, *colour, fields_.child("color"), "'color'");
+        if (const Json* colour = fields_.find("color")) return colour_at(fields_, *colour, fields_.child("color"), "'color'");
         return {1, 1, 1, 1};
     }
 
     // A fixed-length array of numbers, each within ±max_coordinate.
     std::vector<double> numbers_at(const Json& value, const std::string& pointer, const std::string& what,
                                    std::size_t lowest_count, std::size_t highest_count, const std::string& shape) const {
-        if (!value.is_array()) fail_at(document_, pointer, what + " must be " + shape + ", not " + json_type_phrase(value));
+        if (!value.is_array()) fields_.fail_at(pointer, what + " must be " + shape + ", not " + json_type_phrase(value));
         if (value.size() < lowest_count || value.size() > highest_count)
-            fail_at(document_, pointer, what + " must be " + shape + ", not an array of " + std::to_string(value.size()));
+            fields_.fail_at(pointer, what + " must be " + shape + ", not an array of " + std::to_string(value.size()));
         std::vector<double> numbers;
         for (std::size_t i = 0; i < value.size(); ++i)
-            numbers.push_back(number_at(document_, value[i], json_pointer_child(pointer, i), "each coordinate",
+            numbers.push_back(fields_.number_at(value[i], json_pointer_child(pointer, i), "each coordinate",
                                         -max_coordinate, max_coordinate));
         return numbers;
     }
@@ -142,9 +142,9 @@ private:
         if (const Json* list = fields_.find("uv_rects")) {
             const std::string list_pointer = fields_.child("uv_rects");
             const std::string shape = "an array of 1 to 4 [s0, t0, s1, t1]";
-            if (!list->is_array()) fail_at(document_, list_pointer, "'uv_rects' must be " + shape + ", not " + json_type_phrase(*list));
+            if (!list->is_array()) fields_.fail_at(list_pointer, "'uv_rects' must be " + shape + ", not " + json_type_phrase(*list));
             if (list->empty() || list->size() > std::size_t(max_coordinate_sets))
-                fail_at(document_, list_pointer, "'uv_rects' must be " + shape + ", not an array of " + std::to_string(list->size()));
+                fields_.fail_at(list_pointer, "'uv_rects' must be " + shape + ", not an array of " + std::to_string(list->size()));
             for (std::size_t i = 0; i < list->size(); ++i) {
                 const auto uv = numbers_at((*list)[i], json_pointer_child(list_pointer, i), "each uv rect", 4, 4, "[s0, t0, s1, t1]");
                 uv_rects.push_back({uv[0], uv[1], uv[2], uv[3]});
@@ -189,20 +189,20 @@ private:
             const std::string triangle_pointer = json_pointer_child(fields_.child("triangles"), i);
             const Json& triangle = triangles[i];
             const std::string shape = "each triangle must be [i, j, k] with three vertex indices";
-            if (!triangle.is_array()) fail_at(document_, triangle_pointer, shape + ", not " + json_type_phrase(triangle));
+            if (!triangle.is_array()) fields_.fail_at(triangle_pointer, shape + ", not " + json_type_phrase(triangle));
             if (triangle.size() != 3)
-                fail_at(document_, triangle_pointer, shape + ", not an array of " + std::to_string(triangle.size()));
+                fields_.fail_at(triangle_pointer, shape + ", not an array of " + std::to_string(triangle.size()));
             std::array<int, 3> indices{};
             for (std::size_t corner = 0; corner < 3; ++corner) {
                 const std::string index_pointer = json_pointer_child(triangle_pointer, corner);
                 const Json& index = triangle[corner];
                 if (!index.is_number_integer())
-                    fail_at(document_, index_pointer, "a vertex index must be an integer, not " + json_type_phrase(index));
+                    fields_.fail_at(index_pointer, "a vertex index must be an integer, not " + json_type_phrase(index));
                 const bool in_range = index.is_number_unsigned() ? index.get<std::uint64_t>() < vertices.size()
                                                                  : index.get<std::int64_t>() >= 0 &&
                                                                        std::uint64_t(index.get<std::int64_t>()) < vertices.size();
                 if (!in_range)
-                    fail_at(document_, index_pointer, "vertex index " + index.dump() + " is out of range: the object has " +
+                    fields_.fail_at(index_pointer, "vertex index " + index.dump() + " is out of range: the object has " +
                                                           std::to_string(vertices.size()) + " vertices (0.." +
                                                           std::to_string(vertices.size() - 1) + ")");
                 indices[corner] = int(index.get<std::int64_t>());
@@ -213,22 +213,23 @@ private:
 
     SceneVertex read_vertex(const Json& value, const std::string& pointer, CoordinateSpace space,
                             const std::array<double, 4>& colour) const {
-        const JsonObject fields(document_, value, pointer, "a vertex", {"position", "color", "uv"});
+        const JsonObjectReader fields =
+            scene_object(document_, value, pointer, "a vertex", {"position", "color", "uv"});
         SceneVertex vertex;
         const auto position = numbers_at(fields.required("position"), fields.child("position"), "'position'", 2, 4,
                                          "[x, y], [x, y, z] or [x, y, z, w]");
         for (std::size_t i = 0; i < position.size(); ++i) vertex.position[i] = position[i];
         if (space == CoordinateSpace::Pixels) {
             if (position.size() > 2 && !(position[2] >= 0.0 && position[2] <= 1.0))
-                fail_at(document_, json_pointer_child(fields.child("position"), 2),
+                fields_.fail_at(json_pointer_child(fields.child("position"), 2),
                         "z of a pixel-space position is window depth and must be between 0 and 1, not " +
                             fields.required("position")[2].dump());
             if (position.size() > 3 && !(position[3] > 0.0))
-                fail_at(document_, json_pointer_child(fields.child("position"), 3),
+                fields_.fail_at(json_pointer_child(fields.child("position"), 3),
                         "w of a pixel-space position must be positive, not " + fields.required("position")[3].dump());
         }
         vertex.color = colour;
-        if (const Json* own = fields.find("color")) vertex.color = colour_at(document_, *own, fields.child("color"), "'color'");
+        if (const Json* own = fields.find("color")) vertex.color = colour_at(fields_, *own, fields.child("color"), "'color'");
         if (const Json* uv = fields.find("uv")) {
             const std::string uv_pointer = fields.child("uv");
             const std::string shape = "[s, t] or an array of 1 to 4 [s, t] (one per coordinate set)";
@@ -236,9 +237,9 @@ private:
                 const auto st = numbers_at(*uv, uv_pointer, "'uv'", 2, 2, shape);
                 vertex.texcoords.push_back({st[0], st[1]});
             } else {
-                if (!uv->is_array()) fail_at(document_, uv_pointer, "'uv' must be " + shape + ", not " + json_type_phrase(*uv));
+                if (!uv->is_array()) fields_.fail_at(uv_pointer, "'uv' must be " + shape + ", not " + json_type_phrase(*uv));
                 if (uv->empty() || uv->size() > std::size_t(max_coordinate_sets))
-                    fail_at(document_, uv_pointer, "'uv' must be " + shape + ", not an array of " + std::to_string(uv->size()));
+                    fields_.fail_at(uv_pointer, "'uv' must be " + shape + ", not an array of " + std::to_string(uv->size()));
                 for (std::size_t set = 0; set < uv->size(); ++set) {
                     const auto st = numbers_at((*uv)[set], json_pointer_child(uv_pointer, set), "each coordinate set", 2, 2, "[s, t]");
                     vertex.texcoords.push_back({st[0], st[1]});
@@ -259,9 +260,9 @@ private:
                 const std::size_t sets = object.vertices[i].texcoords.size();
                 if (sets > std::size_t(texture.coordinate_set)) continue;
                 if (from_rect_)
-                    fail_at(document_, fields_.has("uv_rects") ? fields_.child("uv_rects") : pointer_,
+                    fields_.fail_at(fields_.has("uv_rects") ? fields_.child("uv_rects") : pointer_,
                             "the rect has " + sets_phrase(sets) + " ('uv_rects'), but " + reads);
-                fail_at(document_, json_pointer_child(fields_.child("vertices"), i),
+                fields_.fail_at(json_pointer_child(fields_.child("vertices"), i),
                         "vertex " + std::to_string(i) + " has " + sets_phrase(sets) + ", but " + reads);
             }
         }
@@ -277,19 +278,19 @@ private:
         object.blend.source_rgb = BlendFactor::SrcAlpha;
         object.blend.destination_rgb = BlendFactor::OneMinusSrcAlpha;
         if (fields_.has("blend")) {
-            const JsonObject blend = fields_.object("blend", "the blend state",
-                                                    {"source", "destination", "source_alpha", "destination_alpha",
-                                                     "equation", "equation_alpha", "constant"});
-            object.blend.source_rgb = blend.enumerator("source", object.blend.source_rgb);
-            object.blend.destination_rgb = blend.enumerator("destination", object.blend.destination_rgb);
-            object.blend.source_alpha = blend.enumerator("source_alpha", object.blend.source_rgb);
-            object.blend.destination_alpha = blend.enumerator("destination_alpha", object.blend.destination_rgb);
-            object.blend.equation_rgb = blend.enumerator("equation", BlendEquation::Add);
-            object.blend.equation_alpha = blend.enumerator("equation_alpha", object.blend.equation_rgb);
+            const JsonObjectReader blend = fields_.object("blend", "the blend state",
+                                                          {"source", "destination", "source_alpha", "destination_alpha",
+                                                           "equation", "equation_alpha", "constant"});
+            object.blend.source_rgb = enumerator(blend, "source", object.blend.source_rgb);
+            object.blend.destination_rgb = enumerator(blend, "destination", object.blend.destination_rgb);
+            object.blend.source_alpha = enumerator(blend, "source_alpha", object.blend.source_rgb);
+            object.blend.destination_alpha = enumerator(blend, "destination_alpha", object.blend.destination_rgb);
+            object.blend.equation_rgb = enumerator(blend, "equation", BlendEquation::Add);
+            object.blend.equation_alpha = enumerator(blend, "equation_alpha", object.blend.equation_rgb);
             if (const Json* constant = blend.find("constant"))
-                object.blend.constant = colour8_at(document_, *constant, blend.child("constant"), "'constant'");
+                object.blend.constant = colour8_at(fields_, *constant, blend.child("constant"), "'constant'");
             for (const char* key : {"destination", "destination_alpha"})
-                if (blend.has(key) && blend.enumerator(key, BlendFactor::Zero) == BlendFactor::SrcAlphaSaturate)
+                if (blend.has(key) && enumerator(blend, key, BlendFactor::Zero) == BlendFactor::SrcAlphaSaturate)
                     blend.fail(key, "SRC_ALPHA_SATURATE is a source factor only");
         } else {
             object.blend.source_alpha = object.blend.source_rgb;
@@ -303,10 +304,10 @@ private:
         if (!fields_.has("depth")) return;
         if (scene_.depth_bits == 0)
             fields_.fail("depth", "'depth' needs a depth buffer, but the framebuffer's 'depth_bits' is 0");
-        const JsonObject depth =
+        const JsonObjectReader depth =
             fields_.object("depth", "the depth state", {"enabled", "function", "write", "offset_factor", "offset_units"});
         object.depth.enabled = depth.boolean("enabled", true);
-        object.depth.function = depth.enumerator("function", object.depth.function);
+        object.depth.function = enumerator(depth, "function", object.depth.function);
         object.depth.write = depth.boolean("write", object.depth.write);
         object.depth.offset_factor = depth.number("offset_factor", 0.0, -max_coordinate, max_coordinate);
         object.depth.offset_units = depth.number("offset_units", 0.0, -max_coordinate, max_coordinate);
@@ -316,28 +317,28 @@ private:
         if (!fields_.has("stencil")) return;
         if (scene_.stencil_bits == 0)
             fields_.fail("stencil", "'stencil' needs a stencil buffer, but the framebuffer's 'stencil_bits' is 0");
-        const JsonObject stencil =
+        const JsonObjectReader stencil =
             fields_.object("stencil", "the stencil state",
                            {"enabled", "function", "reference", "value_mask", "write_mask", "fail", "depth_fail",
                             "depth_pass"});
         auto& state = object.stencil;
         state.enabled = stencil.boolean("enabled", true);
-        state.function = stencil.enumerator("function", state.function);
+        state.function = enumerator(stencil, "function", state.function);
         state.reference = std::uint32_t(stencil.integer("reference", 0, 0, (1 << scene_.stencil_bits) - 1));
         state.value_mask = std::uint32_t(stencil.integer("value_mask", state.value_mask, 0, 0xFFFFFFFFll));
         state.write_mask = std::uint32_t(stencil.integer("write_mask", state.write_mask, 0, 0xFFFFFFFFll));
-        state.fail = stencil.enumerator("fail", state.fail);
-        state.depth_fail = stencil.enumerator("depth_fail", state.depth_fail);
-        state.depth_pass = stencil.enumerator("depth_pass", state.depth_pass);
+        state.fail = enumerator(stencil, "fail", state.fail);
+        state.depth_fail = enumerator(stencil, "depth_fail", state.depth_fail);
+        state.depth_pass = enumerator(stencil, "depth_pass", state.depth_pass);
     }
 
     void read_alpha_test(SceneObject& object) const {
         if (!fields_.has("alpha_test")) return;
-        const JsonObject alpha_test =
+        const JsonObjectReader alpha_test =
             fields_.object("alpha_test", "the alpha test", {"enabled", "function", "reference"});
         if (!alpha_test.has("function")) alpha_test.fail("missing field 'function' in the alpha test");
         object.alpha_test.enabled = alpha_test.boolean("enabled", true);
-        object.alpha_test.function = alpha_test.enumerator("function", CompareFunction::Always);
+        object.alpha_test.function = enumerator(alpha_test, "function", CompareFunction::Always);
         object.alpha_test.reference = std::uint8_t(alpha_test.integer("reference", 0, 0, 255));
     }
 };

@@ -263,7 +263,7 @@ std::string json_type_phrase(const nlohmann::json& value) {
     case nlohmann::json::value_t::null: return "null";
     case nlohmann::json::value_t::number_integer:
     case nlohmann::json::value_t::number_unsigned: return "an integer";
-    default: return "a number";
+    default: return "a fractional number";
     }
 }
 

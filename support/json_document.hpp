@@ -47,10 +47,12 @@ private:
 // Reads a file into a JsonDocument (InputError if it cannot be read or parsed).
 JsonDocument read_json_file(const std::string& path);
 
-// Appends a key or index to a JSON pointer, escaping as RFC 6901 says.
-// "a string", "an integer", "an object", … for messages about a value of the wrong type.
+// "a string", "an integer", "a fractional number", "an object", … for messages about a value
+// of the wrong type; a number with a fraction or exponent is "a fractional number", so that
+// "must be an integer, not a fractional number" says what is wrong.
 std::string json_type_phrase(const nlohmann::json& value);
 
+// Appends a key or index to a JSON pointer, escaping as RFC 6901 says.
 std::string json_pointer_child(const std::string& pointer, const std::string& key);
 std::string json_pointer_child(const std::string& pointer, std::size_t index);
 

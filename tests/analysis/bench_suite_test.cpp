@@ -55,9 +55,9 @@ TEST(BenchSuite, MistakesAreLocated) {
               "{\"entries\": [{\"name\": \"x\", \"expression\": \"A\", \"bindings\": {\"A\": 7}}]}\n"
               "                                                                ^\n");
     EXPECT_EQ(message_of(R"({"entries": [{"name": "x"}], "version": 2})"),
-              "s.json:1:41: error: unknown field 'version' in a bench suite (use description, entries)\n"
+              "s.json:1:30: error: unknown field 'version' in a bench suite (accepted: description or entries)\n"
               "{\"entries\": [{\"name\": \"x\"}], \"version\": 2}\n"
-              "                                        ^\n");
+              "                             ^\n");
 }
 
 TEST(BenchSuite, MedianOfOddAndEvenCounts) {

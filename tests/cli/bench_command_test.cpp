@@ -280,9 +280,10 @@ TEST(BenchCommand, BadSuiteFilesAreLocated) {
           "{\"entries\": [{\"name\": \"x\", \"expression\": \"A + C\", \"bindings\": {\"A\": \"gradient:x\"}}]}\n"
           "                                                              ^\n");
     check("field.json", "{\"entries\": [{\"name\": \"x\", \"expr\": \"A\"}]}",
-          ":1:36: error: unknown field 'expr' in a suite entry (use bindings, description, expression, name)\n"
+          ":1:28: error: unknown field 'expr' in a suite entry (accepted: name, expression, bindings or "
+          "description)\n"
           "{\"entries\": [{\"name\": \"x\", \"expr\": \"A\"}]}\n"
-          "                                   ^\n");
+          "                           ^\n");
     check("duplicate.json",
           "{\"entries\": [{\"name\": \"x\", \"expression\": \"A\", \"bindings\": {\"A\": \"gradient:x\"}},\n"
           "  {\"name\": \"x\", \"expression\": \"B\", \"bindings\": {\"B\": \"gradient:x\"}}]}",

@@ -341,12 +341,13 @@ TEST(PlanJson, EveryBadPlanGivesItsGoldenDiagnostic) {
 
 TEST(PlanJson, UnknownFieldsPointAtTheirName) {
     EXPECT_EQ(load_error("{\"version\": 1,\n \"stpes\": []}"),
-              "p.json:2:2: error: unknown field 'stpes' in a plan; did you mean 'steps'?\n"
+              "p.json:2:2: error: unknown field 'stpes' in a plan; did you mean 'steps'? (accepted: version, target, "
+              "expression, framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color or steps)\n"
               " \"stpes\": []}\n"
               " ^\n");
     EXPECT_EQ(load_error("{\"version\": 1, \"zzz\": 0}"),
-              "p.json:1:16: error: unknown field 'zzz' in a plan; expected version, target, expression, "
-              "framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color or steps\n"
+              "p.json:1:16: error: unknown field 'zzz' in a plan (accepted: version, target, expression, "
+              "framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color or steps)\n"
               "{\"version\": 1, \"zzz\": 0}\n"
               "               ^\n");
 }

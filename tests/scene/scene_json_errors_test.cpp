@@ -11,17 +11,19 @@ namespace {
 TEST(SceneJsonErrors, AnUnknownFieldIsShownAtItsNameWithTheClosestName) {
     EXPECT_EQ(error_of(with(R"("size": "32x16")", R"("size": "32x16", "stencil_bit": 8)")),
               "s.json:3:36: error: /framebuffer/stencil_bit: unknown field 'stencil_bit' in the framebuffer; "
-              "did you mean 'stencil_bits'?\n"
+              "did you mean 'stencil_bits'? (accepted: size, format, depth_bits, stencil_bits or dither)\n"
               "  \"framebuffer\": {\"size\": \"32x16\", \"stencil_bit\": 8},\n"
               "                                   ^\n");
     EXPECT_EQ(header_of(with(R"("passplan_scene": 1,)", R"("passplan_scene": 1, "zzz": 0,)")),
-              "s.json:2:24: error: /zzz: unknown field 'zzz' in the scene; expected passplan_scene, description, "
-              "framebuffer, target, rounding, clear, textures or objects");
+              "s.json:2:24: error: /zzz: unknown field 'zzz' in the scene (accepted: passplan_scene, description, "
+              "framebuffer, target, rounding, clear, textures or objects)");
     EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "transparant": true})")),
               "s.json:5:55: error: /objects/0/transparant: unknown field 'transparant' in an object; did you mean "
-              "'transparent'?");
+              "'transparent'? (accepted: name, material, textures, space, color, vertices, triangles, rect, z, uv_rects, "
+              "transparent, blend, depth, stencil or alpha_test)");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "wrap_s": "repeat")")),
-              "s.json:4:60: error: /textures/A/wrap_s: unknown field 'wrap_s' in texture 'A'; did you mean 'wrap'?");
+              "s.json:4:60: error: /textures/A/wrap_s: unknown field 'wrap_s' in texture 'A'; did you mean 'wrap'? "
+              "(accepted: source, size, format, filter, wrap or set)");
 }
 
 TEST(SceneJsonErrors, TheVersionComesFirst) {
@@ -44,7 +46,7 @@ TEST(SceneJsonErrors, WrongTypes) {
     EXPECT_EQ(header_of(with(R"("size": "32x16")", R"("size": "32x16", "dither": 1)")),
               "s.json:3:46: error: /framebuffer/dither: 'dither' must be true or false, not an integer");
     EXPECT_EQ(header_of(with(R"("size": "32x16")", R"("size": "32x16", "depth_bits": 16.5)")),
-              "s.json:3:50: error: /framebuffer/depth_bits: 'depth_bits' must be an integer, not a number");
+              "s.json:3:50: error: /framebuffer/depth_bits: 'depth_bits' must be an integer, not a fractional number");
     EXPECT_EQ(header_of(with(R"("objects": [)", R"("target": 11, "objects": [)")),
               "s.json:5:13: error: /target: 'target' must be a string, not an integer");
     EXPECT_EQ(header_of(with(R"([{"material": "A", "rect": [0, 0, 32, 16]}])", "{}")),
