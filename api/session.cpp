@@ -1,11 +1,17 @@
-#include "api/session.hpp"
+#include <passplan/session.hpp>
 
 #include "compiler/base_format.hpp"
 #include "compiler/compile.hpp"
+#include "compiler/ir.hpp"
+#include "compiler/plan.hpp"
 #include "compiler/plan_json.hpp"
+#include "compiler/target.hpp"
 #include "runtime/binding_spec.hpp"
+#include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
+#include "runtime/image.hpp"
 #include "runtime/image_io.hpp"
+#include "runtime/metrics.hpp"
 #include "runtime/procedural.hpp"
 #include "runtime/reference.hpp"
 #include "support/diagnostic.hpp"
@@ -13,14 +19,79 @@
 #include <cctype>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <variant>
 
 namespace passplan::api {
+
+// The facade's own copies of stage vocabulary are converted by value: keep them equal.
+static_assert(max_image_dimension == runtime::max_image_dimension);
+static_assert(std::uint16_t(TextureFormat::Alpha) == std::uint16_t(passplan::TextureFormat::Alpha));
+static_assert(std::uint16_t(TextureFormat::Rgb) == std::uint16_t(passplan::TextureFormat::Rgb));
+static_assert(std::uint16_t(TextureFormat::Rgba) == std::uint16_t(passplan::TextureFormat::Rgba));
+static_assert(std::uint16_t(TextureFormat::Luminance) == std::uint16_t(passplan::TextureFormat::Luminance));
+static_assert(std::uint16_t(TextureFormat::LuminanceAlpha) ==
+              std::uint16_t(passplan::TextureFormat::LuminanceAlpha));
+static_assert(int(RoundingModel::Exact) == int(passplan::RoundingModel::Exact));
+static_assert(int(RoundingModel::Llvmpipe) == int(passplan::RoundingModel::Llvmpipe));
+static_assert(int(RoundingModel::Truncate) == int(passplan::RoundingModel::Truncate));
+static_assert(int(RoundingModel::Swrast) == int(passplan::RoundingModel::Swrast));
+
+struct Program::Impl {
+    plan::Plan plan;
+    ir::Graph graph; // the exact meaning, evaluated in double precision for the error metrics
+};
+
+struct ProgramAccess {
+    static Program make(plan::Plan plan, ir::Graph graph) {
+        return Program(std::make_shared<const Program::Impl>(Program::Impl{std::move(plan), std::move(graph)}));
+    }
+};
+
+// The facade mirrors these field by field (counters_of, metrics_of): a field added to the
+// runtime's struct must be added to the facade's too.
+static_assert(sizeof(ExecuteCounters) == sizeof(runtime::ExecuteCounters));
+static_assert(sizeof(ErrorMetrics) == sizeof(runtime::ErrorMetrics));
+static_assert(sizeof(HistogramBin) == sizeof(runtime::HistogramBin));
 
 namespace {
 
 // Texels and output pixels are copied as packed bytes.
 static_assert(sizeof(plan::Rgba8) == 4);
+
+ExecuteCounters counters_of(const runtime::ExecuteCounters& counters) {
+    ExecuteCounters result;
+    result.passes_run = counters.passes_run;
+    result.fast_path_passes = counters.fast_path_passes;
+    result.copies = counters.copies;
+    result.clears = counters.clears;
+    result.fragments = counters.fragments;
+    result.fragments_written = counters.fragments_written;
+    result.stage_evaluations = counters.stage_evaluations;
+    result.spans = counters.spans;
+    result.tiles = counters.tiles;
+    return result;
+}
+
+ErrorMetrics metrics_of(const runtime::ErrorMetrics& metrics) {
+    ErrorMetrics result;
+    result.channels = metrics.channels;
+    result.pixels = metrics.pixels;
+    result.samples = metrics.samples;
+    result.max_lsb = metrics.max_lsb;
+    result.mean_lsb = metrics.mean_lsb;
+    result.rms_lsb = metrics.rms_lsb;
+    result.psnr_db = metrics.psnr_db;
+    for (const runtime::HistogramBin& bin : metrics.histogram)
+        result.histogram.push_back(HistogramBin{bin.lower_lsb, bin.upper_lsb, bin.samples});
+    result.has_split = metrics.has_split;
+    result.saturated_pixels = metrics.saturated_pixels;
+    result.rounding_max_lsb = metrics.rounding_max_lsb;
+    result.rounding_mean_lsb = metrics.rounding_mean_lsb;
+    result.saturation_max_lsb = metrics.saturation_max_lsb;
+    result.saturation_mean_lsb = metrics.saturation_mean_lsb;
+    return result;
+}
 
 std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
@@ -37,7 +108,7 @@ std::string checked_name(std::string_view name) {
 Program program_of_plan(plan::Plan plan, const std::string& where) {
     // The plan's canonical expression text gives back the graph it computes.
     ir::Graph graph = compiler::lower_source(plan.expression, where + " (expression)");
-    return Program{std::move(plan), std::move(graph)};
+    return ProgramAccess::make(std::move(plan), std::move(graph));
 }
 
 // Keeps only what the base format lets the texture units read, so that every consumer of
@@ -48,13 +119,24 @@ void normalize_to_base_format(runtime::Texture& texture) {
 
 } // namespace
 
+Program::Program(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+Program::~Program() = default;
+
+const std::vector<std::string>& Program::textures() const { return impl_->plan.textures; }
+bool Program::uses_primary_color() const { return impl_->plan.uses_primary_color; }
+const std::string& Program::target() const { return impl_->plan.target; }
+const std::string& Program::expression() const { return impl_->plan.expression; }
+std::string Program::to_json() const { return plan::plan_to_json(impl_->plan); }
+const plan::Plan& Program::plan() const { return impl_->plan; }
+const ir::Graph& Program::graph() const { return impl_->graph; }
+
 Program compile(std::string_view source, std::string_view target) {
     return compile(source, compiler::resolve_target(target));
 }
 
 Program compile(std::string_view source, const compiler::Target& target) {
     compiler::Compiled compiled = compiler::compile(source, "<expr>", target);
-    return Program{std::move(compiled.plan), std::move(compiled.graph)};
+    return ProgramAccess::make(std::move(compiled.plan), std::move(compiled.graph));
 }
 
 Program load_plan(std::string_view json, std::string_view where) {
@@ -64,11 +146,26 @@ Program load_plan(std::string_view json, std::string_view where) {
 
 Program load_plan_file(const std::string& path) { return program_of_plan(plan::load_plan_file(path), path); }
 
-Inputs::Inputs(int width, int height) : width_(width), height_(height) {
+Inputs::Inputs(int width, int height)
+    : width_(width), height_(height), bindings_(std::make_unique<runtime::Bindings>()) {
     if (width < 1 || height < 1 || width > runtime::max_image_dimension || height > runtime::max_image_dimension)
         throw InputError("inputs of " + size_text(width, height) + ": width and height must be between 1 and " +
                          std::to_string(runtime::max_image_dimension));
 }
+
+Inputs::Inputs(const Inputs& other)
+    : width_(other.width_), height_(other.height_), bindings_(std::make_unique<runtime::Bindings>(*other.bindings_)) {}
+
+Inputs& Inputs::operator=(const Inputs& other) {
+    if (this != &other) *this = Inputs(other);
+    return *this;
+}
+
+Inputs::Inputs(Inputs&&) noexcept = default;
+Inputs& Inputs::operator=(Inputs&&) noexcept = default;
+Inputs::~Inputs() = default;
+
+const runtime::Bindings& Inputs::bindings() const { return *bindings_; }
 
 Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8, int width, int height,
                      TextureFormat base_format) {
@@ -80,15 +177,43 @@ Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8,
     if (rgba8.size() != texels * 4)
         throw InputError("binding '" + binding + "': " + std::to_string(rgba8.size()) + " bytes given, but a " +
                          size_text(width, height) + " RGBA8 texture has " + std::to_string(texels * 4));
+    return bind(name, rgba8, width, height, std::size_t(width) * 4, base_format);
+}
+
+Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8, int width, int height,
+                     std::size_t row_stride_bytes, TextureFormat base_format) {
+    const std::string binding = checked_name(name);
+    if (width != width_ || height != height_)
+        throw InputError("binding '" + binding + "': texture is " + size_text(width, height) + ", but the inputs are " +
+                         size_text(width_, height_));
+    const std::size_t row_bytes = std::size_t(width) * 4;
+    if (row_stride_bytes < row_bytes)
+        throw InputError("binding '" + binding + "': row stride of " + std::to_string(row_stride_bytes) +
+                         " bytes is less than a row of " + std::to_string(width) + " RGBA8 texels (" +
+                         std::to_string(row_bytes) + " bytes)");
+    // The last row needs only its texels, not the padding after them. A stride so large that
+    // the size overflows cannot fit any span.
+    const std::size_t rows_before_last = std::size_t(height) - 1;
+    if (rows_before_last > 0 &&
+        row_stride_bytes > (std::numeric_limits<std::size_t>::max() - row_bytes) / rows_before_last)
+        throw InputError("binding '" + binding + "': row stride of " + std::to_string(row_stride_bytes) +
+                         " bytes is too large");
+    const std::size_t needed = rows_before_last * row_stride_bytes + row_bytes;
+    if (rgba8.size() < needed)
+        throw InputError("binding '" + binding + "': " + std::to_string(rgba8.size()) + " bytes given, but a " +
+                         size_text(width, height) + " RGBA8 texture with rows " + std::to_string(row_stride_bytes) +
+                         " bytes apart needs at least " + std::to_string(needed));
     runtime::Texture texture;
     texture.width = width;
     texture.height = height;
-    texture.base_format = base_format;
-    texture.texels.resize(texels);
-    std::memcpy(texture.texels.data(), rgba8.data(), rgba8.size());
+    texture.base_format = passplan::TextureFormat(base_format);
+    texture.texels.resize(std::size_t(width) * std::size_t(height));
+    for (int y = 0; y < height; ++y)
+        std::memcpy(texture.texels.data() + std::size_t(y) * std::size_t(width),
+                    rgba8.data() + std::size_t(y) * row_stride_bytes, row_bytes);
     normalize_to_base_format(texture);
-    if (binding == runtime::primary_color_name) bindings_.primary_color = std::move(texture);
-    else bindings_.textures.insert_or_assign(binding, std::move(texture));
+    if (binding == runtime::primary_color_name) bindings_->primary_color = std::move(texture);
+    else bindings_->textures.insert_or_assign(binding, std::move(texture));
     return *this;
 }
 
@@ -107,14 +232,14 @@ Inputs& Inputs::bind(std::string_view name, std::string_view spec) {
                              size_text(texture.width, texture.height) + ", but the inputs are " +
                              size_text(width_, height_));
     }
-    if (binding.name == runtime::primary_color_name) bindings_.primary_color = std::move(texture);
-    else bindings_.textures.insert_or_assign(binding.name, std::move(texture));
+    if (binding.name == runtime::primary_color_name) bindings_->primary_color = std::move(texture);
+    else bindings_->textures.insert_or_assign(binding.name, std::move(texture));
     return *this;
 }
 
 bool Inputs::is_bound(std::string_view name) const {
-    if (name == runtime::primary_color_name) return bindings_.primary_color.has_value();
-    return bindings_.textures.contains(std::string(name));
+    if (name == runtime::primary_color_name) return bindings_->primary_color.has_value();
+    return bindings_->textures.contains(std::string(name));
 }
 
 std::size_t output_bytes(const Inputs& inputs) {
@@ -123,7 +248,7 @@ std::size_t output_bytes(const Inputs& inputs) {
 
 RunResult execute(const Program& program, const Inputs& inputs, std::span<std::uint8_t> rgba8_out,
                   const RunOptions& options) {
-    const plan::Plan& plan = program.plan;
+    const plan::Plan& plan = program.plan();
     if (rgba8_out.size() != output_bytes(inputs))
         throw InputError("output buffer holds " + std::to_string(rgba8_out.size()) + " bytes, but a " +
                          size_text(inputs.width(), inputs.height()) + " RGBA8 image needs " +
@@ -138,23 +263,23 @@ RunResult execute(const Program& program, const Inputs& inputs, std::span<std::u
     runtime::Framebuffer framebuffer = runtime::make_framebuffer(inputs.width(), inputs.height(), plan.framebuffer,
                                                                  plan.depth_bits, plan.stencil_bits);
     runtime::ExecuteOptions execute_options;
-    execute_options.rounding = options.rounding ? *options.rounding : plan.rounding;
+    execute_options.rounding = options.rounding ? passplan::RoundingModel(*options.rounding) : plan.rounding;
     execute_options.dither_override = options.dither;
     execute_options.tile_size = options.tile_size;
 
     RunResult result;
     const auto start = std::chrono::steady_clock::now();
-    result.counters = runtime::execute(plan, inputs.bindings(), framebuffer, execute_options);
+    result.counters = counters_of(runtime::execute(plan, inputs.bindings(), framebuffer, execute_options));
     result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     if (options.measure_error) {
         const runtime::ImageF exact =
-            runtime::reference_exact(program.graph, inputs.bindings(), inputs.width(), inputs.height());
+            runtime::reference_exact(program.graph(), inputs.bindings(), inputs.width(), inputs.height());
         const runtime::ImageF clamped =
             runtime::reference_clamped(plan, inputs.bindings(), inputs.width(), inputs.height());
         runtime::MetricsOptions metrics_options;
         metrics_options.clamped_reference = &clamped;
-        result.error = runtime::measure_error(framebuffer, exact, metrics_options);
+        result.error = metrics_of(runtime::measure_error(framebuffer, exact, metrics_options));
     }
 
     const runtime::Texture image = runtime::read_rgba8(framebuffer);

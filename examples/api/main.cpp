@@ -1,17 +1,22 @@
-// passplan API example: compile `AB + CD` for GL ES 1.1, bind two textures from memory and
-// two procedural ones, execute into our own buffer, print the error the 8-bit pipeline made,
-// and check every pixel against the arithmetic the plan performs. Exits 1 on any mismatch.
+// passplan API example: compile `AB + CD` for GL ES 1.1, bind two textures from memory (one
+// packed, one the left part of a wider image) and two procedural ones, execute into our own
+// buffer, print the error the 8-bit pipeline made, and check every pixel against the
+// arithmetic the plan performs. Exits 1 on any mismatch.
 
 #include <passplan/passplan.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 namespace {
 
 constexpr int width = 64;
 constexpr int height = 64;
+// B is the left 64 columns of a 72-column image: its rows are 72·4 bytes apart.
+constexpr std::size_t b_stride = 72 * 4;
 
 // round(a·b/255) for 8-bit codes: what one MODULATE unit computes (a product never ties).
 int modulate(int a, int b) { return (a * b + 127) / 255; }
@@ -22,7 +27,8 @@ int gradient_x(int x) { return (510 * x + (width - 1)) / (2 * (width - 1)); }
 // Texel (x, y) of checker:8: 255 where ⌊x/8⌋ + ⌊y/8⌋ is odd.
 int checker_8(int x, int y) { return (x / 8 + y / 8) % 2 ? 255 : 0; }
 
-// Our own textures, RGBA8, top row first.
+// Our own textures, RGBA8, top row first: A packed, B with rows b_stride bytes apart whose
+// last 8 texels (not part of B) are 0xFF.
 std::vector<std::uint8_t> texture_a() {
     std::vector<std::uint8_t> texels;
     for (int y = 0; y < height; ++y)
@@ -32,10 +38,15 @@ std::vector<std::uint8_t> texture_a() {
 }
 
 std::vector<std::uint8_t> texture_b() {
-    std::vector<std::uint8_t> texels;
+    std::vector<std::uint8_t> texels(b_stride * height, 0xFF);
     for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x)
-            texels.insert(texels.end(), {std::uint8_t(4 * y), 128, std::uint8_t(255 - 3 * x), 255});
+        for (int x = 0; x < width; ++x) {
+            std::uint8_t* texel = &texels[std::size_t(y) * b_stride + std::size_t(x) * 4];
+            texel[0] = std::uint8_t(4 * y);
+            texel[1] = 128;
+            texel[2] = std::uint8_t(255 - 3 * x);
+            texel[3] = 255;
+        }
     return texels;
 }
 
@@ -45,10 +56,13 @@ int main() {
     try {
         // Two passes on gles11: A·B on the two texture units, then C·D added by blending ONE, ONE.
         passplan::api::Program program = passplan::api::compile("AB + CD", "gles11");
+        std::printf("the plan for %s computes '%s' and reads", program.target().c_str(), program.expression().c_str());
+        for (const std::string& texture : program.textures()) std::printf(" %s", texture.c_str());
+        std::printf("\n");
 
         const std::vector<std::uint8_t> a = texture_a(), b = texture_b();
         passplan::api::Inputs inputs(width, height);
-        inputs.bind("A", a, width, height).bind("B", b, width, height);
+        inputs.bind("A", a, width, height).bind("B", b, width, height, b_stride);
         inputs.bind("C", "checker:8").bind("D", "gradient:x");
 
         std::vector<std::uint8_t> image(passplan::api::output_bytes(inputs)); // RGBA8, top row first
@@ -65,8 +79,9 @@ int main() {
         for (int y = 0; y < height; ++y) {
             for (int x = 0; x < width; ++x) {
                 const std::size_t at = (std::size_t(y) * width + std::size_t(x)) * 4;
+                const std::size_t at_b = std::size_t(y) * b_stride + std::size_t(x) * 4;
                 for (int channel = 0; channel < 4; ++channel) {
-                    const int ab = modulate(a[at + channel], b[at + channel]);
+                    const int ab = modulate(a[at + channel], b[at_b + channel]);
                     const int cd = modulate(checker_8(x, y), gradient_x(x));
                     const int expected = ab + cd > 255 ? 255 : ab + cd;
                     if (image[at + channel] != expected) {

@@ -1,19 +1,29 @@
 // The public facade (api/session.hpp through <passplan/passplan.hpp>): compile or load,
-// bind from memory and from specs, execute into the caller's buffer, metrics, and the exact
-// message of every bad input. Also checks that docs/api.md shows examples/api/main.cpp as it is.
+// bind from memory (packed and strided) and from specs, execute into the caller's buffer,
+// metrics, and the exact message of every bad input. Also checks that docs/api.md
+// shows examples/api/main.cpp as it is and that the public headers include no stage header.
 
 #include <passplan/passplan.hpp>
 
+// The stage types the accessors hand out, as a program with a stage of its own sees them.
+#include "compiler/plan.hpp"
+#include "compiler/target.hpp"
+#include "runtime/image.hpp"
+#include "runtime/image_io.hpp"
 #include "support/input_file.hpp"
 #include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -53,7 +63,10 @@ std::vector<std::uint8_t> run_ab(const Program& program, const RunOptions& optio
 
 TEST(Session, AbOnGles11IsRoundedProductForAllPairsWithItsMetrics) {
     Program program = compile("AB", "gles11");
-    EXPECT_EQ(program.plan.textures, (std::vector<std::string>{"A", "B"}));
+    EXPECT_EQ(program.textures(), (std::vector<std::string>{"A", "B"}));
+    EXPECT_FALSE(program.uses_primary_color());
+    EXPECT_EQ(program.target(), "gles11");
+    EXPECT_EQ(program.expression(), program.plan().expression);
     Inputs inputs(256, 256);
     inputs.bind("A", "gradient:x").bind("B", "gradient:y");
     std::vector<std::uint8_t> image(output_bytes(inputs));
@@ -114,6 +127,126 @@ TEST(Session, CallersMemoryIsCopiedAtBind) {
     EXPECT_EQ(image, expected);
 }
 
+// A 3×2 texture whose rows are `stride` bytes apart, texel (x, y) = (10y + x, 100 + …, …, 200 + …),
+// every padding byte 0xEE, and `tail` bytes of padding after the last row too.
+std::vector<std::uint8_t> strided_texture(std::size_t stride, std::size_t tail) {
+    std::vector<std::uint8_t> bytes(stride + 12 + tail, 0xEE);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x) {
+            const int value = 10 * y + x;
+            const std::size_t at = std::size_t(y) * stride + std::size_t(x) * 4;
+            bytes[at] = std::uint8_t(value);
+            bytes[at + 1] = std::uint8_t(100 + value);
+            bytes[at + 2] = std::uint8_t(200 + value);
+            bytes[at + 3] = std::uint8_t(50 + value);
+        }
+    return bytes;
+}
+
+TEST(Session, StridedRowsAreReadAtTheirOffsetsAndPaddingIsIgnored) {
+    // What the texels are when packed: 12 bytes per row.
+    const std::vector<std::uint8_t> packed = strided_texture(12, 0);
+    ASSERT_EQ(packed.size(), 24u);
+    ASSERT_EQ(std::count(packed.begin(), packed.end(), 0xEE), 0);
+    Program program = compile("A", "gles11");
+    for (const auto& [stride, tail] : {std::pair<std::size_t, std::size_t>{12, 0}, {20, 0}, {20, 8}, {13, 5}, {64, 0}}) {
+        const std::vector<std::uint8_t> bytes = strided_texture(stride, tail);
+        Inputs inputs(3, 2);
+        inputs.bind("A", bytes, 3, 2, stride);
+        const std::vector<plan::Rgba8>& texels = inputs.bindings().textures.at("A").texels;
+        ASSERT_EQ(texels.size(), 6u);
+        for (int y = 0; y < 2; ++y)
+            for (int x = 0; x < 3; ++x) {
+                const auto value = std::uint8_t(10 * y + x);
+                EXPECT_EQ(texels[std::size_t(y * 3 + x)],
+                          (plan::Rgba8{value, std::uint8_t(100 + value), std::uint8_t(200 + value),
+                                       std::uint8_t(50 + value)}))
+                    << "stride " << stride << " texel (" << x << ", " << y << ")";
+            }
+        std::vector<std::uint8_t> image(output_bytes(inputs));
+        execute(program, inputs, image);
+        EXPECT_EQ(image, packed) << "stride " << stride << " tail " << tail;
+    }
+
+    // The base format applies to strided rows as to packed ones.
+    Inputs rgb(3, 2);
+    rgb.bind("A", strided_texture(20, 0), 3, 2, 20, TextureFormat::Rgb);
+    EXPECT_EQ(rgb.bindings().textures.at("A").base_format, passplan::TextureFormat::Rgb);
+    EXPECT_EQ(rgb.bindings().textures.at("A").texels.at(4), (plan::Rgba8{11, 111, 211, 255}));
+    // A row stride of width·4 is the packed overload.
+    Inputs packed_inputs(3, 2), stride_inputs(3, 2);
+    packed_inputs.bind("A", packed, 3, 2);
+    stride_inputs.bind("A", packed, 3, 2, 12);
+    EXPECT_EQ(packed_inputs.bindings().textures.at("A").texels, stride_inputs.bindings().textures.at("A").texels);
+}
+
+TEST(Session, BadStridesAreInputErrors) {
+    Inputs inputs(3, 2);
+    const std::vector<std::uint8_t> bytes = strided_texture(20, 0); // 32 bytes
+    EXPECT_EQ(message_of([&] { inputs.bind("A", bytes, 3, 2, 11); }),
+              "binding 'A': row stride of 11 bytes is less than a row of 3 RGBA8 texels (12 bytes)");
+    EXPECT_EQ(message_of([&] { inputs.bind("A", bytes, 3, 2, 0); }),
+              "binding 'A': row stride of 0 bytes is less than a row of 3 RGBA8 texels (12 bytes)");
+    EXPECT_EQ(message_of([&] { inputs.bind("A", std::span(bytes).first(31), 3, 2, 20); }),
+              "binding 'A': 31 bytes given, but a 3x2 RGBA8 texture with rows 20 bytes apart needs at least 32");
+    EXPECT_EQ(message_of([&] { inputs.bind("A", bytes, 3, 2, 21); }),
+              "binding 'A': 32 bytes given, but a 3x2 RGBA8 texture with rows 21 bytes apart needs at least 33");
+    EXPECT_EQ(message_of([&] { inputs.bind("A", bytes, 3, 2, std::numeric_limits<std::size_t>::max()); }),
+              "binding 'A': row stride of " + std::to_string(std::numeric_limits<std::size_t>::max()) +
+                  " bytes is too large");
+    EXPECT_EQ(message_of([&] { inputs.bind("A", bytes, 4, 2, 20); }),
+              "binding 'A': texture is 4x2, but the inputs are 3x2");
+    EXPECT_FALSE(inputs.is_bound("A"));
+    // One row needs no stride beyond its own texels.
+    Inputs one_row(3, 1);
+    one_row.bind("A", std::span(bytes).first(12), 3, 1, std::numeric_limits<std::size_t>::max());
+    EXPECT_EQ(one_row.bindings().textures.at("A").texels.at(2), (plan::Rgba8{2, 102, 202, 52}));
+}
+
+TEST(Session, CopiesOfProgramsShareAndCopiesOfInputsAreIndependent) {
+    Program program = compile("AB", "gles11");
+    Program copy = program;
+    EXPECT_EQ(&copy.plan(), &program.plan());
+    Program moved = std::move(copy);
+    EXPECT_EQ(moved.textures(), program.textures()); // a move copies: `copy` still holds the plan
+    EXPECT_EQ(copy.textures(), program.textures());
+    copy = compile("A * color", "gles11");
+    EXPECT_TRUE(copy.uses_primary_color());
+    EXPECT_FALSE(moved.uses_primary_color());
+
+    Inputs inputs(4, 4);
+    inputs.bind("A", "gradient:x");
+    Inputs other = inputs;
+    other.bind("B", "gradient:y");
+    EXPECT_TRUE(other.is_bound("A"));
+    EXPECT_FALSE(inputs.is_bound("B"));
+    Inputs assigned(1, 1);
+    assigned = other;
+    EXPECT_EQ(assigned.width(), 4);
+    EXPECT_TRUE(assigned.is_bound("B"));
+    Inputs taken = std::move(assigned);
+    EXPECT_TRUE(taken.is_bound("B"));
+}
+
+// The public headers include only each other and the standard library, so that a program
+// that includes <passplan/passplan.hpp> needs no stage header (the consumer test builds one
+// that cannot see them).
+TEST(Session, PublicHeadersIncludeNoStageHeader) {
+    for (const char* header : {"api/passplan.hpp", "api/session.hpp", "support/diagnostic.hpp"}) {
+        std::istringstream text(read_file(std::string(PASSPLAN_SOURCE_DIR) + "/" + header));
+        int includes = 0;
+        for (std::string line; std::getline(text, line);) {
+            if (line.rfind("#include", 0) != 0) continue;
+            ++includes;
+            EXPECT_TRUE(std::regex_match(line, std::regex(R"(#include <(passplan/[a-z_]+\.hpp|[a-z_]+)>)")))
+                << header << ": " << line;
+        }
+        if (std::string(header) == "api/passplan.hpp") {
+            EXPECT_EQ(includes, 2);
+        }
+    }
+}
+
 TEST(Session, BaseFormatDecidesWhatIsReadAndTheReferenceAgrees) {
     // r, g, b, a all different: (10, 20, 30, 40) everywhere.
     const std::vector<std::uint8_t> texels{10, 20, 30, 40, 10, 20, 30, 40, 10, 20, 30, 40, 10, 20, 30, 40};
@@ -129,18 +262,18 @@ TEST(Session, BaseFormatDecidesWhatIsReadAndTheReferenceAgrees) {
     for (const auto& test : cases) {
         Inputs inputs(2, 2);
         inputs.bind("A", texels, 2, 2, test.format);
-        EXPECT_EQ(inputs.bindings().textures.at("A").base_format, test.format);
+        EXPECT_EQ(inputs.bindings().textures.at("A").base_format, passplan::TextureFormat(test.format));
         std::vector<std::uint8_t> image(output_bytes(inputs));
         RunResult result = execute(program, inputs, image);
         for (std::size_t byte = 0; byte < image.size(); ++byte)
-            EXPECT_EQ(image[byte], test.pixel[byte % 4]) << name_of(test.format) << " byte " << byte;
-        EXPECT_EQ(result.error->max_lsb, 0.0) << name_of(test.format);
+            EXPECT_EQ(image[byte], test.pixel[byte % 4]) << int(test.format) << " byte " << byte;
+        EXPECT_EQ(result.error->max_lsb, 0.0) << int(test.format);
     }
 }
 
 TEST(Session, PrimaryColorBindsUnderTheNameColor) {
     Program program = compile("A * color", "gles11");
-    ASSERT_TRUE(program.plan.uses_primary_color);
+    ASSERT_TRUE(program.uses_primary_color());
     Inputs inputs(256, 256);
     inputs.bind("A", "gradient:x").bind("color", "gradient:y");
     EXPECT_TRUE(inputs.is_bound("color"));
@@ -152,13 +285,14 @@ TEST(Session, PrimaryColorBindsUnderTheNameColor) {
 
 TEST(Session, LoadedPlanGivesTheSameBytesAsTheCompiledOne) {
     Program compiled = compile("AB + CD", "gles11");
-    const std::string json = plan::plan_to_json(compiled.plan);
+    const std::string json = compiled.to_json();
     Program loaded = load_plan(json, "ab_cd.json");
-    EXPECT_EQ(loaded.plan, compiled.plan);
+    EXPECT_EQ(loaded.plan(), compiled.plan());
+    EXPECT_EQ(loaded.to_json(), json);
     const std::string path = passplan::testing::scratch_directory("session-plan") + "/plan.json";
     write_file_atomically(path, json);
     Program from_file = load_plan_file(path);
-    EXPECT_EQ(from_file.plan, compiled.plan);
+    EXPECT_EQ(from_file.plan(), compiled.plan());
 
     auto run = [](const Program& program) {
         Inputs inputs(256, 256);
@@ -178,7 +312,7 @@ TEST(Session, TargetObjectOverloadUsesItsFramebufferFormat) {
     compiler::Target target = compiler::builtin_target("gles11");
     target.framebuffer.format = PixelFormat::Rgb565;
     Program program = compile("A", target);
-    EXPECT_EQ(program.plan.framebuffer, PixelFormat::Rgb565);
+    EXPECT_EQ(program.plan().framebuffer, PixelFormat::Rgb565);
     Inputs inputs(256, 1);
     inputs.bind("A", "gradient:x");
     std::vector<std::uint8_t> image(output_bytes(inputs));
