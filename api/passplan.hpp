@@ -3,8 +3,8 @@
 // textures, execute it on the exact 8-bit pipeline and read the error it made.
 //
 // It includes only the public headers, which sit beside it at the top of include/passplan/
-// and are the stable interface: the facade (<passplan/session.hpp>, namespace passplan::api)
-// and passplan::InputError (<passplan/diagnostic.hpp>).
+// and are the stable interface: the facade (<passplan/session.hpp>, namespace passplan::api),
+// passplan::InputError (<passplan/diagnostic.hpp>) and the version (<passplan/version.hpp>).
 // The libraries it is built on are installed under <passplan/detail/...> for programs that
 // want a stage of their own; they may change between any two versions. docs/api.md documents
 // the facade with a complete example. Link passplan::api
@@ -12,3 +12,4 @@
 
 #include <passplan/diagnostic.hpp>
 #include <passplan/session.hpp>
+#include <passplan/version.hpp>

@@ -1,4 +1,5 @@
 #include <passplan/session.hpp>
+#include <passplan/version.hpp>
 
 #include "compiler/base_format.hpp"
 #include "compiler/compile.hpp"
@@ -118,6 +119,8 @@ void normalize_to_base_format(runtime::Texture& texture) {
 }
 
 } // namespace
+
+std::string_view version() noexcept { return PASSPLAN_VERSION_STRING; }
 
 Program::Program(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 Program::~Program() = default;

@@ -45,6 +45,10 @@ struct Bindings;
 
 namespace passplan::api {
 
+// "MAJOR.MINOR.PATCH" of the library linked, which is PASSPLAN_VERSION_STRING of the headers
+// it was built with (<passplan/version.hpp>).
+std::string_view version() noexcept;
+
 // The GL base format of a texture bound from memory (ES 1.1 Table 3.14), by its GL enum value.
 enum class TextureFormat : std::uint16_t {
     Alpha = 0x1906, Rgb = 0x1907, Rgba = 0x1908, Luminance = 0x1909, LuminanceAlpha = 0x190A,

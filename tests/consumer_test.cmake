@@ -28,7 +28,7 @@ run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix})
 
 # The public headers at the top, the stage headers under detail/, nothing else.
 set(include ${prefix}/include/passplan)
-expect_entries(${include} "detail;diagnostic.hpp;passplan.hpp;session.hpp")
+expect_entries(${include} "detail;diagnostic.hpp;passplan.hpp;session.hpp;version.hpp")
 expect_entries(${include}/detail "compiler;grammar;raster;runtime;scene;support")
 
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${build} -G ${GENERATOR}
@@ -54,6 +54,22 @@ find_package(passplan 0.1 REQUIRED)
 add_library(stage_headers OBJECT stages.cpp)
 target_link_libraries(stage_headers PRIVATE passplan::api passplan::scene passplan::raster passplan::runtime
   passplan::compiler passplan::grammar passplan::support Boost::headers)
+")
+# The version example of docs/api.md compiles with the public headers alone.
+file(READ ${SOURCE_DIR}/docs/api.md api_doc)
+set(opening "## Version\n\n```cpp\n")
+string(FIND "${api_doc}" "${opening}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "docs/api.md has no C++ example under '## Version'")
+endif()
+string(LENGTH "${opening}" length)
+math(EXPR at "${at} + ${length}")
+string(SUBSTRING "${api_doc}" ${at} -1 rest)
+string(FIND "${rest}" "```" end)
+string(SUBSTRING "${rest}" 0 ${end} version_example)
+file(WRITE ${stages}/source/version_example.cpp "${version_example}")
+file(APPEND ${stages}/source/CMakeLists.txt "add_library(version_example OBJECT version_example.cpp)
+target_link_libraries(version_example PRIVATE passplan::api)
 ")
 run(${CMAKE_COMMAND} -S ${stages}/source -B ${stages}/build -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${prefix})
 run(${CMAKE_COMMAND} --build ${stages}/build)

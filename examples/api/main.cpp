@@ -56,7 +56,9 @@ int main() {
     try {
         // Two passes on gles11: A·B on the two texture units, then C·D added by blending ONE, ONE.
         passplan::api::Program program = passplan::api::compile("AB + CD", "gles11");
-        std::printf("the plan for %s computes '%s' and reads", program.target().c_str(), program.expression().c_str());
+        std::printf("passplan %s (headers %s); the plan for %s computes '%s' and reads",
+                    std::string(passplan::api::version()).c_str(), PASSPLAN_VERSION_STRING, program.target().c_str(),
+                    program.expression().c_str());
         for (const std::string& texture : program.textures()) std::printf(" %s", texture.c_str());
         std::printf("\n");
 

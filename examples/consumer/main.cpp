@@ -7,9 +7,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <string>
+#include <string_view>
 #include <vector>
 
 int main() {
+    // The headers and the library installed together.
+    if (passplan::api::version() != PASSPLAN_VERSION_STRING) {
+        std::printf("consumer: library %s, headers %s\n", std::string(passplan::api::version()).c_str(),
+                    PASSPLAN_VERSION_STRING);
+        return 1;
+    }
     try {
         constexpr int size = 16;
         const passplan::api::Program program = passplan::api::compile("AB", "gles11");
@@ -25,8 +33,8 @@ int main() {
                     const int a = 17 * x, b = 17 * y; // gradient codes round(255·i/15)
                     if (image[std::size_t((y * size + x) * 4 + channel)] != (a * b + 127) / 255) ++wrong;
                 }
-        std::printf("consumer: AB on gles11, %dx%d, %d passes, max error %.3f LSB, %d wrong samples\n", size, size,
-                    result.counters.passes_run, result.error->max_lsb, wrong);
+        std::printf("consumer: passplan %s, AB on gles11, %dx%d, %d passes, max error %.3f LSB, %d wrong samples\n",
+                    PASSPLAN_VERSION_STRING, size, size, result.counters.passes_run, result.error->max_lsb, wrong);
         return wrong == 0 ? 0 : 1;
     } catch (const passplan::InputError& failure) {
         std::fprintf(stderr, "%s", failure.diagnostic().render().c_str());

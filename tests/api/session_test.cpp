@@ -1,6 +1,6 @@
 // The public facade (api/session.hpp through <passplan/passplan.hpp>): compile or load,
 // bind from memory (packed and strided) and from specs, execute into the caller's buffer,
-// metrics, and the exact message of every bad input. Also checks that docs/api.md
+// metrics, the version, and the exact message of every bad input. Also checks that docs/api.md
 // shows examples/api/main.cpp as it is and that the public headers include no stage header.
 
 #include <passplan/passplan.hpp>
@@ -228,11 +228,24 @@ TEST(Session, CopiesOfProgramsShareAndCopiesOfInputsAreIndependent) {
     EXPECT_TRUE(taken.is_bound("B"));
 }
 
+TEST(Session, VersionIsTheProjectVersion) {
+    const std::string cmake = read_file(std::string(PASSPLAN_SOURCE_DIR) + "/CMakeLists.txt");
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(cmake, match, std::regex(R"(project\(passplan VERSION ([0-9]+)\.([0-9]+)\.([0-9]+))")));
+    EXPECT_EQ(PASSPLAN_VERSION_MAJOR, std::stoi(match[1]));
+    EXPECT_EQ(PASSPLAN_VERSION_MINOR, std::stoi(match[2]));
+    EXPECT_EQ(PASSPLAN_VERSION_PATCH, std::stoi(match[3]));
+    const std::string expected = match[1].str() + "." + match[2].str() + "." + match[3].str();
+    EXPECT_EQ(std::string(PASSPLAN_VERSION_STRING), expected);
+    EXPECT_EQ(std::string(version()), expected);
+    EXPECT_EQ(PASSPLAN_VERSION_NUMBER, PASSPLAN_VERSION_MAJOR * 10000 + PASSPLAN_VERSION_MINOR * 100 + PASSPLAN_VERSION_PATCH);
+}
+
 // The public headers include only each other and the standard library, so that a program
 // that includes <passplan/passplan.hpp> needs no stage header (the consumer test builds one
 // that cannot see them).
 TEST(Session, PublicHeadersIncludeNoStageHeader) {
-    for (const char* header : {"api/passplan.hpp", "api/session.hpp", "support/diagnostic.hpp"}) {
+    for (const char* header : {"api/passplan.hpp", "api/session.hpp", "api/version.hpp.in", "support/diagnostic.hpp"}) {
         std::istringstream text(read_file(std::string(PASSPLAN_SOURCE_DIR) + "/" + header));
         int includes = 0;
         for (std::string line; std::getline(text, line);) {
@@ -242,7 +255,7 @@ TEST(Session, PublicHeadersIncludeNoStageHeader) {
                 << header << ": " << line;
         }
         if (std::string(header) == "api/passplan.hpp") {
-            EXPECT_EQ(includes, 2);
+            EXPECT_EQ(includes, 3);
         }
     }
 }
