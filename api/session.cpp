@@ -10,15 +10,14 @@
 #include "runtime/binding_spec.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
+#include "runtime/measured_run.hpp"
 #include "runtime/image.hpp"
 #include "runtime/image_io.hpp"
 #include "runtime/metrics.hpp"
 #include "runtime/procedural.hpp"
-#include "runtime/reference.hpp"
 #include "support/diagnostic.hpp"
 
 #include <cctype>
-#include <chrono>
 #include <cstring>
 #include <limits>
 #include <variant>
@@ -263,29 +262,19 @@ RunResult execute(const Program& program, const Inputs& inputs, std::span<std::u
     if (options.tile_size < 1)
         throw InputError("tile size " + std::to_string(options.tile_size) + " is not at least 1");
 
-    runtime::Framebuffer framebuffer = runtime::make_framebuffer(inputs.width(), inputs.height(), plan.framebuffer,
-                                                                 plan.depth_bits, plan.stencil_bits);
     runtime::ExecuteOptions execute_options;
     execute_options.rounding = options.rounding ? passplan::RoundingModel(*options.rounding) : plan.rounding;
     execute_options.dither_override = options.dither;
     execute_options.tile_size = options.tile_size;
+    const runtime::MeasuredRun run = runtime::run_measured(plan, program.graph(), inputs.bindings(), inputs.width(),
+                                                           inputs.height(), execute_options, options.measure_error);
 
     RunResult result;
-    const auto start = std::chrono::steady_clock::now();
-    result.counters = counters_of(runtime::execute(plan, inputs.bindings(), framebuffer, execute_options));
-    result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    result.counters = counters_of(run.counters);
+    result.execute_ms = run.execute_ms;
+    if (run.error) result.error = metrics_of(*run.error);
 
-    if (options.measure_error) {
-        const runtime::ImageF exact =
-            runtime::reference_exact(program.graph(), inputs.bindings(), inputs.width(), inputs.height());
-        const runtime::ImageF clamped =
-            runtime::reference_clamped(plan, inputs.bindings(), inputs.width(), inputs.height());
-        runtime::MetricsOptions metrics_options;
-        metrics_options.clamped_reference = &clamped;
-        result.error = metrics_of(runtime::measure_error(framebuffer, exact, metrics_options));
-    }
-
-    const runtime::Texture image = runtime::read_rgba8(framebuffer);
+    const runtime::Texture image = runtime::read_rgba8(run.framebuffer);
     std::memcpy(rgba8_out.data(), image.texels.data(), rgba8_out.size());
     return result;
 }

@@ -11,12 +11,11 @@
 #include "runtime/binding_spec.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
+#include "runtime/measured_run.hpp"
 #include "runtime/image_io.hpp"
 #include "runtime/metrics.hpp"
-#include "runtime/reference.hpp"
 #include "support/output_files.hpp"
 
-#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -71,27 +70,18 @@ void run(const RunCommandOptions& options) {
     for (const std::string& path : {options.output, options.report})
         if (!path.empty()) OutputFiles::check_destination(path);
 
-    // --- execute
-    runtime::Framebuffer framebuffer =
-        runtime::make_framebuffer(size.width, size.height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
+    // --- execute, and the error against the exact value (the API's path: runtime/measured_run.hpp)
     runtime::ExecuteOptions execute_options;
     execute_options.rounding = plan.rounding;
     execute_options.tile_size = options.tile_size;
     if (options.dither == "on") execute_options.dither_override = true;
     if (options.dither == "off") execute_options.dither_override = false;
-    auto start = std::chrono::steady_clock::now();
-    runtime::ExecuteCounters counters = runtime::execute(plan, bindings, framebuffer, execute_options);
-    double execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-
-    // --- error against the references
-    std::optional<runtime::ErrorMetrics> metrics;
-    if (!options.report.empty() || !options.quiet) {
-        runtime::ImageF exact = runtime::reference_exact(graph, bindings, size.width, size.height);
-        runtime::ImageF clamped = runtime::reference_clamped(plan, bindings, size.width, size.height);
-        runtime::MetricsOptions metrics_options;
-        metrics_options.clamped_reference = &clamped;
-        metrics = runtime::measure_error(framebuffer, exact, metrics_options);
-    }
+    const runtime::MeasuredRun measured_run = runtime::run_measured(plan, graph, bindings, size.width, size.height,
+                                                                    execute_options, !options.report.empty() || !options.quiet);
+    const runtime::Framebuffer& framebuffer = measured_run.framebuffer;
+    const runtime::ExecuteCounters& counters = measured_run.counters;
+    const double execute_ms = measured_run.execute_ms;
+    const std::optional<runtime::ErrorMetrics>& metrics = measured_run.error;
 
     // --- per pass: the rounding error accumulated up to each pass (analysis/pass_replay.hpp)
     nlohmann::ordered_json per_pass = nlohmann::ordered_json::array();

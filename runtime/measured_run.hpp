@@ -1,0 +1,28 @@
+#pragma once
+// One execution of a plan with its error: the path that `passplan run` and the API's
+// execute share. It times the execution alone and, when asked, measures the framebuffer
+// against the exact value of the program, split into rounding and saturation error.
+
+#include "compiler/ir.hpp"
+#include "compiler/plan.hpp"
+#include "runtime/executor.hpp"
+#include "runtime/image.hpp"
+#include "runtime/metrics.hpp"
+
+#include <optional>
+
+namespace passplan::runtime {
+
+struct MeasuredRun {
+    Framebuffer framebuffer;
+    ExecuteCounters counters;
+    double execute_ms = 0;              // wall time of the execution alone
+    std::optional<ErrorMetrics> error;  // when measured
+};
+
+// Executes `plan` on a fresh width × height framebuffer of the plan's format; `graph` is the
+// program the plan computes, the exact reference; `with_error`: measure the error.
+MeasuredRun run_measured(const plan::Plan& plan, const ir::Graph& graph, const Bindings& bindings, int width, int height,
+                         const ExecuteOptions& options, bool with_error);
+
+} // namespace passplan::runtime
