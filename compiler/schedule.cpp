@@ -12,7 +12,6 @@ using ir::NodeId;
 using ir::Op;
 
 std::string temporary_name(NodeId value) { return "$" + std::to_string(value); }
-bool is_temporary_name(const std::string& name) { return !name.empty() && name[0] == '$'; }
 
 int operation_count(const ir::Graph& graph, NodeId node) {
     std::vector<bool> seen(graph.size(), false);

@@ -135,6 +135,5 @@ private:
 
 // The name of the temporary texture that holds `value` once it is spilled.
 std::string temporary_name(ir::NodeId value);
-bool is_temporary_name(const std::string& name);
 
 } // namespace passplan::compiler

@@ -16,13 +16,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
-#include <string_view>
 #include <type_traits>
 
 namespace passplan::runtime {
-
-// One line saying where the model rounds, for reports.
-std::string_view rounding_model_summary(RoundingModel model);
 
 // Calls f(std::integral_constant<RoundingModel, model>{}) for the model chosen at run time.
 template <class Function> decltype(auto) with_rounding_model(RoundingModel model, Function&& function) {

@@ -232,7 +232,6 @@ TEST(Rounding, DitheredFinishPicksFloorOrCeilingByThreshold) {
 TEST(Rounding, DispatchReachesEveryModel) {
     for (RoundingModel model : {Exact, Llvmpipe, Truncate, Swrast})
         EXPECT_EQ(with_rounding_model(model, [](auto constant) { return decltype(constant)::value; }), model);
-    EXPECT_EQ(rounding_model_summary(Truncate), "every unit floors once at its output");
 }
 
 } // namespace
