@@ -14,18 +14,9 @@
 #include "compiler/schedule.hpp"
 #include "compiler/target.hpp"
 
-#include <optional>
-
 namespace passplan::compiler {
 
 // `alpha` is null when the framebuffer stores no alpha.
 plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha);
-
-// Whether one pass can carry these halves (either may be null, not both): the scheduler asks
-// before it commits to a pass, so that assembly never meets a pass it cannot build.
-bool pass_fits(const ir::Graph& graph, const Target& target, const PassHalf* rgb, const PassHalf* alpha);
-
-// 8-bit value of a constant channel, rounding half up (0.5 → 128), clamped to [0,1].
-std::uint8_t constant_to_byte(double value);
 
 } // namespace passplan::compiler

@@ -1,6 +1,6 @@
 #include "compiler/schedule.hpp"
 
-#include "compiler/assemble.hpp"
+#include "compiler/pass_builder.hpp"
 
 #include <algorithm>
 #include <functional>

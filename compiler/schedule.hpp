@@ -28,6 +28,7 @@
 #include "compiler/channel_group.hpp"
 #include "compiler/ir.hpp"
 #include "compiler/ranges.hpp"
+#include "compiler/schedule_step.hpp"
 #include "compiler/select.hpp"
 #include "compiler/target.hpp"
 
@@ -36,26 +37,9 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <variant>
 #include <vector>
 
 namespace passplan::compiler {
-
-// One pass's share for one channel group.
-struct PassHalf {
-    Chain chain;                        // computes the source value P
-    BlendForm form = BlendForm::Replace;
-    std::optional<Chain> source_alpha;  // forms that read P's alpha: the alpha chain computing it
-    ir::NodeId result = 0;              // what the framebuffer holds in this group afterwards
-};
-
-// A copy of the framebuffer into the temporary standing for `value`.
-struct CopyHalf {
-    ir::NodeId value = 0;
-    ir::NodeId temporary = 0; // the Texture node that replaces `value` afterwards
-};
-
-using HalfStep = std::variant<PassHalf, CopyHalf>;
 
 struct ScheduleCost {
     int passes = 0;
