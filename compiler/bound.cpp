@@ -94,7 +94,7 @@ bool is_dot3(CombineFunction function) {
 
 // An alpha test passes for every value of `alpha` (margin: rounding noise of the bounds).
 enum class Decision { Pass, Fail, Unknown };
-Decision decide(CompareFunction function, Range alpha, double reference) {
+Decision decide(CompareFunction function, Interval alpha, double reference) {
     constexpr double margin = 1e-9;
     auto all = [&](auto predicate) { return predicate(alpha.lo) && predicate(alpha.hi); };
     switch (function) {
@@ -233,7 +233,7 @@ private:
         Pixel pixel;
         const auto found = facts_.inputs.find(name);
         for (std::size_t k = 0; k < 4; ++k) {
-            Range range{0, 1};
+            Interval range{0, 1};
             if (found != facts_.inputs.end()) range = clamp01({found->second[k].first, found->second[k].second});
             pixel[k] = exact_value(range);
         }
@@ -335,7 +335,7 @@ private:
         case Dot3Rgb:
         case Dot3Rgba: break; // dot3_unit
         }
-        const Range exact = scaled(ranges.exact, scale);
+        const Interval exact = scaled(ranges.exact, scale);
         const std::size_t saturation = saturation_source(unit, channel, saturation_distance(exact), what);
         return unit_result(exact, scaled(ranges.clamped, scale), scaled(ranges.pipeline, scale), rounding * scale,
                            clamped_gap * scale, q, rounding_source, saturation);
@@ -349,7 +349,7 @@ private:
         for (int channel = 0; channel < 3; ++channel) {
             const Value a0 = argument_value(combiner.arguments[0], unit, channel, inputs);
             const Value a1 = argument_value(combiner.arguments[1], unit, channel, inputs);
-            const Range half = point(-0.5);
+            const Interval half = point(-0.5);
             sum.pipeline = sum.pipeline + (a0.pipeline + half) * (a1.pipeline + half);
             sum.clamped = sum.clamped + (a0.clamped + half) * (a1.clamped + half);
             sum.exact = sum.exact + (a0.exact + half) * (a1.exact + half);
@@ -357,7 +357,7 @@ private:
             clamped_gap = clamped_gap + product_error(shifted(gap_pair(a0), -0.5), shifted(gap_pair(a1), -0.5));
         }
         const double factor = 4.0 * combiner.scale;
-        const Range exact = scaled(sum.exact, factor);
+        const Interval exact = scaled(sum.exact, factor);
         const std::size_t saturation = saturation_source(unit, 0, saturation_distance(exact), what);
         if (saturation_distance(exact) > 0) saturation_source(unit, 1, saturation_distance(exact), what);
         if (saturation_distance(exact) > 0) saturation_source(unit, 2, saturation_distance(exact), what);
@@ -537,7 +537,7 @@ private:
                 clamped_gap = product_error(clamped_pair(destination_value), clamped_pair(destination_factor_value));
         }
         Ranges3 combined;
-        auto combine = [&](Range s, Range d) {
+        auto combine = [&](Interval s, Interval d) {
             switch (equation) {
             case BlendEquation::Subtract: return s - d;
             case BlendEquation::ReverseSubtract: return d - s;

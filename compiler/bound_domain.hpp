@@ -18,44 +18,13 @@
 // units, so the bound can say which unit costs what, as Fluctuat and Daisy do) plus one
 // higher-order remainder (products of errors). All of it is sound over every input in range.
 
+#include "compiler/interval.hpp"
+
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <vector>
 
 namespace passplan::compiler::bound_domain {
-
-// The closed interval [lo, hi].
-struct Range {
-    double lo = 0;
-    double hi = 0;
-
-    double magnitude() const { return std::max(std::fabs(lo), std::fabs(hi)); }
-};
-
-inline Range point(double value) { return {value, value}; }
-inline Range hull(Range a, Range b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
-inline Range operator+(Range a, Range b) { return {a.lo + b.lo, a.hi + b.hi}; }
-inline Range operator-(Range a, Range b) { return {a.lo - b.hi, a.hi - b.lo}; }
-inline Range operator*(Range a, Range b) {
-    const double corners[] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-    return {*std::min_element(corners, corners + 4), *std::max_element(corners, corners + 4)};
-}
-inline Range scaled(Range a, double factor) { return {a.lo * factor, a.hi * factor}; } // factor ≥ 0
-inline Range complement(Range a) { return {1 - a.hi, 1 - a.lo}; }
-inline Range clamp01(Range a) { return {std::clamp(a.lo, 0.0, 1.0), std::clamp(a.hi, 0.0, 1.0)}; }
-inline Range widened(Range a, double by) { return {a.lo - by, a.hi + by}; }
-inline Range intersect(Range a, Range b) {
-    const Range both{std::max(a.lo, b.lo), std::min(a.hi, b.hi)};
-    return both.lo <= both.hi ? both : a; // empty only through rounding noise: keep a
-}
-// {min(x, y)} and {max(x, y)} for x in a, y in b.
-inline Range minimum(Range a, Range b) { return {std::min(a.lo, b.lo), std::min(a.hi, b.hi)}; }
-inline Range maximum(Range a, Range b) { return {std::max(a.lo, b.lo), std::max(a.hi, b.hi)}; }
-// How far a value in `a` can lie outside [0,1]: a bound on |clamp01(x) − x|.
-inline double saturation_distance(Range a) { return std::max({0.0, -a.lo, a.hi - 1.0}); }
-// sup |x − y| for x in a, y in b.
-inline double largest_distance(Range a, Range b) { return std::max(std::fabs(a.hi - b.lo), std::fabs(b.hi - a.lo)); }
 
 // Σ coefficients[source] + higher_order, every term ≥ 0.
 struct ErrorForm {
@@ -104,16 +73,16 @@ inline ErrorForm single(std::size_t source, double amount) {
 
 // One channel of a value, in its three versions (see the top of this file).
 struct Value {
-    Range pipeline{0, 0};
-    Range clamped{0, 0};
-    Range exact{0, 0};
+    Interval pipeline{0, 0};
+    Interval clamped{0, 0};
+    Interval exact{0, 0};
     ErrorForm rounding;
     ErrorForm clamped_gap;
     ErrorForm exact_gap;
 };
 
 // An exact value anywhere in `range` (an input texel, a cleared colour, 0 or 1).
-inline Value exact_value(Range range) {
+inline Value exact_value(Interval range) {
     Value value;
     value.pipeline = value.clamped = value.exact = range;
     return value;
@@ -142,8 +111,8 @@ inline Value either(const Value& a, const Value& b) {
 // One version of an operand seen from another: `approx` against `reference`, within `error`.
 // The pairs are (pipeline, clamped) with rounding and (clamped, exact) with exact_gap.
 struct Pair {
-    Range approx;
-    Range reference;
+    Interval approx;
+    Interval reference;
     ErrorForm error;
 };
 

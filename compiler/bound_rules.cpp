@@ -40,15 +40,15 @@ void cap_errors(Value& value) {
     value.exact_gap = capped(std::move(value.exact_gap), largest_distance(value.clamped, value.exact));
 }
 
-Value unit_result(Range exact, Range clamped, Range pipeline, ErrorForm rounding, ErrorForm clamped_gap, double q,
+Value unit_result(Interval exact, Interval clamped, Interval pipeline, ErrorForm rounding, ErrorForm clamped_gap, double q,
                   std::size_t rounding_source, std::size_t saturation_source) {
     Value out;
     out.exact = exact;
     out.clamped = clamp01(clamped);
     out.rounding = std::move(rounding);
     out.rounding.add_source(rounding_source, q);
-    const Range from_arguments = clamp01(widened(clamp01(pipeline), q));
-    const Range from_error = clamp01(widened(out.clamped, out.rounding.total()));
+    const Interval from_arguments = clamp01(widened(clamp01(pipeline), q));
+    const Interval from_error = clamp01(widened(out.clamped, out.rounding.total()));
     out.pipeline = intersect(from_arguments, from_error);
     out.clamped_gap = std::move(clamped_gap);
     out.exact_gap = out.clamped_gap;
@@ -77,9 +77,9 @@ Ranges3 ranges_of_product(const Value& a, const Value& b) {
     return {a.pipeline * b.pipeline, a.clamped * b.clamped, a.exact * b.exact};
 }
 
-Range interpolate_range(Range a0, Range a1, Range a2) {
+Interval interpolate_range(Interval a0, Interval a1, Interval a2) {
     // Multilinear: the extremes lie at the corners of the box.
-    Range result{1e300, -1e300};
+    Interval result{1e300, -1e300};
     for (double x0 : {a0.lo, a0.hi})
         for (double x1 : {a1.lo, a1.hi})
             for (double x2 : {a2.lo, a2.hi}) {
@@ -112,7 +112,7 @@ ErrorForm sum_clamped_gap(std::span<const SignedOperand> terms) {
 
 namespace {
 
-Value lipschitz_pair(const Value& a, const Value& b, Range pipeline, Range clamped, Range exact) {
+Value lipschitz_pair(const Value& a, const Value& b, Interval pipeline, Interval clamped, Interval exact) {
     Value out;
     out.pipeline = pipeline;
     out.clamped = clamped;

@@ -47,17 +47,17 @@ inline Pair clamped_pair(const Value& value) { return {value.clamped, clamp01(va
 // propagated forms (already times the scale); q the unit's own rounding error in value
 // units, charged to `rounding_source`; the saturation distance is charged to
 // `saturation_source`.
-Value unit_result(Range exact, Range clamped, Range pipeline, ErrorForm rounding, ErrorForm clamped_gap, double q,
+Value unit_result(Interval exact, Interval clamped, Interval pipeline, ErrorForm rounding, ErrorForm clamped_gap, double q,
                   std::size_t rounding_source, std::size_t saturation_source);
 
 // Functions of the operands' three versions.
 struct Ranges3 {
-    Range pipeline, clamped, exact;
+    Interval pipeline, clamped, exact;
 };
 Ranges3 ranges_of_sum(std::span<const SignedOperand> terms, double constant = 0.0);
 Ranges3 ranges_of_product(const Value& a, const Value& b);
 Ranges3 ranges_of_interpolate(const Value& a0, const Value& a1, const Value& a2);
-Range interpolate_range(Range a0, Range a1, Range a2);
+Interval interpolate_range(Interval a0, Interval a1, Interval a2);
 
 // A sum's errors: the operands' errors added.
 ErrorForm sum_rounding(std::span<const SignedOperand> terms);

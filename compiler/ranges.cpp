@@ -2,46 +2,12 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <initializer_list>
 
 namespace passplan::compiler {
 
 using ir::Node;
 using ir::NodeId;
 using ir::Op;
-
-namespace {
-
-Interval span_of(std::initializer_list<double> values) {
-    auto [lowest, highest] = std::minmax_element(values.begin(), values.end());
-    return {*lowest, *highest};
-}
-
-Interval constant_interval(double value) { return {value, value}; }
-
-} // namespace
-
-Interval operator+(Interval a, Interval b) { return {a.lo + b.lo, a.hi + b.hi}; }
-Interval operator-(Interval a, Interval b) { return {a.lo - b.hi, a.hi - b.lo}; }
-Interval operator*(Interval a, Interval b) {
-    return span_of({a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi});
-}
-Interval hull(Interval a, Interval b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
-
-Interval square(Interval a) {
-    double lo = a.lo * a.lo, hi = a.hi * a.hi;
-    if (a.contains(0)) return {0, std::max(lo, hi)};
-    return {std::min(lo, hi), std::max(lo, hi)};
-}
-
-Interval lerp(Interval a, Interval b, Interval t) {
-    // a·(1 − t) + b·t is linear in each of a, b and t, so its extremes are at corners.
-    auto at = [](double a, double b, double t) { return a * (1 - t) + b * t; };
-    return span_of({at(a.lo, b.lo, t.lo), at(a.lo, b.hi, t.lo), at(a.hi, b.lo, t.lo), at(a.hi, b.hi, t.lo),
-                    at(a.lo, b.lo, t.hi), at(a.lo, b.hi, t.hi), at(a.hi, b.lo, t.hi), at(a.hi, b.hi, t.hi)});
-}
-
-bool may_saturate(Interval interval) { return interval.lo < 0 || interval.hi > 1; }
 
 bool may_saturate(const ChannelRanges& ranges, ChannelMask mask) {
     for (std::size_t i = 0; i < 4; ++i)
@@ -61,7 +27,7 @@ RangeFacts& RangeFacts::set_channels(const std::string& name, const ChannelRange
 
 RangeFacts& RangeFacts::set_constant(const std::string& name, const ir::Vec4& value) {
     ChannelRanges ranges;
-    for (std::size_t i = 0; i < 4; ++i) ranges[i] = constant_interval(value[i]);
+    for (std::size_t i = 0; i < 4; ++i) ranges[i] = point(value[i]);
     inputs[name] = ranges;
     return *this;
 }
@@ -91,12 +57,12 @@ void extend_ranges(const ir::Graph& graph, std::vector<ChannelRanges>& result, c
         case Op::Texture: out = input(node.name); break;
         case Op::PrimaryColor: out = input("color"); break;
         case Op::Constant:
-            for (std::size_t i = 0; i < 4; ++i) out[i] = constant_interval(node.value[i]);
+            for (std::size_t i = 0; i < 4; ++i) out[i] = point(node.value[i]);
             break;
         case Op::Dot3: {
             Interval sum{0, 0};
             for (std::size_t i = 0; i < 3; ++i) {
-                Interval centred_a = a[i] - constant_interval(0.5), centred_b = b[i] - constant_interval(0.5);
+                Interval centred_a = a[i] - point(0.5), centred_b = b[i] - point(0.5);
                 sum = sum + (same_operands ? square(centred_a) : centred_a * centred_b);
             }
             out.fill(Interval{4 * sum.lo, 4 * sum.hi});

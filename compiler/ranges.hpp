@@ -14,6 +14,7 @@
 // the operand box and are the tightest possible for independent operands (x·x and
 // dot3(x, x) are squares, bounded as such). Endpoints are computed in double precision.
 
+#include "compiler/interval.hpp"
 #include "compiler/ir.hpp"
 
 #include <array>
@@ -24,29 +25,6 @@
 #include <vector>
 
 namespace passplan::compiler {
-
-// The closed interval [lo, hi].
-struct Interval {
-    double lo = 0;
-    double hi = 0;
-
-    bool contains(double value) const { return lo <= value && value <= hi; }
-    friend bool operator==(const Interval&, const Interval&) = default;
-};
-
-inline constexpr Interval unit_interval{0, 1};
-
-Interval operator+(Interval a, Interval b);
-Interval operator-(Interval a, Interval b);
-Interval operator*(Interval a, Interval b);
-Interval hull(Interval a, Interval b);
-// {x² : x in a}.
-Interval square(Interval a);
-// {a·(1 − t) + b·t : a, b, t in their intervals}.
-Interval lerp(Interval a, Interval b, Interval t);
-
-// Whether some value in `interval` lies outside [0,1], where a unit would clamp it.
-bool may_saturate(Interval interval);
 
 using ChannelRanges = std::array<Interval, 4>; // r, g, b, a
 using ChannelMask = std::array<bool, 4>;       // which channels matter
