@@ -42,30 +42,10 @@ using Pixel = std::array<Value, 4>;
 constexpr TextureFormat all_base_formats[] = {TextureFormat::Rgba, TextureFormat::Rgb, TextureFormat::Alpha,
                                               TextureFormat::Luminance, TextureFormat::LuminanceAlpha};
 
-// The channels of the framebuffer format.
-struct FormatFacts {
-    std::array<int, 4> bits{};
-    bool luminance = false;
-    bool is_float = false;
-    bool all_8_bit = false; // every stored channel is 8 bits: the 8-bit blender runs
-
-    // Value units per LSB of channel k's output (8-bit LSB for float32).
-    double lsb_per_value(int channel) const {
-        const int b = bits[std::size_t(channel)];
-        return is_float || b == 0 ? 255.0 : double((std::uint64_t(1) << b) - 1);
-    }
-};
-
-FormatFacts format_facts(PixelFormat format) {
-    const PixelFormatInfo& format_info = info(format);
-    FormatFacts facts;
-    facts.bits = format_info.bits;
-    facts.luminance = format == PixelFormat::L8;
-    facts.is_float = format_info.is_float;
-    facts.all_8_bit = !facts.is_float;
-    for (int b : facts.bits)
-        if (b != 0 && b != 8) facts.all_8_bit = false;
-    return facts;
+// Value units per LSB of channel k's output (8-bit LSB for float32).
+double lsb_per_value(const PixelFormatInfo& format, int channel) {
+    const int b = format.bits[std::size_t(channel)];
+    return format.is_float || b == 0 ? 255.0 : double((std::uint64_t(1) << b) - 1);
 }
 
 // What a stage samples from a texel of `format`.
@@ -127,7 +107,7 @@ Decision decide(CompareFunction function, Interval alpha, double reference) {
 class Interpreter {
 public:
     Interpreter(const plan::Plan& plan, RoundingModel model, PixelFormat format, const BoundFacts& facts)
-        : plan_(plan), model_(model), format_(format_facts(format)), facts_(facts) {
+        : plan_(plan), model_(model), format_(info(format)), facts_(facts) {
         result_.model = model;
         result_.format = format;
         result_.channel_bits = format_.bits;
@@ -163,7 +143,7 @@ public:
 private:
     const plan::Plan& plan_;
     RoundingModel model_;
-    FormatFacts format_;
+    const PixelFormatInfo& format_;
     const BoundFacts& facts_;
     ErrorBound result_;
     Pixel framebuffer_;
@@ -452,7 +432,7 @@ private:
     double store_error(int channel, bool dither) const {
         if (format_.is_float) return float32_store_error;
         const int bits = format_.bits[std::size_t(channel)];
-        return store_error_lsb(model_, bits, dither) / format_.lsb_per_value(channel);
+        return store_error_lsb(model_, bits, dither) / lsb_per_value(format_, channel);
     }
 
     Value blend_channel(const plan::BlendState& state, int channel, const Pixel& fragment, const Pixel& destination,
@@ -497,10 +477,10 @@ private:
             if (!min_max) q += term_q * ((is_trivial(source_factor) ? 0 : 1) + (is_trivial(destination_factor) ? 0 : 1));
             q += store_error(channel, dither);
         } else {
-            q = rational_store_error_lsb(model_, dither) / format_.lsb_per_value(channel);
+            q = rational_store_error_lsb(model_, dither) / lsb_per_value(format_, channel);
         }
         const std::size_t rounding_source =
-            q > 0 ? source(-1, ErrorSourceKind::Blend, "blend rounds", q * format_.lsb_per_value(channel)) : 0;
+            q > 0 ? source(-1, ErrorSourceKind::Blend, "blend rounds", q * lsb_per_value(format_, channel)) : 0;
         if (q > 0) blend_rounds_ = true;
 
         if (min_max) {
@@ -559,7 +539,7 @@ private:
         Value out = fragment;
         out.rounding.add_source(
             source(-1, ErrorSourceKind::Store, "stored into " + std::string(info(result_.format).name),
-                   q * format_.lsb_per_value(channel)),
+                   q * lsb_per_value(format_, channel)),
             q);
         out.pipeline = clamp01(widened(out.pipeline, q));
         return out;
@@ -663,7 +643,7 @@ private:
             const double q = store_error(k, dither);
             if (q > 0) {
                 value.rounding = single(source(-1, ErrorSourceKind::Clear, "clear colour stored",
-                                               q * format_.lsb_per_value(k)),
+                                               q * lsb_per_value(format_, k)),
                                         q);
                 value.pipeline = clamp01(widened(value.pipeline, q));
                 ++step_rounding_steps_;
@@ -688,7 +668,7 @@ private:
     };
     ChannelParts channel_parts(int k) const {
         const Value& value = framebuffer_[std::size_t(k)];
-        const double scale = format_.lsb_per_value(k);
+        const double scale = lsb_per_value(format_, k);
         const double constant = constant_part(value.clamped_gap);
         return {full_scale_cap((value.rounding.total() + value.clamped_gap.total()) * scale, scale),
                 value.rounding.total() * scale, constant * scale, (value.clamped_gap.total() - constant) * scale};
@@ -719,7 +699,7 @@ private:
         for (int k = 0; k < 4; ++k) {
             if (!stored(k)) continue;
             const Value& value = framebuffer_[std::size_t(k)];
-            const double scale = format_.lsb_per_value(k);
+            const double scale = lsb_per_value(format_, k);
             const ChannelParts parts = channel_parts(k);
             result_.channel_lsb[std::size_t(k)] = parts.total;
             result_.max_lsb = std::max(result_.max_lsb, parts.total);

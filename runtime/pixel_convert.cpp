@@ -30,16 +30,4 @@ std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits) {
     return model == RoundingModel::Truncate ? widen_to_8_floor(code, bits) : widen_to_8(code, bits);
 }
 
-FormatLayout layout_of(PixelFormat format) {
-    const PixelFormatInfo& format_info = info(format);
-    FormatLayout layout;
-    layout.bits = format_info.bits;
-    layout.luminance = format == PixelFormat::L8;
-    layout.is_float = format_info.is_float;
-    layout.all_8_bit = !layout.is_float;
-    for (int bits : layout.bits)
-        if (bits != 0 && bits != 8) layout.all_8_bit = false;
-    return layout;
-}
-
 } // namespace passplan::runtime

@@ -62,16 +62,12 @@ std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, b
 // llvmpipe and swrast): round(k·255/(2^b − 1)); truncate floors.
 std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits);
 
-// The channels a framebuffer format stores. Luminance (l8) keeps its one value in r, g and b
-// alike; alpha-only (a8) reads colour as 0; a format without alpha reads alpha as 1.
-struct FormatLayout {
-    std::array<int, 4> bits{};  // 0: not stored
-    bool luminance = false;
-    bool is_float = false;
-    bool all_8_bit = false;     // every stored channel has 8 bits (the fast blend path)
-};
+// The channels a framebuffer format stores: its row of the pixel-format table. Luminance
+// (l8) keeps its one value in r, g and b alike; alpha-only (a8) reads colour as 0; a format
+// without alpha reads alpha as 1; all_8_bit picks the fast blend path.
+using FormatLayout = PixelFormatInfo;
 
-FormatLayout layout_of(PixelFormat format);
+constexpr const FormatLayout& layout_of(PixelFormat format) { return info(format); }
 
 // A stored channel as a fraction code/max_code, with what an absent channel reads as
 // (alpha 1 = 1/1, colour 0 = 0/1).

@@ -87,6 +87,17 @@ TEST(PixelConvert, Layouts) {
     EXPECT_EQ(channel_value(rgb565, 1, 9).max_code, 63u);
 }
 
+// The runtime reads the compiler's pixel-format table, row for row.
+TEST(PixelConvert, LayoutsAreThePixelFormatTable) {
+    for (const PixelFormatInfo& row : pixel_formats) {
+        EXPECT_EQ(&layout_of(row.format), &row) << row.name;
+        EXPECT_EQ(row.luminance, row.format == PixelFormat::L8) << row.name;
+    }
+    EXPECT_TRUE(layout_of(PixelFormat::Rgba8888).all_8_bit);
+    EXPECT_FALSE(layout_of(PixelFormat::Rgba16).all_8_bit);
+    EXPECT_FALSE(layout_of(PixelFormat::Rgba5551).all_8_bit);
+}
+
 TEST(PixelConvert, QuantizationOfModels) {
     EXPECT_EQ(quantization_of(RoundingModel::Exact, false), Quantization::Nearest);
     EXPECT_EQ(quantization_of(RoundingModel::Exact, true), Quantization::Dither);
