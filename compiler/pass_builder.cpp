@@ -33,29 +33,17 @@ PassBuilder::PassBuilder(const ir::Graph& graph, const Target& target, const Tex
       stores_alpha_(has_alpha(target.framebuffer.format)), describe_(describe) {}
 
 std::string PassBuilder::describe_value(NodeId value, ChannelGroup group) const {
-    std::string text = ir::print_node(graph_, value);
-    const TextureNames& names = group == ChannelGroup::Rgb ? rgb_names_ : alpha_names_;
-    std::string out;
-    for (std::size_t i = 0; i < text.size();) {
-        if (text[i] != '$') {
-            out += text[i++];
-            continue;
-        }
-        std::size_t end = i + 1;
-        while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
-        std::string token = text.substr(i, end - i);
-        auto found = names.find(token);
-        out += found == names.end() ? token : found->second;
-        i = end;
-    }
-    return out;
+    return ir::print_node(graph_, value, [&](const std::string& name) { return final_name(name, group); });
 }
 
-std::string PassBuilder::texture_name(NodeId texture, ChannelGroup group) const {
-    const std::string& name = graph_[texture].name;
+std::string PassBuilder::final_name(const std::string& name, ChannelGroup group) const {
     const TextureNames& names = group == ChannelGroup::Rgb ? rgb_names_ : alpha_names_;
     auto found = names.find(name);
     return found == names.end() ? name : found->second;
+}
+
+std::string PassBuilder::texture_name(NodeId texture, ChannelGroup group) const {
+    return final_name(graph_[texture].name, group);
 }
 
 // Fills the combiner for `stage` into `out`; textures resolve through `unit_of`.
@@ -305,14 +293,16 @@ bool PassBuilder::build_stages(const PassHalf* rgb, const PassHalf* alpha, const
     if (stores_alpha_) {
         pass.color_mask = {rgb != nullptr, rgb != nullptr, rgb != nullptr, alpha != nullptr};
     }
-    if (!describe_) {
-    } else if (rgb && alpha && rgb->result == alpha->result) {
-        pass.result = describe_value(rgb->result, ChannelGroup::Rgb);
-    } else {
-        if (rgb) pass.result = "rgb: " + describe_value(rgb->result, ChannelGroup::Rgb);
-        if (alpha) pass.result += std::string(rgb ? "; " : "") + "alpha: " + describe_value(alpha->result, ChannelGroup::Alpha);
-    }
+    if (describe_) pass.result = describe_pass(rgb, alpha);
     return true;
+}
+
+std::string PassBuilder::describe_pass(const PassHalf* rgb, const PassHalf* alpha) const {
+    if (rgb && alpha && rgb->result == alpha->result) return describe_value(rgb->result, ChannelGroup::Rgb);
+    std::string text;
+    if (rgb) text = "rgb: " + describe_value(rgb->result, ChannelGroup::Rgb);
+    if (alpha) text += std::string(rgb ? "; " : "") + "alpha: " + describe_value(alpha->result, ChannelGroup::Alpha);
+    return text;
 }
 
 bool pass_fits(const ir::Graph& graph, const Target& target, const PassHalf* rgb, const PassHalf* alpha) {

@@ -45,7 +45,10 @@ private:
     bool stores_alpha_;
     bool describe_;
 
+    std::string final_name(const std::string& name, ChannelGroup group) const;
     std::string texture_name(ir::NodeId texture, ChannelGroup group) const;
+    // What the framebuffer holds after the pass, per group when they differ.
+    std::string describe_pass(const PassHalf* rgb, const PassHalf* alpha) const;
     void fill_combiner(const Stage& stage, ChannelGroup names, plan::Combiner& out, plan::TextureStage& unit,
                        const std::map<std::string, int>& unit_of, int this_unit, bool& uses_color,
                        plan::Rgba8& primary, bool& has_primary) const;

@@ -32,16 +32,19 @@ std::string swizzle_letters(const std::array<std::uint8_t, 4>& pattern) {
     return text;
 }
 
-std::string node_text(const Graph& graph, const Node& node, const std::vector<std::string>& text) {
+// `text` holds the operands' texts as shown, `canonical` the same under the graph's own names,
+// which decide the order of commutative operands.
+std::string node_text(const Graph& graph, const Node& node, const std::vector<std::string>& canonical,
+                      const std::vector<std::string>& text, const TextureNamer* namer) {
     // Commutative operands print in text order, so the text does not depend on node ids
     // (that is, on the order in which the graph was built).
-    bool swap = is_commutative(node.op) && text[node.operands[1]] < text[node.operands[0]];
+    bool swap = is_commutative(node.op) && canonical[node.operands[1]] < canonical[node.operands[0]];
     auto operand = [&](int i) -> const std::string& {
         if (swap && i < 2) i = 1 - i;
         return text[node.operands[std::size_t(i)]];
     };
     switch (node.op) {
-    case Op::Texture: return node.name;
+    case Op::Texture: return namer ? (*namer)(node.name) : node.name;
     case Op::PrimaryColor: return "color";
     case Op::Constant: return print_constant(node.value);
     case Op::Add: return "(" + operand(0) + " + " + operand(1) + ")";
@@ -93,18 +96,31 @@ std::string print_constant(const Vec4& value) {
     return text + ")";
 }
 
-std::string print_node(const Graph& graph, NodeId node) {
+namespace {
+
+std::string print_node_with(const Graph& graph, NodeId node, const TextureNamer* namer) {
     // Ids are topological, so every operand's text exists before its user's.
-    std::vector<std::string> text(node + 1);
+    std::vector<std::string> canonical(node + 1), named(namer ? node + 1 : 0);
     std::vector<bool> needed(node + 1, false);
     needed[node] = true;
     for (NodeId id = node + 1; id-- > 0;) {
         if (!needed[id]) continue;
         for (int k = 0; k < arity(graph[id].op); ++k) needed[graph[id].operands[std::size_t(k)]] = true;
     }
-    for (NodeId id = 0; id <= node; ++id)
-        if (needed[id]) text[id] = node_text(graph, graph[id], text);
-    return text[node];
+    for (NodeId id = 0; id <= node; ++id) {
+        if (!needed[id]) continue;
+        canonical[id] = node_text(graph, graph[id], canonical, canonical, nullptr);
+        if (namer) named[id] = node_text(graph, graph[id], canonical, named, namer);
+    }
+    return namer ? named[node] : canonical[node];
+}
+
+} // namespace
+
+std::string print_node(const Graph& graph, NodeId node) { return print_node_with(graph, node, nullptr); }
+
+std::string print_node(const Graph& graph, NodeId node, const TextureNamer& namer) {
+    return print_node_with(graph, node, &namer);
 }
 
 std::string print_graph(const Graph& graph) {

@@ -17,11 +17,19 @@
 
 #include "compiler/ir.hpp"
 
+#include <functional>
 #include <string>
 
 namespace passplan::ir {
 
 std::string print_node(const Graph& graph, NodeId node);
+
+// Spells a texture's name as a text should show it (assembly's t0, t1, … for temporaries).
+using TextureNamer = std::function<std::string(const std::string& name)>;
+
+// print_node with every texture spelt by `namer`. Operands keep the order of their texts
+// under the graph's own names, so renaming changes the names and nothing else.
+std::string print_node(const Graph& graph, NodeId node, const TextureNamer& namer);
 
 // The program the graph computes: `out = X;` when colour and alpha are one node, else
 // `out.rgb = X; out.a = Y;`.

@@ -125,5 +125,19 @@ TEST(PrintIr, TheTextParsesBackToTheSameGraph) {
     }
 }
 
+// Temporaries ("$id") print under the names a plan gives them; operands keep the order of
+// the graph's own names, so only the names change.
+TEST(PrintIr, ANamerRenamesTexturesAndKeepsTheOrder) {
+    Graph graph;
+    NodeId a = graph.texture("A");
+    NodeId spilled = graph.texture("$7");
+    NodeId product = graph.binary(Op::Multiply, a, spilled);
+    const TextureNamer namer = [](const std::string& name) { return name == "$7" ? std::string("t0") : name; };
+    EXPECT_EQ(print_node(graph, product), "($7 * A)");
+    EXPECT_EQ(print_node(graph, product, namer), "(t0 * A)");
+    EXPECT_EQ(print_node(graph, graph.swizzle(product, {3, 3, 3, 3}), namer), "(t0 * A).a");
+    EXPECT_EQ(print_node(graph, a, namer), "A");
+}
+
 } // namespace
 } // namespace passplan::ir
