@@ -1,9 +1,9 @@
 #include "compiler/emit_c.hpp"
 
 #include "support/diagnostic.hpp"
+#include "support/identifier.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -13,13 +13,6 @@ namespace passplan::plan {
 namespace {
 
 // --- C spelling --------------------------------------------------------------------------
-
-bool is_identifier(const std::string& name) {
-    if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
-    return std::all_of(name.begin(), name.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-    });
-}
 
 bool is_reserved_word(const std::string& name) {
     static const std::set<std::string> words = {
@@ -36,8 +29,8 @@ class MemberNames {
 public:
     std::string add(const std::string& texture) {
         std::string name;
-        for (char c : texture) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-        if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) name = "t_" + name;
+        for (char c : texture) name += is_identifier_character(c) ? c : '_';
+        if (!is_identifier(name)) name = "t_" + name; // only a leading digit (or nothing) is left to fix
         if (is_reserved_word(name)) name += "_";
         std::string unique = name;
         for (int suffix = 2; used_.count(unique); ++suffix) unique = name + "_" + std::to_string(suffix);

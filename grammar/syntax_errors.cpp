@@ -2,6 +2,7 @@
 
 #include "grammar/limits.hpp"
 #include "support/diagnostic.hpp"
+#include "support/identifier.hpp"
 
 #include <cstdio>
 #include <string>
@@ -14,16 +15,12 @@ bool is_space(char c) {
     return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
 }
 
-bool is_word_character(char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-}
-
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 // Whether a token (or white space, or a comment) can begin at `offset`.
 bool can_start_token(std::string_view text, std::size_t offset) {
     char c = text[offset];
-    if (is_word_character(c) || is_space(c)) return true;
+    if (is_identifier_character(c) || is_space(c)) return true;
     if (c == '/') return offset + 1 < text.size() && text[offset + 1] == '/';
     return std::string_view(".#(),;+-*=").find(c) != std::string_view::npos;
 }
@@ -32,11 +29,11 @@ bool can_start_token(std::string_view text, std::size_t offset) {
 std::string token_at(std::string_view text, std::size_t offset) {
     if (offset >= text.size()) return "";
     std::size_t end = offset;
-    if (is_word_character(text[offset]) ||
+    if (is_identifier_character(text[offset]) ||
         (text[offset] == '.' && offset + 1 < text.size() && is_digit(text[offset + 1]))) {
         bool number = is_digit(text[offset]) || text[offset] == '.';
         while (end < text.size() &&
-               (is_word_character(text[end]) || (number && text[end] == '.'))) {
+               (is_identifier_character(text[end]) || (number && text[end] == '.'))) {
             ++end;
         }
     } else {
@@ -51,8 +48,8 @@ std::string token_before(std::string_view text, std::size_t offset) {
     while (end > 0 && is_space(text[end - 1])) --end;
     if (end == 0) return "";
     std::size_t begin = end - 1;
-    if (is_word_character(text[begin])) {
-        while (begin > 0 && is_word_character(text[begin - 1])) --begin;
+    if (is_identifier_character(text[begin])) {
+        while (begin > 0 && is_identifier_character(text[begin - 1])) --begin;
     }
     return std::string(text.substr(begin, end - begin));
 }
