@@ -1,345 +1,18 @@
 #include "compiler/assemble.hpp"
 
-#include "compiler/print_ir.hpp"
+#include "compiler/pass_builder.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <map>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace passplan::compiler {
 
 using ir::NodeId;
 
-std::uint8_t constant_to_byte(double value) {
-    value = std::clamp(value, 0.0, 1.0);
-    return std::uint8_t(std::floor(value * 255.0 + 0.5));
-}
-
 namespace {
-
-// Final names of textures: inputs keep theirs, temporaries "$id" become t0, t1, …
-using NameMap = std::map<std::string, std::string>;
-
-struct PassBuilder {
-    const ir::Graph& graph;
-    const Target& target;
-    const NameMap& rgb_names;
-    const NameMap& alpha_names;
-    bool stores_alpha;
-    bool describe = true; // fill Pass::result (fit checks skip the text)
-
-    // The canonical text of a value, temporaries under their final names (t0, t1, …).
-    std::string describe_value(NodeId value, ChannelGroup group) const {
-        std::string text = ir::print_node(graph, value);
-        const NameMap& names = group == ChannelGroup::Rgb ? rgb_names : alpha_names;
-        std::string out;
-        for (std::size_t i = 0; i < text.size();) {
-            if (text[i] != '$') {
-                out += text[i++];
-                continue;
-            }
-            std::size_t end = i + 1;
-            while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
-            std::string token = text.substr(i, end - i);
-            auto found = names.find(token);
-            out += found == names.end() ? token : found->second;
-            i = end;
-        }
-        return out;
-    }
-
-    std::string texture_name(NodeId texture, ChannelGroup group) const {
-        const std::string& name = graph[texture].name;
-        const NameMap& names = group == ChannelGroup::Rgb ? rgb_names : alpha_names;
-        auto found = names.find(name);
-        return found == names.end() ? name : found->second;
-    }
-
-    // The one texture a stage reads (without the crossbar a stage reads at most one).
-    std::optional<std::string> stage_texture(const Stage* stage, ChannelGroup names) const {
-        if (!stage) return std::nullopt;
-        for (int i = 0; i < stage->input_count; ++i) {
-            const StageInput& input = stage->inputs[std::size_t(i)];
-            if (input.kind == StageInput::Kind::Texture) return texture_name(input.node, names);
-        }
-        return std::nullopt;
-    }
-
-    static plan::Combiner pass_through(ChannelGroup group) {
-        plan::Combiner combiner = group == ChannelGroup::Rgb ? plan::Combiner{} : plan::default_alpha_combiner();
-        combiner.function = CombineFunction::Replace;
-        combiner.arguments[0] = plan::CombineArgument{
-            CombineSource::Previous, 0,
-            group == ChannelGroup::Rgb ? CombineOperand::SrcColor : CombineOperand::SrcAlpha};
-        return combiner;
-    }
-
-    struct UnitState {
-        plan::TextureStage stage;
-        bool uses_color = false;
-        std::optional<double> primary_rgb[3];
-        std::optional<double> primary_alpha;
-    };
-
-    // Fills the combiner for `stage` into `out`; textures resolve through `unit_of`.
-    bool fill_combiner(const Stage& stage, ChannelGroup names, plan::Combiner& out, plan::TextureStage& unit,
-                       const std::map<std::string, int>& unit_of, int this_unit, bool& uses_color,
-                       plan::Rgba8& primary, bool& has_primary) const {
-        out.function = stage.function;
-        out.scale = stage.scale;
-        for (int i = 0; i < stage.input_count; ++i) {
-            const StageInput& input = stage.inputs[std::size_t(i)];
-            plan::CombineArgument& argument = out.arguments[std::size_t(i)];
-            argument.operand = input.operand;
-            switch (input.kind) {
-            case StageInput::Kind::Texture: {
-                int unit = unit_of.at(texture_name(input.node, names));
-                argument.source = unit == this_unit ? CombineSource::Texture : CombineSource::TextureUnit;
-                argument.unit = unit == this_unit ? 0 : unit;
-                break;
-            }
-            case StageInput::Kind::Constant: {
-                const ir::Vec4& value = graph[input.node].value;
-                if (input.via_primary) {
-                    argument.source = CombineSource::Previous;
-                    plan::Rgba8 wanted = primary;
-                    if (stage.combiner == ChannelGroup::Rgb)
-                        for (int c = 0; c < 3; ++c) wanted[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
-                    else
-                        wanted[3] = constant_to_byte(value[3]);
-                    primary = wanted;
-                    has_primary = true;
-                    break;
-                }
-                argument.source = CombineSource::Constant;
-                bool alpha_read = input.operand == CombineOperand::SrcAlpha || input.operand == CombineOperand::OneMinusSrcAlpha;
-                if (stage.combiner == ChannelGroup::Rgb && !alpha_read)
-                    for (int c = 0; c < 3; ++c) unit.constant[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
-                else
-                    unit.constant[3] = constant_to_byte(value[3]);
-                break;
-            }
-            case StageInput::Kind::PrimaryColor:
-                argument.source = CombineSource::PrimaryColor;
-                uses_color = true;
-                break;
-            case StageInput::Kind::Previous: argument.source = CombineSource::Previous; break;
-            }
-        }
-        return true;
-    }
-
-    std::optional<plan::Pass> build(const PassHalf* rgb, const PassHalf* alpha) const {
-        plan::Pass pass;
-        // --- blending
-        std::vector<BlendRealization> rgb_ways, alpha_ways;
-        if (rgb) rgb_ways = realizations(rgb->form, ChannelGroup::Rgb, target);
-        if (alpha) alpha_ways = realizations(alpha->form, ChannelGroup::Alpha, target);
-        if (rgb && alpha && (uses_source_alpha(rgb->form) || rgb->source_alpha)) return std::nullopt;
-        std::optional<std::pair<BlendRealization, BlendRealization>> chosen;
-        if (rgb && alpha) {
-            for (const auto& r : rgb_ways)
-                for (const auto& a : alpha_ways) {
-                    if (chosen) break;
-                    bool factors_ok = (r.source == a.source && r.destination == a.destination && r.enabled == a.enabled) ||
-                                      target.blend.separate_func;
-                    bool equation_ok = r.equation == a.equation || target.blend.separate_equation;
-                    if (factors_ok && equation_ok) chosen = std::make_pair(r, a);
-                }
-            if (!chosen) return std::nullopt;
-        } else if (rgb) {
-            if (rgb_ways.empty()) return std::nullopt;
-            chosen = std::make_pair(rgb_ways[0], rgb_ways[0]);
-        } else {
-            if (alpha_ways.empty()) return std::nullopt;
-            chosen = std::make_pair(alpha_ways[0], alpha_ways[0]);
-        }
-        const auto& [rgb_blend, alpha_blend] = *chosen;
-        pass.blend.enabled = rgb_blend.enabled || alpha_blend.enabled;
-        if (pass.blend.enabled) {
-            pass.blend.source_rgb = rgb_blend.source;
-            pass.blend.destination_rgb = rgb_blend.destination;
-            pass.blend.equation_rgb = rgb_blend.equation;
-            pass.blend.source_alpha = alpha_blend.source;
-            pass.blend.destination_alpha = alpha_blend.destination;
-            pass.blend.equation_alpha = alpha_blend.equation;
-        }
-
-        // --- stages
-        const std::vector<Stage> none;
-        const std::vector<Stage>& rgb_list = rgb ? rgb->chain.stages : none;
-        const std::vector<Stage>& alpha_list =
-            alpha ? alpha->chain.stages : (rgb && rgb->source_alpha ? rgb->source_alpha->stages : none);
-        // A chain's first stage reads no previous value, so a chain may start on any unit:
-        // shifting one half up can free a unit's texture for the other.
-        const int unit_count = target.texture_units;
-        const int rgb_slack = unit_count - int(rgb_list.size());
-        const int alpha_slack = unit_count - int(alpha_list.size());
-        if (rgb_slack < 0 || alpha_slack < 0) return std::nullopt;
-        for (int rgb_offset = 0; rgb_offset <= rgb_slack; ++rgb_offset) {
-            for (int alpha_offset = 0; alpha_offset <= alpha_slack; ++alpha_offset) {
-                int units = std::max(rgb_list.empty() ? 0 : rgb_offset + int(rgb_list.size()),
-                                     alpha_list.empty() ? 0 : alpha_offset + int(alpha_list.size()));
-                std::vector<const Stage*> rgb_at(std::size_t(units), nullptr), alpha_at(std::size_t(units), nullptr);
-                for (std::size_t i = 0; i < rgb_list.size(); ++i) rgb_at[std::size_t(rgb_offset) + i] = &rgb_list[i];
-                for (std::size_t i = 0; i < alpha_list.size(); ++i) alpha_at[std::size_t(alpha_offset) + i] = &alpha_list[i];
-                plan::Pass attempt = pass;
-                if (build_stages(rgb, alpha, rgb_at, alpha_at, attempt)) return attempt;
-            }
-        }
-        return std::nullopt;
-    }
-
-    bool build_stages(const PassHalf* rgb, const PassHalf* alpha, const std::vector<const Stage*>& rgb_at,
-                      const std::vector<const Stage*>& alpha_at, plan::Pass& pass) const {
-        const ChannelGroup alpha_names = alpha ? ChannelGroup::Alpha : ChannelGroup::Rgb;
-        int units = int(rgb_at.size());
-        // Which unit each texture is bound to.
-        std::map<std::string, int> unit_of;
-        std::vector<std::string> bound(static_cast<std::size_t>(units));
-        auto bind_stage_textures = [&](const Stage& stage, ChannelGroup names, int unit) -> bool {
-            for (int i = 0; i < stage.input_count; ++i) {
-                const StageInput& input = stage.inputs[std::size_t(i)];
-                if (input.kind != StageInput::Kind::Texture) continue;
-                std::string name = texture_name(input.node, names);
-                if (target.has_crossbar()) {
-                    if (unit_of.count(name)) continue;
-                    // Prefer the stage's own unit; else the first free one.
-                    int slot = bound[std::size_t(unit)].empty() ? unit : -1;
-                    for (std::size_t u = 0; slot < 0 && u < bound.size(); ++u)
-                        if (bound[u].empty()) slot = int(u);
-                    if (slot < 0) {
-                        bound.push_back("");
-                        slot = int(bound.size()) - 1;
-                    }
-                    bound[std::size_t(slot)] = name;
-                    unit_of[name] = slot;
-                } else {
-                    if (!bound[std::size_t(unit)].empty() && bound[std::size_t(unit)] != name) return false;
-                    bound[std::size_t(unit)] = name;
-                    unit_of[name] = unit;
-                }
-            }
-            return true;
-        };
-        for (int k = 0; k < units; ++k) {
-            if (rgb_at[std::size_t(k)] && !bind_stage_textures(*rgb_at[std::size_t(k)], ChannelGroup::Rgb, k)) return false;
-            if (alpha_at[std::size_t(k)] && !bind_stage_textures(*alpha_at[std::size_t(k)], alpha_names, k)) return false;
-        }
-        units = std::max<int>(units, int(bound.size()));
-        if (units > target.texture_units) return false;
-        bound.resize(std::size_t(units));
-
-        bool uses_color = false, has_primary = false;
-        plan::Rgba8 primary{255, 255, 255, 255};
-        const bool classic = !target.has_combine();
-        for (int k = 0; k < units; ++k) {
-            const Stage* rgb_stage = k < int(rgb_at.size()) ? rgb_at[std::size_t(k)] : nullptr;
-            const Stage* alpha_stage = k < int(alpha_at.size()) ? alpha_at[std::size_t(k)] : nullptr;
-            plan::TextureStage unit;
-            unit.texture = bound[std::size_t(k)];
-            if (classic) {
-                // A classic mode sets RGB and alpha together.
-                if (rgb_stage && alpha_stage) {
-                    if (!(alpha_stage->classic_alpha_modes & classic_mode_bit(*rgb_stage->classic))) return false;
-                } else if (rgb && (alpha || rgb->source_alpha)) {
-                    // One half would need a pass-through, which classic modes lack (an
-                    // alpha read as a blend factor counts: REPLACE would overwrite it).
-                    return false;
-                }
-                if (!rgb_stage && !alpha_stage) return false;
-                const Stage& stage = rgb_stage ? *rgb_stage : *alpha_stage;
-                TexEnvMode mode = stage.classic ? *stage.classic : TexEnvMode::Replace;
-                if (!rgb_stage) {
-                    for (TexEnvMode m : {TexEnvMode::Modulate, TexEnvMode::Replace, TexEnvMode::Blend, TexEnvMode::Add, TexEnvMode::Decal})
-                        if ((stage.classic_alpha_modes & classic_mode_bit(m)) && target.has_texenv_mode(m)) { mode = m; break; }
-                }
-                unit.mode = mode;
-                for (const Stage* half : {rgb_stage, alpha_stage}) {
-                    if (!half) continue;
-                    for (int i = 0; i < half->input_count; ++i) {
-                        const StageInput& input = half->inputs[std::size_t(i)];
-                        if (input.kind == StageInput::Kind::PrimaryColor) uses_color = true;
-                        if (input.kind != StageInput::Kind::Constant) continue;
-                        const ir::Vec4& value = graph[input.node].value;
-                        if (input.via_primary) {
-                            has_primary = true;
-                            if (half->combiner == ChannelGroup::Rgb)
-                                for (int c = 0; c < 3; ++c) primary[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
-                            else
-                                primary[3] = constant_to_byte(value[3]);
-                        } else {
-                            for (int c = 0; c < 4; ++c) unit.constant[std::size_t(c)] = constant_to_byte(value[std::size_t(c)]);
-                        }
-                    }
-                }
-                pass.stages.push_back(unit);
-                continue;
-            }
-            unit.mode = TexEnvMode::Combine;
-            unit.rgb = pass_through(ChannelGroup::Rgb);
-            unit.alpha = pass_through(ChannelGroup::Alpha);
-            const Stage* rgb_combiner = rgb_stage;
-            const Stage* alpha_combiner = alpha_stage;
-            ChannelGroup rgb_names = ChannelGroup::Rgb;
-            if (alpha_stage && alpha_stage->combiner == ChannelGroup::Rgb) {
-                // The alpha of a dot3 borrows this unit's RGB combiner (DOT3_RGBA).
-                if (rgb) {
-                    if (!rgb_stage || rgb_stage->inputs != alpha_stage->inputs || rgb_stage->scale != alpha_stage->scale ||
-                        rgb_stage->value != alpha_stage->value)
-                        return false;
-                } else {
-                    rgb_combiner = alpha_stage;
-                    rgb_names = alpha_names;
-                }
-                alpha_combiner = nullptr;
-            }
-            if (rgb_combiner) {
-                fill_combiner(*rgb_combiner, rgb_names, unit.rgb, unit, unit_of, k, uses_color, primary, has_primary);
-                if (alpha_stage && alpha_stage->combiner == ChannelGroup::Rgb &&
-                    alpha_stage->function == CombineFunction::Dot3Rgba)
-                    unit.rgb.function = CombineFunction::Dot3Rgba;
-            }
-            if (rgb_combiner && rgb_combiner->function == CombineFunction::Dot3Rgba && !alpha_stage && alpha)
-                return false; // DOT3_RGBA would overwrite the alpha half's value
-            if (alpha_combiner)
-                fill_combiner(*alpha_combiner, alpha_names, unit.alpha, unit, unit_of, k, uses_color, primary, has_primary);
-            pass.stages.push_back(unit);
-        }
-        // A half without stages is the primary colour: interpolated `color`, or a constant
-        // the pass sets with glColor.
-        const Chain* alpha_chain = alpha ? &alpha->chain : (rgb && rgb->source_alpha ? &*rgb->source_alpha : nullptr);
-        for (const Chain* chain : {rgb ? &rgb->chain : nullptr, alpha_chain}) {
-            if (!chain || !chain->stages.empty()) continue;
-            const ir::Node& value = graph[chain->value];
-            if (value.op == ir::Op::PrimaryColor) {
-                uses_color = true;
-            } else if (value.op == ir::Op::Constant) {
-                has_primary = true;
-                if (chain->group == ChannelGroup::Rgb)
-                    for (int c = 0; c < 3; ++c) primary[std::size_t(c)] = constant_to_byte(value.value[std::size_t(c)]);
-                else
-                    primary[3] = constant_to_byte(value.value[3]);
-            }
-        }
-        if (uses_color && has_primary) return false;
-        if (has_primary) pass.primary_color = primary;
-
-        // --- masks and description
-        if (stores_alpha) {
-            pass.color_mask = {rgb != nullptr, rgb != nullptr, rgb != nullptr, alpha != nullptr};
-        }
-        if (!describe) {
-        } else if (rgb && alpha && rgb->result == alpha->result) {
-            pass.result = describe_value(rgb->result, ChannelGroup::Rgb);
-        } else {
-            if (rgb) pass.result = "rgb: " + describe_value(rgb->result, ChannelGroup::Rgb);
-            if (alpha) pass.result += std::string(rgb ? "; " : "") + "alpha: " + describe_value(alpha->result, ChannelGroup::Alpha);
-        }
-        return true;
-    }
-};
 
 // One step of the merged sequence: indices into the RGB and alpha schedules (−1: absent).
 struct Pairing {
@@ -347,33 +20,17 @@ struct Pairing {
     int alpha = -1;
 };
 
-} // namespace
-
-bool pass_fits(const ir::Graph& graph, const Target& target, const PassHalf* rgb, const PassHalf* alpha) {
-    NameMap no_names;
-    PassBuilder builder{graph, target, no_names, no_names, has_alpha(target.framebuffer.format), false};
-    return builder.build(rgb, alpha).has_value();
-}
-
-plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha) {
-    const bool stores_alpha = has_alpha(target.framebuffer.format);
-    NameMap rgb_names, alpha_names;
-    PassBuilder builder{graph, target, rgb_names, alpha_names, stores_alpha};
-    const auto& r = rgb.steps;
-    static const std::vector<HalfStep> no_steps;
-    const auto& a = alpha ? alpha->steps : no_steps;
-
-    PassBuilder checker = builder;
-    checker.describe = false;
+// The merged order of the two schedules: a longest common subsequence of compatible steps
+// (a pass pair that one pass can carry, or two copies). A straight zip is tried first, which
+// is what `out = expr` gives, and a greedy walk serves schedules too long for the table.
+std::vector<Pairing> pair_schedules(const std::vector<HalfStep>& r, const std::vector<HalfStep>& a,
+                                    const PassBuilder& checker) {
     auto compatible = [&](std::size_t i, std::size_t j) {
         const auto* rp = std::get_if<PassHalf>(&r[i]);
         const auto* ap = std::get_if<PassHalf>(&a[j]);
         if (rp && ap) return checker.build(rp, ap).has_value();
         return !rp && !ap; // two copies
     };
-
-    // Longest common subsequence of compatible steps; a straight zip first, which is what
-    // `out = expr` gives, and a greedy walk for schedules too long for the table.
     std::vector<Pairing> order;
     const std::size_t n = r.size(), m = a.size();
     bool zipped = n == m;
@@ -405,98 +62,130 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
             else order.push_back({-1, int(j++)});
         }
     }
+    return order;
+}
 
-    // Last step that reads each temporary, so that its name can be reused afterwards.
-    auto reads = [&](const HalfStep& step, const std::string& name) {
+// Names temporaries t0, t1, … in the merged order. A name is free again once the last step
+// reading its temporary has run, and the smallest free name is reused first, so a plan needs
+// as many temporary textures as are alive at once.
+class TemporaryNamer {
+public:
+    TemporaryNamer(const ir::Graph& graph, const std::vector<HalfStep>& rgb, const std::vector<HalfStep>& alpha)
+        : graph_(graph), rgb_(rgb), alpha_(alpha) {}
+
+    const TextureNames& rgb_names() const { return rgb_names_; }
+    const TextureNames& alpha_names() const { return alpha_names_; }
+
+    // Frees the names whose last reader comes before step k.
+    void release_before(std::size_t k) {
+        for (auto it = live_.begin(); it != live_.end();) {
+            if (it->second < k) {
+                free_names_.push_back(it->first);
+                it = live_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
+    // Names the temporary (or the two halves' temporaries, which share a texture) that step
+    // k of `order`, a copy, fills.
+    std::string name_copy(const std::vector<Pairing>& order, std::size_t k) {
+        std::string name;
+        if (!free_names_.empty()) {
+            std::sort(free_names_.begin(), free_names_.end());
+            name = free_names_.front();
+            free_names_.erase(free_names_.begin());
+        } else {
+            name = "t" + std::to_string(next_temporary_++);
+        }
+        std::size_t last = k;
+        if (order[k].rgb >= 0) {
+            const std::string& temporary = temporary_of(rgb_[std::size_t(order[k].rgb)]);
+            rgb_names_[temporary] = name;
+            last = std::max(last, last_reader(order, rgb_, true, std::size_t(order[k].rgb), temporary));
+        }
+        if (order[k].alpha >= 0) {
+            const std::string& temporary = temporary_of(alpha_[std::size_t(order[k].alpha)]);
+            alpha_names_[temporary] = name;
+            last = std::max(last, last_reader(order, alpha_, false, std::size_t(order[k].alpha), temporary));
+        }
+        live_.emplace_back(name, last);
+        return name;
+    }
+
+private:
+    const ir::Graph& graph_;
+    const std::vector<HalfStep>& rgb_;
+    const std::vector<HalfStep>& alpha_;
+    TextureNames rgb_names_, alpha_names_;
+    std::vector<std::pair<std::string, std::size_t>> live_; // name, last step reading it
+    std::vector<std::string> free_names_;
+    int next_temporary_ = 0;
+
+    const std::string& temporary_of(const HalfStep& step) const {
+        return graph_[std::get<CopyHalf>(step).temporary].name;
+    }
+
+    bool reads(const HalfStep& step, const std::string& name) const {
         const auto* pass = std::get_if<PassHalf>(&step);
         if (!pass) return false;
         for (const Chain* chain : {&pass->chain, pass->source_alpha ? &*pass->source_alpha : nullptr}) {
             if (!chain) continue;
             for (NodeId texture : chain->textures())
-                if (graph[texture].name == name) return true;
+                if (graph_[texture].name == name) return true;
         }
         return false;
-    };
-    auto last_use = [&](const std::vector<HalfStep>& steps, bool is_rgb, std::size_t copy_index, const std::string& name) {
+    }
+
+    // The last step of `order` after the copy `copy_index` whose half reads `name`.
+    std::size_t last_reader(const std::vector<Pairing>& order, const std::vector<HalfStep>& steps, bool is_rgb,
+                            std::size_t copy_index, const std::string& name) const {
         std::size_t last = 0;
         for (std::size_t k = 0; k < order.size(); ++k) {
             int index = is_rgb ? order[k].rgb : order[k].alpha;
             if (index > int(copy_index) && reads(steps[std::size_t(index)], name)) last = k;
         }
         return last;
-    };
-
-    plan::Plan plan;
-    plan.version = plan::format_version;
-    plan.target = target.name;
-    plan.framebuffer = target.framebuffer.format;
-    plan.rounding = target.rounding;
-    std::vector<std::pair<std::string, std::size_t>> live; // temporary name, last step reading it
-    int next_temporary = 0;
-    std::vector<std::string> free_names;
-
-    for (std::size_t k = 0; k < order.size(); ++k) {
-        // Names whose last reader has run are free again.
-        for (auto it = live.begin(); it != live.end();) {
-            if (it->second < k) {
-                free_names.push_back(it->first);
-                it = live.erase(it);
-            } else {
-                ++it;
-            }
-        }
-        const HalfStep* rs = order[k].rgb >= 0 ? &r[std::size_t(order[k].rgb)] : nullptr;
-        const HalfStep* as = order[k].alpha >= 0 ? &a[std::size_t(order[k].alpha)] : nullptr;
-        const auto* rp = rs ? std::get_if<PassHalf>(rs) : nullptr;
-        const auto* ap = as ? std::get_if<PassHalf>(as) : nullptr;
-        if (rp || ap) {
-            auto alone = [&](const PassHalf* r_half, const PassHalf* a_half) {
-                auto built = builder.build(r_half, a_half);
-                // The scheduler only produces halves that fit a pass on their own.
-                if (!built) throw std::logic_error("assemble: a scheduled pass does not fit the target");
-                plan.steps.emplace_back(std::in_place_type<plan::Pass>, std::move(*built));
-            };
-            if (rp && ap && !checker.build(rp, ap)) {
-                // Could not share after all (temporary names): run the halves one after the other.
-                alone(rp, nullptr);
-                alone(nullptr, ap);
-            } else {
-                alone(rp, ap);
-            }
-            continue;
-        }
-        // A copy (of one group, or both at once).
-        std::string name;
-        if (!free_names.empty()) {
-            std::sort(free_names.begin(), free_names.end());
-            name = free_names.front();
-            free_names.erase(free_names.begin());
-        } else {
-            name = "t" + std::to_string(next_temporary++);
-        }
-        plan::Copy copy;
-        copy.temporary = name;
-        copy.format = stores_alpha ? TextureFormat::Rgba : TextureFormat::Rgb;
-        std::size_t last = k;
-        if (rs) {
-            const auto& c = std::get<CopyHalf>(*rs);
-            rgb_names[graph[c.temporary].name] = name;
-            last = std::max(last, last_use(r, true, std::size_t(order[k].rgb), graph[c.temporary].name));
-            copy.result = builder.describe_value(c.value, ChannelGroup::Rgb);
-        }
-        if (as) {
-            const auto& c = std::get<CopyHalf>(*as);
-            alpha_names[graph[c.temporary].name] = name;
-            last = std::max(last, last_use(a, false, std::size_t(order[k].alpha), graph[c.temporary].name));
-            std::string text = builder.describe_value(c.value, ChannelGroup::Alpha);
-            if (!rs) copy.result = "alpha: " + text;
-            else if (text != copy.result) copy.result = "rgb: " + copy.result + "; alpha: " + text;
-        }
-        live.emplace_back(name, last);
-        plan.steps.emplace_back(std::move(copy));
     }
+};
 
-    // Inputs the caller binds.
+// The pass carrying both halves, or one pass per half when they cannot share after all
+// (their temporaries' names differ).
+void emit_passes(plan::Plan& plan, const PassBuilder& builder, const PassBuilder& checker, const PassHalf* rgb,
+                 const PassHalf* alpha) {
+    auto alone = [&](const PassHalf* rgb_half, const PassHalf* alpha_half) {
+        auto built = builder.build(rgb_half, alpha_half);
+        // The scheduler only produces halves that fit a pass on their own.
+        if (!built) throw std::logic_error("assemble: a scheduled pass does not fit the target");
+        plan.steps.emplace_back(std::in_place_type<plan::Pass>, std::move(*built));
+    };
+    if (rgb && alpha && !checker.build(rgb, alpha)) {
+        alone(rgb, nullptr);
+        alone(nullptr, alpha);
+    } else {
+        alone(rgb, alpha);
+    }
+}
+
+// A copy of one group, or of both at once, into the temporary `name`.
+plan::Copy copy_step(const CopyHalf* rgb, const CopyHalf* alpha, const std::string& name, bool stores_alpha,
+                     const PassBuilder& builder) {
+    plan::Copy copy;
+    copy.temporary = name;
+    copy.format = stores_alpha ? TextureFormat::Rgba : TextureFormat::Rgb;
+    if (rgb) copy.result = builder.describe_value(rgb->value, ChannelGroup::Rgb);
+    if (alpha) {
+        std::string text = builder.describe_value(alpha->value, ChannelGroup::Alpha);
+        if (!rgb) copy.result = "alpha: " + text;
+        else if (text != copy.result) copy.result = "rgb: " + copy.result + "; alpha: " + text;
+    }
+    return copy;
+}
+
+// The inputs the caller binds: every texture a stage reads that no copy makes, and whether
+// any pass reads the bound `color`.
+void record_inputs(plan::Plan& plan, const Target& target) {
     for (const auto& step : plan.steps) {
         const auto* pass = std::get_if<plan::Pass>(&step);
         if (!pass) continue;
@@ -519,6 +208,39 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
             else if (!target.has_combine() && pass->stages[0].mode != TexEnvMode::Replace) plan.uses_primary_color = true;
         }
     std::sort(plan.textures.begin(), plan.textures.end());
+}
+
+} // namespace
+
+plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha) {
+    static const std::vector<HalfStep> no_steps;
+    const std::vector<HalfStep>& r = rgb.steps;
+    const std::vector<HalfStep>& a = alpha ? alpha->steps : no_steps;
+    TemporaryNamer namer(graph, r, a);
+    const PassBuilder builder(graph, target, namer.rgb_names(), namer.alpha_names(), true);
+    const PassBuilder checker(graph, target, namer.rgb_names(), namer.alpha_names(), false);
+    const std::vector<Pairing> order = pair_schedules(r, a, checker);
+
+    plan::Plan plan;
+    plan.version = plan::format_version;
+    plan.target = target.name;
+    plan.framebuffer = target.framebuffer.format;
+    plan.rounding = target.rounding;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        namer.release_before(k);
+        const HalfStep* rs = order[k].rgb >= 0 ? &r[std::size_t(order[k].rgb)] : nullptr;
+        const HalfStep* as = order[k].alpha >= 0 ? &a[std::size_t(order[k].alpha)] : nullptr;
+        const auto* rp = rs ? std::get_if<PassHalf>(rs) : nullptr;
+        const auto* ap = as ? std::get_if<PassHalf>(as) : nullptr;
+        if (rp || ap) {
+            emit_passes(plan, builder, checker, rp, ap);
+            continue;
+        }
+        const std::string name = namer.name_copy(order, k);
+        plan.steps.emplace_back(copy_step(rs ? &std::get<CopyHalf>(*rs) : nullptr, as ? &std::get<CopyHalf>(*as) : nullptr,
+                                          name, has_alpha(target.framebuffer.format), builder));
+    }
+    record_inputs(plan, target);
     return plan;
 }
 
