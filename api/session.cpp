@@ -16,6 +16,7 @@
 #include "runtime/metrics.hpp"
 #include "runtime/procedural.hpp"
 #include "support/diagnostic.hpp"
+#include "support/identifier.hpp"
 
 #include <cctype>
 #include <cstring>
@@ -97,11 +98,7 @@ std::string size_text(int width, int height) { return std::to_string(width) + "x
 
 // Texture names are identifiers, as in --bind: [A-Za-z_][A-Za-z0-9_]*.
 std::string checked_name(std::string_view name) {
-    const auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
-    const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
-    bool identifier = !name.empty() && letter(name.front());
-    for (char c : name) identifier = identifier && (letter(c) || digit(c));
-    if (!identifier) throw InputError("binding name '" + std::string(name) + "' is not an identifier");
+    if (!is_identifier(name)) throw InputError("binding name '" + std::string(name) + "' is not an identifier");
     return std::string(name);
 }
 

@@ -2,6 +2,7 @@
 
 #include "runtime/image_io.hpp"
 #include "support/diagnostic.hpp"
+#include "support/identifier.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -36,13 +37,6 @@ struct SpecText {
         fail_in("--bind", argument, offset, part.size(), "binding '" + std::string(name) + "': " + message);
     }
 };
-
-bool is_identifier(std::string_view text) {
-    if (text.empty() || !(std::isalpha(static_cast<unsigned char>(text[0])) || text[0] == '_')) return false;
-    for (char c : text)
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-    return true;
-}
 
 template <class Integer> bool parse_integer(std::string_view text, Integer& value) {
     if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0]))) return false;
