@@ -3,13 +3,13 @@
 // with --report, and plots run time against error (SVG) with the Pareto front.
 
 #include "analysis/bench_fronts.hpp"
+#include "analysis/bench_suite.hpp"
 #include "analysis/builtin_suites.hpp"
 #include "cli/bench_output.hpp"
 #include "cli/bench_report.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "cli/report.hpp"
-#include "analysis/bench_suite.hpp"
 #include "support/diagnostic.hpp"
 #include "support/input_file.hpp"
 #include "support/output_files.hpp"

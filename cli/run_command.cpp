@@ -11,8 +11,8 @@
 #include "runtime/binding_spec.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
-#include "runtime/measured_run.hpp"
 #include "runtime/image_io.hpp"
+#include "runtime/measured_run.hpp"
 #include "runtime/metrics.hpp"
 #include "support/output_files.hpp"
 

@@ -3,11 +3,11 @@
 // bound; the table shows the error's growth, stuck pixels, drift and what dithering does.
 // Exit status 1 (after the report and the plot are written) when a bound is violated.
 
+#include "analysis/stress_chains.hpp"
 #include "cli/bench_output.hpp"
 #include "cli/command_support.hpp"
-#include "cli/stress_report.hpp"
 #include "cli/commands.hpp"
-#include "analysis/stress_chains.hpp"
+#include "cli/stress_report.hpp"
 #include "support/diagnostic.hpp"
 #include "support/output_files.hpp"
 #include "support/svg_plot.hpp"

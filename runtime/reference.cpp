@@ -1,8 +1,8 @@
 #include "runtime/reference.hpp"
 
-#include "runtime/binding_check.hpp"
 #include "compiler/base_format.hpp"
 #include "compiler/evaluate.hpp"
+#include "runtime/binding_check.hpp"
 #include "support/diagnostic.hpp"
 
 #include <algorithm>

@@ -2,10 +2,10 @@
 
 #include "compiler/base_format.hpp"
 #include "compiler/evaluate.hpp"
-#include "runtime/exact_fragment_ops.hpp"
-#include "runtime/fragment_ops.hpp"
 #include "raster/raster.hpp"
 #include "raster/sampler.hpp"
+#include "runtime/exact_fragment_ops.hpp"
+#include "runtime/fragment_ops.hpp"
 
 #include <algorithm>
 

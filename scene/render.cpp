@@ -1,9 +1,9 @@
 #include "scene/render.hpp"
 
+#include "raster/sampler.hpp"
 #include "runtime/fragment_ops.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/pass_program.hpp"
-#include "raster/sampler.hpp"
 #include "scene/depth_tiles.hpp"
 #include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"

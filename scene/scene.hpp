@@ -11,9 +11,9 @@
 #include "compiler/gl_enums.hpp"
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
-#include "runtime/binding_spec.hpp"
 #include "raster/raster.hpp"
 #include "raster/sampler.hpp"
+#include "runtime/binding_spec.hpp"
 
 #include <array>
 #include <cstdint>
