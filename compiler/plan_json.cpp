@@ -31,12 +31,6 @@ template <class S> Json step_json(const S& step) {
     return object_json(step, Json::object({{"kind", std::string(Fields<S>::kind)}}));
 }
 
-template <class T> struct IsOptional : std::false_type {};
-template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
-template <class T> struct IsSequence : std::false_type {};
-template <class T> struct IsSequence<std::vector<T>> : std::true_type {};
-template <class T, std::size_t N> struct IsSequence<std::array<T, N>> : std::true_type {};
-
 // Names for enums (pixel formats by their table), numbers, strings, and lists, optionals
 // (null when empty), steps and objects by their fields.
 template <class T> Json value_json(const T& value) {

@@ -15,11 +15,15 @@
 
 #include "compiler/plan.hpp"
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 namespace passplan::plan {
@@ -51,6 +55,13 @@ template <class S, class M>
 constexpr Field<S, M> object_field(std::string_view name, M S::*member, std::string_view what) {
     return {name, member, -unbounded, unbounded, what, nullptr};
 }
+
+// What the writer and the reader ask of a member's type: optional, or a sequence.
+template <class T> struct IsOptional : std::false_type {};
+template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
+template <class T> struct IsSequence : std::false_type {};
+template <class T> struct IsSequence<std::vector<T>> : std::true_type {};
+template <class T, std::size_t N> struct IsSequence<std::array<T, N>> : std::true_type {};
 
 template <class S> struct Fields; // specialised below: static constexpr `table`, a tuple of Field
 

@@ -31,12 +31,6 @@ constexpr int max_texture_units = 32; // GL_TEXTURE0 .. GL_TEXTURE31
 
 constexpr JsonWording plan_wording{};
 
-template <class T> struct IsOptional : std::false_type {};
-template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
-template <class T> struct IsSequence : std::false_type {};
-template <class T> struct IsSequence<std::vector<T>> : std::true_type {};
-template <class T, std::size_t N> struct IsSequence<std::array<T, N>> : std::true_type {};
-
 // What messages call the objects of field `name` of S ("a texture stage").
 template <class S> constexpr std::string_view what_of(std::string_view name) {
     return std::apply(
