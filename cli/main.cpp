@@ -4,10 +4,14 @@
 #include "cli/commands.hpp"
 #include "support/diagnostic.hpp"
 #include "support/output_files.hpp"
+#include "support/wording.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
     CLI::App app{"passplan: compile shading expressions into fixed-function rendering passes,\n"
@@ -24,6 +28,21 @@ int main(int argc, char** argv) {
     passplan::cli::add_bench_command(app);
     passplan::cli::add_stress_command(app);
     passplan::cli::add_render_command(app);
+
+    // A first word that names no command is said so, with the commands, before CLI11 would
+    // answer only that a subcommand is required.
+    std::vector<std::string> commands;
+    for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
+        commands.push_back(command->get_name());
+    if (argc < 2 || (argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end())) {
+        std::string message = argc < 2 ? "no command given" : "unknown command '" + std::string(argv[1]) + "'";
+        if (argc >= 2)
+            for (const std::string& command : commands)
+                if (passplan::edit_distance(command, argv[1]) <= 2) message += "; did you mean '" + command + "'?";
+        std::cerr << "passplan: " << message << " (commands: " << passplan::or_list(commands) << ")\n";
+        std::cerr << "Run 'passplan --help' for the commands and their flags.\n";
+        return 2;
+    }
 
     try {
         app.parse(argc, argv);
