@@ -7,6 +7,7 @@
 #include "compiler/plan.hpp"
 #include "compiler/plan_json.hpp"
 #include "compiler/target.hpp"
+#include "runtime/binding_check.hpp"
 #include "runtime/binding_spec.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
@@ -252,10 +253,9 @@ RunResult execute(const Program& program, const Inputs& inputs, std::span<std::u
         throw InputError("output buffer holds " + std::to_string(rgba8_out.size()) + " bytes, but a " +
                          size_text(inputs.width(), inputs.height()) + " RGBA8 image needs " +
                          std::to_string(output_bytes(inputs)));
-    for (const std::string& name : plan.textures)
-        if (!inputs.is_bound(name)) throw InputError("no binding for texture '" + name + "' (bind it in the Inputs)");
-    if (plan.uses_primary_color && !inputs.is_bound(runtime::primary_color_name))
-        throw InputError("no binding for the primary colour (bind 'color' in the Inputs)");
+    if (const auto name = runtime::first_unbound_input(inputs.bindings(), plan.textures, plan.uses_primary_color))
+        throw InputError(runtime::unbound_input_message(*name) +
+                         (*name == runtime::primary_color_name ? " (bind 'color' in the Inputs)" : " (bind it in the Inputs)"));
     if (options.tile_size < 1)
         throw InputError("tile size " + std::to_string(options.tile_size) + " is not at least 1");
 
