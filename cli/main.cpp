@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+namespace {
+constexpr const char* help_hint = "Run 'passplan --help' for the commands and their flags.\n";
+}
+
 int main(int argc, char** argv) {
     CLI::App app{"passplan: compile shading expressions into fixed-function rendering passes,\n"
                  "run them on an exact 8-bit fragment pipeline and report the precision they keep.",
@@ -36,11 +40,14 @@ int main(int argc, char** argv) {
         commands.push_back(command->get_name());
     if (argc < 2 || (argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end())) {
         std::string message = argc < 2 ? "no command given" : "unknown command '" + std::string(argv[1]) + "'";
-        if (argc >= 2)
-            for (const std::string& command : commands)
-                if (passplan::edit_distance(command, argv[1]) <= 2) message += "; did you mean '" + command + "'?";
-        std::cerr << "passplan: " << message << " (commands: " << passplan::or_list(commands) << ")\n";
-        std::cerr << "Run 'passplan --help' for the commands and their flags.\n";
+        if (argc >= 2) {
+            // The nearest command, if it is within two edits.
+            const auto nearest = std::min_element(commands.begin(), commands.end(), [&](const auto& a, const auto& b) {
+                return passplan::edit_distance(a, argv[1]) < passplan::edit_distance(b, argv[1]);
+            });
+            if (passplan::edit_distance(*nearest, argv[1]) <= 2) message += "; did you mean '" + *nearest + "'?";
+        }
+        std::cerr << "passplan: " << message << " (commands: " << passplan::or_list(commands) << ")\n" << help_hint;
         return 2;
     }
 
@@ -60,7 +67,7 @@ int main(int argc, char** argv) {
         // Help requested on a subcommand arrives here as a success code.
         if (error.get_exit_code() == 0) return app.exit(error);
         std::cerr << "passplan: " << error.what() << "\n";
-        std::cerr << "Run 'passplan --help' for the commands and their flags.\n";
+        std::cerr << help_hint;
         return 2;
     } catch (const passplan::cli::ExitStatus& exit) {
         std::cout.flush();
