@@ -42,7 +42,11 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
 
     Scheduler scheduler(g, target, options.schedule);
     auto schedule_group = [&](ir::NodeId node, ChannelGroup group, const char* name) {
-        auto schedule = logged(options, name, [&] { return scheduler.schedule(node, group); }, describe_schedule);
+        auto schedule = logged(options, name, [&] { return scheduler.schedule(node, group); },
+                               [&](const std::optional<Schedule>& result) {
+                                   return describe_schedule(result) +
+                                          (scheduler.search_was_cut() ? " (search budget spent: finished greedily, may not be minimal)" : "");
+                               });
         if (!schedule) {
             auto [culprit, why] = scheduler.explain_failure(node, group);
             ir::fail_at(g, culprit, why);

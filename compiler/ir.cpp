@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <functional>
+#include <initializer_list>
 
 namespace passplan::ir {
 
@@ -116,12 +117,12 @@ NodeId Graph::swizzle(NodeId a, std::array<std::uint8_t, 4> pattern, std::option
     return add(std::move(node), where);
 }
 
-std::vector<NodeId> live_nodes(const Graph& graph) {
+namespace {
+
+// Ids are topological, so one backward sweep from the roots marks everything reachable.
+std::vector<NodeId> reachable_from(const Graph& graph, std::initializer_list<NodeId> roots) {
     std::vector<bool> live(graph.size(), false);
-    if (graph.size() == 0) return {};
-    live[graph.output.rgb] = true;
-    live[graph.output.alpha] = true;
-    // Ids are topological, so one backward sweep marks everything reachable.
+    for (NodeId root : roots) live[root] = true;
     for (std::size_t i = graph.size(); i-- > 0;) {
         if (!live[i]) continue;
         const Node& node = graph[NodeId(i)];
@@ -132,6 +133,15 @@ std::vector<NodeId> live_nodes(const Graph& graph) {
         if (live[i]) order.push_back(NodeId(i));
     return order;
 }
+
+} // namespace
+
+std::vector<NodeId> live_nodes(const Graph& graph) {
+    if (graph.size() == 0) return {};
+    return reachable_from(graph, {graph.output.rgb, graph.output.alpha});
+}
+
+std::vector<NodeId> nodes_below(const Graph& graph, NodeId node) { return reachable_from(graph, {node}); }
 
 void fail_at(const Graph& graph, NodeId node, const std::string& message) {
     auto where = graph.location(node);

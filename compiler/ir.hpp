@@ -101,6 +101,9 @@ private:
 // The node ids reachable from the output, in topological order.
 std::vector<NodeId> live_nodes(const Graph& graph);
 
+// The node ids reachable from `node`, itself included, in topological order.
+std::vector<NodeId> nodes_below(const Graph& graph, NodeId node);
+
 // A diagnostic pointing at a node's source (or at the whole program when it has none).
 [[noreturn]] void fail_at(const Graph& graph, NodeId node, const std::string& message);
 

@@ -1,7 +1,9 @@
 #include "compiler/print_ir.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <set>
 
 namespace passplan::ir {
 
@@ -98,21 +100,65 @@ std::string print_constant(const Vec4& value) {
 
 namespace {
 
-std::string print_node_with(const Graph& graph, NodeId node, const TextureNamer* namer) {
-    // Ids are topological, so every operand's text exists before its user's.
-    std::vector<std::string> canonical(node + 1), named(namer ? node + 1 : 0);
-    std::vector<bool> needed(node + 1, false);
-    needed[node] = true;
-    for (NodeId id = node + 1; id-- > 0;) {
+// Longer node texts are cut, so that a deeply shared graph (let t1 = t0·t0; …), whose text
+// doubles with every level, prints in linear time and space.
+constexpr std::size_t max_node_text = 2000;
+const std::string cut_mark = "…";
+
+void cut(std::string& text) {
+    if (text.size() <= max_node_text) return;
+    std::size_t end = max_node_text;
+    while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end; // whole UTF-8 characters
+    text.resize(end);
+    text += cut_mark;
+}
+
+// Texts of every node `roots` need; with `limit`, a text longer than max_node_text is cut.
+struct NodeTexts {
+    std::vector<std::string> canonical, shown;
+};
+
+NodeTexts node_texts(const Graph& graph, const std::vector<NodeId>& roots, const TextureNamer* namer, bool limit) {
+    NodeId top = 0;
+    for (NodeId root : roots) top = std::max(top, root);
+    std::vector<bool> needed(top + 1, false);
+    for (NodeId root : roots) needed[root] = true;
+    for (NodeId id = top + 1; id-- > 0;) {
         if (!needed[id]) continue;
         for (int k = 0; k < arity(graph[id].op); ++k) needed[graph[id].operands[std::size_t(k)]] = true;
     }
-    for (NodeId id = 0; id <= node; ++id) {
+    NodeTexts texts;
+    texts.canonical.resize(top + 1);
+    if (namer) texts.shown.resize(top + 1);
+    // Ids are topological, so every operand's text exists before its user's.
+    for (NodeId id = 0; id <= top; ++id) {
         if (!needed[id]) continue;
-        canonical[id] = node_text(graph, graph[id], canonical, canonical, nullptr);
-        if (namer) named[id] = node_text(graph, graph[id], canonical, named, namer);
+        texts.canonical[id] = node_text(graph, graph[id], texts.canonical, texts.canonical, nullptr);
+        if (namer) texts.shown[id] = node_text(graph, graph[id], texts.canonical, texts.shown, namer);
+        if (limit) {
+            cut(texts.canonical[id]);
+            if (namer) cut(texts.shown[id]);
+        }
     }
-    return namer ? named[node] : canonical[node];
+    if (!namer) texts.shown = std::move(texts.canonical);
+    return texts;
+}
+
+std::string print_node_with(const Graph& graph, NodeId node, const TextureNamer* namer) {
+    return node_texts(graph, {node}, namer, true).shown[node];
+}
+
+// The length of a node's text printed as a tree, saturating at `cap`.
+std::vector<std::size_t> tree_lengths(const Graph& graph, NodeId top, std::size_t cap) {
+    std::vector<std::size_t> length(top + 1, 0);
+    for (NodeId id = 0; id <= top; ++id) {
+        std::size_t total = 8; // operator, brackets, a short leaf
+        const Node& n = graph[id];
+        if (n.op == Op::Texture) total += n.name.size();
+        for (int k = 0; k < arity(n.op); ++k) total += length[n.operands[std::size_t(k)]];
+        length[id] = std::min(total, cap);
+    }
+    return length;
 }
 
 } // namespace
@@ -140,9 +186,46 @@ std::string print_graph(const Graph& graph) {
 }
 
 std::string print_output(const Graph& graph) {
-    if (graph.output.rgb == graph.output.alpha) return "out = " + print_node(graph, graph.output.rgb) + ";";
-    return "out.rgb = " + print_node(graph, graph.output.rgb) + "; out.a = " + print_node(graph, graph.output.alpha) +
-           ";";
+    const NodeId rgb = graph.output.rgb, alpha = graph.output.alpha;
+    const NodeId top = std::max(rgb, alpha);
+    auto outputs = [&](const std::vector<std::string>& text) {
+        if (rgb == alpha) return "out = " + text[rgb] + ";";
+        return "out.rgb = " + text[rgb] + "; out.a = " + text[alpha] + ";";
+    };
+    constexpr std::size_t max_tree_text = std::size_t(1) << 16;
+    const std::vector<std::size_t> length = tree_lengths(graph, top, max_tree_text);
+    if (length[rgb] < max_tree_text && length[alpha] < max_tree_text)
+        return outputs(node_texts(graph, {rgb, alpha}, nullptr, false).shown);
+
+    // A text too long to print as a tree: every operation used more than once is written
+    // once, as a let named v0, v1, … (skipping the names of textures).
+    std::vector<int> uses(top + 1, 0);
+    std::vector<bool> reached(top + 1, false);
+    reached[rgb] = reached[alpha] = true;
+    std::set<std::string> taken;
+    for (NodeId id = top + 1; id-- > 0;) {
+        if (!reached[id]) continue;
+        if (graph[id].op == Op::Texture) taken.insert(graph[id].name);
+        for (int k = 0; k < arity(graph[id].op); ++k) {
+            NodeId operand = graph[id].operands[std::size_t(k)];
+            reached[operand] = true;
+            ++uses[operand];
+        }
+    }
+    std::vector<std::string> text(top + 1);
+    std::string lets;
+    int next = 0;
+    for (NodeId id = 0; id <= top; ++id) {
+        if (!reached[id]) continue;
+        text[id] = node_text(graph, graph[id], text, text, nullptr);
+        if (uses[id] < 2 || arity(graph[id].op) == 0) continue;
+        std::string name;
+        do name = "v" + std::to_string(next++);
+        while (taken.count(name));
+        lets += "let " + name + " = " + text[id] + "; ";
+        text[id] = std::move(name);
+    }
+    return lets + outputs(text);
 }
 
 } // namespace passplan::ir

@@ -10,7 +10,8 @@
 // channels are the same, with three when it keeps alpha, else four; its operand is
 // parenthesised unless it is a name or a call. The operands of +, ·, min, max and dot3 print
 // in the order of their texts (`(4 * A)`, `((A * B) + (C * D))`), so equal graphs print
-// alike however they were built. A shared subexpression is printed at every use.
+// alike however they were built. A shared subexpression is printed at every use, so a
+// node's text, which doubles with every level of sharing, is cut after 2,000 bytes with "…".
 //
 // A constant channel outside [0,1], or a negative number, has no literal in the language: it
 // prints as the same notation with the value written out (`rgba(2, -1, 0, 1)`, `(-0.5)`).
@@ -32,7 +33,9 @@ using TextureNamer = std::function<std::string(const std::string& name)>;
 std::string print_node(const Graph& graph, NodeId node, const TextureNamer& namer);
 
 // The program the graph computes: `out = X;` when colour and alpha are one node, else
-// `out.rgb = X; out.a = Y;`.
+// `out.rgb = X; out.a = Y;`. It is never cut: where the outputs' texts would reach 64 KiB,
+// every operation used more than once is written once, as `let v0 = …; `, and the program
+// stays as long as the graph is large.
 std::string print_output(const Graph& graph);
 
 // The graph node by node, for tests and `--verbose` logs: one line per node in id order,

@@ -14,19 +14,8 @@ using ir::Op;
 std::string temporary_name(NodeId value) { return "$" + std::to_string(value); }
 
 int operation_count(const ir::Graph& graph, NodeId node) {
-    std::vector<bool> seen(graph.size(), false);
-    int count = 0;
-    std::vector<NodeId> stack{node};
-    while (!stack.empty()) {
-        NodeId id = stack.back();
-        stack.pop_back();
-        if (seen[id]) continue;
-        seen[id] = true;
-        int arity = ir::arity(graph[id].op);
-        if (arity > 0) ++count;
-        for (int k = 0; k < arity; ++k) stack.push_back(graph[id].operands[std::size_t(k)]);
-    }
-    return count;
+    const std::vector<NodeId> below = ir::nodes_below(graph, node);
+    return int(std::count_if(below.begin(), below.end(), [&](NodeId id) { return ir::arity(graph[id].op) > 0; }));
 }
 
 Scheduler::Scheduler(ir::Graph& graph, const Target& target, ScheduleOptions options)
@@ -81,28 +70,48 @@ NodeId Scheduler::substitute(NodeId node, NodeId from, NodeId to, std::map<NodeI
 
 // --- decompositions ---------------------------------------------------------------------
 
-static void collect_terms(const ir::Graph& graph, NodeId node, bool positive,
-                          std::vector<std::pair<NodeId, bool>>& terms) {
+// A sum or product is flattened into at most this many terms, and never through a square
+// (x + x, x·x): a chain of squares (let t1 = t0·t0; let t2 = t1·t1; …) would otherwise expand
+// into exponentially many terms, where spilling its shared values is what the plan needs.
+// Past the limit the node splits into its two operands only.
+constexpr std::size_t max_flattened_terms = 16;
+
+static bool is_square(const ir::Node& n) { return n.operands[0] == n.operands[1]; }
+
+static bool collect_terms_into(const ir::Graph& graph, NodeId node, bool positive,
+                               std::vector<std::pair<NodeId, bool>>& terms, bool root = false) {
     const ir::Node& n = graph[node];
-    if (n.op == Op::Add) {
-        collect_terms(graph, n.operands[0], positive, terms);
-        collect_terms(graph, n.operands[1], positive, terms);
-    } else if (n.op == Op::Subtract) {
-        collect_terms(graph, n.operands[0], positive, terms);
-        collect_terms(graph, n.operands[1], !positive, terms);
-    } else {
-        terms.emplace_back(node, positive);
+    if ((n.op == Op::Add || n.op == Op::Subtract) && (root || !is_square(n))) {
+        return collect_terms_into(graph, n.operands[0], positive, terms) &&
+               collect_terms_into(graph, n.operands[1], n.op == Op::Add ? positive : !positive, terms);
     }
+    terms.emplace_back(node, positive);
+    return terms.size() <= max_flattened_terms;
 }
 
-static void collect_factors(const ir::Graph& graph, NodeId node, std::vector<NodeId>& factors) {
+// The terms of a sum; `operands_only` when it was too long to flatten.
+static std::vector<std::pair<NodeId, bool>> collect_terms(const ir::Graph& graph, NodeId node, bool& operands_only) {
+    std::vector<std::pair<NodeId, bool>> terms;
+    operands_only = !collect_terms_into(graph, node, true, terms, true);
+    if (!operands_only) return terms;
     const ir::Node& n = graph[node];
-    if (n.op == Op::Multiply) {
-        collect_factors(graph, n.operands[0], factors);
-        collect_factors(graph, n.operands[1], factors);
-    } else {
-        factors.push_back(node);
-    }
+    return {{n.operands[0], true}, {n.operands[1], n.op == Op::Add}};
+}
+
+static bool collect_factors_into(const ir::Graph& graph, NodeId node, std::vector<NodeId>& factors,
+                                 bool root = false) {
+    const ir::Node& n = graph[node];
+    if (n.op == Op::Multiply && (root || !is_square(n)))
+        return collect_factors_into(graph, n.operands[0], factors) && collect_factors_into(graph, n.operands[1], factors);
+    factors.push_back(node);
+    return factors.size() <= max_flattened_terms;
+}
+
+static std::vector<NodeId> collect_factors(const ir::Graph& graph, NodeId node, bool& operands_only) {
+    std::vector<NodeId> factors;
+    operands_only = !collect_factors_into(graph, node, factors, true);
+    if (!operands_only) return factors;
+    return {graph[node].operands[0], graph[node].operands[1]};
 }
 
 // The node whose alpha a uniform RGB factor reads: s for s.aaa, the constant itself for a
@@ -142,6 +151,24 @@ static std::vector<bool> last_selected(std::size_t count, std::size_t how_many) 
     return selected;
 }
 
+// Sums and products of at most this many terms try every subset of terms as the pass: 3^n
+// blends over the whole search. Longer ones try every suffix, so that the rest is always a
+// prefix and the search stays quadratic in the number of terms.
+constexpr std::size_t max_subset_terms = 7;
+
+// The ways a flattened sum or product of `count` terms is split into the pass (selected)
+// and the framebuffer (the rest). Greedy: the last `greedy_suffixes` lengths. A node too long
+// to flatten is split into its two operands, either of which may be the pass.
+static std::vector<std::vector<bool>> term_splits(std::size_t count, bool exhaustive, std::size_t greedy_suffixes,
+                                                  bool operands_only) {
+    if (count < 2) return {};
+    if (operands_only || (exhaustive && count <= max_subset_terms)) return proper_subsets(count);
+    std::vector<std::vector<bool>> splits;
+    const std::size_t longest = exhaustive ? count - 1 : std::min(count - 1, greedy_suffixes);
+    for (std::size_t length = 1; length <= longest; ++length) splits.push_back(last_selected(count, length));
+    return splits;
+}
+
 std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, ChannelGroup group) {
     std::vector<Decomposition> result;
     const ir::Node n = graph_[node];
@@ -150,11 +177,10 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
         if (realizations(form, group, target_).empty()) return;
         result.push_back(Decomposition{form, source, destination, source_alpha});
     };
-    constexpr std::size_t max_subset_terms = 10;
 
     if (n.op == Op::Add || n.op == Op::Subtract) {
-        std::vector<std::pair<NodeId, bool>> terms;
-        collect_terms(graph_, node, true, terms);
+        bool operands_only = false;
+        const std::vector<std::pair<NodeId, bool>> terms = collect_terms(graph_, node, operands_only);
         const std::size_t count = terms.size();
         auto split = [&](const std::vector<bool>& selected) {
             std::vector<std::pair<NodeId, bool>> chosen, rest;
@@ -184,15 +210,7 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
             if (has_positive(chosen) && !has_positive(rest) && !rest.empty())
                 add(BlendForm::SourceMinusDestination, sum(chosen), sum(negated(rest)));
         };
-        if (count >= 2) {
-            if (exhaustive_ && count <= max_subset_terms) {
-                for (const auto& selected : proper_subsets(count)) split(selected);
-            } else {
-                // The last term (or two) as the pass keeps the rest a prefix of the sum.
-                split(last_selected(count, 1));
-                split(last_selected(count, 2));
-            }
-        }
+        for (const auto& selected : term_splits(count, exhaustive_, 2, operands_only)) split(selected);
         // x − y = 1 − ((1 − x) + y): two ADD-only blends, the second (1 − DST_COLOR, ZERO).
         if (n.op == Op::Subtract) {
             NodeId inner = is_constant(graph_, n.operands[0], group, 1.0)
@@ -203,8 +221,8 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
     }
 
     if (n.op == Op::Multiply) {
-        std::vector<NodeId> factors;
-        collect_factors(graph_, node, factors);
+        bool operands_only = false;
+        const std::vector<NodeId> factors = collect_factors(graph_, node, operands_only);
         const std::size_t count = factors.size();
         auto split = [&](const std::vector<bool>& selected, const std::vector<NodeId>& list, BlendForm form) {
             std::vector<NodeId> chosen, rest;
@@ -212,12 +230,7 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
             add(form, product(chosen), product(rest));
         };
         auto splits = [&](const std::vector<NodeId>& list, BlendForm form) {
-            if (list.size() < 2) return;
-            if (exhaustive_ && list.size() <= max_subset_terms) {
-                for (const auto& selected : proper_subsets(list.size())) split(selected, list, form);
-            } else {
-                split(last_selected(list.size(), 1), list, form);
-            }
+            for (const auto& selected : term_splits(list.size(), exhaustive_, 1, operands_only)) split(selected, list, form);
         };
         splits(factors, BlendForm::Multiply);
         for (std::size_t i = 0; i < count; ++i) {
@@ -261,18 +274,8 @@ std::vector<NodeId> Scheduler::alternatives(NodeId node, ChannelGroup) {
 std::vector<NodeId> Scheduler::spill_candidates(NodeId node, ChannelGroup) {
     std::vector<NodeId> result;
     if (exhaustive_) {
-        std::vector<bool> seen(graph_.size(), false);
-        std::vector<NodeId> stack{node};
-        while (!stack.empty()) {
-            NodeId id = stack.back();
-            stack.pop_back();
-            if (seen[id]) continue;
-            seen[id] = true;
-            const ir::Node& n = graph_[id];
-            if (id != node && ir::arity(n.op) > 0) result.push_back(id);
-            for (int k = 0; k < ir::arity(n.op); ++k) stack.push_back(n.operands[std::size_t(k)]);
-        }
-        std::sort(result.begin(), result.end());
+        for (NodeId id : ir::nodes_below(graph_, node))
+            if (id != node && ir::arity(graph_[id].op) > 0) result.push_back(id);
     } else {
         const ir::Node& n = graph_[node];
         for (int k = 0; k < ir::arity(n.op); ++k) {
@@ -304,7 +307,27 @@ static void append(Schedule& schedule, const Schedule& more) {
     schedule.cost.temporaries = std::max(schedule.cost.temporaries, more.cost.temporaries);
 }
 
-std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition, ChannelGroup group) {
+void Scheduler::count_search_step() {
+    if (++search_steps_ > options_.search_budget && exhaustive_) {
+        exhaustive_ = false;
+        search_cut_ = true;
+    }
+}
+
+int Scheduler::passes_lower_bound(NodeId node) {
+    auto found = textures_read_.find(node);
+    if (found == textures_read_.end()) {
+        const std::vector<NodeId> below = ir::nodes_below(graph_, node);
+        int textures = int(std::count_if(below.begin(), below.end(), [&](NodeId id) { return graph_[id].op == Op::Texture; }));
+        found = textures_read_.emplace(node, textures).first;
+    }
+    const int units = std::max(1, target_.texture_units);
+    return std::max(1, (found->second + units - 1) / units);
+}
+
+std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition, ChannelGroup group,
+                                              const std::optional<Schedule>& to_beat) {
+    count_search_step();
     auto chain = selector_.chain(decomposition.source, group);
     if (!chain) return std::nullopt;
     std::optional<Chain> alpha_chain;
@@ -315,6 +338,9 @@ std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition
     }
     PassHalf pass{*chain, decomposition.form, alpha_chain, decomposition.destination};
     if (!fits_alone(pass, group)) return std::nullopt;
+    if (to_beat && options_.objective == ScheduleObjective::Time &&
+        passes_lower_bound(decomposition.destination) + 1 > to_beat->cost.passes)
+        return std::nullopt;
     auto before = best(decomposition.destination, group);
     if (!before) return std::nullopt;
     Schedule schedule = *before;
@@ -333,14 +359,21 @@ bool Scheduler::fits_alone(const PassHalf& pass, ChannelGroup group) const {
                                       : pass_fits(graph_, target_, nullptr, &pass);
 }
 
-std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, ChannelGroup group) {
+std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, ChannelGroup group,
+                                              const std::optional<Schedule>& to_beat) {
     if (!target_.temporaries.copy_to_texture || target_.temporaries.max_temporaries < 1) return std::nullopt;
+    count_search_step();
     NodeId temporary = graph_.texture(temporary_name(spilled));
     std::map<NodeId, NodeId> done;
     NodeId rest = substitute(node, spilled, temporary, done);
     if (rest == node) return std::nullopt;
     auto first = best(spilled, group);
     if (!first) return std::nullopt;
+    // A spill that cannot beat the best plan so far in passes and copies is not searched further.
+    if (to_beat && options_.objective == ScheduleObjective::Time &&
+        std::pair(first->cost.passes + passes_lower_bound(rest), first->cost.copies + 1) >
+            std::pair(to_beat->cost.passes, to_beat->cost.copies))
+        return std::nullopt;
     auto second = best(rest, group);
     if (!second) return std::nullopt;
     Schedule schedule = *first;
@@ -374,7 +407,7 @@ std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
     }
     if (!best_schedule) {
         for (const Decomposition& decomposition : decompositions(node, group)) {
-            consider(with_blend(decomposition, group));
+            consider(with_blend(decomposition, group, best_schedule));
             if (best_schedule && !exhaustive_) break;
         }
         for (NodeId alternative : alternatives(node, group)) {
@@ -384,7 +417,7 @@ std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
         if (exhaustive_ || !best_schedule) {
             for (NodeId spilled : spill_candidates(node, group)) {
                 if (best_schedule && best_schedule->cost.passes <= 2) break; // a spill costs two passes at least
-                consider(with_spill(node, spilled, group));
+                consider(with_spill(node, spilled, group, best_schedule));
                 if (best_schedule && !exhaustive_) break;
             }
         }
@@ -402,26 +435,15 @@ std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
 
 std::optional<Schedule> Scheduler::schedule(NodeId node, ChannelGroup group) {
     exhaustive_ = operation_count(graph_, node) <= options_.exhaustive_operations;
+    search_cut_ = false;
+    search_steps_ = 0;
     return best(node, group);
 }
 
 std::pair<NodeId, std::string> Scheduler::explain_failure(NodeId node, ChannelGroup group) {
     // The first node in topological order that cannot be scheduled has operands that can:
     // it is the smallest subexpression at fault.
-    std::vector<NodeId> order;
-    {
-        std::vector<bool> seen(graph_.size(), false);
-        std::vector<NodeId> stack{node};
-        while (!stack.empty()) {
-            NodeId id = stack.back();
-            stack.pop_back();
-            if (seen[id]) continue;
-            seen[id] = true;
-            order.push_back(id);
-            for (int k = 0; k < ir::arity(graph_[id].op); ++k) stack.push_back(graph_[id].operands[std::size_t(k)]);
-        }
-        std::sort(order.begin(), order.end());
-    }
+    const std::vector<NodeId> order = ir::nodes_below(graph_, node);
     NodeId culprit = node;
     for (NodeId id : order) {
         if (selector_.is_leaf(id) && id != node) continue; // a leaf is read, never computed alone

@@ -19,8 +19,11 @@
 // leave [0,1] by their value ranges (compiler/ranges.hpp) and be clamped — so of
 // (A + B) − C and (A − C) + B the order whose partial sums stay in range wins. With at most `exhaustive_operations` operations every
 // alternative is tried (memoised on the hash-consed node), so the result is the minimum
-// over all these plans; larger expressions are scheduled greedily in the order above
-// (first feasible split, the last term as the pass), which is linear in their size.
+// over all these plans, unless the search takes more than `search_budget` steps (blends and
+// spills tried); larger expressions, and the rest of a search past its budget, are scheduled
+// greedily in the order above (first feasible split, the last term as the pass), which is
+// linear in their size. Sums and products flatten into at most 16 terms, so a shared
+// subexpression never expands into its tree.
 //
 // RGB and alpha are scheduled apart; assemble (compiler/assemble.hpp) then lets them share passes.
 
@@ -66,6 +69,7 @@ bool cheaper(const ScheduleCost& a, const ScheduleCost& b, ScheduleObjective obj
 
 struct ScheduleOptions {
     int exhaustive_operations = 12;
+    int search_budget = 20000; // steps of the exhaustive search before it turns greedy
     RangeFacts facts; // what is known of the inputs' values (default: every input in [0,1])
     ScheduleObjective objective = ScheduleObjective::Time;
 };
@@ -86,6 +90,10 @@ public:
 
     Selector& selector() { return selector_; }
 
+    // True when the last schedule() ran out of its search budget and finished greedily: the
+    // plan is feasible but may not be the cheapest.
+    bool search_was_cut() const { return search_cut_; }
+
 private:
     struct Decomposition {
         BlendForm form;
@@ -99,16 +107,25 @@ private:
     ScheduleOptions options_;
     Selector selector_;
     bool exhaustive_ = true;
+    bool search_cut_ = false;
+    int search_steps_ = 0;
     std::map<std::pair<ir::NodeId, ChannelGroup>, std::optional<Schedule>> memo_;
     std::set<std::pair<ir::NodeId, ChannelGroup>> in_progress_;
+    std::map<ir::NodeId, int> textures_read_;
 
     std::optional<Schedule> best(ir::NodeId node, ChannelGroup group);
+    void count_search_step();
     std::vector<Decomposition> decompositions(ir::NodeId node, ChannelGroup group);
     std::vector<ir::NodeId> alternatives(ir::NodeId node, ChannelGroup group);
     std::vector<ir::NodeId> spill_candidates(ir::NodeId node, ChannelGroup group);
     bool fits_alone(const PassHalf& pass, ChannelGroup group) const;
-    std::optional<Schedule> with_blend(const Decomposition& decomposition, ChannelGroup group);
-    std::optional<Schedule> with_spill(ir::NodeId node, ir::NodeId spilled, ChannelGroup group);
+    std::optional<Schedule> with_blend(const Decomposition& decomposition, ChannelGroup group,
+                                       const std::optional<Schedule>& to_beat);
+    // Every pass reads at most texture_units textures, and every texture the value depends on
+    // is read by some pass: a bound the search prunes with.
+    int passes_lower_bound(ir::NodeId node);
+    std::optional<Schedule> with_spill(ir::NodeId node, ir::NodeId spilled, ChannelGroup group,
+                                       const std::optional<Schedule>& to_beat);
 
     // Node builders that fold the trivial cases (x + 0, 1·x, one-term sums) as they build.
     ir::NodeId sum(const std::vector<std::pair<ir::NodeId, bool>>& signed_terms);

@@ -125,6 +125,25 @@ TEST(PrintIr, TheTextParsesBackToTheSameGraph) {
     }
 }
 
+// Twenty squarings would print 2^20 copies of (A + B): the program names every shared
+// operation once instead, and still reads back as the same graph.
+TEST(PrintIr, DeeplySharedGraphsPrintAsLets) {
+    std::string source = "let a0 = A + B;";
+    for (int i = 1; i <= 20; ++i) source += " let a" + std::to_string(i) + " = a" + std::to_string(i - 1) + " * a" + std::to_string(i - 1) + ";";
+    source += " out = a20 + C;";
+    Graph first = compiler::lower(grammar::parse_program(source, "<expr>"), "<expr>", source);
+    std::string text = print_output(first);
+    EXPECT_EQ(text.rfind("let v0 = (A + B); let v1 = (v0 * v0); let v2 = (v1 * v1); ", 0), 0u) << text;
+    EXPECT_NE(text.find("let v19 = (v18 * v18); out = ((v19 * v19) + C);"), std::string::npos) << text;
+    Graph second = compiler::lower(grammar::parse_program(text, "<expr>"), "<expr>", text);
+    EXPECT_EQ(print_output(second), text);
+    EXPECT_EQ(second.size(), first.size());
+    // A node's own text is cut instead.
+    std::string node = print_node(first, first.output.rgb);
+    EXPECT_EQ(node.size(), 2000 + std::string("…").size());
+    EXPECT_EQ(node.substr(node.size() - 3), "…");
+}
+
 // Temporaries ("$id") print under the names a plan gives them; operands keep the order of
 // the graph's own names, so only the names change.
 TEST(PrintIr, ANamerRenamesTexturesAndKeepsTheOrder) {

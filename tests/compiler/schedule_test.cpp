@@ -4,6 +4,7 @@
 #include "compiler/compile.hpp"
 
 #include "compiler/emit_text.hpp"
+#include "compiler/schedule.hpp"
 
 #include <gtest/gtest.h>
 
@@ -177,6 +178,70 @@ TEST(Schedule, ValueRangesPickTheSumOrderThatDoesNotSaturate) {
     // Without the facts every order may saturate and the written order stays.
     Compiled unknown = compile("A + B - C", "<expr>", target);
     EXPECT_EQ(std::get<plan::Pass>(unknown.plan.steps[0]).result, "(A + B)");
+}
+
+// `let a0 = A + B; let a1 = a0·a0; …; out = aN;`
+std::string squaring_chain(const std::string& first, int squarings) {
+    std::string program = "let a0 = " + first + ";";
+    for (int i = 1; i <= squarings; ++i)
+        program += " let a" + std::to_string(i) + " = a" + std::to_string(i - 1) + " * a" + std::to_string(i - 1) + ";";
+    return program + " out = a" + std::to_string(squarings) + ";";
+}
+
+std::string texture_sum(int terms) {
+    std::string sum = "T0";
+    for (int i = 1; i < terms; ++i) sum += " + T" + std::to_string(i);
+    return sum;
+}
+
+// Thirteen textures and two units: six passes of two and one of one, the search within its
+// budget (it took 3^13 steps before a pass's lower bound, textures ÷ units, cut it short).
+TEST(Schedule, ThirteenTermSumIsSolvedExactly) {
+    Compiled compiled = compile(texture_sum(13), "<expr>", builtin_target("gles11"));
+    EXPECT_EQ(plan::summarize(compiled.plan).passes, 7);
+    EXPECT_EQ(plan::summarize(compiled.plan).copies, 0);
+}
+
+// (A+B)^4: A + B, a copy to T, then T·T and PREVIOUS·PREVIOUS in the two units of one pass.
+// (A+B)^16: the same twice. (A·B)^8: A·B, a copy, T^4 in one pass, T^4 again multiplied
+// in by (DST_COLOR, ZERO); two passes reach (A·B)^5 at most, and no copy means (A·B)^3.
+TEST(Schedule, SquaringChainsSpillTheirSharedValues) {
+    auto summary = [](const std::string& program) { return compile_summary("gles11", program); };
+    EXPECT_EQ(summary(squaring_chain("A + B", 2)).passes, 2);
+    EXPECT_EQ(summary(squaring_chain("A + B", 2)).copies, 1);
+    EXPECT_EQ(summary(squaring_chain("A + B", 4)).passes, 3);
+    EXPECT_EQ(summary(squaring_chain("A + B", 4)).copies, 2);
+    EXPECT_EQ(summary(squaring_chain("A * B", 3)).passes, 3);
+    EXPECT_EQ(summary(squaring_chain("A * B", 3)).copies, 1);
+}
+
+// Forty squarings are 2^40 factors as a tree: the scheduler never expands it. Past twelve
+// operations the chain is planned greedily, one squaring per pass after its copy.
+TEST(Schedule, FortySquaringsCompileWithoutExpandingTheTree) {
+    Compiled compiled = compile(squaring_chain("A + B", 40), "<expr>", builtin_target("gles11"));
+    EXPECT_EQ(plan::summarize(compiled.plan).passes, 41);
+    EXPECT_EQ(plan::summarize(compiled.plan).copies, 39);
+    EXPECT_EQ(compiled.plan.expression.rfind("let v0 = (A + B); let v1 = (v0 * v0); ", 0), 0u)
+        << compiled.plan.expression;
+}
+
+// A search past its budget finishes greedily, and says so.
+TEST(Schedule, ASearchPastItsBudgetTurnsGreedy) {
+    Target target = builtin_target("gles11");
+    ir::Graph graph = lower_source(texture_sum(8), "<expr>");
+    ScheduleOptions options;
+    options.search_budget = 10;
+    Scheduler cut(graph, target, options);
+    auto greedy = cut.schedule(graph.output.rgb, ChannelGroup::Rgb);
+    ASSERT_TRUE(greedy);
+    EXPECT_TRUE(cut.search_was_cut());
+    EXPECT_EQ(greedy->cost.passes, 7); // greedy: the first pass that fits, one term, until two are left
+
+    Scheduler full(graph, target);
+    auto best = full.schedule(graph.output.rgb, ChannelGroup::Rgb);
+    ASSERT_TRUE(best);
+    EXPECT_FALSE(full.search_was_cut());
+    EXPECT_EQ(best->cost.passes, 4);
 }
 
 TEST(Schedule, LongSumsAreScheduledGreedilyInLinearTime) {
