@@ -1,7 +1,9 @@
 #include "analysis/analyze.hpp"
 
 #include "compiler/compile.hpp"
+#include "runtime/measured_run.hpp"
 #include "runtime/reference.hpp"
+#include "support/memory_limit.hpp"
 
 #include <algorithm>
 #include <set>
@@ -66,6 +68,13 @@ AnalysisResult analyze_plan(const AnalyzeRequest& request) {
                                                request.target.name);
     const plan::Plan& plan = result.plan();
     result.graph = compiler::lower_source(request.source, request.where);
+
+    // Memory, before any of it is allocated: the run with its references, the replay's
+    // framebuffer, the error image and the heat map a report encodes.
+    const std::uint64_t pixels = std::uint64_t(request.size.width) * std::uint64_t(request.size.height);
+    MemoryEstimate memory = runtime::estimate_measured_run(plan, request.size.width, request.size.height, true);
+    memory.add("the error image and heat map", pixels * (4 * sizeof(double) + 2 * sizeof(plan::Rgba8)));
+    check_memory(memory, "analyze at " + std::to_string(request.size.width) + "x" + std::to_string(request.size.height));
 
     result.bindings = complete_bindings(request.bindings, plan);
     result.inputs = runtime::build_bindings(result.bindings, request.size);

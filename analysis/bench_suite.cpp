@@ -5,9 +5,11 @@
 #include "compiler/target.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
+#include "runtime/measured_run.hpp"
 #include "runtime/reference.hpp"
 #include "support/json_document.hpp"
 #include "support/json_object_reader.hpp"
+#include "support/memory_limit.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -153,9 +155,6 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
     // Everything is compiled first: unknown targets and unreadable inputs stop the run here.
     std::map<std::string, compiler::Target> targets;
     for (const std::string& name : config.targets) targets.emplace(name, compiler::resolve_target(name));
-    std::vector<runtime::Bindings> bindings;
-    for (const BenchEntry& entry : suite.entries) bindings.push_back(runtime::build_bindings(entry.bindings, config.size));
-
     std::vector<Compiled> plans;
     for (std::size_t e = 0; e < suite.entries.size(); ++e) {
         const BenchEntry& entry = suite.entries[e];
@@ -176,6 +175,24 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
             }
         }
     }
+
+    // Memory, before any of it is allocated: every entry's inputs, and the largest run with
+    // its references and the framebuffer it times on.
+    const std::uint64_t pixels = std::uint64_t(config.size.width) * std::uint64_t(config.size.height);
+    std::uint64_t input_count = 0;
+    for (const BenchEntry& entry : suite.entries) input_count += entry.bindings.size();
+    MemoryEstimate memory;
+    memory.add(std::to_string(input_count) + " input textures", pixels * input_count * sizeof(plan::Rgba8));
+    std::uint64_t largest_run = 0;
+    for (const Compiled& item : plans) {
+        const MemoryEstimate run = runtime::estimate_measured_run(item.compiled.plan, config.size.width, config.size.height, true);
+        largest_run = std::max(largest_run, run.total() + pixels * runtime::framebuffer_bytes_per_pixel(item.compiled.plan));
+    }
+    memory.add("the largest run with its references", largest_run);
+    check_memory(memory, "bench at " + std::to_string(config.size.width) + "x" + std::to_string(config.size.height));
+
+    std::vector<runtime::Bindings> bindings;
+    for (const BenchEntry& entry : suite.entries) bindings.push_back(runtime::build_bindings(entry.bindings, config.size));
 
     const std::size_t count = plans.size() * config.dither.size();
     std::size_t index = 0;

@@ -104,8 +104,10 @@ std::string checked_name(std::string_view name) {
 }
 
 Program program_of_plan(plan::Plan plan, const std::string& where) {
-    // The plan's canonical expression text gives back the graph it computes.
-    ir::Graph graph = compiler::lower_source(plan.expression, where + " (expression)");
+    // The plan's canonical expression text gives back the graph it computes; a plan without
+    // one runs, with no error measured.
+    ir::Graph graph;
+    if (!plan.expression.empty()) graph = compiler::lower_source(plan.expression, where + " (expression)");
     return ProgramAccess::make(std::move(plan), std::move(graph));
 }
 
@@ -226,11 +228,8 @@ Inputs& Inputs::bind(std::string_view name, std::string_view spec) {
         texture = runtime::generate_procedural(*procedural, width_, height_);
     } else {
         const std::string& path = std::get<runtime::ImageFile>(source).path;
-        texture = runtime::read_image_file(path);
-        if (texture.width != width_ || texture.height != height_)
-            throw InputError("binding '" + binding.name + "': image " + path + " is " +
-                             size_text(texture.width, texture.height) + ", but the inputs are " +
-                             size_text(width_, height_));
+        texture = runtime::read_image_file(
+            path, runtime::RequiredSize{width_, height_, "the inputs are", "binding '" + binding.name + "': "});
     }
     if (binding.name == runtime::primary_color_name) bindings_->primary_color = std::move(texture);
     else bindings_->textures.insert_or_assign(binding.name, std::move(texture));

@@ -12,6 +12,7 @@
 #include "scene/render.hpp"
 #include "scene/scene_json.hpp"
 #include "support/diagnostic.hpp"
+#include "support/memory_limit.hpp"
 #include "support/output_files.hpp"
 
 #include <chrono>
@@ -51,8 +52,26 @@ nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
     return out;
 }
 
+// What a render holds at once, worked out from the scene file before any texture is made:
+// the textures whose size the scene gives, the framebuffer with depth and stencil, the image
+// read back and encoded, and with a report the exact render.
+MemoryEstimate render_memory(const scene::Scene& scene, bool with_report) {
+    const std::uint64_t pixels = std::uint64_t(scene.width) * std::uint64_t(scene.height);
+    std::uint64_t texels = 0;
+    for (const scene::SceneTexture& texture : scene.textures)
+        if (texture.size) texels += std::uint64_t(texture.size->width) * std::uint64_t(texture.size->height);
+    MemoryEstimate memory;
+    memory.add(std::to_string(scene.textures.size()) + (scene.textures.size() == 1 ? " texture" : " textures"),
+               texels * sizeof(plan::Rgba8));
+    memory.add("the framebuffer", pixels * (4 * sizeof(std::uint16_t) + sizeof(std::uint32_t) + 1));
+    memory.add("the output image", pixels * 2 * sizeof(plan::Rgba8));
+    if (with_report) memory.add("the exact render", pixels * 4 * sizeof(double));
+    return memory;
+}
+
 void run_render(const RenderCommandOptions& options) {
     const scene::Scene scene = scene::load_scene_file(options.scene);
+    check_memory(render_memory(scene, !options.report.empty()), "rendering " + options.scene);
     const scene::PreparedScene prepared = scene::prepare_scene(scene);
     for (const std::string& path : {options.output, options.report})
         if (!path.empty()) OutputFiles::check_destination(path);

@@ -14,6 +14,7 @@
 #include "runtime/image_io.hpp"
 #include "runtime/measured_run.hpp"
 #include "runtime/metrics.hpp"
+#include "support/memory_limit.hpp"
 #include "support/output_files.hpp"
 
 #include <iostream>
@@ -56,13 +57,22 @@ void run(const RunCommandOptions& options) {
         plan = plan::load_plan_file(options.plan_file);
         if (!options.framebuffer.empty()) plan.framebuffer = target.framebuffer.format;
         if (!options.rounding.empty()) plan.rounding = target.rounding;
-        graph = compiler::lower_source(plan.expression, options.plan_file + " (expression)");
+        // Without an expression the plan runs, and its error is not measured.
+        if (!plan.expression.empty()) graph = compiler::lower_source(plan.expression, options.plan_file + " (expression)");
     } else {
         ProgramSource source = read_program_source(options.expression, options.file);
         compiler::Compiled compiled = compiler::compile(source.text, source.where, target, compile_options);
         plan = std::move(compiled.plan);
         graph = std::move(compiled.graph);
     }
+
+    // --- memory, worked out before any of it is allocated
+    const bool measure = !options.report.empty() || !options.quiet;
+    MemoryEstimate memory = runtime::estimate_measured_run(plan, size.width, size.height, measure);
+    const std::uint64_t pixels = std::uint64_t(size.width) * std::uint64_t(size.height);
+    if (!options.output.empty()) memory.add("the output image", pixels * 2 * sizeof(plan::Rgba8)); // read back, encoded
+    if (!options.report.empty()) memory.add("the per-pass replay", pixels * (runtime::framebuffer_bytes_per_pixel(plan) + 4 * sizeof(double) * 4));
+    check_memory(memory, "run at " + options.size);
 
     // --- inputs, checked before anything runs or is written
     runtime::Bindings bindings = runtime::build_bindings(options.bindings, size);
@@ -77,7 +87,7 @@ void run(const RunCommandOptions& options) {
     if (options.dither == "on") execute_options.dither_override = true;
     if (options.dither == "off") execute_options.dither_override = false;
     const runtime::MeasuredRun measured_run = runtime::run_measured(plan, graph, bindings, size.width, size.height,
-                                                                    execute_options, !options.report.empty() || !options.quiet);
+                                                                    execute_options, measure);
     const runtime::Framebuffer& framebuffer = measured_run.framebuffer;
     const runtime::ExecuteCounters& counters = measured_run.counters;
     const double execute_ms = measured_run.execute_ms;
@@ -103,6 +113,7 @@ void run(const RunCommandOptions& options) {
     }
 
     // --- outputs, all or none
+    const std::string shown_expression = plan.expression.empty() ? "(no expression)" : plan.expression;
     OutputFiles outputs;
     if (!options.output.empty())
         outputs.add(options.output, runtime::encode_texture(options.output, runtime::read_rgba8(framebuffer)));
@@ -119,7 +130,7 @@ void run(const RunCommandOptions& options) {
         report["passes"] = summary.passes;
         report["copies"] = summary.copies;
         report["stages"] = summary.stages;
-        report["error"] = error_json(*metrics);
+        report["error"] = metrics ? error_json(*metrics) : nlohmann::ordered_json(nullptr);
         report["per_pass"] = per_pass;
         report["timing"]["execute_ms"] = execute_ms;
         report["timing"]["mpix_per_s"] = execute_ms > 0 ? size.width * double(size.height) / (execute_ms * 1000.0) : 0.0;
@@ -129,14 +140,17 @@ void run(const RunCommandOptions& options) {
         report["counters"]["fragments_written"] = counters.fragments_written;
         report["counters"]["stage_evaluations"] = counters.stage_evaluations;
         if (!options.output.empty()) report["output"] = options.output;
-        outputs.add(options.report, render_report(report, report_format_for(options.report), "passplan run: " + plan.expression));
+        outputs.add(options.report, render_report(report, report_format_for(options.report), "passplan run: " + shown_expression));
     }
     outputs.commit();
     if (!options.quiet) {
-        std::cout << "passplan run: " << plan.expression << " on " << plan.target << " (" << name_of(plan.rounding)
+        std::cout << "passplan run: " << shown_expression << " on " << plan.target << " (" << name_of(plan.rounding)
                   << ", " << info(plan.framebuffer).name << "): " << summary.passes << " passes, " << summary.copies
-                  << " copies, " << size.width << "x" << size.height << " in " << execute_ms << " ms; error max "
-                  << metrics->max_lsb << " LSB, rms " << metrics->rms_lsb << " LSB";
+                  << " copies, " << size.width << "x" << size.height << " in " << execute_ms << " ms; ";
+        if (metrics)
+            std::cout << "error max " << metrics->max_lsb << " LSB, rms " << metrics->rms_lsb << " LSB";
+        else
+            std::cout << "error not measured (the plan has no expression)";
         if (!options.output.empty()) std::cout << "; wrote " << options.output;
         if (!options.report.empty()) std::cout << ", " << options.report;
         std::cout << "\n";

@@ -63,6 +63,11 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
                                return std::to_string(summary.passes) + " passes, " + std::to_string(summary.copies) +
                                       " copies, " + std::to_string(summary.stages) + " stages";
                            });
+    if (compiled.plan.steps.size() > plan::max_plan_steps)
+        throw InputError(Diagnostic{g.source_name, std::nullopt,
+                                    "the plan would take " + std::to_string(compiled.plan.steps.size()) +
+                                        " steps, more than the " + std::to_string(plan::max_plan_steps) + " a plan may have",
+                                    ""});
     compiled.plan.expression = ir::print_output(g);
     return compiled;
 }

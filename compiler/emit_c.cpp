@@ -44,8 +44,9 @@ private:
 
 // Text that goes inside a /* */ comment.
 std::string comment_text(std::string text) {
+    // Control characters (a NUL above all) become spaces: the comment stays one line of text.
     for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = ' ';
     std::string safe;
     for (std::size_t i = 0; i < text.size(); ++i) {
         safe += text[i];

@@ -153,6 +153,10 @@ struct Clear {
 
 using Step = std::variant<Pass, Copy, Clear>;
 
+// The most steps a plan may have, compiled or loaded: far above what any effect needs, and a
+// bound on the work a plan file can ask for.
+inline constexpr std::size_t max_plan_steps = 10000;
+
 struct Plan {
     int version = format_version;
     std::string target;                         // the target's name

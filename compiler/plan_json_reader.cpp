@@ -70,6 +70,9 @@ public:
             inputs_.insert(plan.textures.begin(), plan.textures.end());
             if (const Json* steps = root.find("steps")) {
                 if (!steps->is_array()) root.fail("steps", "'steps' must be an array, not " + json_type_phrase(*steps));
+                if (steps->size() > max_plan_steps)
+                    root.fail("steps", "a plan has at most " + std::to_string(max_plan_steps) + " steps, not " +
+                                           std::to_string(steps->size()));
                 collect_temporaries(*steps);
                 for (std::size_t i = 0; i < steps->size(); ++i)
                     plan.steps.push_back(step((*steps)[i], json_pointer_child(root.child("steps"), i)));

@@ -106,8 +106,6 @@ bool looks_procedural(std::string_view spec) {
     return true;
 }
 
-std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
-
 } // namespace
 
 ImageSize parse_size(std::string_view text) {
@@ -181,13 +179,10 @@ Texture load_texture(const BindingArgument& binding, ImageSize size) {
     }
     Texture texture;
     try {
-        texture = read_image_file(path);
+        texture = read_image_file(path, RequiredSize{size.width, size.height, "--size is", ""});
     } catch (const InputError& read_error) {
         text.fail(text.spec, read_error.diagnostic().message);
     }
-    if (texture.width != size.width || texture.height != size.height)
-        text.fail(text.spec, "image " + path + " is " + size_text(texture.width, texture.height) + ", but --size is " +
-                                 size_text(size.width, size.height));
     return texture;
 }
 

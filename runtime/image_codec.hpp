@@ -14,9 +14,10 @@ struct ImageCodec {
     // Reads `path` as width × height pixels of `channels` (1..4: extra channels dropped)
     // 8-bit samples: 8-bit files as stored, other depths as round(clamp(v, 0, 1)·255), NaN 0.
     // The header is checked before any pixel is allocated: more than `max_pixels` pixels is a
-    // failure.
-    bool (*read)(const char* path, std::int64_t max_pixels, int* width, int* height, int* channels,
-                 std::vector<std::uint8_t>* samples, std::string* reason);
+    // failure, and so is a size other than required_width × required_height when those are
+    // not 0; then `width` and `height` are the header's and `reason` is empty.
+    bool (*read)(const char* path, std::int64_t max_pixels, int required_width, int required_height, int* width,
+                 int* height, int* channels, std::vector<std::uint8_t>* samples, std::string* reason);
 
     // Encodes interleaved samples (8-bit, or 32-bit float when `float_samples`) in the format
     // `format` names ("png", "tga", "exr", ...), in memory. `name` is used in messages only.

@@ -121,7 +121,12 @@ std::string encode_pixels(const std::string& path, int width, int height, std::s
 // such samples with a rounding error (16-bit 65535 reads as 65534, 10-bit 339 as 84 instead
 // of 85 after conversion). Each sample v becomes round(255·v/maxval), half up, in integers.
 // Returns nothing for every other file.
-std::optional<Texture> read_deep_netpbm(const std::string& path) {
+[[noreturn]] void fail_size(const std::string& path, long width, long height, const RequiredSize& required) {
+    throw InputError(required.context + "image " + path + " is " + std::to_string(width) + "x" + std::to_string(height) +
+                     ", but " + required.what + " " + std::to_string(required.width) + "x" + std::to_string(required.height));
+}
+
+std::optional<Texture> read_deep_netpbm(const std::string& path, const std::optional<RequiredSize>& required) {
     std::ifstream in(path, std::ios::binary);
     char magic[2] = {0, 0};
     if (!in.read(magic, 2) || magic[0] != 'P' || (magic[1] != '5' && magic[1] != '6')) return std::nullopt;
@@ -146,6 +151,7 @@ std::optional<Texture> read_deep_netpbm(const std::string& path) {
     const long width = header_number(), height = header_number(), maxval = header_number();
     if (width < 1 || height < 1 || maxval < 1 || maxval > 65535 || width * height > max_image_pixels)
         return fail("malformed PNM header");
+    if (required && (width != required->width || height != required->height)) fail_size(path, width, height, *required);
     if (maxval == 255) return std::nullopt; // 8-bit: OpenImageIO reads it as stored
     const int channels = magic[1] == '5' ? 1 : 3;
     const std::size_t bytes_per_sample = maxval > 255 ? 2 : 1;
@@ -169,15 +175,18 @@ const std::vector<std::string>& writable_image_extensions() {
     return extensions;
 }
 
-Texture read_image_file(const std::string& path) {
+Texture read_image_file(const std::string& path, const std::optional<RequiredSize>& required) {
     check_input_file(path);
-    if (auto deep = read_deep_netpbm(path)) return *deep;
+    if (auto deep = read_deep_netpbm(path, required)) return *deep;
 
     int width = 0, height = 0, channels = 0;
     std::vector<std::uint8_t> samples;
     std::string reason;
-    if (!image_codec().read(path.c_str(), max_image_pixels, &width, &height, &channels, &samples, &reason))
+    if (!image_codec().read(path.c_str(), max_image_pixels, required ? required->width : 0, required ? required->height : 0,
+                            &width, &height, &channels, &samples, &reason)) {
+        if (required && reason.empty()) fail_size(path, width, height, *required);
         throw InputError(path + ": cannot read image: " + reason);
+    }
     return texture_from_samples(width, height, channels, samples);
 }
 

@@ -23,10 +23,20 @@
 
 namespace passplan::runtime {
 
+// The size an image must have, and how a mismatch is worded: "<context>image <path> is
+// 2x3, but <what> 4x4", with `what` "--size is", "'size' is" or "the inputs are".
+struct RequiredSize {
+    int width = 0;
+    int height = 0;
+    std::string what;
+    std::string context; // "binding 'A': ", or empty
+};
+
 // Reads `path`, a regular file (support/input_file.hpp), into an 8-bit texture. Throws
-// InputError "<path>: no such file", "<path>: is not a regular file (…)" or
-// "<path>: cannot read image: <reason>".
-Texture read_image_file(const std::string& path);
+// InputError "<path>: no such file", "<path>: is not a regular file (…)",
+// "<path>: cannot read image: <reason>", or, when the header gives another size than
+// `required`, "image <path> is 64x64, but --size is 256x256" before any pixel is read.
+Texture read_image_file(const std::string& path, const std::optional<RequiredSize>& required = std::nullopt);
 
 // The bytes of an image file of the format `path`'s extension names, as write_image_file,
 // write_texture_file and write_exr_file write them.

@@ -8,6 +8,7 @@
 #include "runtime/executor.hpp"
 #include "runtime/image.hpp"
 #include "runtime/metrics.hpp"
+#include "support/memory_limit.hpp"
 
 #include <optional>
 
@@ -21,7 +22,15 @@ struct MeasuredRun {
 };
 
 // Executes `plan` on a fresh width × height framebuffer of the plan's format; `graph` is the
-// program the plan computes, the exact reference; `with_error`: measure the error.
+// program the plan computes, the exact reference; `with_error`: measure the error. A plan
+// without an expression has an empty graph, and nothing to measure against.
+// What run_measured holds at once for a width × height run of `plan`, with the inputs it
+// reads (one texture each, bound before the run) and, `with_error`, the two references.
+MemoryEstimate estimate_measured_run(const plan::Plan& plan, int width, int height, bool with_error);
+
+// Bytes per pixel of the framebuffer a plan draws into (colour, depth, stencil).
+std::uint64_t framebuffer_bytes_per_pixel(const plan::Plan& plan);
+
 MeasuredRun run_measured(const plan::Plan& plan, const ir::Graph& graph, const Bindings& bindings, int width, int height,
                          const ExecuteOptions& options, bool with_error);
 

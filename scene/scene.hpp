@@ -14,6 +14,7 @@
 #include "raster/raster.hpp"
 #include "raster/sampler.hpp"
 #include "runtime/binding_spec.hpp"
+#include "support/diagnostic.hpp"
 
 #include <array>
 #include <cstdint>
@@ -47,6 +48,7 @@ struct SceneTexture {
     raster::SamplerState sampler;
     int coordinate_set = 0;                 // which of the vertices' texcoord sets it reads (0..3)
     std::string json_pointer;               // "/textures/A", for messages
+    Diagnostic source_at;                   // where its "source" is written: errors reading the file point there
 };
 
 struct SceneVertex {

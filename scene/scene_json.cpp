@@ -167,6 +167,8 @@ private:
         if (!fields.has("source")) fields.fail("missing field 'source' in " + what);
         const std::string spec = fields.string("source", "");
         if (spec.empty()) fields.fail("source", "'source' must not be empty");
+        texture.source_at = make_diagnostic(document_.where(), document_.text(),
+                                            document_.location_of(fields.child("source")), fields.child("source") + ": ");
         try {
             texture.source = runtime::parse_texture_source(name, spec);
         } catch (const InputError& error) {

@@ -8,9 +8,13 @@ namespace passplan::scene {
 
 namespace {
 
-std::string size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
-
+// Located at the texture's "source" in the scene file when the scene was read from one.
 [[noreturn]] void fail(const Scene& scene, const SceneTexture& texture, const std::string& message) {
+    if (texture.source_at.location) {
+        Diagnostic located = texture.source_at;
+        located.message += message;
+        throw InputError(std::move(located));
+    }
     throw InputError(Diagnostic{scene.path, std::nullopt, texture.json_pointer + ": " + message, ""});
 }
 
@@ -26,13 +30,12 @@ runtime::Texture load_scene_texture(const Scene& scene, const SceneTexture& text
     const std::string& path = std::get<runtime::ImageFile>(texture.source).path;
     runtime::Texture image;
     try {
-        image = runtime::read_image_file(path);
+        std::optional<runtime::RequiredSize> required;
+        if (texture.size) required = runtime::RequiredSize{texture.size->width, texture.size->height, "'size' is", ""};
+        image = runtime::read_image_file(path, required);
     } catch (const InputError& error) {
         fail(scene, texture, error.diagnostic().message);
     }
-    if (texture.size && (image.width != texture.size->width || image.height != texture.size->height))
-        fail(scene, texture, "image " + path + " is " + size_text(image.width, image.height) + ", but 'size' is " +
-                                 size_text(texture.size->width, texture.size->height));
     if (!texture.base_format_from_file) image.base_format = texture.base_format;
     return image;
 }

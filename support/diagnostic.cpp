@@ -1,5 +1,7 @@
 #include "support/diagnostic.hpp"
 
+#include "support/utf8.hpp"
+
 #include <algorithm>
 
 namespace passplan {
@@ -44,6 +46,13 @@ Diagnostic make_diagnostic(std::string where, std::string_view source, SourceLoc
     return diagnostic;
 }
 
+namespace {
+
+// Lines longer than this are shown as a window around the caret.
+constexpr std::size_t max_shown_line = 160;
+
+} // namespace
+
 std::string Diagnostic::render() const {
     std::string text = where.empty() ? std::string("passplan") : where;
     if (location) {
@@ -51,14 +60,30 @@ std::string Diagnostic::render() const {
     }
     text += ": error: " + message + '\n';
     if (location) {
-        text += source_line + '\n';
-        // Keep tabs so the caret lines up under the same column in a terminal.
-        std::string pad;
-        for (int i = 1; i < location->column && std::size_t(i - 1) < source_line.size(); ++i) {
-            pad += source_line[std::size_t(i - 1)] == '\t' ? '\t' : ' ';
+        // The line as a terminal shows it: control characters and bytes that are not UTF-8
+        // become '?', and the caret sits under the character at the column's byte, tabs kept.
+        const std::string_view line = source_line;
+        const std::size_t caret = std::size_t(std::max(location->column, 1) - 1);
+        std::size_t begin = 0, end = line.size();
+        if (line.size() > max_shown_line) {
+            begin = caret > max_shown_line / 2 ? std::min(caret, line.size()) - max_shown_line / 2 : 0;
+            end = std::min(line.size(), begin + max_shown_line);
         }
-        for (int i = int(source_line.size()) + 1; i < location->column; ++i) pad += ' ';
-        text += pad + "^\n";
+        std::string shown = begin > 0 ? "…" : "", pad = begin > 0 ? " " : "";
+        for (std::size_t i = begin; i < end;) {
+            const std::size_t length = utf8_character_length(line, i);
+            const unsigned char c = static_cast<unsigned char>(line[i]);
+            if (length == 0 || (length == 1 && ((c < 0x20 && c != '\t') || c == 0x7F))) {
+                shown += '?';
+            } else {
+                shown.append(line, i, length);
+            }
+            if (i < caret) pad += c == '\t' ? '\t' : ' ';
+            i += length == 0 ? 1 : length;
+        }
+        if (end < line.size()) shown += "…";
+        for (std::size_t i = line.size(); i < caret; ++i) pad += ' ';
+        text += shown + '\n' + pad + "^\n";
     }
     return text;
 }

@@ -1,8 +1,11 @@
 #include "support/json_document.hpp"
 
 #include "support/input_file.hpp"
+#include "support/utf8.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 
 namespace passplan {
@@ -133,6 +136,18 @@ private:
         }
     }
 
+    // Copies one UTF-8 encoded character, checked as RFC 3629 says.
+    void copy_utf8_character(std::string& out) {
+        const std::size_t length = utf8_character_length(text_, position_);
+        if (length == 0) {
+            static constexpr char digits[] = "0123456789abcdef";
+            const unsigned lead = static_cast<unsigned char>(text_[position_]);
+            fail_here(std::string("invalid UTF-8 in a string (byte 0x") + digits[lead >> 4] + digits[lead & 15] + ")");
+        }
+        out.append(text_, position_, length);
+        position_ += length;
+    }
+
     unsigned read_hex4() {
         unsigned code = 0;
         for (int i = 0; i < 4; ++i) {
@@ -156,6 +171,10 @@ private:
             char c = text_[position_];
             if (c == '"') { ++position_; return out; }
             if (static_cast<unsigned char>(c) < 0x20) fail_here("control character in a string");
+            if (static_cast<unsigned char>(c) >= 0x80) {
+                copy_utf8_character(out);
+                continue;
+            }
             if (c != '\\') { out += c; ++position_; continue; }
             ++position_;
             char escape = peek();
@@ -170,12 +189,22 @@ private:
             case 'r': out += '\r'; break;
             case 't': out += '\t'; break;
             case 'u': {
+                const std::size_t escape_offset = position_ - 2;
                 unsigned code = read_hex4();
-                if (code >= 0xD800 && code < 0xDC00 && text_.compare(position_, 2, "\\u") == 0) {
+                if (code >= 0xDC00 && code < 0xE000)
+                    fail_at(escape_offset, "a lone UTF-16 low surrogate (" + text_.substr(escape_offset, 6) + ") in a string");
+                if (code >= 0xD800 && code < 0xDC00) {
+                    if (text_.compare(position_, 2, "\\u") != 0)
+                        fail_at(escape_offset, "a UTF-16 high surrogate (" + text_.substr(escape_offset, 6) +
+                                                   ") not followed by a low one in a string");
                     position_ += 2;
                     unsigned low = read_hex4();
+                    if (low < 0xDC00 || low >= 0xE000)
+                        fail_at(escape_offset, "a UTF-16 high surrogate (" + text_.substr(escape_offset, 6) +
+                                                   ") not followed by a low one in a string");
                     code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
                 }
+                if (code == 0) fail_at(escape_offset, "a NUL character (\\u0000) in a string");
                 append_utf8(out, code);
                 break;
             }
@@ -204,7 +233,17 @@ private:
             while (peek() >= '0' && peek() <= '9') ++position_;
         }
         std::string number = text_.substr(start, position_ - start);
-        if (is_integer && number.size() < 18) return std::stoll(number);
+        if (is_integer) {
+            // An integer stays an integer: beyond 64 bits it is out of range, never a double.
+            std::int64_t signed_value = 0;
+            auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), signed_value);
+            if (error == std::errc() && end == number.data() + number.size()) return signed_value;
+            std::uint64_t unsigned_value = 0;
+            auto [u_end, u_error] = std::from_chars(number.data(), number.data() + number.size(), unsigned_value);
+            if (u_error == std::errc() && u_end == number.data() + number.size()) return unsigned_value;
+            fail_at(start, "integer " + (number.size() > 24 ? number.substr(0, 20) + "…" : number) +
+                               " out of range (integers have at most 64 bits)");
+        }
         double value = std::strtod(number.c_str(), nullptr);
         if (!std::isfinite(value)) fail_at(start, "number out of range");
         return value;

@@ -7,7 +7,10 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace {
 
@@ -25,20 +28,54 @@ std::string trimmed(std::string message) {
     return message.empty() ? "unknown error" : message;
 }
 
-bool read_image(const char* path, std::int64_t max_pixels, int* width, int* height, int* channels,
-                std::vector<std::uint8_t>* samples, std::string* reason) {
+// A library's error text as one line of passplan's: its first line, without a trailing period.
+std::string first_line(const std::string& message) { return trimmed(message.substr(0, message.find('\n'))); }
+
+// libpng writes "libpng error: ..." to standard error before OpenImageIO reports the same
+// error to us: standard error is closed to the libraries while they read, and the reason
+// comes back through the return value alone.
+class QuietStandardError {
+public:
+    QuietStandardError() : saved_(::dup(STDERR_FILENO)) {
+        const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+        if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+        if (null >= 0) ::close(null);
+    }
+    ~QuietStandardError() {
+        if (saved_ < 0) return;
+        ::dup2(saved_, STDERR_FILENO);
+        ::close(saved_);
+    }
+    QuietStandardError(const QuietStandardError&) = delete;
+    QuietStandardError& operator=(const QuietStandardError&) = delete;
+
+private:
+    int saved_;
+};
+
+bool read_image(const char* path, std::int64_t max_pixels, int required_width, int required_height, int* width,
+                int* height, int* channels, std::vector<std::uint8_t>* samples, std::string* reason) {
+    const QuietStandardError quiet;
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1); // keep stored colours, never premultiply
     auto input = OIIO::ImageInput::open(path, &config);
     if (!input) {
         const std::string error = OIIO::geterror();
-        *reason = error.empty() ? "unknown format" : error;
+        *reason = error.empty() ? "not an image file of a known format" : first_line(error);
         return false;
     }
+    std::string format = input->format_name();
+    std::transform(format.begin(), format.end(), format.begin(), [](unsigned char c) { return char(std::toupper(c)); });
     const OIIO::ImageSpec& spec = input->spec();
     if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || std::int64_t(spec.width) * spec.height > max_pixels) {
         *reason = "unsupported size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
                   std::to_string(spec.nchannels) + " channels";
+        return false;
+    }
+    if (required_width > 0 && (spec.width != required_width || spec.height != required_height)) {
+        *width = spec.width;
+        *height = spec.height;
+        reason->clear();
         return false;
     }
     const int kept = std::min(spec.nchannels, 4);
@@ -54,7 +91,7 @@ bool read_image(const char* path, std::int64_t max_pixels, int* width, int* heig
         std::transform(values.begin(), values.end(), samples->begin(), code_from_unit);
     }
     if (!read) {
-        *reason = input->geterror();
+        *reason = "not a valid " + format + " file (" + first_line(input->geterror()) + ")";
         return false;
     }
     input->close();

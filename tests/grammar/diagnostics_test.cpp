@@ -34,7 +34,7 @@ TEST(Diagnostics, UnexpectedCharacter) {
                                       "A + é\n"
                                       "    ^\n");
     EXPECT_EQ(diagnostic_of("A\x01"), "<expr>:1:2: error: unexpected byte 0x01\n"
-                                      "A\x01\n"
+                                      "A?\n"
                                       " ^\n");
 }
 

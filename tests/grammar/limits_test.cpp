@@ -29,6 +29,16 @@ std::string repeat(std::string_view text, int count) {
 // The caret line for a 1-based column on a line without tabs.
 std::string caret_at(int column) { return std::string(std::size_t(column - 1), ' ') + "^\n"; }
 
+// An ASCII line and its caret as a diagnostic shows them: a line past 160 bytes is cut to
+// the 160 from 80 before the caret, with "…" where it was cut.
+std::string excerpt(const std::string& line, int column) {
+    const std::size_t caret = std::size_t(column - 1);
+    if (line.size() <= 160) return line + "\n" + caret_at(column);
+    const std::size_t begin = caret > 80 ? caret - 80 : 0, end = std::min(line.size(), begin + 160);
+    return (begin > 0 ? "…" : "") + line.substr(begin, end - begin) + (end < line.size() ? "…" : "") + "\n" +
+           std::string((begin > 0 ? 1 : 0) + caret - begin, ' ') + "^\n";
+}
+
 const std::string too_many_brackets =
     "expression nests more than 512 brackets deep (counting unary minuses and calls)";
 const std::string too_deep = "expression nests more than 256 levels deep";
@@ -42,20 +52,20 @@ TEST(Limits, AreTheDocumentedValues) {
 TEST(Limits, HundredThousandNestedParenthesesStopAtTheFirstBracketTooMany) {
     std::string source = repeat("(", 100000) + "A" + repeat(")", 100000);
     EXPECT_EQ(diagnostic_of(source),
-              "<expr>:1:513: error: " + too_many_brackets + "\n" + source + "\n" + caret_at(513));
+              "<expr>:1:513: error: " + too_many_brackets + "\n" + excerpt(source, 513));
 }
 
 TEST(Limits, HundredThousandUnaryMinusesStopAtTheFirstMinusTooMany) {
     std::string source = repeat("-", 100000) + "A";
     EXPECT_EQ(diagnostic_of(source),
-              "<expr>:1:513: error: " + too_many_brackets + "\n" + source + "\n" + caret_at(513));
+              "<expr>:1:513: error: " + too_many_brackets + "\n" + excerpt(source, 513));
 }
 
 TEST(Limits, HundredThousandNestedCallsStop) {
     std::string source = repeat("min(A, ", 100000) + "A" + repeat(")", 100000);
     // The 513th "min(" starts at column 7 * 512 + 1; its '(' is 3 bytes later.
     EXPECT_EQ(diagnostic_of(source),
-              "<expr>:1:3588: error: " + too_many_brackets + "\n" + source + "\n" + caret_at(3588));
+              "<expr>:1:3588: error: " + too_many_brackets + "\n" + excerpt(source, 3588));
 }
 
 TEST(Limits, BracketsUpToTheLimitAreAccepted) {
@@ -69,7 +79,7 @@ TEST(Limits, TreeDepthOfNegations) {
     EXPECT_EQ(diagnostic_of(repeat("-", 255) + "A"), "accepted");
     std::string source = repeat("-", 256) + "A";
     EXPECT_EQ(diagnostic_of(source),
-              "<expr>:1:1: error: " + too_deep + "\n" + source + "\n" + caret_at(1));
+              "<expr>:1:1: error: " + too_deep + "\n" + excerpt(source, 1));
 }
 
 TEST(Limits, LongSumsAndProductsCountAsDepth) {
@@ -77,11 +87,11 @@ TEST(Limits, LongSumsAndProductsCountAsDepth) {
     EXPECT_EQ(diagnostic_of(repeat("A+", 255) + "A"), "accepted");
     std::string sum = repeat("A+", 256) + "A";
     EXPECT_EQ(diagnostic_of(sum),
-              "<expr>:1:512: error: " + too_deep + "\n" + sum + "\n" + caret_at(512));
+              "<expr>:1:512: error: " + too_deep + "\n" + excerpt(sum, 512));
 
     std::string product = repeat("A", 257);
     EXPECT_EQ(diagnostic_of(product),
-              "<expr>:1:257: error: " + too_deep + "\n" + product + "\n" + caret_at(257));
+              "<expr>:1:257: error: " + too_deep + "\n" + excerpt(product, 257));
 }
 
 TEST(Limits, AHugeFlatChainIsRejectedWithoutDeepRecursion) {

@@ -56,9 +56,12 @@ TEST(SceneTextures, ImageFilesKeepTheirOwnBaseFormatUnlessTheSceneGivesOne) {
     EXPECT_EQ(b.texels, a.texels); // the texture units apply the base format when they read
 }
 
+// Errors reading a texture's file point at its "source" in the scene, as every scene error does.
 TEST(SceneTextures, AnImageOfAnotherSizeIsAnError) {
     EXPECT_EQ(texture_error(scene_with_textures(R"("A": {"source": "tests/scene/rgb_2x1.ppm", "size": "4x4"})")),
-              "s.json: error: /textures/A: image " + image_path + " is 2x1, but 'size' is 4x4\n");
+              "s.json:4:32: error: /textures/A/source: image " + image_path + " is 2x1, but 'size' is 4x4\n"
+              "  \"textures\": {\"A\": {\"source\": \"tests/scene/rgb_2x1.ppm\", \"size\": \"4x4\"}},\n"
+              "                               ^\n");
 }
 
 TEST(SceneTextures, AFileThatIsNoImageIsAnError) {
@@ -70,10 +73,12 @@ TEST(SceneTextures, AFileThatIsNoImageIsAnError) {
         load_scene_textures(scene);
         FAIL() << "loaded";
     } catch (const InputError& error) {
-        const std::string expected = "/textures/A: " + (directory / "bad.png").string() + ": cannot read image: ";
+        const std::string expected = "/textures/A/source: " + (directory / "bad.png").string() + ": cannot read image: ";
         EXPECT_EQ(error.diagnostic().where, (directory / "s.json").string());
         EXPECT_EQ(error.diagnostic().message.substr(0, expected.size()), expected);
-        EXPECT_FALSE(error.diagnostic().location);
+        ASSERT_TRUE(error.diagnostic().location);
+        EXPECT_EQ(error.diagnostic().location->line, 4);
+        EXPECT_EQ(error.diagnostic().location->column, 32);
     }
 }
 
