@@ -72,7 +72,9 @@ AnalysisResult analyze_plan(const AnalyzeRequest& request) {
     // Memory, before any of it is allocated: the run with its references, the replay's
     // framebuffer, the error image and the heat map a report encodes.
     const std::uint64_t pixels = std::uint64_t(request.size.width) * std::uint64_t(request.size.height);
-    MemoryEstimate memory = runtime::estimate_measured_run(plan, request.size.width, request.size.height, true);
+    MemoryEstimate memory = runtime::estimate_measured_run(plan, request.size.width, request.size.height, false);
+    memory.add("the exact and clamped references", pixels * runtime::reference_bytes_per_pixel(plan));
+    memory.add("the replay's framebuffer", pixels * runtime::framebuffer_bytes_per_pixel(plan));
     memory.add("the error image and heat map", pixels * (4 * sizeof(double) + 2 * sizeof(plan::Rgba8)));
     check_memory(memory, "analyze at " + std::to_string(request.size.width) + "x" + std::to_string(request.size.height));
 

@@ -185,8 +185,11 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
     memory.add(std::to_string(input_count) + " input textures", pixels * input_count * sizeof(plan::Rgba8));
     std::uint64_t largest_run = 0;
     for (const Compiled& item : plans) {
-        const MemoryEstimate run = runtime::estimate_measured_run(item.compiled.plan, config.size.width, config.size.height, true);
-        largest_run = std::max(largest_run, run.total() + pixels * runtime::framebuffer_bytes_per_pixel(item.compiled.plan));
+        // Two framebuffers (the measured run and the timed one), the temporaries, the references.
+        const plan::Plan& plan = item.compiled.plan;
+        largest_run = std::max(largest_run, pixels * (2 * runtime::framebuffer_bytes_per_pixel(plan) +
+                                                      runtime::temporary_count(plan) * sizeof(plan::Rgba8) +
+                                                      runtime::reference_bytes_per_pixel(plan)));
     }
     memory.add("the largest run with its references", largest_run);
     check_memory(memory, "bench at " + std::to_string(config.size.width) + "x" + std::to_string(config.size.height));

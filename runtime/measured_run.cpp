@@ -3,12 +3,24 @@
 #include "runtime/framebuffer.hpp"
 #include "runtime/reference.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <set>
 #include <string>
 #include <variant>
 
 namespace passplan::runtime {
+
+std::size_t temporary_count(const plan::Plan& plan) {
+    std::set<std::string> temporaries;
+    for (const plan::Step& step : plan.steps)
+        if (const auto* copy = std::get_if<plan::Copy>(&step)) temporaries.insert(copy->temporary);
+    return temporaries.size();
+}
+
+std::uint64_t reference_bytes_per_pixel(const plan::Plan& plan) { return 4 * sizeof(double) * (4 + temporary_count(plan)); }
+
+int reference_band_rows(int width) { return std::max(1, (1 << 16) / std::max(1, width)); }
 
 std::uint64_t framebuffer_bytes_per_pixel(const plan::Plan& plan) {
     const std::uint64_t color = info(plan.framebuffer).is_float ? 4 * sizeof(float) : 4 * sizeof(std::uint16_t);
@@ -17,18 +29,15 @@ std::uint64_t framebuffer_bytes_per_pixel(const plan::Plan& plan) {
 
 MemoryEstimate estimate_measured_run(const plan::Plan& plan, int width, int height, bool with_error) {
     const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
-    std::set<std::string> temporaries;
-    for (const plan::Step& step : plan.steps)
-        if (const auto* copy = std::get_if<plan::Copy>(&step)) temporaries.insert(copy->temporary);
+    const std::size_t temporaries = temporary_count(plan);
     const std::uint64_t inputs = plan.textures.size() + (plan.uses_primary_color ? 1 : 0);
     MemoryEstimate estimate;
     estimate.add("the framebuffer", pixels * framebuffer_bytes_per_pixel(plan));
     estimate.add(std::to_string(inputs) + (inputs == 1 ? " input texture" : " input textures"), pixels * inputs * sizeof(Rgba8));
-    estimate.add(std::to_string(temporaries.size()) + (temporaries.size() == 1 ? " temporary" : " temporaries"),
-                 pixels * temporaries.size() * sizeof(Rgba8));
-    // The exact reference, and the clamped one with its framebuffer, temporaries and one
-    // texture read at a time, all four doubles per pixel.
-    if (with_error) estimate.add("the exact and clamped references", pixels * 4 * sizeof(double) * (4 + temporaries.size()));
+    estimate.add(std::to_string(temporaries) + (temporaries == 1 ? " temporary" : " temporaries"),
+                 pixels * temporaries * sizeof(Rgba8));
+    const std::uint64_t band_pixels = std::uint64_t(width) * std::uint64_t(std::min(height, reference_band_rows(width)));
+    if (with_error) estimate.add("a band of the references", band_pixels * reference_bytes_per_pixel(plan));
     return estimate;
 }
 
@@ -39,11 +48,16 @@ MeasuredRun run_measured(const plan::Plan& plan, const ir::Graph& graph, const B
     run.counters = execute(plan, bindings, run.framebuffer, options);
     run.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (with_error && graph.size() > 0) {
-        const ImageF exact = reference_exact(graph, bindings, width, height);
-        const ImageF clamped = reference_clamped(plan, bindings, width, height);
-        MetricsOptions metrics_options;
-        metrics_options.clamped_reference = &clamped;
-        run.error = measure_error(run.framebuffer, exact, metrics_options);
+        // The references are computed and measured a band of rows at a time.
+        ErrorAccumulator accumulator(measured_colors(run.framebuffer), std::nullopt, true);
+        const int rows = reference_band_rows(width);
+        for (int row = 0; row < height; row += rows) {
+            const int end = std::min(height, row + rows);
+            const ImageF exact = reference_exact_rows(graph, bindings, width, height, row, end);
+            const ImageF clamped = reference_clamped_rows(plan, bindings, width, height, row, end);
+            accumulator.add_rows(row, exact, &clamped);
+        }
+        run.error = accumulator.finish();
     }
     return run;
 }

@@ -28,6 +28,17 @@ struct MeasuredRun {
 // reads (one texture each, bound before the run) and, `with_error`, the two references.
 MemoryEstimate estimate_measured_run(const plan::Plan& plan, int width, int height, bool with_error);
 
+// How many rows of a width-pixel image the references are computed and measured at once:
+// 65,536 pixels' worth, at least one row.
+int reference_band_rows(int width);
+
+// The temporary textures a plan copies to.
+std::size_t temporary_count(const plan::Plan& plan);
+
+// Bytes per pixel of the two references of a plan: the exact one, and the clamped one with
+// its framebuffer, temporaries and one texture read at a time, all four doubles per pixel.
+std::uint64_t reference_bytes_per_pixel(const plan::Plan& plan);
+
 // Bytes per pixel of the framebuffer a plan draws into (colour, depth, stencil).
 std::uint64_t framebuffer_bytes_per_pixel(const plan::Plan& plan);
 

@@ -110,58 +110,81 @@ std::vector<HistogramBin> empty_error_histogram() {
     return histogram;
 }
 
-ErrorMetrics measure_error(const MeasuredColors& pipeline, const ImageF& exact, const MetricsOptions& options) {
-    check_sizes(pipeline, exact, "exact");
-    const ImageF* clamped = options.clamped_reference;
-    if (clamped) check_sizes(pipeline, *clamped, "clamped reference");
+ErrorAccumulator::ErrorAccumulator(const MeasuredColors& pipeline, std::optional<ChannelMask> channels, bool with_split)
+    : pipeline_(pipeline) {
+    metrics_.channels = measured_channels(pipeline, channels);
+    metrics_.histogram = empty_error_histogram();
+    metrics_.has_split = with_split;
+    metrics_.pixels = pixel_count(pipeline);
+}
 
-    ErrorMetrics metrics;
-    metrics.channels = measured_channels(pipeline, options.channels);
-    metrics.histogram = empty_error_histogram();
-    metrics.has_split = clamped != nullptr;
-    const SampleReader reader(pipeline);
-    const std::size_t pixels = pixel_count(pipeline);
-    metrics.pixels = pixels;
-
-    double error_sum = 0, squared_lsb_sum = 0, squared_value_sum = 0, rounding_sum = 0, saturation_sum = 0;
-    for (std::size_t pixel = 0; pixel < pixels; ++pixel) {
+void ErrorAccumulator::add_rows(int row_begin, const ImageF& exact, const ImageF* clamped) {
+    if (row_begin != next_row_ || exact.width != pipeline_.width || row_begin + exact.height > pipeline_.height ||
+        exact.rgba.size() != std::size_t(exact.width) * std::size_t(exact.height) * 4 ||
+        (clamped == nullptr) == metrics_.has_split ||
+        (clamped && (clamped->width != exact.width || clamped->height != exact.height || clamped->rgba.size() != exact.rgba.size())))
+        throw std::invalid_argument("ErrorAccumulator::add_rows: a band of " + std::to_string(exact.width) + "x" +
+                                    std::to_string(exact.height) + " at row " + std::to_string(row_begin) +
+                                    " does not continue a " + std::to_string(pipeline_.width) + "x" +
+                                    std::to_string(pipeline_.height) + " measure at row " + std::to_string(next_row_));
+    next_row_ += exact.height;
+    const SampleReader reader(pipeline_);
+    const std::size_t first_pixel = std::size_t(row_begin) * std::size_t(pipeline_.width);
+    const std::size_t pixels = std::size_t(exact.width) * std::size_t(exact.height);
+    for (std::size_t local = 0; local < pixels; ++local) {
+        const std::size_t pixel = first_pixel + local;
         bool saturated = false;
         for (int channel = 0; channel < 4; ++channel) {
-            if (!metrics.channels[std::size_t(channel)]) continue;
-            const std::size_t index = pixel * 4 + std::size_t(channel);
+            if (!metrics_.channels[std::size_t(channel)]) continue;
+            const std::size_t index = local * 4 + std::size_t(channel);
             const double scale = reader.scale(channel);
             const double measured_lsb = reader.lsb(pixel, channel);
             const double error_lsb = denoised(std::abs(measured_lsb - exact.rgba[index] * scale));
-            ++metrics.samples;
-            error_sum += error_lsb;
-            squared_lsb_sum += error_lsb * error_lsb;
-            squared_value_sum += (error_lsb / scale) * (error_lsb / scale);
-            metrics.max_lsb = std::max(metrics.max_lsb, error_lsb);
-            add_to_histogram(metrics.histogram, error_lsb);
+            ++metrics_.samples;
+            error_sum_ += error_lsb;
+            squared_lsb_sum_ += error_lsb * error_lsb;
+            squared_value_sum_ += (error_lsb / scale) * (error_lsb / scale);
+            metrics_.max_lsb = std::max(metrics_.max_lsb, error_lsb);
+            add_to_histogram(metrics_.histogram, error_lsb);
             if (!clamped) continue;
 
             const double clamped_value = clamped->rgba[index];
             saturated = saturated || std::abs(clamped_value - exact.rgba[index]) > saturation_threshold;
             const double rounding_lsb = denoised(std::abs(measured_lsb - clamped_value * scale));
             const double saturation_lsb = denoised(std::abs(clamped_value - exact.rgba[index]) * scale);
-            rounding_sum += rounding_lsb;
-            saturation_sum += saturation_lsb;
-            metrics.rounding_max_lsb = std::max(metrics.rounding_max_lsb, rounding_lsb);
-            metrics.saturation_max_lsb = std::max(metrics.saturation_max_lsb, saturation_lsb);
+            rounding_sum_ += rounding_lsb;
+            saturation_sum_ += saturation_lsb;
+            metrics_.rounding_max_lsb = std::max(metrics_.rounding_max_lsb, rounding_lsb);
+            metrics_.saturation_max_lsb = std::max(metrics_.saturation_max_lsb, saturation_lsb);
         }
-        if (saturated) ++metrics.saturated_pixels;
+        if (saturated) ++metrics_.saturated_pixels;
     }
+}
 
+ErrorMetrics ErrorAccumulator::finish() const {
+    if (next_row_ != pipeline_.height)
+        throw std::invalid_argument("ErrorAccumulator::finish: rows " + std::to_string(next_row_) + " to " +
+                                    std::to_string(pipeline_.height) + " were not measured");
+    ErrorMetrics metrics = metrics_;
     if (metrics.samples > 0) {
         const double samples = double(metrics.samples);
-        metrics.mean_lsb = error_sum / samples;
-        metrics.rms_lsb = std::sqrt(squared_lsb_sum / samples);
-        metrics.rounding_mean_lsb = rounding_sum / samples;
-        metrics.saturation_mean_lsb = saturation_sum / samples;
-        const double mean_squared_value = squared_value_sum / samples;
+        metrics.mean_lsb = error_sum_ / samples;
+        metrics.rms_lsb = std::sqrt(squared_lsb_sum_ / samples);
+        metrics.rounding_mean_lsb = rounding_sum_ / samples;
+        metrics.saturation_mean_lsb = saturation_sum_ / samples;
+        const double mean_squared_value = squared_value_sum_ / samples;
         if (mean_squared_value > 0) metrics.psnr_db = 10.0 * std::log10(1.0 / mean_squared_value);
     }
     return metrics;
+}
+
+ErrorMetrics measure_error(const MeasuredColors& pipeline, const ImageF& exact, const MetricsOptions& options) {
+    check_sizes(pipeline, exact, "exact");
+    const ImageF* clamped = options.clamped_reference;
+    if (clamped) check_sizes(pipeline, *clamped, "clamped reference");
+    ErrorAccumulator accumulator(pipeline, options.channels, clamped != nullptr);
+    accumulator.add_rows(0, exact, clamped);
+    return accumulator.finish();
 }
 
 ErrorMetrics measure_error(const Framebuffer& pipeline, const ImageF& exact, const MetricsOptions& options) {

@@ -83,6 +83,23 @@ struct MetricsOptions {
     std::optional<ChannelMask> channels;       // default: the channels the format stores
 };
 
+// The metrics gathered band by band of rows, so that the references need not be held whole:
+// add_rows(y, exact, clamped) takes the references of rows y … y + exact.height − 1, bands
+// in order from the top. The result is the same, bit for bit, as one measure_error.
+class ErrorAccumulator {
+public:
+    // `with_split`: every band brings a clamped reference too.
+    ErrorAccumulator(const MeasuredColors& pipeline, std::optional<ChannelMask> channels, bool with_split);
+    void add_rows(int row_begin, const ImageF& exact, const ImageF* clamped);
+    ErrorMetrics finish() const;
+
+private:
+    MeasuredColors pipeline_;
+    ErrorMetrics metrics_;
+    int next_row_ = 0;
+    double error_sum_ = 0, squared_lsb_sum_ = 0, squared_value_sum_ = 0, rounding_sum_ = 0, saturation_sum_ = 0;
+};
+
 // Throws std::invalid_argument when the images differ in size or no channel is measured.
 ErrorMetrics measure_error(const MeasuredColors& pipeline, const ImageF& exact, const MetricsOptions& options = {});
 ErrorMetrics measure_error(const Framebuffer& pipeline, const ImageF& exact, const MetricsOptions& options = {});

@@ -127,7 +127,14 @@ Vec4 run_classic(const plan::TextureStage& stage, TextureFormat format, const Ve
 } // namespace
 
 ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int width, int height) {
-    const std::size_t pixels = std::size_t(width) * std::size_t(height);
+    return reference_clamped_rows(plan, bindings, width, height, 0, height);
+}
+
+// Every pixel is computed from the texels at its own position alone (a copy writes the
+// temporary texel the same pixel reads), so a band of rows is computed as in the whole image.
+ImageF reference_clamped_rows(const plan::Plan& plan, const Bindings& bindings, int width, int height, int row_begin,
+                              int row_end) {
+    const std::size_t pixels = std::size_t(width) * std::size_t(row_end - row_begin);
     const bool stores_alpha = has_alpha(plan.framebuffer);
     std::vector<Vec4> framebuffer(pixels, Vec4{0, 0, 0, stores_alpha ? 0.0 : 1.0});
     std::map<std::string, std::vector<Vec4>> temporaries;
@@ -137,8 +144,9 @@ ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int w
         if (auto found = temporaries.find(name); found != temporaries.end()) return found->second;
         const Texture& input = bound_texture(bindings, name, width, height);
         std::vector<Vec4> texels(pixels);
-        for (int y = 0; y < height; ++y)
-            for (int x = 0; x < width; ++x) texels[std::size_t(y) * std::size_t(width) + std::size_t(x)] = texel_value(input, x, y);
+        for (int y = row_begin; y < row_end; ++y)
+            for (int x = 0; x < width; ++x)
+                texels[std::size_t(y - row_begin) * std::size_t(width) + std::size_t(x)] = texel_value(input, x, y);
         return texels;
     };
     auto format_of = [&](const std::string& name) {
@@ -181,13 +189,13 @@ ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int w
             if (reads_primary && bindings.primary_color) primary_texture = &*bindings.primary_color;
         }
         std::vector<Vec4> at_pixel(pass.stages.size());
-        for (int y = 0; y < height; ++y) {
+        for (int y = row_begin; y < row_end; ++y) {
             const int window_y = height - 1 - y;
             for (int x = 0; x < width; ++x) {
                 if (pass.scissor && (x < pass.scissor->x || x >= pass.scissor->x + pass.scissor->width ||
                                      window_y < pass.scissor->y || window_y >= pass.scissor->y + pass.scissor->height))
                     continue;
-                const std::size_t index = std::size_t(y) * std::size_t(width) + std::size_t(x);
+                const std::size_t index = std::size_t(y - row_begin) * std::size_t(width) + std::size_t(x);
                 Vec4 primary{1, 1, 1, 1};
                 if (pass.primary_color)
                     for (int k = 0; k < 4; ++k) primary[k] = (*pass.primary_color)[std::size_t(k)] / 255.0;
@@ -215,7 +223,7 @@ ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int w
         }
     }
 
-    ImageF image{width, height, std::vector<double>(pixels * 4)};
+    ImageF image{width, row_end - row_begin, std::vector<double>(pixels * 4)};
     for (std::size_t i = 0; i < pixels; ++i)
         for (int k = 0; k < 4; ++k) image.rgba[i * 4 + std::size_t(k)] = framebuffer[i][k];
     return image;

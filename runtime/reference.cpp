@@ -38,6 +38,11 @@ static const Texture& primary_for(const Bindings& bindings, int width, int heigh
 }
 
 ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int width, int height) {
+    return reference_exact_rows(graph, bindings, width, height, 0, height);
+}
+
+ImageF reference_exact_rows(const ir::Graph& graph, const Bindings& bindings, int width, int height, int row_begin,
+                            int row_end) {
     ir::Evaluator evaluator(graph);
     // Resolve the leaves once.
     std::vector<const Texture*> leaf_texture;
@@ -46,14 +51,15 @@ ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int wid
         leaf_texture.push_back(node.op == Op::Texture ? &bound_texture(bindings, node.name, width, height)
                                                       : &primary_for(bindings, width, height));
     }
-    ImageF image{width, height, std::vector<double>(std::size_t(width) * std::size_t(height) * 4)};
+    ImageF image{width, row_end - row_begin, std::vector<double>(std::size_t(width) * std::size_t(row_end - row_begin) * 4)};
     std::vector<Vec4> leaf_values(leaf_texture.size());
-    for (int y = 0; y < height; ++y) {
+    for (int y = row_begin; y < row_end; ++y) {
         for (int x = 0; x < width; ++x) {
             for (std::size_t leaf = 0; leaf < leaf_texture.size(); ++leaf)
                 leaf_values[leaf] = texel_value(*leaf_texture[leaf], x, y);
             const Vec4 value = evaluator.evaluate(leaf_values);
-            std::copy(value.begin(), value.end(), &image.rgba[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4]);
+            std::copy(value.begin(), value.end(),
+                      &image.rgba[(std::size_t(y - row_begin) * std::size_t(width) + std::size_t(x)) * 4]);
         }
     }
     return image;

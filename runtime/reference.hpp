@@ -26,6 +26,14 @@ ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int wid
 
 ImageF reference_clamped(const plan::Plan& plan, const Bindings& bindings, int width, int height);
 
+// The same for the rows row_begin ≤ y < row_end of a width × height image alone: an image of
+// width × (row_end − row_begin), equal to those rows of the whole one. Measuring band by band
+// (runtime/metrics.hpp's ErrorAccumulator) holds one band of the references at a time.
+ImageF reference_exact_rows(const ir::Graph& graph, const Bindings& bindings, int width, int height, int row_begin,
+                            int row_end);
+ImageF reference_clamped_rows(const plan::Plan& plan, const Bindings& bindings, int width, int height, int row_begin,
+                              int row_end);
+
 // The real value a texel contributes as a texture source, after its base format's mapping
 // (ES 1.1 Table 3.14): RGB and LUMINANCE read alpha 1, ALPHA reads colour 0.
 ir::Vec4 texel_value(const Texture& texture, int x, int y);

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <string>
 
 namespace passplan::cli {
@@ -138,12 +139,12 @@ TEST(HostileInput, SumsAndSquaringChainsCompile) {
 
 TEST(HostileInput, ASizeBeyondMemoryIsRefusedWithWhatItWouldTake) {
     // 4096 × 4096 = 16 Mi pixels: a framebuffer of 8 bytes per pixel, two 4-byte textures and
-    // the two references of 64 bytes per pixel each.
+    // a band of 16 rows of the references, 128 bytes per pixel.
     const CommandResult run =
         run_shell("PASSPLAN_MEMORY_LIMIT=64M \"$PASSPLAN\" run AB -b A=noise:1 -b B=noise:2 -s 4096x4096 </dev/null");
     EXPECT_EQ(run.exit_status, 2);
-    EXPECT_EQ(run.err, "passplan: error: run at 4096x4096 would take about 2.2 GiB (the framebuffer 128.0 MiB, "
-                       "2 input textures 128.0 MiB, the exact and clamped references 2.0 GiB), more than the 64.0 MiB "
+    EXPECT_EQ(run.err, "passplan: error: run at 4096x4096 would take about 264.0 MiB (the framebuffer 128.0 MiB, "
+                       "2 input textures 128.0 MiB, a band of the references 8.0 MiB), more than the 64.0 MiB "
                        "allowed (PASSPLAN_MEMORY_LIMIT)\n");
     // Without an error to measure only the framebuffer and the textures are held.
     const CommandResult quiet =
@@ -151,12 +152,21 @@ TEST(HostileInput, ASizeBeyondMemoryIsRefusedWithWhatItWouldTake) {
     EXPECT_EQ(quiet.err, "passplan: error: run at 4096x4096 would take about 256.0 MiB (the framebuffer 128.0 MiB, "
                          "2 input textures 128.0 MiB), more than the 64.0 MiB allowed (PASSPLAN_MEMORY_LIMIT)\n");
 
-    for (const std::string command : {"run AB", "analyze AB", "bench --quick"}) {
-        const CommandResult result = run_shell("PASSPLAN_MEMORY_LIMIT=16G \"$PASSPLAN\" " + command +
-                                               " --size 16384x16384 </dev/null");
+    // analyze and bench hold both references whole: 64 + 64 bytes per pixel more.
+    const std::map<std::string, std::string> expected = {
+        {"run AB", "run at 16384x16384 would take about 4.0 GiB (the framebuffer 2.0 GiB, 2 input textures 2.0 GiB, a "
+                   "band of the references 8.0 MiB)"},
+        {"analyze AB", "analyze at 16384x16384 would take about 48.0 GiB (the framebuffer 2.0 GiB, 2 input textures "
+                       "2.0 GiB, the exact and clamped references 32.0 GiB, the replay's framebuffer 2.0 GiB, the error "
+                       "image and heat map 10.0 GiB)"},
+        {"bench --quick", "bench at 16384x16384 would take about 45.0 GiB (9 input textures 9.0 GiB, the largest run "
+                          "with its references 36.0 GiB)"}};
+    for (const auto& [command, message] : expected) {
+        const CommandResult result =
+            run_shell("PASSPLAN_MEMORY_LIMIT=1G \"$PASSPLAN\" " + command + " --size 16384x16384 </dev/null");
         EXPECT_EQ(result.exit_status, 2) << command;
-        EXPECT_NE(result.err.find("at 16384x16384 would take about"), std::string::npos) << command << ": " << result.err;
-        EXPECT_NE(result.err.find("more than the 16.0 GiB allowed (PASSPLAN_MEMORY_LIMIT)"), std::string::npos) << result.err;
+        EXPECT_EQ(result.err, "passplan: error: " + message + ", more than the 1.0 GiB allowed (PASSPLAN_MEMORY_LIMIT)\n")
+            << command;
     }
     EXPECT_EQ(run_shell("PASSPLAN_MEMORY_LIMIT=lots \"$PASSPLAN\" run AB </dev/null").err,
               "passplan: error: PASSPLAN_MEMORY_LIMIT must be a number of bytes, with an optional K, M, G or T suffix "

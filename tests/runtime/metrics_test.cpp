@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -185,6 +186,59 @@ TEST(ErrorImage, HoldsTheErrorOfEverySampleInLsb) {
     const Framebuffer rgb565 = framebuffer_of(PixelFormat::Rgb565, 1, 1, {31, 32, 0, 0});
     EXPECT_EQ(error_image_lsb(rgb565, ImageF{1, 1, {1.0, 32.5 / 63, 1.0 / 31, 0.25}}).rgba,
               (std::vector<double>{0, 0.5, 1, 0}));
+}
+
+} // namespace
+} // namespace passplan::runtime
+
+namespace passplan::runtime {
+namespace {
+
+// Bands of rows measure the same, bit for bit, as the whole image, whatever the band size,
+// and refuse bands out of order.
+TEST(ErrorAccumulator, BandsGiveTheWholeImagesMetrics) {
+    const int width = 7, height = 10;
+    std::vector<std::uint16_t> codes;
+    std::vector<double> exact_lsb, clamped_lsb;
+    for (int i = 0; i < width * height * 4; ++i) {
+        codes.push_back(std::uint16_t((i * 37) % 256));
+        exact_lsb.push_back(((i * 37) % 256) + ((i * 13) % 17) / 8.0 - 1.0);
+        clamped_lsb.push_back(std::clamp(exact_lsb.back(), 0.0, 255.0));
+    }
+    const Framebuffer framebuffer = framebuffer_of(PixelFormat::Rgba8888, width, height, codes);
+    const ImageF exact = image_in_lsb(width, height, exact_lsb), clamped = image_in_lsb(width, height, clamped_lsb);
+    MetricsOptions options;
+    options.clamped_reference = &clamped;
+    const ErrorMetrics whole = measure_error(framebuffer, exact, options);
+    auto rows_of = [&](const ImageF& image, int begin, int end) {
+        return ImageF{width, end - begin,
+                      std::vector<double>(image.rgba.begin() + std::ptrdiff_t(begin) * width * 4,
+                                          image.rgba.begin() + std::ptrdiff_t(end) * width * 4)};
+    };
+    for (int band = 1; band <= height; ++band) {
+        ErrorAccumulator accumulator(measured_colors(framebuffer), std::nullopt, true);
+        for (int row = 0; row < height; row += band) {
+            const int end = std::min(height, row + band);
+            const ImageF clamped_rows = rows_of(clamped, row, end);
+            accumulator.add_rows(row, rows_of(exact, row, end), &clamped_rows);
+        }
+        const ErrorMetrics banded = accumulator.finish();
+        EXPECT_EQ(banded.max_lsb, whole.max_lsb) << band;
+        EXPECT_EQ(banded.mean_lsb, whole.mean_lsb) << band;
+        EXPECT_EQ(banded.rms_lsb, whole.rms_lsb) << band;
+        EXPECT_EQ(banded.psnr_db, whole.psnr_db) << band;
+        EXPECT_EQ(bin_counts(banded), bin_counts(whole)) << band;
+        EXPECT_EQ(banded.saturated_pixels, whole.saturated_pixels) << band;
+        EXPECT_EQ(banded.rounding_mean_lsb, whole.rounding_mean_lsb) << band;
+        EXPECT_EQ(banded.saturation_max_lsb, whole.saturation_max_lsb) << band;
+        EXPECT_EQ(banded.samples, whole.samples) << band;
+    }
+    EXPECT_GT(whole.saturated_pixels, 0u);
+
+    ErrorAccumulator skipping(measured_colors(framebuffer), std::nullopt, false);
+    EXPECT_THROW(skipping.add_rows(2, rows_of(exact, 2, 4), nullptr), std::invalid_argument);
+    skipping.add_rows(0, rows_of(exact, 0, 4), nullptr);
+    EXPECT_THROW(skipping.finish(), std::invalid_argument);
 }
 
 } // namespace

@@ -67,3 +67,34 @@ TEST(ReferenceClamped, KeepsTheRealValueThatRoundingWouldLose) {
 
 } // namespace
 } // namespace passplan::runtime
+
+namespace passplan::runtime {
+namespace {
+
+// A band of rows is those rows of the whole image, for both references, through a copy to a
+// temporary and a scissor-free multi-pass plan.
+TEST(ReferenceRows, AreTheRowsOfTheWholeImage) {
+    const int width = 9, height = 13;
+    auto noise = [&](std::uint64_t seed) {
+        return generate_procedural(Noise{seed}, width, height);
+    };
+    const Bindings bindings = bind({{"A", noise(1)}, {"B", noise(2)}, {"C", noise(3)}, {"D", noise(4)}});
+    const compiler::Compiled compiled = compiler::compile("A - BC", "<expr>", compiler::builtin_target("gles11"));
+    ASSERT_GT(plan::summarize(compiled.plan).copies, 0);
+    const ImageF exact = reference_exact(compiled.graph, bindings, width, height);
+    const ImageF clamped = reference_clamped(compiled.plan, bindings, width, height);
+    for (auto [begin, end] : {std::pair{0, 13}, std::pair{0, 1}, std::pair{4, 9}, std::pair{12, 13}}) {
+        const auto rows = [&](const ImageF& image) {
+            return std::vector<double>(image.rgba.begin() + std::ptrdiff_t(begin) * width * 4,
+                                       image.rgba.begin() + std::ptrdiff_t(end) * width * 4);
+        };
+        const ImageF exact_rows = reference_exact_rows(compiled.graph, bindings, width, height, begin, end);
+        const ImageF clamped_rows = reference_clamped_rows(compiled.plan, bindings, width, height, begin, end);
+        EXPECT_EQ(exact_rows.height, end - begin);
+        EXPECT_EQ(exact_rows.rgba, rows(exact)) << begin;
+        EXPECT_EQ(clamped_rows.rgba, rows(clamped)) << begin;
+    }
+}
+
+} // namespace
+} // namespace passplan::runtime
