@@ -155,9 +155,13 @@ if(NOT "${bench_suites_old}" STREQUAL "${bench_suites_source}")
 endif()
 target_sources(passplan_analysis PRIVATE ${bench_suites_cpp})
 
+# The gl backend: plans executed on a real GL ES 1.1 device through EGL (gl/device.hpp).
+passplan_library(gl gl)
+target_link_libraries(passplan_gl PUBLIC passplan_runtime PRIVATE PkgConfig::PassplanEGL)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
 add_executable(passplan ${cli_sources})
-target_link_libraries(passplan PRIVATE passplan_analysis passplan_api passplan_scene passplan_runtime passplan_compiler passplan_grammar CLI11::CLI11)
+target_link_libraries(passplan PRIVATE passplan_analysis passplan_api passplan_scene passplan_gl passplan_runtime passplan_compiler passplan_grammar CLI11::CLI11)
 target_include_directories(passplan PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(passplan PRIVATE PASSPLAN_VERSION="${PROJECT_VERSION}")
 passplan_warnings(passplan)

@@ -4,6 +4,7 @@
 #include "analysis/pass_replay.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
+#include "cli/gl_backend.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/report.hpp"
 #include "compiler/compile.hpp"
@@ -37,6 +38,7 @@ struct RunCommandOptions {
     std::string dither;
     std::string report;
     int tile_size = 64;
+    std::string backend = "emulator";
     bool verbose = false;
     bool quiet = false;
 };
@@ -86,8 +88,18 @@ void run(const RunCommandOptions& options) {
     execute_options.tile_size = options.tile_size;
     if (options.dither == "on") execute_options.dither_override = true;
     if (options.dither == "off") execute_options.dither_override = false;
-    const runtime::MeasuredRun measured_run = runtime::run_measured(plan, graph, bindings, size.width, size.height,
-                                                                    execute_options, measure);
+    const bool on_device = options.backend == "gl";
+    runtime::MeasuredRun measured_run;
+    nlohmann::ordered_json device;
+    if (on_device) {
+        DeviceRun run = run_on_gl(plan, bindings, size, execute_options.dither_override);
+        measured_run.framebuffer = std::move(run.framebuffer);
+        measured_run.execute_ms = run.execute_ms;
+        device = std::move(run.device);
+        if (measure) measured_run.error = runtime::measure_against_references(plan, graph, bindings, measured_run.framebuffer);
+    } else {
+        measured_run = runtime::run_measured(plan, graph, bindings, size.width, size.height, execute_options, measure);
+    }
     const runtime::Framebuffer& framebuffer = measured_run.framebuffer;
     const runtime::ExecuteCounters& counters = measured_run.counters;
     const double execute_ms = measured_run.execute_ms;
@@ -96,7 +108,7 @@ void run(const RunCommandOptions& options) {
     // --- per pass: the rounding error accumulated up to each pass (analysis/pass_replay.hpp)
     nlohmann::ordered_json per_pass = nlohmann::ordered_json::array();
     constexpr std::size_t max_steps_measured_per_pass = 64;
-    if (!options.report.empty() && plan.steps.size() <= max_steps_measured_per_pass) {
+    if (!options.report.empty() && !on_device && plan.steps.size() <= max_steps_measured_per_pass) {
         for (const analysis::PassMeasurement& measured : analysis::replay_passes(plan, bindings, size, execute_options).passes) {
             const auto& pass = std::get<plan::Pass>(plan.steps[measured.step]);
             nlohmann::ordered_json entry;
@@ -121,6 +133,8 @@ void run(const RunCommandOptions& options) {
     if (!options.report.empty()) {
         nlohmann::ordered_json report;
         report["command"] = "run";
+        report["backend"] = options.backend;
+        if (on_device) report["device"] = device;
         report["expression"] = plan.expression;
         report["target"] = plan.target;
         report["rounding"] = std::string(name_of(plan.rounding));
@@ -134,17 +148,20 @@ void run(const RunCommandOptions& options) {
         report["per_pass"] = per_pass;
         report["timing"]["execute_ms"] = execute_ms;
         report["timing"]["mpix_per_s"] = execute_ms > 0 ? size.width * double(size.height) / (execute_ms * 1000.0) : 0.0;
-        report["counters"]["passes_run"] = counters.passes_run;
-        report["counters"]["copies"] = counters.copies;
-        report["counters"]["fragments"] = counters.fragments;
-        report["counters"]["fragments_written"] = counters.fragments_written;
-        report["counters"]["stage_evaluations"] = counters.stage_evaluations;
+        if (!on_device) { // the device counts nothing
+            report["counters"]["passes_run"] = counters.passes_run;
+            report["counters"]["copies"] = counters.copies;
+            report["counters"]["fragments"] = counters.fragments;
+            report["counters"]["fragments_written"] = counters.fragments_written;
+            report["counters"]["stage_evaluations"] = counters.stage_evaluations;
+        }
         if (!options.output.empty()) report["output"] = options.output;
         outputs.add(options.report, render_report(report, report_format_for(options.report), "passplan run: " + shown_expression));
     }
     outputs.commit();
     if (!options.quiet) {
-        std::cout << "passplan run: " << shown_expression << " on " << plan.target << " (" << name_of(plan.rounding)
+        std::cout << "passplan run: " << shown_expression << " on " << plan.target << " ("
+                  << (on_device ? "the GL device " + device["renderer"].get<std::string>() : std::string(name_of(plan.rounding)))
                   << ", " << info(plan.framebuffer).name << "): " << summary.passes << " passes, " << summary.copies
                   << " copies, " << size.width << "x" << size.height << " in " << execute_ms << " ms; ";
         if (metrics)
@@ -176,6 +193,7 @@ void add_run_command(CLI::App& app) {
     command->add_option("--tile-size", options->tile_size, "Tile side in pixels (results are the same for every size)")
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
+    add_backend_option(command, options->backend);
     command->add_flag("-v,--verbose", options->verbose, "Log each compiler pass with its result and time");
     command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
     command->final_callback([options] { run(*options); });

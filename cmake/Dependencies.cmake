@@ -14,6 +14,9 @@ target_include_directories(passplan_oiio SYSTEM INTERFACE $<BUILD_INTERFACE:${Op
 target_link_libraries(passplan_oiio INTERFACE ${OpenImageIO_LINK_LIBRARIES})
 install(TARGETS passplan_oiio EXPORT passplanTargets)
 
+# A real GL ES 1.1 through EGL (gl/): libegl-dev and libgles-dev, with Mesa's drivers at run time.
+pkg_check_modules(PassplanEGL REQUIRED IMPORTED_TARGET egl glesv1_cm)
+
 if(PASSPLAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

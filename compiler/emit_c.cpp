@@ -107,21 +107,8 @@ std::string stencil_op_enum(StencilOp op) {
     return gl(name_of(op));
 }
 
-bool is_constant_factor(BlendFactor factor) {
-    return factor == BlendFactor::ConstantColor || factor == BlendFactor::OneMinusConstantColor ||
-           factor == BlendFactor::ConstantAlpha || factor == BlendFactor::OneMinusConstantAlpha;
-}
-
-int arguments_used(CombineFunction function) {
-    switch (function) {
-    case CombineFunction::Replace: return 1;
-    case CombineFunction::Interpolate: return 3;
-    default: return 2;
-    }
-}
-
 bool reads_constant(const Combiner& combiner) {
-    for (int i = 0; i < arguments_used(combiner.function); ++i)
+    for (int i = 0; i < combine_argument_count(combiner.function); ++i)
         if (combiner.arguments[std::size_t(i)].source == CombineSource::Constant) return true;
     return false;
 }
@@ -236,7 +223,7 @@ private:
             ++number;
             const BlendState& blend = pass->blend;
             for (BlendFactor factor : {blend.source_rgb, blend.destination_rgb, blend.source_alpha, blend.destination_alpha})
-                if (blend.enabled && is_constant_factor(factor))
+                if (blend.enabled && is_constant_blend_factor(factor))
                     throw InputError("pass " + std::to_string(number) + " blends with " + std::string(name_of(factor)) +
                                      ", but GL ES 1.1 has no constant blend colour; the C emitter writes GL ES 1.1 calls");
         }
@@ -349,7 +336,7 @@ private:
         const std::string env = "glTexEnvi(GL_TEXTURE_ENV, ";
         calls.unit_set(unit, "COMBINE_" + channel,
                        env + "GL_COMBINE_" + channel + ", " + gl(name_of(combiner.function)) + ");");
-        for (int i = 0; i < arguments_used(combiner.function); ++i) {
+        for (int i = 0; i < combine_argument_count(combiner.function); ++i) {
             const CombineArgument& argument = combiner.arguments[std::size_t(i)];
             std::string index = std::to_string(i);
             calls.unit_set(unit, "SRC" + index + "_" + channel,

@@ -42,14 +42,6 @@ std::string hex_text(std::uint32_t value) {
     return buffer;
 }
 
-int arguments_used(CombineFunction function) {
-    switch (function) {
-    case CombineFunction::Replace: return 1;
-    case CombineFunction::Interpolate: return 3;
-    default: return 2;
-    }
-}
-
 std::string source_text(const CombineArgument& argument) {
     if (argument.source == CombineSource::TextureUnit) return "TEXTURE" + std::to_string(argument.unit);
     return std::string(name_of(argument.source));
@@ -68,7 +60,7 @@ std::string argument_text(const CombineArgument& argument, bool is_alpha) {
 
 std::string combiner_text(const Combiner& combiner, bool is_alpha) {
     std::string text = std::string(name_of(combiner.function)) + "(";
-    for (int i = 0; i < arguments_used(combiner.function); ++i) {
+    for (int i = 0; i < combine_argument_count(combiner.function); ++i) {
         if (i > 0) text += ", ";
         text += argument_text(combiner.arguments[std::size_t(i)], is_alpha);
     }
@@ -89,7 +81,7 @@ CombineOperand alpha_counterpart(CombineOperand operand) {
 // `rgba` line says both.
 bool alpha_mirrors_rgb(const Combiner& rgb, const Combiner& alpha) {
     if (rgb.function != alpha.function || rgb.scale != alpha.scale) return false;
-    for (int i = 0; i < arguments_used(rgb.function); ++i) {
+    for (int i = 0; i < combine_argument_count(rgb.function); ++i) {
         const auto& colour_argument = rgb.arguments[std::size_t(i)];
         const auto& alpha_argument = alpha.arguments[std::size_t(i)];
         if (colour_argument.source != alpha_argument.source || colour_argument.unit != alpha_argument.unit ||
@@ -100,7 +92,7 @@ bool alpha_mirrors_rgb(const Combiner& rgb, const Combiner& alpha) {
 }
 
 bool reads_constant(const Combiner& combiner) {
-    for (int i = 0; i < arguments_used(combiner.function); ++i)
+    for (int i = 0; i < combine_argument_count(combiner.function); ++i)
         if (combiner.arguments[std::size_t(i)].source == CombineSource::Constant) return true;
     return false;
 }
@@ -147,11 +139,6 @@ std::string blend_formula(BlendFactor source, BlendFactor destination, BlendEqua
     return src + " ? " + dst;
 }
 
-bool is_constant_factor(BlendFactor factor) {
-    return factor == BlendFactor::ConstantColor || factor == BlendFactor::OneMinusConstantColor ||
-           factor == BlendFactor::ConstantAlpha || factor == BlendFactor::OneMinusConstantAlpha;
-}
-
 std::string blend_text(const BlendState& blend) {
     std::string rgb = blend_formula(blend.source_rgb, blend.destination_rgb, blend.equation_rgb);
     std::string alpha = blend_formula(blend.source_alpha, blend.destination_alpha, blend.equation_alpha);
@@ -162,8 +149,8 @@ std::string blend_text(const BlendState& blend) {
         text = row("blend", pad("rgb", channel_width) + " " + rgb);
         text += row("", pad("alpha", channel_width) + " " + alpha);
     }
-    bool uses_constant = is_constant_factor(blend.source_rgb) || is_constant_factor(blend.destination_rgb) ||
-                         is_constant_factor(blend.source_alpha) || is_constant_factor(blend.destination_alpha);
+    bool uses_constant = is_constant_blend_factor(blend.source_rgb) || is_constant_blend_factor(blend.destination_rgb) ||
+                         is_constant_blend_factor(blend.source_alpha) || is_constant_blend_factor(blend.destination_alpha);
     if (uses_constant || blend.constant != Rgba8{0, 0, 0, 0})
         text += row("", pad("const", channel_width) + " " + colour_text(blend.constant));
     return text;

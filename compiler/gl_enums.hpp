@@ -53,6 +53,22 @@ enum class BlendEquation : std::uint16_t {
     Add = 0x8006, Subtract = 0x800A, ReverseSubtract = 0x800B, Min = 0x8007, Max = 0x8008,
 };
 
+// How many of a combine function's arguments it reads: REPLACE one, INTERPOLATE three, the
+// others two.
+constexpr int combine_argument_count(CombineFunction function) {
+    switch (function) {
+    case CombineFunction::Replace: return 1;
+    case CombineFunction::Interpolate: return 3;
+    default: return 2;
+    }
+}
+
+// The factors that read the constant blend colour (GL 1.4, ARB_imaging); GL ES 1.1 has none.
+constexpr bool is_constant_blend_factor(BlendFactor factor) {
+    return factor == BlendFactor::ConstantColor || factor == BlendFactor::OneMinusConstantColor ||
+           factor == BlendFactor::ConstantAlpha || factor == BlendFactor::OneMinusConstantAlpha;
+}
+
 // Alpha, stencil and depth comparisons: the test passes when `incoming OP reference`
 // (for stencil: `(ref & mask) OP (stored & mask)`).
 enum class CompareFunction : std::uint16_t {

@@ -324,7 +324,7 @@ private:
             node.fail("a stage in mode " + std::string(name_of(stage.mode)) +
                       " reads its texture, but this one names none in 'texture'");
         auto reads_texture = [](const Combiner& combiner) {
-            int used = arguments_used(combiner.function);
+            int used = combine_argument_count(combiner.function);
             for (int i = 0; i < used; ++i)
                 if (combiner.arguments[std::size_t(i)].source == CombineSource::Texture) return true;
             return false;
@@ -333,14 +333,6 @@ private:
         if (reads_texture(stage.rgb) || (alpha_counts && reads_texture(stage.alpha)))
             node.fail("this stage names no texture in 'texture', but its " +
                       std::string(reads_texture(stage.rgb) ? "rgb" : "alpha") + " combiner reads TEXTURE");
-    }
-
-    static int arguments_used(CombineFunction function) {
-        switch (function) {
-        case CombineFunction::Replace: return 1;
-        case CombineFunction::Interpolate: return 3;
-        default: return 2;
-        }
     }
 
     // `key` is "rgb" or "alpha": the alpha combiner has its own defaults and rules.
@@ -387,7 +379,7 @@ private:
             const JsonObjectReader argument(document_, plan_wording, (*arguments)[i], json_pointer_child(pointer, i),
                                             std::string(what_of<Combiner>("arguments")),
                                             accepted_fields<CombineArgument>());
-            read_argument(argument, combiner.arguments[i], is_alpha && int(i) < arguments_used(combiner.function));
+            read_argument(argument, combiner.arguments[i], is_alpha && int(i) < combine_argument_count(combiner.function));
         }
     }
 

@@ -130,11 +130,6 @@ CombinerCaps read_combiner(const JsonDocument& document) {
     return caps;
 }
 
-bool is_constant_factor(BlendFactor factor) {
-    return factor == BlendFactor::ConstantColor || factor == BlendFactor::OneMinusConstantColor ||
-           factor == BlendFactor::ConstantAlpha || factor == BlendFactor::OneMinusConstantAlpha;
-}
-
 BlendCaps read_blend(const JsonDocument& document) {
     const JsonObjectReader section = section_at(document, "/blend", "blend",
         {"source_factors", "destination_factors", "equations", "separate_func", "separate_equation",
@@ -151,7 +146,7 @@ BlendCaps read_blend(const JsonDocument& document) {
         const auto& factors = std::string(key) == "source_factors" ? caps.source_factors : caps.destination_factors;
         for (std::size_t i = 0; i < factors.size(); ++i) {
             std::string where = json_pointer_child(section.child(key), i);
-            if (is_constant_factor(factors[i]) && !caps.constant_color)
+            if (is_constant_blend_factor(factors[i]) && !caps.constant_color)
                 document.fail(where, std::string(name_of(factors[i])) + " needs \"constant_color\": true");
             if (factors[i] == BlendFactor::SrcAlphaSaturate && &factors == &caps.destination_factors)
                 document.fail(where, "SRC_ALPHA_SATURATE is a source factor only");

@@ -41,24 +41,29 @@ MemoryEstimate estimate_measured_run(const plan::Plan& plan, int width, int heig
     return estimate;
 }
 
+std::optional<ErrorMetrics> measure_against_references(const plan::Plan& plan, const ir::Graph& graph,
+                                                       const Bindings& bindings, const Framebuffer& framebuffer) {
+    if (graph.size() == 0) return std::nullopt;
+    // The references are computed and measured a band of rows at a time.
+    const int width = framebuffer.width, height = framebuffer.height;
+    ErrorAccumulator accumulator(measured_colors(framebuffer), std::nullopt, true);
+    const int rows = reference_band_rows(width);
+    for (int row = 0; row < height; row += rows) {
+        const int end = std::min(height, row + rows);
+        const ImageF exact = reference_exact_rows(graph, bindings, width, height, row, end);
+        const ImageF clamped = reference_clamped_rows(plan, bindings, width, height, row, end);
+        accumulator.add_rows(row, exact, &clamped);
+    }
+    return accumulator.finish();
+}
+
 MeasuredRun run_measured(const plan::Plan& plan, const ir::Graph& graph, const Bindings& bindings, int width, int height,
                          const ExecuteOptions& options, bool with_error) {
     MeasuredRun run{make_framebuffer(width, height, plan.framebuffer, plan.depth_bits, plan.stencil_bits), {}, 0, {}};
     const auto start = std::chrono::steady_clock::now();
     run.counters = execute(plan, bindings, run.framebuffer, options);
     run.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (with_error && graph.size() > 0) {
-        // The references are computed and measured a band of rows at a time.
-        ErrorAccumulator accumulator(measured_colors(run.framebuffer), std::nullopt, true);
-        const int rows = reference_band_rows(width);
-        for (int row = 0; row < height; row += rows) {
-            const int end = std::min(height, row + rows);
-            const ImageF exact = reference_exact_rows(graph, bindings, width, height, row, end);
-            const ImageF clamped = reference_clamped_rows(plan, bindings, width, height, row, end);
-            accumulator.add_rows(row, exact, &clamped);
-        }
-        run.error = accumulator.finish();
-    }
+    if (with_error) run.error = measure_against_references(plan, graph, bindings, run.framebuffer);
     return run;
 }
 

@@ -24,6 +24,12 @@ struct MeasuredRun {
 // Executes `plan` on a fresh width × height framebuffer of the plan's format; `graph` is the
 // program the plan computes, the exact reference; `with_error`: measure the error. A plan
 // without an expression has an empty graph, and nothing to measure against.
+// The error of a framebuffer that `plan` drew (here or on a device) against the exact value
+// of `graph` and the clamped reference, measured a band of rows at a time; nothing when the
+// graph is empty (a plan without an expression).
+std::optional<ErrorMetrics> measure_against_references(const plan::Plan& plan, const ir::Graph& graph,
+                                                       const Bindings& bindings, const Framebuffer& framebuffer);
+
 // What run_measured holds at once for a width × height run of `plan`, with the inputs it
 // reads (one texture each, bound before the run) and, `with_error`, the two references.
 MemoryEstimate estimate_measured_run(const plan::Plan& plan, int width, int height, bool with_error);

@@ -84,7 +84,8 @@ TEST(ReferenceRows, AreTheRowsOfTheWholeImage) {
     const ImageF exact = reference_exact(compiled.graph, bindings, width, height);
     const ImageF clamped = reference_clamped(compiled.plan, bindings, width, height);
     for (auto [begin, end] : {std::pair{0, 13}, std::pair{0, 1}, std::pair{4, 9}, std::pair{12, 13}}) {
-        const auto rows = [&](const ImageF& image) {
+        // Init-captures: clang 14 cannot capture structured bindings (C++20 P1091).
+        const auto rows = [&, begin = begin, end = end](const ImageF& image) {
             return std::vector<double>(image.rgba.begin() + std::ptrdiff_t(begin) * width * 4,
                                        image.rgba.begin() + std::ptrdiff_t(end) * width * 4);
         };

@@ -1,0 +1,39 @@
+#include "cli/gl_backend.hpp"
+
+#include "gl/device.hpp"
+#include "gl/execute.hpp"
+#include "support/diagnostic.hpp"
+
+#include <memory>
+#include <stdexcept>
+
+namespace passplan::cli {
+
+void add_backend_option(CLI::App* command, std::string& backend) {
+    command->add_option("--backend", backend, "Execute on the emulator or on the GL ES 1.1 device through EGL (gl)")
+        ->check(CLI::IsMember({"emulator", "gl"}))
+        ->capture_default_str();
+}
+
+DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
+                    std::optional<bool> dither_override) {
+    std::unique_ptr<gl::Device> device;
+    try {
+        device = std::make_unique<gl::Device>();
+    } catch (const std::runtime_error& error) {
+        if (dynamic_cast<const InputError*>(&error)) throw;
+        throw InputError(std::string("--backend gl: ") + error.what());
+    }
+    gl::GlRun run = gl::execute_on_device(*device, plan, bindings, size.width, size.height, dither_override);
+    DeviceRun result{std::move(run.framebuffer), run.execute_ms, {}};
+    const gl::DeviceInfo& info = device->info();
+    result.device["platform"] = info.platform;
+    result.device["vendor"] = info.vendor;
+    result.device["renderer"] = info.renderer;
+    result.device["version"] = info.version;
+    result.device["texture_units"] = info.texture_units;
+    result.device["extensions_used"] = run.extensions_used;
+    return result;
+}
+
+} // namespace passplan::cli

@@ -1,0 +1,542 @@
+#include "gl/execute.hpp"
+
+#include "compiler/base_format.hpp"
+#include "compiler/pixel_format.hpp"
+#include "support/diagnostic.hpp"
+
+#include <GLES/gl.h>
+#include <GLES/glext.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace passplan::gl {
+
+namespace {
+
+using plan::Clear;
+using plan::Copy;
+using plan::Pass;
+using plan::Plan;
+using plan::Rgba8;
+
+bool is_power_of_two(int n) { return n > 0 && (n & (n - 1)) == 0; }
+
+// The renderbuffer format of a framebuffer format, and the extension it needs (or none).
+struct ColorStorage {
+    GLenum internal_format;
+    const char* extension;
+};
+
+std::optional<ColorStorage> color_storage(PixelFormat format) {
+    switch (format) {
+    case PixelFormat::Rgba8888: return ColorStorage{GL_RGBA8_OES, "GL_OES_rgb8_rgba8"};
+    case PixelFormat::Rgb888: return ColorStorage{GL_RGB8_OES, "GL_OES_rgb8_rgba8"};
+    case PixelFormat::Rgb565: return ColorStorage{GL_RGB565_OES, nullptr};
+    case PixelFormat::Rgba4444: return ColorStorage{GL_RGBA4_OES, nullptr};
+    case PixelFormat::Rgba5551: return ColorStorage{GL_RGB5_A1_OES, nullptr};
+    default: return std::nullopt;
+    }
+}
+
+GLenum equation_enum(BlendEquation equation) {
+    switch (equation) {
+    case BlendEquation::Add: return GL_FUNC_ADD_OES;
+    case BlendEquation::Subtract: return GL_FUNC_SUBTRACT_OES;
+    case BlendEquation::ReverseSubtract: return GL_FUNC_REVERSE_SUBTRACT_OES;
+    case BlendEquation::Min: return GL_MIN_EXT;
+    case BlendEquation::Max: return GL_MAX_EXT;
+    }
+    return GL_FUNC_ADD_OES;
+}
+
+GLenum stencil_op_enum(StencilOp op) {
+    if (op == StencilOp::IncrWrap) return GL_INCR_WRAP_OES;
+    if (op == StencilOp::DecrWrap) return GL_DECR_WRAP_OES;
+    return GLenum(op);
+}
+
+GLenum source_enum(const plan::CombineArgument& argument) {
+    if (argument.source == CombineSource::TextureUnit) return GLenum(GL_TEXTURE0 + argument.unit);
+    return GLenum(argument.source);
+}
+
+// Texels in the layout glTexImage2D reads for the base format, rows bottom-up (window order).
+std::vector<std::uint8_t> upload_bytes(const runtime::Texture& texture, int& components) {
+    components = texture.base_format == TextureFormat::Rgba          ? 4
+                 : texture.base_format == TextureFormat::Rgb         ? 3
+                 : texture.base_format == TextureFormat::LuminanceAlpha ? 2
+                                                                     : 1;
+    std::vector<std::uint8_t> bytes;
+    bytes.reserve(std::size_t(texture.width) * std::size_t(texture.height) * std::size_t(components));
+    for (int row = texture.height; row-- > 0;) {
+        for (int x = 0; x < texture.width; ++x) {
+            const Rgba8& texel = texture.at(x, row);
+            switch (texture.base_format) {
+            case TextureFormat::Rgba: bytes.insert(bytes.end(), texel.begin(), texel.end()); break;
+            case TextureFormat::Rgb: bytes.insert(bytes.end(), texel.begin(), texel.begin() + 3); break;
+            case TextureFormat::LuminanceAlpha: bytes.insert(bytes.end(), {texel[0], texel[3]}); break;
+            case TextureFormat::Luminance: bytes.push_back(texel[0]); break;
+            case TextureFormat::Alpha: bytes.push_back(texel[3]); break;
+            }
+        }
+    }
+    return bytes;
+}
+
+bool is_uniform(const runtime::Texture& texture) {
+    return std::all_of(texture.texels.begin(), texture.texels.end(),
+                       [&](const Rgba8& texel) { return texel == texture.texels.front(); });
+}
+
+class Executor {
+public:
+    Executor(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width, int height,
+             std::optional<bool> dither_override)
+        : device_(device), plan_(plan), bindings_(bindings), width_(width), height_(height),
+          dither_override_(dither_override) {}
+
+    GlRun run() {
+        check_supported();
+        load_entry_points();
+        make_framebuffer();
+        upload_inputs();
+        const auto start = std::chrono::steady_clock::now();
+        std::size_t number = 0;
+        for (const plan::Step& step : plan_.steps) {
+            ++number;
+            if (const auto* pass = std::get_if<Pass>(&step)) draw(*pass);
+            else if (const auto* copy = std::get_if<Copy>(&step)) copy_to(*copy);
+            else clear(std::get<Clear>(step));
+            check_error("step " + std::to_string(number));
+        }
+        glFinish();
+        GlRun result;
+        result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        result.framebuffer = read_back();
+        result.extensions_used = extensions_needed(plan_);
+        release();
+        return result;
+    }
+
+private:
+    Device& device_;
+    const Plan& plan_;
+    const runtime::Bindings& bindings_;
+    int width_, height_;
+    std::optional<bool> dither_override_;
+
+    PFNGLGENFRAMEBUFFERSOESPROC gen_framebuffers_ = nullptr;
+    PFNGLBINDFRAMEBUFFEROESPROC bind_framebuffer_ = nullptr;
+    PFNGLDELETEFRAMEBUFFERSOESPROC delete_framebuffers_ = nullptr;
+    PFNGLGENRENDERBUFFERSOESPROC gen_renderbuffers_ = nullptr;
+    PFNGLBINDRENDERBUFFEROESPROC bind_renderbuffer_ = nullptr;
+    PFNGLDELETERENDERBUFFERSOESPROC delete_renderbuffers_ = nullptr;
+    PFNGLRENDERBUFFERSTORAGEOESPROC renderbuffer_storage_ = nullptr;
+    PFNGLFRAMEBUFFERRENDERBUFFEROESPROC framebuffer_renderbuffer_ = nullptr;
+    PFNGLCHECKFRAMEBUFFERSTATUSOESPROC check_framebuffer_status_ = nullptr;
+    PFNGLBLENDFUNCSEPARATEOESPROC blend_func_separate_ = nullptr;
+    PFNGLBLENDEQUATIONOESPROC blend_equation_ = nullptr;
+    PFNGLBLENDEQUATIONSEPARATEOESPROC blend_equation_separate_ = nullptr;
+
+    GLuint framebuffer_ = 0;
+    std::vector<GLuint> renderbuffers_;
+    std::map<std::string, GLuint> textures_; // inputs and temporaries
+    std::set<std::string> temporaries_made_;
+    GLuint white_ = 0; // bound to units that combine without reading a texture
+    int units_enabled_ = 0;
+
+    [[noreturn]] void refuse(const std::string& why) const {
+        throw InputError("the GL device (" + device_.info().renderer + ") cannot run this plan: " + why);
+    }
+
+    void check_supported() const {
+        const DeviceInfo& info = device_.info();
+        for (const std::string& extension : extensions_needed(plan_))
+            if (!info.has(extension)) refuse("it needs " + extension + ", which the driver does not offer");
+        if (!color_storage(plan_.framebuffer))
+            refuse("it has no " + std::string(info_of_format().name) +
+                   " framebuffer (rgba8888, rgb888, rgb565, rgba4444 and rgba5551 render to a framebuffer object)");
+        if (width_ > info.max_texture_size || height_ > info.max_texture_size)
+            refuse(std::to_string(width_) + "x" + std::to_string(height_) + " is larger than its textures (" +
+                   std::to_string(info.max_texture_size) + ")");
+        std::size_t number = 0;
+        for (const plan::Step& step : plan_.steps) {
+            ++number;
+            const auto* pass = std::get_if<Pass>(&step);
+            if (!pass) continue;
+            if (int(pass->stages.size()) > info.texture_units)
+                refuse("step " + std::to_string(number) + " uses " + std::to_string(pass->stages.size()) +
+                       " texture units, and the device has " + std::to_string(info.texture_units));
+            const plan::BlendState& blend = pass->blend;
+            for (BlendFactor factor : {blend.source_rgb, blend.destination_rgb, blend.source_alpha, blend.destination_alpha})
+                if (blend.enabled && is_constant_blend_factor(factor))
+                    refuse("step " + std::to_string(number) + " blends with " + std::string(name_of(factor)) +
+                           ", and GL ES 1.1 has no constant blend colour");
+            if (!pass->primary_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color))
+                refuse("step " + std::to_string(number) +
+                       " reads the vertex colour, and a quad carries one colour: bind color to one colour (const:r,g,b,a)");
+        }
+    }
+
+    const PixelFormatInfo& info_of_format() const { return info(plan_.framebuffer); }
+
+    template <class Function>
+    void load(Function& function, const char* name) {
+        function = reinterpret_cast<Function>(device_.entry_point(name));
+    }
+
+    void load_entry_points() {
+        load(gen_framebuffers_, "glGenFramebuffersOES");
+        load(bind_framebuffer_, "glBindFramebufferOES");
+        load(delete_framebuffers_, "glDeleteFramebuffersOES");
+        load(gen_renderbuffers_, "glGenRenderbuffersOES");
+        load(bind_renderbuffer_, "glBindRenderbufferOES");
+        load(delete_renderbuffers_, "glDeleteRenderbuffersOES");
+        load(renderbuffer_storage_, "glRenderbufferStorageOES");
+        load(framebuffer_renderbuffer_, "glFramebufferRenderbufferOES");
+        load(check_framebuffer_status_, "glCheckFramebufferStatusOES");
+        const DeviceInfo& info = device_.info();
+        if (info.has("GL_OES_blend_func_separate")) load(blend_func_separate_, "glBlendFuncSeparateOES");
+        if (info.has("GL_OES_blend_subtract")) load(blend_equation_, "glBlendEquationOES");
+        if (info.has("GL_OES_blend_equation_separate")) load(blend_equation_separate_, "glBlendEquationSeparateOES");
+    }
+
+    GLuint renderbuffer(GLenum internal_format, GLenum attachment) {
+        GLuint name = 0;
+        gen_renderbuffers_(1, &name);
+        bind_renderbuffer_(GL_RENDERBUFFER_OES, name);
+        renderbuffer_storage_(GL_RENDERBUFFER_OES, internal_format, width_, height_);
+        framebuffer_renderbuffer_(GL_FRAMEBUFFER_OES, attachment, GL_RENDERBUFFER_OES, name);
+        renderbuffers_.push_back(name);
+        return name;
+    }
+
+    void make_framebuffer() {
+        gen_framebuffers_(1, &framebuffer_);
+        bind_framebuffer_(GL_FRAMEBUFFER_OES, framebuffer_);
+        renderbuffer(color_storage(plan_.framebuffer)->internal_format, GL_COLOR_ATTACHMENT0_OES);
+        if (plan_.depth_bits > 0 && plan_.stencil_bits > 0) {
+            const GLuint both = renderbuffer(GL_DEPTH24_STENCIL8_OES, GL_DEPTH_ATTACHMENT_OES);
+            framebuffer_renderbuffer_(GL_FRAMEBUFFER_OES, GL_STENCIL_ATTACHMENT_OES, GL_RENDERBUFFER_OES, both);
+        } else if (plan_.depth_bits > 0) {
+            renderbuffer(plan_.depth_bits == 24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16_OES, GL_DEPTH_ATTACHMENT_OES);
+        } else if (plan_.stencil_bits > 0) {
+            renderbuffer(GL_STENCIL_INDEX8_OES, GL_STENCIL_ATTACHMENT_OES);
+        }
+        const GLenum status = check_framebuffer_status_(GL_FRAMEBUFFER_OES);
+        if (status != GL_FRAMEBUFFER_COMPLETE_OES)
+            refuse("its framebuffer object is incomplete (status 0x" + hex(status) + ")");
+        glViewport(0, 0, width_, height_);
+        glMatrixMode(GL_PROJECTION);
+        glLoadIdentity();
+        glMatrixMode(GL_MODELVIEW);
+        glLoadIdentity();
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        // The emulator's framebuffer starts at colour 0, depth 1 (the largest code), stencil 0.
+        glDisable(GL_SCISSOR_TEST);
+        glDisable(GL_DITHER);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        glDepthMask(GL_TRUE);
+        glStencilMask(0xFFFFFFFFu);
+        glClearColor(0, 0, 0, 0);
+        glClearDepthf(1.0f);
+        glClearStencil(0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        check_error("the framebuffer's set-up");
+    }
+
+    static std::string hex(unsigned value) {
+        char text[16];
+        std::snprintf(text, sizeof text, "%04x", value);
+        return text;
+    }
+
+    GLuint new_texture() {
+        GLuint name = 0;
+        glGenTextures(1, &name);
+        glBindTexture(GL_TEXTURE_2D, name);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        return name;
+    }
+
+    void upload_inputs() {
+        glActiveTexture(GL_TEXTURE0);
+        for (const std::string& name : plan_.textures) {
+            const auto found = bindings_.textures.find(name);
+            if (found == bindings_.textures.end()) throw InputError("no binding for texture '" + name + "'");
+            const runtime::Texture& texture = found->second;
+            if (texture.width != width_ || texture.height != height_)
+                throw InputError("texture '" + name + "' is " + std::to_string(texture.width) + "x" +
+                                 std::to_string(texture.height) + ", not the framebuffer's size");
+            int components = 0;
+            const std::vector<std::uint8_t> bytes = upload_bytes(texture, components);
+            textures_[name] = new_texture();
+            const GLenum format = GLenum(texture.base_format);
+            glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), width_, height_, 0, format, GL_UNSIGNED_BYTE, bytes.data());
+        }
+        white_ = new_texture();
+        const std::uint8_t white[4] = {255, 255, 255, 255};
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+        check_error("the texture uploads");
+    }
+
+    void set_combiner(const plan::Combiner& combiner, bool alpha) {
+        glTexEnvi(GL_TEXTURE_ENV, alpha ? GL_COMBINE_ALPHA : GL_COMBINE_RGB, GLint(combiner.function));
+        static constexpr GLenum rgb_sources[] = {GL_SRC0_RGB, GL_SRC1_RGB, GL_SRC2_RGB};
+        static constexpr GLenum alpha_sources[] = {GL_SRC0_ALPHA, GL_SRC1_ALPHA, GL_SRC2_ALPHA};
+        static constexpr GLenum rgb_operands[] = {GL_OPERAND0_RGB, GL_OPERAND1_RGB, GL_OPERAND2_RGB};
+        static constexpr GLenum alpha_operands[] = {GL_OPERAND0_ALPHA, GL_OPERAND1_ALPHA, GL_OPERAND2_ALPHA};
+        for (int i = 0; i < combine_argument_count(combiner.function); ++i) {
+            const plan::CombineArgument& argument = combiner.arguments[std::size_t(i)];
+            glTexEnvi(GL_TEXTURE_ENV, (alpha ? alpha_sources : rgb_sources)[i], GLint(source_enum(argument)));
+            glTexEnvi(GL_TEXTURE_ENV, (alpha ? alpha_operands : rgb_operands)[i], GLint(argument.operand));
+        }
+        glTexEnvf(GL_TEXTURE_ENV, alpha ? GL_ALPHA_SCALE : GL_RGB_SCALE, GLfloat(combiner.scale));
+    }
+
+    void set_stage(const plan::TextureStage& stage, int unit) {
+        glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+        glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, stage.texture.empty() ? white_ : textures_.at(stage.texture));
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GLint(stage.mode));
+        if (stage.mode == TexEnvMode::Combine) {
+            set_combiner(stage.rgb, false);
+            if (stage.rgb.function != CombineFunction::Dot3Rgba) set_combiner(stage.alpha, true); // DOT3_RGBA writes alpha
+        }
+        const GLfloat constant[4] = {stage.constant[0] / 255.0f, stage.constant[1] / 255.0f, stage.constant[2] / 255.0f,
+                                     stage.constant[3] / 255.0f};
+        glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, constant);
+    }
+
+    void set_blend(const plan::BlendState& blend) {
+        if (!blend.enabled) {
+            glDisable(GL_BLEND);
+            return;
+        }
+        glEnable(GL_BLEND);
+        if (blend.source_rgb == blend.source_alpha && blend.destination_rgb == blend.destination_alpha)
+            glBlendFunc(GLenum(blend.source_rgb), GLenum(blend.destination_rgb));
+        else
+            blend_func_separate_(GLenum(blend.source_rgb), GLenum(blend.destination_rgb), GLenum(blend.source_alpha),
+                                 GLenum(blend.destination_alpha));
+        if (blend.equation_rgb != blend.equation_alpha)
+            blend_equation_separate_(equation_enum(blend.equation_rgb), equation_enum(blend.equation_alpha));
+        else if (blend_equation_)
+            blend_equation_(equation_enum(blend.equation_rgb));
+    }
+
+    void set_tests(const Pass& pass) {
+        if (pass.scissor) {
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(pass.scissor->x, pass.scissor->y, pass.scissor->width, pass.scissor->height);
+        } else {
+            glDisable(GL_SCISSOR_TEST);
+        }
+        if (pass.alpha_test.enabled) {
+            glEnable(GL_ALPHA_TEST);
+            glAlphaFunc(GLenum(pass.alpha_test.function), pass.alpha_test.reference / 255.0f);
+        } else {
+            glDisable(GL_ALPHA_TEST);
+        }
+        const plan::StencilState& stencil = pass.stencil;
+        if (stencil.enabled && plan_.stencil_bits > 0) {
+            glEnable(GL_STENCIL_TEST);
+            glStencilFunc(GLenum(stencil.function), GLint(stencil.reference), stencil.value_mask);
+            glStencilOp(stencil_op_enum(stencil.fail), stencil_op_enum(stencil.depth_fail), stencil_op_enum(stencil.depth_pass));
+            glStencilMask(stencil.write_mask);
+        } else {
+            glDisable(GL_STENCIL_TEST);
+        }
+        const plan::DepthState& depth = pass.depth;
+        if (depth.enabled && plan_.depth_bits > 0) {
+            glEnable(GL_DEPTH_TEST);
+            glDepthFunc(GLenum(depth.function));
+            glDepthMask(depth.write ? GL_TRUE : GL_FALSE);
+            if (depth.offset_factor != 0.0 || depth.offset_units != 0.0) {
+                glEnable(GL_POLYGON_OFFSET_FILL);
+                glPolygonOffset(GLfloat(depth.offset_factor), GLfloat(depth.offset_units));
+            } else {
+                glDisable(GL_POLYGON_OFFSET_FILL);
+            }
+        } else {
+            glDisable(GL_DEPTH_TEST);
+            glDisable(GL_POLYGON_OFFSET_FILL);
+        }
+        if (pass.logic_op) {
+            glEnable(GL_COLOR_LOGIC_OP);
+            glLogicOp(GLenum(*pass.logic_op));
+        } else {
+            glDisable(GL_COLOR_LOGIC_OP);
+        }
+        if (dither_override_.value_or(pass.dither)) glEnable(GL_DITHER);
+        else glDisable(GL_DITHER);
+        glColorMask(pass.color_mask[0], pass.color_mask[1], pass.color_mask[2], pass.color_mask[3]);
+    }
+
+    void draw(const Pass& pass) {
+        const int units = int(pass.stages.size());
+        for (int unit = 0; unit < units; ++unit) set_stage(pass.stages[std::size_t(unit)], unit);
+        for (int unit = units; unit < units_enabled_; ++unit) {
+            glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+            glDisable(GL_TEXTURE_2D);
+        }
+        units_enabled_ = std::max(units_enabled_, units);
+        Rgba8 colour{255, 255, 255, 255};
+        if (pass.primary_color) colour = *pass.primary_color;
+        else if (bindings_.primary_color) colour = bindings_.primary_color->texels.front();
+        glColor4ub(colour[0], colour[1], colour[2], colour[3]);
+        set_tests(pass);
+        set_blend(pass.blend);
+
+        // One quad over the viewport at the pass's window depth; texture coordinates 0..1.
+        const GLfloat z = GLfloat(2.0 * pass.depth.quad_depth - 1.0);
+        const GLfloat positions[] = {-1, -1, z, 1, -1, z, -1, 1, z, 1, 1, z};
+        const GLfloat coordinates[] = {0, 0, 1, 0, 0, 1, 1, 1};
+        glEnableClientState(GL_VERTEX_ARRAY);
+        glVertexPointer(3, GL_FLOAT, 0, positions);
+        for (int unit = 0; unit < device_.info().texture_units; ++unit) {
+            glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
+            if (unit < units) {
+                glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+                glTexCoordPointer(2, GL_FLOAT, 0, coordinates);
+            } else {
+                glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+            }
+        }
+        glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
+
+    void copy_to(const Copy& copy) {
+        glActiveTexture(GL_TEXTURE0);
+        const GLenum format = GLenum(copy.format);
+        if (!temporaries_made_.count(copy.temporary)) {
+            textures_[copy.temporary] = new_texture();
+            temporaries_made_.insert(copy.temporary);
+            glCopyTexImage2D(GL_TEXTURE_2D, 0, format, 0, 0, width_, height_, 0);
+        } else {
+            glBindTexture(GL_TEXTURE_2D, textures_.at(copy.temporary));
+            glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, width_, height_);
+        }
+    }
+
+    // A clear writes every pixel and channel it clears: full masks, no scissor, and the
+    // emulator's clears are not dithered unless dithering is forced on.
+    void clear(const Clear& clear) {
+        glDisable(GL_SCISSOR_TEST);
+        if (dither_override_.value_or(false)) glEnable(GL_DITHER);
+        else glDisable(GL_DITHER);
+        GLbitfield buffers = 0;
+        if (clear.color) {
+            glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            glClearColor((*clear.color)[0] / 255.0f, (*clear.color)[1] / 255.0f, (*clear.color)[2] / 255.0f,
+                         (*clear.color)[3] / 255.0f);
+            buffers |= GL_COLOR_BUFFER_BIT;
+        }
+        if (clear.depth && plan_.depth_bits > 0) {
+            glDepthMask(GL_TRUE);
+            glClearDepthf(GLfloat(*clear.depth));
+            buffers |= GL_DEPTH_BUFFER_BIT;
+        }
+        if (clear.stencil && plan_.stencil_bits > 0) {
+            glStencilMask(0xFFFFFFFFu);
+            glClearStencil(GLint(*clear.stencil));
+            buffers |= GL_STENCIL_BUFFER_BIT;
+        }
+        if (buffers) glClear(buffers);
+    }
+
+    // The colour buffer as the emulator keeps it: each channel's code in the format's bits.
+    // glReadPixels widens a b-bit code k by bit replication, so its top b bits are k.
+    runtime::Framebuffer read_back() {
+        std::vector<std::uint8_t> bytes(std::size_t(width_) * std::size_t(height_) * 4);
+        glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+        check_error("the read-back");
+        runtime::Framebuffer framebuffer;
+        framebuffer.width = width_;
+        framebuffer.height = height_;
+        framebuffer.format = plan_.framebuffer;
+        framebuffer.color.assign(bytes.size(), 0);
+        const auto& bits = info_of_format().bits;
+        for (int y = 0; y < height_; ++y) {
+            const std::size_t source_row = std::size_t(height_ - 1 - y) * std::size_t(width_) * 4;
+            const std::size_t target_row = std::size_t(y) * std::size_t(width_) * 4;
+            for (std::size_t i = 0; i < std::size_t(width_) * 4; ++i) {
+                const int channel_bits = bits[i % 4];
+                framebuffer.color[target_row + i] =
+                    channel_bits > 0 ? std::uint16_t(bytes[source_row + i] >> (8 - channel_bits)) : 0;
+            }
+        }
+        return framebuffer;
+    }
+
+    void check_error(const std::string& where) const {
+        const GLenum error = glGetError();
+        if (error != GL_NO_ERROR) refuse("the driver reports GL error 0x" + hex(error) + " at " + where);
+    }
+
+    void release() {
+        std::vector<GLuint> names;
+        for (const auto& [name, texture] : textures_) names.push_back(texture);
+        names.push_back(white_);
+        glDeleteTextures(GLsizei(names.size()), names.data());
+        delete_renderbuffers_(GLsizei(renderbuffers_.size()), renderbuffers_.data());
+        delete_framebuffers_(1, &framebuffer_);
+    }
+};
+
+} // namespace
+
+std::vector<std::string> extensions_needed(const Plan& plan) {
+    std::set<std::string> needed{"GL_OES_framebuffer_object"};
+    if (const auto storage = color_storage(plan.framebuffer); storage && storage->extension) needed.insert(storage->extension);
+    if (plan.depth_bits > 0 && plan.stencil_bits > 0) needed.insert("GL_OES_packed_depth_stencil");
+    else if (plan.depth_bits == 24) needed.insert("GL_OES_depth24");
+    else if (plan.stencil_bits > 0) needed.insert("GL_OES_stencil8");
+    for (const plan::Step& step : plan.steps) {
+        const auto* pass = std::get_if<Pass>(&step);
+        if (!pass) continue;
+        const plan::BlendState& blend = pass->blend;
+        if (blend.enabled) {
+            if (blend.source_rgb != blend.source_alpha || blend.destination_rgb != blend.destination_alpha)
+                needed.insert("GL_OES_blend_func_separate");
+            if (blend.equation_rgb != blend.equation_alpha) needed.insert("GL_OES_blend_equation_separate");
+            for (BlendEquation equation : {blend.equation_rgb, blend.equation_alpha}) {
+                if (equation == BlendEquation::Subtract || equation == BlendEquation::ReverseSubtract)
+                    needed.insert("GL_OES_blend_subtract");
+                if (equation == BlendEquation::Min || equation == BlendEquation::Max) {
+                    needed.insert("GL_EXT_blend_minmax");
+                    needed.insert("GL_OES_blend_subtract"); // glBlendEquationOES sets MIN and MAX
+                }
+            }
+        }
+        if (pass->stencil.enabled)
+            for (StencilOp op : {pass->stencil.fail, pass->stencil.depth_fail, pass->stencil.depth_pass})
+                if (op == StencilOp::IncrWrap || op == StencilOp::DecrWrap) needed.insert("GL_OES_stencil_wrap");
+        for (const plan::TextureStage& stage : pass->stages)
+            if (stage.mode == TexEnvMode::Combine)
+                for (const plan::Combiner* combiner : {&stage.rgb, &stage.alpha})
+                    for (const plan::CombineArgument& argument : combiner->arguments)
+                        if (argument.source == CombineSource::TextureUnit) needed.insert("GL_OES_texture_env_crossbar");
+    }
+    return {needed.begin(), needed.end()};
+}
+
+GlRun execute_on_device(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width, int height,
+                        std::optional<bool> dither_override) {
+    if (!is_power_of_two(width) || !is_power_of_two(height))
+        if (!device.info().has("GL_OES_texture_npot"))
+            throw InputError("the GL device (" + device.info().renderer + ") needs power-of-two sizes (no GL_OES_texture_npot), not " +
+                             std::to_string(width) + "x" + std::to_string(height));
+    return Executor(device, plan, bindings, width, height, dither_override).run();
+}
+
+} // namespace passplan::gl

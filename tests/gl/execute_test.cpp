@@ -1,0 +1,157 @@
+// Plans on the real GL ES 1.1 device (Mesa's llvmpipe through EGL surfaceless) against the
+// emulator, byte for byte, for the plans whose passes round once: one unit, or units whose
+// chain rounds only at its end, joined by blending. Where Mesa is installed these tests
+// never skip; when no display opens they fail with the reason.
+
+#include "gl/execute.hpp"
+
+#include "compiler/compile.hpp"
+#include "runtime/executor.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/procedural.hpp"
+#include "support/diagnostic.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <memory>
+
+namespace passplan::gl {
+namespace {
+
+// One device for the whole program, on llvmpipe.
+Device& device() {
+    static std::unique_ptr<Device> shared = [] {
+        ::setenv("GALLIUM_DRIVER", "llvmpipe", 1);
+        ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 1);
+        return std::make_unique<Device>();
+    }();
+    return *shared;
+}
+
+runtime::Bindings noise_bindings(const plan::Plan& plan, int width, int height) {
+    runtime::Bindings bindings;
+    std::uint64_t seed = 1;
+    for (const std::string& name : plan.textures)
+        bindings.textures[name] = runtime::generate_procedural(runtime::Noise{seed++}, width, height);
+    return bindings;
+}
+
+runtime::Framebuffer emulated(const plan::Plan& plan, const runtime::Bindings& bindings, int width, int height) {
+    runtime::Framebuffer framebuffer = runtime::make_framebuffer(width, height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
+    runtime::ExecuteOptions options;
+    options.rounding = plan.rounding;
+    runtime::execute(plan, bindings, framebuffer, options);
+    return framebuffer;
+}
+
+std::string compare(const runtime::Framebuffer& device_result, const runtime::Framebuffer& emulator_result) {
+    std::size_t differing = 0;
+    std::string first;
+    for (std::size_t i = 0; i < device_result.color.size(); ++i) {
+        if (device_result.color[i] == emulator_result.color[i]) continue;
+        if (differing++ == 0)
+            first = "first at pixel " + std::to_string(i / 4 % std::size_t(device_result.width)) + "," +
+                    std::to_string(i / 4 / std::size_t(device_result.width)) + " channel " + std::to_string(i % 4) +
+                    ": device " + std::to_string(device_result.color[i]) + ", emulator " +
+                    std::to_string(emulator_result.color[i]);
+    }
+    return differing == 0 ? "" : std::to_string(differing) + " values differ, " + first;
+}
+
+TEST(GlDevice, OpensAnEs11ContextWithWhatPlansUse) {
+    const DeviceInfo& info = device().info();
+    EXPECT_EQ(info.platform, "surfaceless");
+    EXPECT_NE(info.renderer.find("llvmpipe"), std::string::npos) << info.renderer;
+    EXPECT_EQ(info.version.rfind("OpenGL ES-CM 1.1", 0), 0u) << info.version;
+    EXPECT_GE(info.texture_units, 2);
+    for (const char* extension : {"GL_OES_framebuffer_object", "GL_OES_rgb8_rgba8", "GL_OES_blend_subtract"})
+        EXPECT_TRUE(info.has(extension)) << extension;
+}
+
+class OncePerPassPlans : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(OncePerPassPlans, MatchTheEmulatorByteForByte) {
+    const compiler::Compiled compiled = compiler::compile(GetParam(), "<expr>", compiler::builtin_target("gles11"));
+    const int width = 32, height = 24; // not a power of two: GL_OES_texture_npot
+    const runtime::Bindings bindings = noise_bindings(compiled.plan, width, height);
+    const GlRun run = execute_on_device(device(), compiled.plan, bindings, width, height);
+    EXPECT_EQ(compare(run.framebuffer, emulated(compiled.plan, bindings, width, height)), "") << GetParam();
+}
+
+// Each of these rounds once per pass on gles11; llvmpipe keeps a pass's chain unrounded until
+// its end, so longer chains are a driver model of their own (docs/precision.md).
+INSTANTIATE_TEST_SUITE_P(Gles11, OncePerPassPlans,
+                         ::testing::Values("A", "AB", "AB + CD", "A + B", "A - B", "1 - A", "lerp(A, B, C)",
+                                           "dot3(A, B)", "2AB", "0.5A", "A - BC", "A + B + C"));
+
+TEST(GlExecute, CopiesAndClearsMatchTheEmulator) {
+    plan::Plan plan;
+    plan.target = "gles11";
+    plan.textures = {"A"};
+    plan::Pass first;
+    first.stages.push_back(plan::TextureStage{"A", TexEnvMode::Replace, {}, plan::default_alpha_combiner(), {0, 0, 0, 0}});
+    plan::Pass second = first;
+    second.stages[0].texture = "T";
+    second.stages[0].mode = TexEnvMode::Modulate;
+    second.primary_color = plan::Rgba8{128, 64, 255, 200};
+    second.blend.enabled = true;
+    second.blend.destination_rgb = second.blend.destination_alpha = BlendFactor::One;
+    plan.steps = {plan::Clear{plan::Rgba8{10, 20, 30, 40}, std::nullopt, std::nullopt}, first,
+                  plan::Copy{"T", TextureFormat::Rgba, ""}, plan::Clear{plan::Rgba8{1, 2, 3, 4}, std::nullopt, std::nullopt},
+                  second};
+    const runtime::Bindings bindings = noise_bindings(plan, 16, 16);
+    const GlRun run = execute_on_device(device(), plan, bindings, 16, 16);
+    EXPECT_EQ(compare(run.framebuffer, emulated(plan, bindings, 16, 16)), "");
+}
+
+std::string refusal(const plan::Plan& plan, int width = 8, int height = 8) {
+    try {
+        execute_on_device(device(), plan, noise_bindings(plan, width, height), width, height);
+    } catch (const InputError& error) {
+        return error.diagnostic().message;
+    }
+    return "ran";
+}
+
+TEST(GlExecute, APlanTheDeviceCannotRunIsRefusedByName) {
+    const std::string device_name = "the GL device (" + device().info().renderer + ") cannot run this plan: ";
+    plan::Plan luminance;
+    luminance.framebuffer = PixelFormat::L8;
+    EXPECT_EQ(refusal(luminance), device_name + "it has no l8 framebuffer (rgba8888, rgb888, rgb565, rgba4444 and "
+                                                "rgba5551 render to a framebuffer object)");
+
+    plan::Plan constant;
+    plan::Pass pass;
+    pass.blend.enabled = true;
+    pass.blend.source_rgb = BlendFactor::ConstantColor;
+    constant.steps = {pass};
+    EXPECT_EQ(refusal(constant), device_name + "step 1 blends with CONSTANT_COLOR, and GL ES 1.1 has no constant blend colour");
+
+    plan::Plan wide;
+    plan::Pass many;
+    many.stages.resize(std::size_t(device().info().texture_units) + 1);
+    wide.steps = {many};
+    EXPECT_EQ(refusal(wide), device_name + "step 1 uses " + std::to_string(device().info().texture_units + 1) +
+                                 " texture units, and the device has " + std::to_string(device().info().texture_units));
+}
+
+TEST(GlExecute, ExtensionsArePickedFromThePlan) {
+    plan::Plan plan;
+    plan.depth_bits = 24;
+    plan.stencil_bits = 8;
+    plan::Pass pass;
+    pass.blend.enabled = true;
+    pass.blend.equation_rgb = BlendEquation::Max;
+    pass.blend.source_alpha = BlendFactor::Zero;
+    pass.stencil.enabled = true;
+    pass.stencil.depth_pass = StencilOp::IncrWrap;
+    plan.steps = {pass};
+    EXPECT_EQ(extensions_needed(plan),
+              (std::vector<std::string>{"GL_EXT_blend_minmax", "GL_OES_blend_equation_separate",
+                                        "GL_OES_blend_func_separate", "GL_OES_blend_subtract", "GL_OES_framebuffer_object",
+                                        "GL_OES_packed_depth_stencil", "GL_OES_rgb8_rgba8", "GL_OES_stencil_wrap"}));
+}
+
+} // namespace
+} // namespace passplan::gl
