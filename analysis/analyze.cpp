@@ -12,21 +12,6 @@ namespace passplan::analysis {
 
 namespace {
 
-std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan) {
-    std::vector<runtime::BindingArgument> bindings;
-    std::set<std::string> bound;
-    for (const auto& text : given) {
-        bindings.push_back(runtime::parse_binding_argument(text));
-        bound.insert(bindings.back().name);
-    }
-    std::vector<std::string> inputs = plan.textures;
-    if (plan.uses_primary_color) inputs.emplace_back(runtime::primary_color_name);
-    std::size_t defaults = 0;
-    for (const auto& input : inputs)
-        if (!bound.count(input)) bindings.push_back({input, default_binding(defaults++)});
-    return bindings;
-}
-
 Found found_of(const WorstCase& worst, const runtime::ErrorMetrics& error, const runtime::ImageF& error_image,
                const runtime::Bindings& inputs) {
     Found found;
@@ -51,6 +36,21 @@ Found found_of(const WorstCase& worst, const runtime::ErrorMetrics& error, const
 }
 
 } // namespace
+
+std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan) {
+    std::vector<runtime::BindingArgument> bindings;
+    std::set<std::string> bound;
+    for (const auto& text : given) {
+        bindings.push_back(runtime::parse_binding_argument(text));
+        bound.insert(bindings.back().name);
+    }
+    std::vector<std::string> inputs = plan.textures;
+    if (plan.uses_primary_color) inputs.emplace_back(runtime::primary_color_name);
+    std::size_t defaults = 0;
+    for (const auto& input : inputs)
+        if (!bound.count(input)) bindings.push_back({input, default_binding(defaults++)});
+    return bindings;
+}
 
 std::string default_binding(std::size_t index) {
     if (index == 0) return "gradient:x";

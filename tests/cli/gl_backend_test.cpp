@@ -54,5 +54,31 @@ TEST(GlBackend, WhatTheDeviceLacksExitsTwoNamingIt) {
     EXPECT_EQ(backend.exit_status, 2);
 }
 
+// check: 0 differences exit 0; a model that does not match the device exits 1 and shows the
+// first difference with the inputs that made it.
+TEST(GlBackend, CheckComparesEveryValueWithTheDevicesModel) {
+    const CommandResult same = run_shell(llvmpipe + "\"$PASSPLAN\" check 'AB + CD' </dev/null");
+    EXPECT_EQ(same.exit_status, 0) << same.err;
+    EXPECT_EQ(same.out.substr(0, 75), "passplan check: out = ((A * B) + (C * D)); on gles11, 64x64: the GL device ");
+    EXPECT_NE(same.out.find(" against the emulator's llvmpipe model: 0 of 16384 values differ\n"), std::string::npos) << same.out;
+
+    // Two rounding units in one pass: llvmpipe keeps the chain unrounded, the exact model does not.
+    const std::string folder = scratch_directory("gl-check");
+    const CommandResult differ = run_shell(llvmpipe + "\"$PASSPLAN\" check '(A+B)(C+D)' --rounding exact -s 32x32 --report " +
+                                           shell_quote(folder + "/check.json") + " </dev/null");
+    EXPECT_EQ(differ.exit_status, 1) << differ.err;
+    EXPECT_NE(differ.out.find(" against the emulator's exact model: 1 of 4096 values differ\n"
+                              "  (23, 3) b: device 190, emulator 191; inputs A=(189, 189, 189, 189) B=(25, 25, 25, 25) "
+                              "C=(187, 93, 185, 41) D=(17, 49, 42, 237)\n"),
+              std::string::npos)
+        << differ.out;
+    const nlohmann::json report = nlohmann::json::parse(run_shell("cat " + shell_quote(folder + "/check.json")).out);
+    EXPECT_EQ(report["command"], "check");
+    EXPECT_EQ(report["model"], "exact");
+    EXPECT_EQ(report["values"], 4096);
+    EXPECT_EQ(report["differing_values"], 1);
+    EXPECT_EQ(report["first_differences"][0]["inputs"]["C"], nlohmann::json::parse("[187, 93, 185, 41]"));
+}
+
 } // namespace
 } // namespace passplan::cli
