@@ -113,16 +113,15 @@ bool reads_constant(const Combiner& combiner) {
     return false;
 }
 
-bool needs_extension_entry_points(const Plan& plan) {
-    for (const auto& step : plan.steps) {
-        const auto* pass = std::get_if<Pass>(&step);
-        if (!pass || !pass->blend.enabled) continue;
-        const BlendState& blend = pass->blend;
-        if (blend.source_rgb != blend.source_alpha || blend.destination_rgb != blend.destination_alpha ||
-            blend.equation_rgb != BlendEquation::Add || blend.equation_alpha != BlendEquation::Add)
-            return true;
-    }
-    return false;
+// The extension entry points the emitter may call, with their pointer types: libGLESv1_CM
+// does not export them, so the emitted C looks them up through eglGetProcAddress.
+const std::map<std::string, std::string>& extension_entry_points() {
+    static const std::map<std::string, std::string> points = {
+        {"glBlendEquationOES", "PFNGLBLENDEQUATIONOESPROC"},
+        {"glBlendEquationSeparateOES", "PFNGLBLENDEQUATIONSEPARATEOESPROC"},
+        {"glBlendFuncSeparateOES", "PFNGLBLENDFUNCSEPARATEOESPROC"},
+    };
+    return points;
 }
 
 // --- GL calls with state tracking --------------------------------------------------------
@@ -137,11 +136,13 @@ public:
 
     void line(const std::string& text) { out_ += "    " + text + "\n"; }
 
-    // Writes `call` when `key` did not already hold `value`.
-    void set(const std::string& key, const std::string& value, const std::string& call) {
-        if (changes(key, value)) line(call);
+    // Writes `call` when `key` did not already hold `value`; true when it did.
+    bool set(const std::string& key, const std::string& value, const std::string& call) {
+        if (!changes(key, value)) return false;
+        line(call);
+        return true;
     }
-    void set(const std::string& key, const std::string& call) { set(key, call, call); }
+    bool set(const std::string& key, const std::string& call) { return set(key, call, call); }
 
     void enable(const std::string& capability, bool on) {
         set(capability, (on ? "glEnable(" : "glDisable(") + capability + ");");
@@ -184,9 +185,6 @@ public:
     std::string write() {
         check_supported();
         name_members();
-        std::string text = preamble();
-        text += "void " + function_ + "(const struct " + function_ + "_textures *textures, GLsizei width, GLsizei height,\n" +
-                std::string(function_.size() + 6, ' ') + function_ + "_quad_fn draw_quad, void *user_data)\n{\n";
         std::string body;
         GlCalls calls(body);
         int passes = 0, copies = 0;
@@ -196,7 +194,11 @@ public:
             else if (const auto* copy = std::get_if<Copy>(&step)) write_copy(calls, *copy, ++copies);
             else write_clear(calls, std::get<Clear>(step));
         }
+        std::string text = preamble();
+        text += "void " + function_ + "(const struct " + function_ + "_textures *textures, GLsizei width, GLsizei height,\n" +
+                std::string(function_.size() + 6, ' ') + function_ + "_quad_fn draw_quad, void *user_data)\n{\n";
         std::string unused;
+        if (!entry_points_.empty()) unused += "    " + function_ + "_load_entry_points();\n";
         if (copies == 0) unused += "    (void)width;\n    (void)height;\n";
         if (passes == 0) unused += "    (void)draw_quad;\n    (void)user_data;\n";
         if (!reads_textures_) unused += "    (void)textures;\n";
@@ -212,6 +214,10 @@ private:
     std::vector<std::pair<std::string, std::string>> temporaries_; // member, format
     int max_units_ = 0;
     bool reads_textures_ = false;
+    std::set<std::string> entry_points_; // extension entry points the body calls
+
+    // The name the body calls an extension entry point by: a pointer loaded at the start.
+    std::string extension_call(const std::string& name) const { return function_ + "_" + name; }
 
     void check_supported() const {
         if (!is_identifier(function_) || is_reserved_word(function_))
@@ -276,11 +282,19 @@ private:
                 " * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,\n"
                 " * texturing off on units the plan does not use). The function leaves the state of its last step.\n"
                 " */\n";
-        if (needs_extension_entry_points(plan_))
-            text += "#ifndef GL_GLEXT_PROTOTYPES\n"
-                    "#define GL_GLEXT_PROTOTYPES 1 /* OES_blend_subtract / _func_separate / _equation_separate */\n"
-                    "#endif\n";
+        if (!entry_points_.empty()) text += "#include <EGL/egl.h>\n";
         text += "#include <GLES/gl.h>\n#include <GLES/glext.h>\n\n";
+        if (!entry_points_.empty()) {
+            text += "/* Extension entry points: libGLESv1_CM does not export them, so they are looked up once\n"
+                    " * through eglGetProcAddress (link with -lGLESv1_CM -lEGL). */\n";
+            for (const std::string& name : entry_points_)
+                text += "static " + extension_entry_points().at(name) + " " + extension_call(name) + ";\n";
+            text += "\nstatic void " + function_ + "_load_entry_points(void)\n{\n";
+            for (const std::string& name : entry_points_)
+                text += "    if (!" + extension_call(name) + ")\n        " + extension_call(name) + " = (" +
+                        extension_entry_points().at(name) + ")eglGetProcAddress(\"" + name + "\");\n";
+            text += "}\n\n";
+        }
         text += "/* Inputs are complete GL_TEXTURE_2D textures (a single-level texture needs a non-mipmap\n"
                 " * GL_TEXTURE_MIN_FILTER, or its unit does nothing). Temporaries are allocated by the caller,\n"
                 " * at least width x height, in the format noted; the copies fill them. */\n";
@@ -358,17 +372,21 @@ private:
             calls.set("blend factors", factors,
                       "glBlendFunc(" + gl(name_of(blend.source_rgb)) + ", " + gl(name_of(blend.destination_rgb)) + ");");
         else
-            calls.set("blend factors", factors,
-                      "glBlendFuncSeparateOES(" + gl(name_of(blend.source_rgb)) + ", " +
-                          gl(name_of(blend.destination_rgb)) + ", " + gl(name_of(blend.source_alpha)) + ", " +
-                          gl(name_of(blend.destination_alpha)) + ");");
+            if (calls.set("blend factors", factors,
+                          extension_call("glBlendFuncSeparateOES") + "(" + gl(name_of(blend.source_rgb)) + ", " +
+                              gl(name_of(blend.destination_rgb)) + ", " + gl(name_of(blend.source_alpha)) + ", " +
+                              gl(name_of(blend.destination_alpha)) + ");"))
+                entry_points_.insert("glBlendFuncSeparateOES");
         std::string equations = std::string(name_of(blend.equation_rgb)) + " " + std::string(name_of(blend.equation_alpha));
-        if (blend.equation_rgb == blend.equation_alpha)
-            calls.set("blend equation", equations, "glBlendEquationOES(" + equation_enum(blend.equation_rgb) + ");");
-        else
-            calls.set("blend equation", equations,
-                      "glBlendEquationSeparateOES(" + equation_enum(blend.equation_rgb) + ", " +
-                          equation_enum(blend.equation_alpha) + ");");
+        if (blend.equation_rgb == blend.equation_alpha) {
+            if (calls.set("blend equation", equations,
+                          extension_call("glBlendEquationOES") + "(" + equation_enum(blend.equation_rgb) + ");"))
+                entry_points_.insert("glBlendEquationOES");
+        } else if (calls.set("blend equation", equations,
+                             extension_call("glBlendEquationSeparateOES") + "(" + equation_enum(blend.equation_rgb) + ", " +
+                                 equation_enum(blend.equation_alpha) + ");")) {
+            entry_points_.insert("glBlendEquationSeparateOES");
+        }
     }
 
     void write_tests(GlCalls& calls, const Pass& pass) {
@@ -440,11 +458,13 @@ private:
         calls.line("glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, width, height);");
     }
 
-    // A clear writes every pixel and channel it clears: full masks, no scissor.
+    // A clear writes every pixel and channel it clears: full masks, no scissor, no dithering.
     void write_clear(GlCalls& calls, const Clear& clear) {
         calls.line("/* clear */");
         std::vector<std::string> buffers;
         if (clear.color || clear.depth || clear.stencil) calls.enable("GL_SCISSOR_TEST", false);
+        // GL dithers a clear when GL_DITHER is on, as it is by default; a plan's clears are not.
+        if (clear.color) calls.enable("GL_DITHER", false);
         if (clear.color) {
             set_color_mask(calls, {true, true, true, true});
             const Rgba8& colour = *clear.color;

@@ -189,10 +189,37 @@ TEST(EmitC, EveryGLNameTheEmitterWritesCompiles) {
     std::string source = emit_c(every_name_plan(), "every_name");
     CompileResult result = compile_c(source, "every_name");
     EXPECT_EQ(result.exit_status, 0) << result.messages;
-    EXPECT_NE(source.find("#define GL_GLEXT_PROTOTYPES 1"), std::string::npos);
-    EXPECT_NE(source.find("glBlendEquationSeparateOES(GL_MIN_EXT, GL_FUNC_ADD_OES);"), std::string::npos);
+    // Extension entry points go through eglGetProcAddress: libGLESv1_CM does not export them.
+    EXPECT_NE(source.find("#include <EGL/egl.h>\n"), std::string::npos);
+    EXPECT_NE(source.find("static PFNGLBLENDEQUATIONSEPARATEOESPROC every_name_glBlendEquationSeparateOES;\n"), std::string::npos);
+    EXPECT_NE(source.find("        every_name_glBlendEquationSeparateOES = (PFNGLBLENDEQUATIONSEPARATEOESPROC)"
+                          "eglGetProcAddress(\"glBlendEquationSeparateOES\");\n"),
+              std::string::npos);
+    EXPECT_NE(source.find("{\n    every_name_load_entry_points();\n"), std::string::npos);
+    EXPECT_NE(source.find("every_name_glBlendEquationSeparateOES(GL_MIN_EXT, GL_FUNC_ADD_OES);"), std::string::npos);
+    EXPECT_EQ(source.find("GL_GLEXT_PROTOTYPES"), std::string::npos);
     EXPECT_NE(source.find("glStencilOp(GL_INCR_WRAP_OES, GL_INCR_WRAP_OES, GL_INCR_WRAP_OES);"), std::string::npos);
     EXPECT_NE(source.find("glTexEnvi(GL_TEXTURE_ENV, GL_SRC2_RGB, GL_TEXTURE1);"), std::string::npos);
+}
+
+// The emitted C links with -lGLESv1_CM -lEGL alone, as Debian's libraries are.
+TEST(EmitC, TheEmittedCLinksWithGlesAndEglAlone) {
+    const std::string directory = testing::scratch_directory("emit_c_link");
+    write_file_atomically(directory + "/every_name.c", emit_c(every_name_plan(), "every_name"));
+    write_file_atomically(directory + "/main.c",
+                          "#include <GLES/gl.h>\n"
+                          "struct every_name_textures;\n"
+                          "typedef void (*quad_fn)(GLfloat, GLint, GLboolean, void *);\n"
+                          "void every_name(const struct every_name_textures *, GLsizei, GLsizei, quad_fn, void *);\n"
+                          "int main(int count, char **arguments) {\n"
+                          "    (void)arguments;\n"
+                          "    if (count > 99) every_name(0, 1, 1, 0, 0); /* linked, never run */\n"
+                          "    return 0;\n"
+                          "}\n");
+    const std::string command = "cd " + testing::shell_quote(directory) +
+                                " && cc -std=c99 -Wall -Wextra -Werror main.c every_name.c -lGLESv1_CM -lEGL -o linked 2>messages";
+    const int status = std::system(command.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << read_file(directory + "/messages");
 }
 
 TEST(EmitC, TheFunctionNameNamesTheStructAndCallbackType) {

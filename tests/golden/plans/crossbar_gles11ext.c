@@ -10,11 +10,22 @@
  * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,
  * texturing off on units the plan does not use). The function leaves the state of its last step.
  */
-#ifndef GL_GLEXT_PROTOTYPES
-#define GL_GLEXT_PROTOTYPES 1 /* OES_blend_subtract / _func_separate / _equation_separate */
-#endif
+#include <EGL/egl.h>
 #include <GLES/gl.h>
 #include <GLES/glext.h>
+
+/* Extension entry points: libGLESv1_CM does not export them, so they are looked up once
+ * through eglGetProcAddress (link with -lGLESv1_CM -lEGL). */
+static PFNGLBLENDEQUATIONSEPARATEOESPROC passplan_draw_glBlendEquationSeparateOES;
+static PFNGLBLENDFUNCSEPARATEOESPROC passplan_draw_glBlendFuncSeparateOES;
+
+static void passplan_draw_load_entry_points(void)
+{
+    if (!passplan_draw_glBlendEquationSeparateOES)
+        passplan_draw_glBlendEquationSeparateOES = (PFNGLBLENDEQUATIONSEPARATEOESPROC)eglGetProcAddress("glBlendEquationSeparateOES");
+    if (!passplan_draw_glBlendFuncSeparateOES)
+        passplan_draw_glBlendFuncSeparateOES = (PFNGLBLENDFUNCSEPARATEOESPROC)eglGetProcAddress("glBlendFuncSeparateOES");
+}
 
 /* Inputs are complete GL_TEXTURE_2D textures (a single-level texture needs a non-mipmap
  * GL_TEXTURE_MIN_FILTER, or its unit does nothing). Temporaries are allocated by the caller,
@@ -31,6 +42,7 @@ typedef void (*passplan_draw_quad_fn)(GLfloat window_z, GLint texture_units, GLb
 void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width, GLsizei height,
                    passplan_draw_quad_fn draw_quad, void *user_data)
 {
+    passplan_draw_load_entry_points();
     (void)width;
     (void)height;
 
@@ -112,7 +124,7 @@ void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width,
     glDisable(GL_TEXTURE_2D);
     glColor4ub(32, 32, 32, 0);
     glEnable(GL_BLEND);
-    glBlendFuncSeparateOES(GL_ONE, GL_ONE, GL_ZERO, GL_ONE);
-    glBlendEquationSeparateOES(GL_FUNC_REVERSE_SUBTRACT_OES, GL_FUNC_ADD_OES);
+    passplan_draw_glBlendFuncSeparateOES(GL_ONE, GL_ONE, GL_ZERO, GL_ONE);
+    passplan_draw_glBlendEquationSeparateOES(GL_FUNC_REVERSE_SUBTRACT_OES, GL_FUNC_ADD_OES);
     draw_quad(0.0f, 0, GL_FALSE, user_data);
 }

@@ -30,6 +30,7 @@ void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width,
 {
     /* clear */
     glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_DITHER);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glClearColor(0 / 255.0f, 0 / 255.0f, 0 / 255.0f, 255 / 255.0f);
     glClear(GL_COLOR_BUFFER_BIT);
@@ -68,7 +69,6 @@ void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width,
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_COLOR_LOGIC_OP);
     glDisable(GL_BLEND);
-    glDisable(GL_DITHER);
     draw_quad(0.0f, 2, GL_TRUE, user_data);
 
     /* copy 1 -> T0 (GL_RGB): A + B */

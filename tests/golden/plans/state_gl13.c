@@ -30,6 +30,7 @@ void passplan_draw(const struct passplan_draw_textures *textures, GLsizei width,
 {
     /* clear */
     glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_DITHER);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glClearColor(0 / 255.0f, 0 / 255.0f, 0 / 255.0f, 0 / 255.0f);
     glDepthMask(GL_TRUE);
