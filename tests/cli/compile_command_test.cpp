@@ -114,7 +114,7 @@ TEST(CompileCommand, BadInputExitsTwoWithTheMessageAndNoFile) {
     const Case cases[] = {
         {"compile 'A +'", "<expr>:1:4: error: expected an operand after '+'\nA +\n   ^\n"},
         {"compile 'AB' --target nosuch",
-         "passplan: error: unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext; or give a "
+         "passplan: error: unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, mesa-gles11; or give a "
          "file ending in .json)\n"},
         {"compile", "passplan: error: no expression given (pass one, or -f FILE)\n"},
         {"compile 'AB' --bogus",

@@ -87,7 +87,7 @@ TEST(TargetFile, AnUnreadableFileIsAnInputError) {
 }
 
 TEST(BuiltinTargets, AreTheFiveDocumentedOnes) {
-    EXPECT_EQ(builtin_target_names(), (std::vector<std::string>{"gl11", "gl13", "gl14", "gles11", "gles11-ext"}));
+    EXPECT_EQ(builtin_target_names(), (std::vector<std::string>{"gl11", "gl13", "gl14", "gles11", "gles11-ext", "mesa-gles11"}));
 }
 
 // The library carries the files' texts; they must be the files in the source tree, and each
@@ -203,7 +203,7 @@ TEST(ResolveTarget, AnUnknownNameListsTheBuiltins) {
         FAIL();
     } catch (const InputError& error) {
         EXPECT_EQ(error.diagnostic().render(),
-                  "passplan: error: unknown target 'gles2' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext; or give "
+                  "passplan: error: unknown target 'gles2' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, mesa-gles11; or give "
                   "a file ending in .json)\n");
     }
 }

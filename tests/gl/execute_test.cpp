@@ -85,6 +85,21 @@ INSTANTIATE_TEST_SUITE_P(Gles11, OncePerPassPlans,
                          ::testing::Values("A", "AB", "AB + CD", "A + B", "A - B", "1 - A", "lerp(A, B, C)",
                                            "dot3(A, B)", "2AB", "0.5A", "A - BC", "A + B + C"));
 
+// mesa-gles11 offers what the driver does (MIN and MAX among them) under the llvmpipe model.
+class MesaTargetPlans : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MesaTargetPlans, MatchTheDeviceUnderTheLlvmpipeModel) {
+    const compiler::Compiled compiled = compiler::compile(GetParam(), "<expr>", compiler::builtin_target("mesa-gles11"));
+    ASSERT_EQ(compiled.plan.rounding, RoundingModel::Llvmpipe);
+    const int width = 32, height = 32;
+    const runtime::Bindings bindings = noise_bindings(compiled.plan, width, height);
+    const GlRun run = execute_on_device(device(), compiled.plan, bindings, width, height);
+    EXPECT_EQ(compare(run.framebuffer, emulated(compiled.plan, bindings, width, height)), "") << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(MesaGles11, MesaTargetPlans,
+                         ::testing::Values("min(A, B)", "max(A, B)", "max(AB, CD)", "min(A, B) + C", "(A+B)(C+D)", "AB + CD"));
+
 TEST(GlExecute, CopiesAndClearsMatchTheEmulator) {
     plan::Plan plan;
     plan.target = "gles11";
