@@ -36,7 +36,7 @@ void run_on_deep_stack(const std::function<void()>& work) {
     pthread_attr_t attributes;
     check(pthread_attr_init(&attributes), "pthread_attr_init");
     Job job{&work, nullptr};
-    pthread_t thread;
+    pthread_t thread{}; // clang -Wsometimes-uninitialized does not see that check() throws first
     int status = pthread_attr_setstacksize(&attributes, deep_stack_bytes);
     if (status == 0) status = pthread_create(&thread, &attributes, run_job, &job);
     pthread_attr_destroy(&attributes);

@@ -151,10 +151,10 @@ TEST(BenchCommand, JsonReportHasTheDocumentedFields) {
     EXPECT_EQ(json["width"], 64);
     EXPECT_EQ(json["height"], 64);
     EXPECT_EQ(json["repeat"], 3);
-    EXPECT_EQ(json["targets"], nlohmann::json::array({"gles11"}));
-    EXPECT_EQ(json["roundings"], nlohmann::json::array({"exact", "truncate"}));
-    EXPECT_EQ(json["formats"], nlohmann::json::array({"rgba8888"}));
-    EXPECT_EQ(json["dither"], nlohmann::json::array({"off"}));
+    EXPECT_EQ(json["targets"], nlohmann::ordered_json::array({"gles11"}));
+    EXPECT_EQ(json["roundings"], nlohmann::ordered_json::array({"exact", "truncate"}));
+    EXPECT_EQ(json["formats"], nlohmann::ordered_json::array({"rgba8888"}));
+    EXPECT_EQ(json["dither"], nlohmann::ordered_json::array({"off"}));
     EXPECT_EQ(json["plot"], folder + "/r.svg");
     EXPECT_TRUE(json["skipped"].empty());
     ASSERT_EQ(json["points"].size(), 6u);

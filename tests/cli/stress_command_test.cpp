@@ -118,7 +118,7 @@ TEST(StressCommand, JsonReportHasTheDocumentedFields) {
     EXPECT_EQ(json["max_passes"], 20);
     EXPECT_EQ(json["seed"], 1);
     EXPECT_EQ(json["stuck_window"], 10);
-    EXPECT_EQ(json["pass_counts"], nlohmann::json::array({1, 2, 5, 10, 20}));
+    EXPECT_EQ(json["pass_counts"], nlohmann::ordered_json::array({1, 2, 5, 10, 20}));
     EXPECT_EQ(json["plot"], folder + "/s.svg");
     EXPECT_TRUE(json["violations"].empty());
     ASSERT_EQ(json["cases"].size(), 3u);

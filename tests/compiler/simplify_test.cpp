@@ -224,7 +224,11 @@ TEST(Rule, LerpFromBlendWithAnImplicitOne) {
 
 TEST(Rule, LerpFromBlendWithConstantWeightsSummingToOne) {
     Builder b;
-    EXPECT_EQ(text_of(b, b.add(b.mul(b.A, b.k(0.25)), b.mul(b.B, b.k(0.75)))), "out = lerp(A, B, 0.75);");
+    // The weighted terms one by one: which lerp comes out follows the order of the nodes, and
+    // GCC and clang evaluate function arguments in opposite orders.
+    const NodeId weighted_b = b.mul(b.B, b.k(0.75));
+    const NodeId weighted_a = b.mul(b.A, b.k(0.25));
+    EXPECT_EQ(text_of(b, b.add(weighted_a, weighted_b)), "out = lerp(A, B, 0.75);");
     // 0.3 + 0.7 is not exactly 1 in binary, so the sum stays a sum.
     EXPECT_EQ(text_of(b, b.add(b.mul(b.A, b.k(0.3)), b.mul(b.B, b.k(0.7)))), "out = ((0.3 * A) + (0.7 * B));");
     EXPECT_EQ(text_of(b, b.add(b.mul(b.A, b.k(0.25)), b.mul(b.B, b.k(0.5)))), "out = ((0.25 * A) + (0.5 * B));");
