@@ -20,6 +20,7 @@ option(PASSPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PASSPLAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PASSPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PASSPLAN_BUILD_EXAMPLES "Build the API example (examples/api), a test when tests are built" ON)
+option(PASSPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; with PASSPLAN_SANITIZE for ASan + UBSan)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
@@ -28,6 +29,14 @@ include(cmake/Warnings.cmake)
 if(PASSPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PASSPLAN_FUZZ)
+  # libFuzzer's coverage instrumentation in every library; only the fuzz targets link
+  # libFuzzer itself (tests/fuzz/CMakeLists.txt), so tests link as usual.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PASSPLAN_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Each library is every .cpp of its folder; headers sit beside them and are included
@@ -170,7 +179,9 @@ include(cmake/Install.cmake)
 
 if(PASSPLAN_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
+  add_subdirectory(tests) # tests/fuzz too
+elseif(PASSPLAN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(PASSPLAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -49,3 +49,7 @@ add_test(NAME consumer_builds_against_installed_tree
     -DSANITIZE=${PASSPLAN_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_builds_against_installed_tree PROPERTIES LABELS install TIMEOUT 600)
+
+# The fuzz targets' checks replaying every saved finding (label fuzz); with PASSPLAN_FUZZ,
+# the libFuzzer targets themselves.
+add_subdirectory(fuzz)
