@@ -84,11 +84,13 @@ Device::Device() : egl_(std::make_unique<Egl>()) {
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &info_.max_texture_size);
 }
 
+// The display stays initialised: eglTerminate unloads Mesa's driver, which leaves some of its
+// own allocations behind unreachable (LeakSanitizer reports them as leaks of an unknown
+// module). Initialising it again is allowed, and EGL releases it at exit.
 Device::~Device() {
     if (egl_->display == EGL_NO_DISPLAY) return;
     eglMakeCurrent(egl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (egl_->context != EGL_NO_CONTEXT) eglDestroyContext(egl_->display, egl_->context);
-    eglTerminate(egl_->display);
 }
 
 void* Device::entry_point(const char* name) const {
