@@ -197,7 +197,7 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
                 // F + P·s.aaa: one term scaled by a uniform factor is (SRC_ALPHA, ONE).
                 if (group == ChannelGroup::Rgb && chosen.size() == 1 && chosen[0].second &&
                     graph_[chosen[0].first].op == Op::Multiply) {
-                    const ir::Node& term = graph_[chosen[0].first];
+                    const ir::Node term = graph_[chosen[0].first]; // a copy: the builders below grow the graph
                     for (int k = 0; k < 2; ++k) {
                         if (auto alpha = alpha_source_of(graph_, term.operands[std::size_t(k)]))
                             add(BlendForm::AddTimesSourceAlpha, term.operands[std::size_t(1 - k)], sum(rest), alpha);
@@ -236,7 +236,7 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
         for (std::size_t i = 0; i < count; ++i) {
             std::vector<NodeId> others = factors;
             others.erase(others.begin() + std::ptrdiff_t(i));
-            const ir::Node& factor = graph_[factors[i]];
+            const ir::Node factor = graph_[factors[i]]; // a copy: product() grows the graph
             // 2·P·F: (DST_COLOR, SRC_COLOR).
             if (is_constant(graph_, factors[i], group, 2.0)) splits(others, BlendForm::TwiceProduct);
             // P·(1 − F) and F·(1 − P).
