@@ -45,15 +45,7 @@ constexpr std::size_t max_differences_listed = 10;
 int check(const CheckCommandOptions& options) {
     compiler::Target target = compiler::resolve_target(options.target);
     const runtime::ImageSize size = runtime::parse_size(options.size);
-    plan::Plan plan;
-    if (!options.plan_file.empty()) {
-        if (!options.expression.empty() || !options.file.empty())
-            throw InputError("give an expression, -f FILE or --plan FILE, not several");
-        plan = plan::load_plan_file(options.plan_file);
-    } else {
-        const ProgramSource source = read_program_source(options.expression, options.file);
-        plan = compiler::compile(source.text, source.where, target).plan;
-    }
+    const plan::Plan plan = plan_from_arguments(options.expression, options.file, options.plan_file, target).plan;
     if (!options.report.empty()) OutputFiles::check_destination(options.report);
     MemoryEstimate memory = runtime::estimate_measured_run(plan, size.width, size.height, false);
     memory.add("the device's framebuffer", std::uint64_t(size.width) * std::uint64_t(size.height) * 8);

@@ -1,5 +1,6 @@
 #include "cli/command_support.hpp"
 
+#include "compiler/plan_json.hpp"
 #include "support/diagnostic.hpp"
 #include "support/input_file.hpp"
 #include "support/output_files.hpp"
@@ -35,6 +36,20 @@ ProgramSource read_program_source(const std::string& expression, const std::stri
     if (!file.empty()) return ProgramSource{read_file(file), file == "-" ? "<stdin>" : file};
     if (expression.empty()) throw InputError("no expression given (pass one, or -f FILE)");
     return ProgramSource{expression, "<expr>"};
+}
+
+compiler::Compiled plan_from_arguments(const std::string& expression, const std::string& file,
+                                       const std::string& plan_file, const compiler::Target& target,
+                                       const compiler::CompileOptions& options) {
+    if (plan_file.empty()) {
+        const ProgramSource source = read_program_source(expression, file);
+        return compiler::compile(source.text, source.where, target, options);
+    }
+    if (!expression.empty() || !file.empty()) throw InputError("give an expression, -f FILE or --plan FILE, not several");
+    compiler::Compiled loaded{{}, plan::load_plan_file(plan_file)};
+    if (!loaded.plan.expression.empty())
+        loaded.graph = compiler::lower_source(loaded.plan.expression, plan_file + " (expression)");
+    return loaded;
 }
 
 void require_bindings(const runtime::Bindings& bindings, const plan::Plan& plan) {

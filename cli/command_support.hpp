@@ -2,6 +2,7 @@
 // What the commands share: reading a program from the command line or a file, resolving
 // the target, writing results to standard output or atomically to a file.
 
+#include "compiler/compile.hpp"
 #include "compiler/plan.hpp"
 #include "compiler/target.hpp"
 #include "runtime/binding_spec.hpp"
@@ -19,6 +20,13 @@ struct ProgramSource {
 
 // Exactly one of `expression` and `file` must be given (InputError otherwise).
 ProgramSource read_program_source(const std::string& expression, const std::string& file);
+
+// What `run` and `check` execute: the plan FILE.json of --plan (its graph lowered from its
+// expression, empty without one), or the program of EXPR or -f FILE compiled for `target`.
+// Giving --plan with a program is an InputError.
+compiler::Compiled plan_from_arguments(const std::string& expression, const std::string& file,
+                                       const std::string& plan_file, const compiler::Target& target,
+                                       const compiler::CompileOptions& options = {});
 
 // Every input of `plan` bound, or an InputError with the flag that binds it:
 // "no binding for texture 'C' (use --bind C=SPEC)".

@@ -7,6 +7,7 @@
 #include "cli/report.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/image_io.hpp"
+#include "runtime/measured_run.hpp"
 #include "scene/exact_render.hpp"
 #include "scene/prepare.hpp"
 #include "scene/render.hpp"
@@ -63,7 +64,7 @@ MemoryEstimate render_memory(const scene::Scene& scene, bool with_report) {
     MemoryEstimate memory;
     memory.add(std::to_string(scene.textures.size()) + (scene.textures.size() == 1 ? " texture" : " textures"),
                texels * sizeof(plan::Rgba8));
-    memory.add("the framebuffer", pixels * (4 * sizeof(std::uint16_t) + sizeof(std::uint32_t) + 1));
+    memory.add("the framebuffer", pixels * runtime::framebuffer_bytes_per_pixel(scene.format, scene.depth_bits, scene.stencil_bits));
     memory.add("the output image", pixels * 2 * sizeof(plan::Rgba8));
     if (with_report) memory.add("the exact render", pixels * 4 * sizeof(double));
     return memory;

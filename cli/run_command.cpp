@@ -49,23 +49,16 @@ void run(const RunCommandOptions& options) {
     apply_framebuffer_and_rounding(target, options.framebuffer, options.rounding);
     runtime::ImageSize size = runtime::parse_size(options.size);
 
-    plan::Plan plan;
-    ir::Graph graph;
     compiler::CompileOptions compile_options;
     if (verbose_requested(options.verbose)) compile_options.log = &std::cerr;
+    // A plan without an expression runs, and its error is not measured.
+    compiler::Compiled compiled =
+        plan_from_arguments(options.expression, options.file, options.plan_file, target, compile_options);
+    plan::Plan& plan = compiled.plan;
+    const ir::Graph& graph = compiled.graph;
     if (!options.plan_file.empty()) {
-        if (!options.expression.empty() || !options.file.empty())
-            throw InputError("give an expression, -f FILE or --plan FILE, not several");
-        plan = plan::load_plan_file(options.plan_file);
         if (!options.framebuffer.empty()) plan.framebuffer = target.framebuffer.format;
         if (!options.rounding.empty()) plan.rounding = target.rounding;
-        // Without an expression the plan runs, and its error is not measured.
-        if (!plan.expression.empty()) graph = compiler::lower_source(plan.expression, options.plan_file + " (expression)");
-    } else {
-        ProgramSource source = read_program_source(options.expression, options.file);
-        compiler::Compiled compiled = compiler::compile(source.text, source.where, target, compile_options);
-        plan = std::move(compiled.plan);
-        graph = std::move(compiled.graph);
     }
 
     // --- memory, worked out before any of it is allocated

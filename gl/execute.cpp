@@ -42,22 +42,12 @@ std::optional<ColorStorage> color_storage(PixelFormat format) {
     }
 }
 
-GLenum equation_enum(BlendEquation equation) {
-    switch (equation) {
-    case BlendEquation::Add: return GL_FUNC_ADD_OES;
-    case BlendEquation::Subtract: return GL_FUNC_SUBTRACT_OES;
-    case BlendEquation::ReverseSubtract: return GL_FUNC_REVERSE_SUBTRACT_OES;
-    case BlendEquation::Min: return GL_MIN_EXT;
-    case BlendEquation::Max: return GL_MAX_EXT;
-    }
-    return GL_FUNC_ADD_OES;
-}
-
-GLenum stencil_op_enum(StencilOp op) {
-    if (op == StencilOp::IncrWrap) return GL_INCR_WRAP_OES;
-    if (op == StencilOp::DecrWrap) return GL_DECR_WRAP_OES;
-    return GLenum(op);
-}
+// Every enumerator of compiler/gl_enums.hpp is its GL value (FUNC_ADD_OES, MIN_EXT,
+// INCR_WRAP_OES included), so state is passed as GLenum(value); a crossbar source is
+// TEXTURE0 + its unit.
+static_assert(GLenum(BlendEquation::Min) == GL_MIN_EXT && GLenum(BlendEquation::ReverseSubtract) == GL_FUNC_REVERSE_SUBTRACT_OES);
+static_assert(GLenum(StencilOp::IncrWrap) == GL_INCR_WRAP_OES && GLenum(StencilOp::DecrWrap) == GL_DECR_WRAP_OES);
+static_assert(GLenum(CombineSource::TextureUnit) == GL_TEXTURE0);
 
 GLenum source_enum(const plan::CombineArgument& argument) {
     if (argument.source == CombineSource::TextureUnit) return GLenum(GL_TEXTURE0 + argument.unit);
@@ -329,9 +319,9 @@ private:
             blend_func_separate_(GLenum(blend.source_rgb), GLenum(blend.destination_rgb), GLenum(blend.source_alpha),
                                  GLenum(blend.destination_alpha));
         if (blend.equation_rgb != blend.equation_alpha)
-            blend_equation_separate_(equation_enum(blend.equation_rgb), equation_enum(blend.equation_alpha));
+            blend_equation_separate_(GLenum(blend.equation_rgb), GLenum(blend.equation_alpha));
         else if (blend_equation_)
-            blend_equation_(equation_enum(blend.equation_rgb));
+            blend_equation_(GLenum(blend.equation_rgb));
     }
 
     void set_tests(const Pass& pass) {
@@ -351,7 +341,7 @@ private:
         if (stencil.enabled && plan_.stencil_bits > 0) {
             glEnable(GL_STENCIL_TEST);
             glStencilFunc(GLenum(stencil.function), GLint(stencil.reference), stencil.value_mask);
-            glStencilOp(stencil_op_enum(stencil.fail), stencil_op_enum(stencil.depth_fail), stencil_op_enum(stencil.depth_pass));
+            glStencilOp(GLenum(stencil.fail), GLenum(stencil.depth_fail), GLenum(stencil.depth_pass));
             glStencilMask(stencil.write_mask);
         } else {
             glDisable(GL_STENCIL_TEST);

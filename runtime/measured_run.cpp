@@ -22,9 +22,13 @@ std::uint64_t reference_bytes_per_pixel(const plan::Plan& plan) { return 4 * siz
 
 int reference_band_rows(int width) { return std::max(1, (1 << 16) / std::max(1, width)); }
 
+std::uint64_t framebuffer_bytes_per_pixel(PixelFormat format, int depth_bits, int stencil_bits) {
+    const std::uint64_t color = info(format).is_float ? 4 * sizeof(float) : 4 * sizeof(std::uint16_t);
+    return color + (depth_bits > 0 ? sizeof(std::uint32_t) : 0) + (stencil_bits > 0 ? 1 : 0);
+}
+
 std::uint64_t framebuffer_bytes_per_pixel(const plan::Plan& plan) {
-    const std::uint64_t color = info(plan.framebuffer).is_float ? 4 * sizeof(float) : 4 * sizeof(std::uint16_t);
-    return color + (plan.depth_bits > 0 ? sizeof(std::uint32_t) : 0) + (plan.stencil_bits > 0 ? 1 : 0);
+    return framebuffer_bytes_per_pixel(plan.framebuffer, plan.depth_bits, plan.stencil_bits);
 }
 
 MemoryEstimate estimate_measured_run(const plan::Plan& plan, int width, int height, bool with_error) {

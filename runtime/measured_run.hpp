@@ -45,7 +45,9 @@ std::size_t temporary_count(const plan::Plan& plan);
 // its framebuffer, temporaries and one texture read at a time, all four doubles per pixel.
 std::uint64_t reference_bytes_per_pixel(const plan::Plan& plan);
 
-// Bytes per pixel of the framebuffer a plan draws into (colour, depth, stencil).
+// Bytes per pixel of a framebuffer (colour, depth, stencil), as make_framebuffer allocates it;
+// of the one a plan draws into.
+std::uint64_t framebuffer_bytes_per_pixel(PixelFormat format, int depth_bits, int stencil_bits);
 std::uint64_t framebuffer_bytes_per_pixel(const plan::Plan& plan);
 
 MeasuredRun run_measured(const plan::Plan& plan, const ir::Graph& graph, const Bindings& bindings, int width, int height,

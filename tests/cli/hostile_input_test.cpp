@@ -184,8 +184,9 @@ TEST(HostileInput, ASceneOfEightHugeTexturesIsRefusedBeforeAnyIsMade) {
     const CommandResult result = run_shell("PASSPLAN_MEMORY_LIMIT=4G \"$PASSPLAN\" render " + shell_quote(scene) + " -o " +
                                            shell_quote(folder + "/out.png") + " </dev/null");
     EXPECT_EQ(result.exit_status, 2);
+    // The framebuffer: 8 × 8 pixels of four 16-bit codes and a 24-bit depth (no stencil).
     EXPECT_EQ(result.err, "passplan: error: rendering " + scene +
-                              " would take about 8.0 GiB (8 textures 8.0 GiB, the framebuffer 832 bytes, the output image "
+                              " would take about 8.0 GiB (8 textures 8.0 GiB, the framebuffer 768 bytes, the output image "
                               "512 bytes), more than the 4.0 GiB allowed (PASSPLAN_MEMORY_LIMIT)\n");
     EXPECT_EQ(files_in(folder), (std::set<std::string>{"s.json"}));
 }
