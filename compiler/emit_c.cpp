@@ -330,9 +330,14 @@ private:
         if (stage.mode == TexEnvMode::Combine) {
             write_combiner(calls, stage.rgb, unit, "RGB");
             uses_constant = reads_constant(stage.rgb);
-            if (stage.rgb.function != CombineFunction::Dot3Rgba) { // DOT3_RGBA overrides alpha
+            if (stage.rgb.function != CombineFunction::Dot3Rgba) {
                 write_combiner(calls, stage.alpha, unit, "ALPHA");
                 uses_constant = uses_constant || reads_constant(stage.alpha);
+            } else {
+                // DOT3_RGBA overrides alpha; drivers that scale it by ALPHA_SCALE (Mesa) must scale
+                // it as RGB for alpha to be the RGB result.
+                calls.unit_set(unit, "ALPHA_SCALE",
+                               "glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, " + float_literal(stage.rgb.scale) + ");");
             }
         }
         if (uses_constant) {

@@ -87,7 +87,7 @@ public:
     Executor(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width, int height,
              std::optional<bool> dither_override)
         : device_(device), plan_(plan), bindings_(bindings), width_(width), height_(height),
-          dither_override_(dither_override) {}
+          dither_override_(dither_override), units_enabled_(device.info().texture_units) {}
 
     GlRun run() {
         check_supported();
@@ -137,7 +137,9 @@ private:
     std::map<std::string, GLuint> textures_; // inputs and temporaries
     std::set<std::string> temporaries_made_;
     GLuint white_ = 0; // bound to units that combine without reading a texture
-    int units_enabled_ = 0;
+    // Units that may have texturing enabled: at first every unit, since an earlier run on the
+    // same context may have left any of them on.
+    int units_enabled_;
 
     [[noreturn]] void refuse(const std::string& why) const {
         throw InputError("the GL device (" + device_.info().renderer + ") cannot run this plan: " + why);
@@ -166,6 +168,10 @@ private:
                 if (blend.enabled && is_constant_blend_factor(factor))
                     refuse("step " + std::to_string(number) + " blends with " + std::string(name_of(factor)) +
                            ", and GL ES 1.1 has no constant blend colour");
+            for (BlendFactor factor : {blend.destination_rgb, blend.destination_alpha})
+                if (blend.enabled && factor == BlendFactor::SrcAlphaSaturate)
+                    refuse("step " + std::to_string(number) +
+                           " has SRC_ALPHA_SATURATE as a destination factor, which GL ES 1.1 allows only as a source factor");
             if (!pass->primary_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color))
                 refuse("step " + std::to_string(number) +
                        " reads the vertex colour, and a quad carries one colour: bind color to one colour (const:r,g,b,a)");
@@ -300,7 +306,10 @@ private:
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GLint(stage.mode));
         if (stage.mode == TexEnvMode::Combine) {
             set_combiner(stage.rgb, false);
-            if (stage.rgb.function != CombineFunction::Dot3Rgba) set_combiner(stage.alpha, true); // DOT3_RGBA writes alpha
+            // DOT3_RGBA writes alpha; Mesa scales that alpha by ALPHA_SCALE, which must equal RGB_SCALE
+            // for alpha to be the RGB result (and not a scale left by an earlier pass).
+            if (stage.rgb.function != CombineFunction::Dot3Rgba) set_combiner(stage.alpha, true);
+            else glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, GLfloat(stage.rgb.scale));
         }
         const GLfloat constant[4] = {stage.constant[0] / 255.0f, stage.constant[1] / 255.0f, stage.constant[2] / 255.0f,
                                      stage.constant[3] / 255.0f};

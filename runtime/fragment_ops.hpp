@@ -21,7 +21,8 @@ namespace passplan::runtime {
 // --- scalar rules -----------------------------------------------------------------------
 
 // `incoming OP reference` (alpha and depth); stencil passes (ref & mask) OP (stored & mask).
-constexpr bool compare(CompareFunction function, std::uint32_t incoming, std::uint32_t reference) {
+// Codes, or floats for the alpha test of the float-chain models.
+template <class Value> constexpr bool compare_values(CompareFunction function, Value incoming, Value reference) {
     switch (function) {
     case CompareFunction::Never: return false;
     case CompareFunction::Less: return incoming < reference;
@@ -33,6 +34,9 @@ constexpr bool compare(CompareFunction function, std::uint32_t incoming, std::ui
     case CompareFunction::Always: return true;
     }
     return true;
+}
+constexpr bool compare(CompareFunction function, std::uint32_t incoming, std::uint32_t reference) {
+    return compare_values(function, incoming, reference);
 }
 
 // The new stencil value an op produces (before the write mask), for s bits.

@@ -1,6 +1,7 @@
 #include "runtime/pass_program.hpp"
 
 #include "runtime/binding_check.hpp"
+#include "runtime/float_chain.hpp"
 #include "runtime/framebuffer.hpp"
 #include "support/diagnostic.hpp"
 
@@ -77,8 +78,11 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         const bool interpolated = external && !pass.primary_color;
         stages_.push_back({interpolated ? &primary_to_previous : &load_primary, &primary_});
     }
-    const StageFunction unit_function = unit_stage(options.model);
+    const bool float_chain = uses_float_chain(options.model) && !pass.stages.empty();
+    if (float_chain && reads_primary_) stages_.push_back({&primary_to_previous_float, nullptr});
+    const StageFunction unit_function = float_chain ? &run_unit_float : unit_stage(options.model);
     for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) stages_.push_back({unit_function, &units_[unit]});
+    if (float_chain) stages_.push_back({&round_float_fragment, nullptr});
 
     // Tests run before texturing for geometry unless an alpha test may discard afterwards.
     std::vector<Stage>& tests = external && options.early_tests && !pass.alpha_test.enabled ? tests_ : stages_;
@@ -89,7 +93,10 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     }
     if (pass.alpha_test.enabled) {
         alpha_test_ = AlphaTestContext{pass.alpha_test.function, pass.alpha_test.reference};
-        stages_.push_back({&alpha_test, &alpha_test_});
+        // llvmpipe tests the rounded alpha on 8-bit colour buffers, the float one on others.
+        const bool float_alpha = float_chain && !(framebuffer.format == PixelFormat::Rgba8888 ||
+                                                  framebuffer.format == PixelFormat::Rgb888);
+        stages_.push_back({float_alpha ? &alpha_test_float : &alpha_test, &alpha_test_});
     }
     StencilDepthContext& stencil_depth = stencil_depth_;
     stencil_depth.framebuffer = &framebuffer;

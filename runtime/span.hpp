@@ -36,6 +36,9 @@ struct SpanState {
     Lanes scratch[3];   // materialised combiner operands (1 − x, alpha broadcast)
     Lanes destination;  // framebuffer contents under the span (values or codes, see fragment_ops)
     Lanes output;       // codes to store
+    alignas(64) float previous_float[4][span_capacity]; // Cp of the float-chain models (float_chain.hpp)
+    alignas(64) float previous_complemented[4][span_capacity]; // x where previous_float is 1 − x
+    bool previous_is_complement[4] = {};
     alignas(64) float destination_float[4][span_capacity]; // float32 framebuffers
     alignas(64) float output_float[4][span_capacity];
     alignas(64) std::uint16_t dither_threshold[span_capacity];

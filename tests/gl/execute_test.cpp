@@ -79,8 +79,7 @@ TEST_P(OncePerPassPlans, MatchTheEmulatorByteForByte) {
     EXPECT_EQ(compare(run.framebuffer, emulated(compiled.plan, bindings, width, height)), "") << GetParam();
 }
 
-// Each of these rounds once per pass on gles11; llvmpipe keeps a pass's chain unrounded until
-// its end, so longer chains are a driver model of their own (docs/precision.md).
+// Each of these rounds once per pass on gles11, so the exact model matches llvmpipe too.
 INSTANTIATE_TEST_SUITE_P(Gles11, OncePerPassPlans,
                          ::testing::Values("A", "AB", "AB + CD", "A + B", "A - B", "1 - A", "lerp(A, B, C)",
                                            "dot3(A, B)", "2AB", "0.5A", "A - BC", "A + B + C"));
@@ -98,7 +97,10 @@ TEST_P(MesaTargetPlans, MatchTheDeviceUnderTheLlvmpipeModel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(MesaGles11, MesaTargetPlans,
-                         ::testing::Values("min(A, B)", "max(A, B)", "max(AB, CD)", "min(A, B) + C", "(A+B)(C+D)", "AB + CD"));
+                         ::testing::Values("min(A, B)", "max(A, B)", "max(AB, CD)", "min(A, B) + C", "(A+B)(C+D)", "AB + CD",
+                                           // chains of units, carried in float and rounded once
+                                           "ABCD", "ABCDEFGH", "dot3(A, B) C", "lerp(A, B, C) D", "(A - B) C + D",
+                                           "2(A + B - C) D"));
 
 TEST(GlExecute, CopiesAndClearsMatchTheEmulator) {
     plan::Plan plan;
