@@ -6,6 +6,7 @@
 // (runtime/pixel_convert).
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,16 @@ namespace passplan {
 enum class PixelFormat : unsigned char {
     Rgba8888, Rgb888, Rgb565, Rgba4444, Rgba5551, L8, A8, Rgba16, Float32,
 };
+
+// A b-bit code widened by bit replication, as llvmpipe reads narrow formats: k repeated
+// from the top bit down (k << 3 | k >> 2 for 5 bits). Equals round(k·255/(2^b − 1)) for
+// 1, 2, 4 and 8 bits, not for 5 and 6.
+constexpr std::uint32_t widen_to_8_replicated(std::uint32_t code, int bits) {
+    if (bits >= 8) return code; // callers widen only narrower codes
+    std::uint32_t value = 0;
+    for (int filled = 0; filled < 8; filled += bits) value |= filled + bits <= 8 ? code << (8 - bits - filled) : code >> (filled + bits - 8);
+    return value;
+}
 
 struct PixelFormatInfo {
     PixelFormat format = PixelFormat::Rgba8888;

@@ -1,5 +1,7 @@
 #include "compiler/rounding_error.hpp"
 
+#include "compiler/pixel_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -79,7 +81,9 @@ double rational_store_error_lsb(RoundingModel model, bool dither) {
 double store_error_lsb(RoundingModel model, int bits, bool dither) {
     if (bits == 8 || bits <= 0) return 0.0;
     const std::int64_t max_code = code_max(bits);
-    const bool drops_bits = model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither);
+    // llvmpipe rounds to 4 bits and drops bits to the others (runtime/pixel_convert.cpp).
+    const bool drops_bits =
+        (model == RoundingModel::Llvmpipe && bits != 4) || (model == RoundingModel::Swrast && !dither);
     if (bits > 8) return 0.0; // 16 bits: k·257, exact whatever the model
     if (drops_bits) {
         double worst = 0.0;
@@ -90,7 +94,7 @@ double store_error_lsb(RoundingModel model, int bits, bool dither) {
     // k·(2^b − 1)/255 is a multiple of 1/D, D = 255/gcd.
     const std::int64_t denominator = 255 / std::gcd(max_code, std::int64_t(255));
     if (denominator == 1) return 0.0;
-    if (dither) return dither_error(denominator);
+    if (dither && model != RoundingModel::Llvmpipe) return dither_error(denominator); // llvmpipe does not dither
     return model == RoundingModel::Truncate ? floor_error(denominator) : nearest_error(denominator);
 }
 
@@ -99,6 +103,13 @@ double read_error_lsb(RoundingModel model, int bits) {
     if (bits >= 32) return model == RoundingModel::Truncate ? 1.0 : 0.5; // float32: any real in [0,1]
     // k·255/(2^b − 1) is a multiple of 1/D, D = (2^b − 1)/gcd.
     const std::int64_t max_code = code_max(bits);
+    if (model == RoundingModel::Llvmpipe && bits < 8) { // bit replication
+        double worst = 0.0;
+        for (std::int64_t k = 0; k <= max_code; ++k)
+            worst = std::max(worst, std::fabs(double(widen_to_8_replicated(std::uint32_t(k), bits)) -
+                                              double(k * 255) / double(max_code)));
+        return worst;
+    }
     const std::int64_t denominator = max_code / std::gcd(max_code, std::int64_t(255));
     if (denominator == 1) return 0.0;
     return model == RoundingModel::Truncate ? floor_error(denominator) : nearest_error(denominator);

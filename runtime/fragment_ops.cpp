@@ -1,6 +1,7 @@
 #include "runtime/fragment_ops.hpp"
 
 #include "runtime/lane_io.hpp"
+#include "runtime/pixel_convert.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -117,6 +118,17 @@ void load_destination_float(SpanState& span, const void* context) {
 void apply_logic_op(SpanState& span, const void* context) {
     const auto& logic = *static_cast<const LogicOpContext*>(context);
     for (int channel = 0; channel < 4; ++channel) {
+        const int bits = logic.bits[std::size_t(channel)];
+        if (logic.widened && bits > 0 && bits < 8) {
+            for (int i = 0; i < span.count; ++i) {
+                const std::uint32_t destination =
+                    read_to_8(RoundingModel::Llvmpipe, span.destination.channel[channel][i], bits);
+                const std::uint32_t value = logic_op_result(logic.op, span.previous.channel[channel][i], destination, 255);
+                span.output.channel[channel][i] =
+                    std::uint16_t(store_from_8(RoundingModel::Llvmpipe, value, bits, false, 0));
+            }
+            continue;
+        }
         const std::uint32_t max = logic.max_codes[std::size_t(channel)];
         for (int i = 0; i < span.count; ++i)
             span.output.channel[channel][i] = std::uint16_t(

@@ -56,7 +56,7 @@ void clear_rectangle(Framebuffer& framebuffer, const plan::Clear& clear, Roundin
                         // Luminance keeps red in r, g and b.
                         const std::uint32_t value = color[layout.luminance && channel < 3 ? 0 : std::size_t(channel)];
                         framebuffer.color[pixel * 4 + std::size_t(channel)] =
-                            bits == 0 ? 0 : std::uint16_t(store_from_8(model, value, bits, dither, threshold));
+                            bits == 0 ? 0 : std::uint16_t(clear_from_8(model, value, bits, dither, threshold));
                     }
                 }
             }

@@ -127,8 +127,11 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     stages_.push_back({blend_stage(blend_), &blend_});
     if (pass.logic_op) {
         logic_.op = *pass.logic_op;
-        for (int channel = 0; channel < 4; ++channel)
+        for (int channel = 0; channel < 4; ++channel) {
             logic_.max_codes[std::size_t(channel)] = code_max(layout.bits[std::size_t(channel)]);
+            logic_.bits[std::size_t(channel)] = layout.bits[std::size_t(channel)];
+        }
+        logic_.widened = options.model == RoundingModel::Llvmpipe && !layout.luminance;
         stages_.push_back({&apply_logic_op, &logic_});
     }
     store_.framebuffer = &framebuffer;

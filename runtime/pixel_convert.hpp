@@ -52,14 +52,19 @@ std::uint32_t quantize_fraction(int128 numerator, int128 denominator, std::uint3
                                 Quantization quantization, std::uint32_t threshold);
 
 // An 8-bit fragment value stored in a channel of `bits` bits (1..16): exact and truncate
-// convert k/255 once (nearest / floor / dither); llvmpipe drops low bits (k >> (8 − b));
+// convert k/255 once (nearest / floor / dither); llvmpipe rounds to 4 bits and drops low
+// bits to 5 and 6 (k >> (8 − b)), and to 1;
 // swrast drops low bits, or dithers when dithering is on. 8 bits: the code is k under every
 // model; 16 bits: k·257 (exact).
 std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
                            std::uint32_t threshold);
 
+// A clear colour stored in `bits` bits: as store_from_8, except that llvmpipe converts the
+// clear colour's float to the format directly, rounding to nearest.
+std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither, std::uint32_t threshold);
+
 // A stored b-bit code read as an 8-bit value (copies to textures, the 8-bit blenders of
-// llvmpipe and swrast): round(k·255/(2^b − 1)); truncate floors.
+// swrast): round(k·255/(2^b − 1)); truncate floors; llvmpipe replicates bits.
 std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits);
 
 // The channels a framebuffer format stores: its row of the pixel-format table. Luminance

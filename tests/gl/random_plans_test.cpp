@@ -84,7 +84,8 @@ std::size_t first_differing_step(Device& device, const plan::Plan& plan, const r
 
 // Runs `plans` random plans on the device and under `model`; every value must agree.
 void expect_random_plans_match(Device& device, RoundingModel model, int plans, std::uint64_t seed) {
-    static constexpr PixelFormat formats[] = {PixelFormat::Rgba8888, PixelFormat::Rgb888};
+    static constexpr PixelFormat formats[] = {PixelFormat::Rgba8888, PixelFormat::Rgb888, PixelFormat::Rgb565,
+                                              PixelFormat::Rgba4444, PixelFormat::Rgba5551};
     static constexpr TextureFormat input_formats[] = {TextureFormat::Rgba,  TextureFormat::Rgba,
                                                       TextureFormat::Rgb,   TextureFormat::Alpha,
                                                       TextureFormat::Luminance, TextureFormat::LuminanceAlpha};
