@@ -5,18 +5,14 @@
 
 #include "compiler/emit_text.hpp"
 #include "compiler/schedule.hpp"
+#include "tests/common/pass_count_table.hpp"
 
 #include <gtest/gtest.h>
 
 namespace passplan::compiler {
 namespace {
 
-struct Row {
-    const char* target;
-    const char* expression;
-    int passes;
-    int copies;
-};
+using Row = test_support::PassCountRow;
 
 plan::PlanSummary compile_summary(const std::string& target, const std::string& expression, std::string* listing = nullptr) {
     Compiled compiled = compile(expression, "<expr>", builtin_target(target));
@@ -34,53 +30,7 @@ TEST_P(PassCountTable, FindsTheHandSolvedMinimum) {
     EXPECT_EQ(summary.copies, row.copies) << row.expression << " on " << row.target << "\n" << listing;
 }
 
-// Why each row is minimal, briefly (two units, GL_COMBINE, ADD-only blending on gles11):
-//  AB + CD      each product needs both units; no stage adds a second product: 2 passes.
-//  ABCD         four textures, two units: AB, then ×CD with (DST_COLOR, ZERO).
-//  1 − AC       one pass only through INTERPOLATE(1 − A, 1, C) on unit 1.
-//  (A+B)(C+D)   A + B, then ×(C + D) computed by both units of the second pass.
-//  A − BC       BC takes both units, and ADD-only blending cannot subtract the framebuffer:
-//               spill BC, then A − T in one pass (3 passes without the copy lose on passes).
-//  (AB+CD)(EF+GH)  two 2-pass sums, one kept in a temporary, then one multiplying pass.
-const Row pass_count_rows[] = {
-    {"gles11", "A", 1, 0},
-    {"gles11", "AB", 1, 0},
-    {"gles11", "AB + CD", 2, 0},
-    {"gles11", "ABC", 2, 0},
-    {"gles11", "ABCD", 2, 0},
-    {"gles11", "A - B", 1, 0},
-    {"gles11", "A + B + C", 2, 0},
-    {"gles11", "dot3(A, B)", 1, 0},
-    {"gles11", "lerp(A, B, color)", 1, 0},
-    // The colour needs no unit: re-associated, (A·B)·color is A·(B·color) in two units.
-    {"gles11", "AB color", 1, 0},
-    {"gles11", "2 AB color", 1, 0},
-    {"gles11", "1 - AC", 1, 0},
-    {"gles11", "2AB", 1, 0},
-    {"gles11", "4A", 1, 0},
-    {"gles11", "0.5A", 1, 0},
-    {"gles11", "A * color", 1, 0},
-    {"gles11", "(A + B)(C + D)", 2, 0},
-    {"gles11", "A - BC", 2, 1},
-    {"gles11", "(AB + CD)(EF + GH)", 5, 1},
-    {"gles11", "AB + CD + EF", 3, 0},
-    {"gles11-ext", "ABCD", 1, 0},
-    {"gles11-ext", "AB + CD", 2, 0},
-    {"gles11-ext", "A - BC", 1, 0},
-    {"gles11-ext", "(A + B)(C + D)", 2, 0},
-    {"gl13", "ABCD", 1, 0},
-    {"gl13", "dot3(A, B)", 1, 0},
-    {"gl13", "AB + CD", 2, 0},
-    {"gl14", "min(A, B)", 2, 0},
-    {"gl14", "max(AB, C)", 1 + 1, 0},
-    {"gl11", "A", 1, 0},
-    {"gl11", "AB", 2, 0},
-    {"gl11", "A * color", 1, 0},
-    {"gl11", "A + B", 2, 0},
-    {"gl11", "0.5A", 1, 0},
-};
-
-INSTANTIATE_TEST_SUITE_P(BuiltinTargets, PassCountTable, ::testing::ValuesIn(pass_count_rows));
+INSTANTIATE_TEST_SUITE_P(BuiltinTargets, PassCountTable, ::testing::ValuesIn(test_support::pass_count_rows));
 
 TEST(Schedule, TheClassicAbPlusCdAddsTheSecondPassWithOneOne) {
     Compiled compiled = compile("AB + CD", "<expr>", builtin_target("gles11"));

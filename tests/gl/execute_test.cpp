@@ -10,6 +10,7 @@
 #include "runtime/framebuffer.hpp"
 #include "runtime/procedural.hpp"
 #include "support/diagnostic.hpp"
+#include "tests/common/pass_count_table.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,6 +35,8 @@ runtime::Bindings noise_bindings(const plan::Plan& plan, int width, int height) 
     std::uint64_t seed = 1;
     for (const std::string& name : plan.textures)
         bindings.textures[name] = runtime::generate_procedural(runtime::Noise{seed++}, width, height);
+    // A quad carries one vertex colour.
+    if (plan.uses_primary_color) bindings.primary_color = runtime::generate_procedural(runtime::Noise{seed}, 1, 1);
     return bindings;
 }
 
@@ -101,6 +104,29 @@ INSTANTIATE_TEST_SUITE_P(MesaGles11, MesaTargetPlans,
                                            // chains of units, carried in float and rounded once
                                            "ABCD", "ABCDEFGH", "dot3(A, B) C", "lerp(A, B, C) D", "(A - B) C + D",
                                            "2(A + B - C) D"));
+
+// The pass-count table's expressions on every ES target, under the llvmpipe model.
+class PassCountTableOnLlvmpipe : public ::testing::TestWithParam<test_support::PassCountRow> {};
+
+std::vector<test_support::PassCountRow> es_rows() {
+    std::vector<test_support::PassCountRow> rows;
+    for (const auto& row : test_support::pass_count_rows)
+        if (std::string(row.target).find("gles") != std::string::npos) rows.push_back(row);
+    return rows;
+}
+
+TEST_P(PassCountTableOnLlvmpipe, MatchesTheLlvmpipeModel) {
+    const test_support::PassCountRow& row = GetParam();
+    compiler::Compiled compiled = compiler::compile(row.expression, "<expr>", compiler::builtin_target(row.target));
+    compiled.plan.rounding = RoundingModel::Llvmpipe;
+    const int width = 32, height = 32;
+    const runtime::Bindings bindings = noise_bindings(compiled.plan, width, height);
+    const GlRun run = execute_on_device(device(), compiled.plan, bindings, width, height);
+    EXPECT_EQ(compare(run.framebuffer, emulated(compiled.plan, bindings, width, height)), "")
+        << row.expression << " on " << row.target;
+}
+
+INSTANTIATE_TEST_SUITE_P(EsTargets, PassCountTableOnLlvmpipe, ::testing::ValuesIn(es_rows()));
 
 TEST(GlExecute, CopiesAndClearsMatchTheEmulator) {
     plan::Plan plan;

@@ -1,0 +1,51 @@
+#include "tests/common/pass_count_table.hpp"
+
+namespace passplan::test_support {
+
+// Why each row is minimal, briefly (two units, GL_COMBINE, ADD-only blending on gles11):
+//  AB + CD      each product needs both units; no stage adds a second product: 2 passes.
+//  ABCD         four textures, two units: AB, then ×CD with (DST_COLOR, ZERO).
+//  1 − AC       one pass only through INTERPOLATE(1 − A, 1, C) on unit 1.
+//  (A+B)(C+D)   A + B, then ×(C + D) computed by both units of the second pass.
+//  A − BC       BC takes both units, and ADD-only blending cannot subtract the framebuffer:
+//               spill BC, then A − T in one pass (3 passes without the copy lose on passes).
+//  (AB+CD)(EF+GH)  two 2-pass sums, one kept in a temporary, then one multiplying pass.
+const std::vector<PassCountRow> pass_count_rows = {
+    {"gles11", "A", 1, 0},
+    {"gles11", "AB", 1, 0},
+    {"gles11", "AB + CD", 2, 0},
+    {"gles11", "ABC", 2, 0},
+    {"gles11", "ABCD", 2, 0},
+    {"gles11", "A - B", 1, 0},
+    {"gles11", "A + B + C", 2, 0},
+    {"gles11", "dot3(A, B)", 1, 0},
+    {"gles11", "lerp(A, B, color)", 1, 0},
+    // The colour needs no unit: re-associated, (A·B)·color is A·(B·color) in two units.
+    {"gles11", "AB color", 1, 0},
+    {"gles11", "2 AB color", 1, 0},
+    {"gles11", "1 - AC", 1, 0},
+    {"gles11", "2AB", 1, 0},
+    {"gles11", "4A", 1, 0},
+    {"gles11", "0.5A", 1, 0},
+    {"gles11", "A * color", 1, 0},
+    {"gles11", "(A + B)(C + D)", 2, 0},
+    {"gles11", "A - BC", 2, 1},
+    {"gles11", "(AB + CD)(EF + GH)", 5, 1},
+    {"gles11", "AB + CD + EF", 3, 0},
+    {"gles11-ext", "ABCD", 1, 0},
+    {"gles11-ext", "AB + CD", 2, 0},
+    {"gles11-ext", "A - BC", 1, 0},
+    {"gles11-ext", "(A + B)(C + D)", 2, 0},
+    {"gl13", "ABCD", 1, 0},
+    {"gl13", "dot3(A, B)", 1, 0},
+    {"gl13", "AB + CD", 2, 0},
+    {"gl14", "min(A, B)", 2, 0},
+    {"gl14", "max(AB, C)", 1 + 1, 0},
+    {"gl11", "A", 1, 0},
+    {"gl11", "AB", 2, 0},
+    {"gl11", "A * color", 1, 0},
+    {"gl11", "A + B", 2, 0},
+    {"gl11", "0.5A", 1, 0},
+};
+
+} // namespace passplan::test_support

@@ -1,0 +1,19 @@
+#pragma once
+// The pass-count table: expressions on the built-in targets with the fewest passes and copies
+// each allows, solved by hand. The planner must find these counts (tests/compiler), and the
+// GL device must compute every plan as the emulator's model of it does (tests/gl).
+
+#include <vector>
+
+namespace passplan::test_support {
+
+struct PassCountRow {
+    const char* target;
+    const char* expression;
+    int passes;
+    int copies;
+};
+
+extern const std::vector<PassCountRow> pass_count_rows;
+
+} // namespace passplan::test_support
