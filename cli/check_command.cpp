@@ -118,8 +118,9 @@ int check(const CheckCommandOptions& options) {
         outputs.commit();
     }
     if (!options.quiet) {
-        std::cout << "passplan check: " << (plan.expression.empty() ? "(no expression)" : plan.expression) << " on "
-                  << plan.target << ", " << size.width << "x" << size.height << ": the GL device " << renderer
+        std::cout << "passplan check: " << (plan.expression.empty() ? "(no expression)" : plan.expression)
+                  << (plan.target.empty() ? "" : " on " + plan.target) << ", " << size.width << "x" << size.height
+                  << ": the GL device " << renderer
                   << " against the emulator's " << name_of(model) << " model" << model_note << ": " << differing << " of "
                   << values << " values differ\n";
         for (const auto& entry : first) {
