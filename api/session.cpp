@@ -38,6 +38,7 @@ static_assert(int(RoundingModel::Exact) == int(passplan::RoundingModel::Exact));
 static_assert(int(RoundingModel::Llvmpipe) == int(passplan::RoundingModel::Llvmpipe));
 static_assert(int(RoundingModel::Truncate) == int(passplan::RoundingModel::Truncate));
 static_assert(int(RoundingModel::Swrast) == int(passplan::RoundingModel::Swrast));
+static_assert(int(RoundingModel::Softpipe) == int(passplan::RoundingModel::Softpipe));
 
 struct Program::Impl {
     plan::Plan plan;

@@ -55,7 +55,7 @@ enum class TextureFormat : std::uint16_t {
 };
 
 // How the fixed-function units round (docs/precision.md).
-enum class RoundingModel : std::uint8_t { Exact, Llvmpipe, Truncate, Swrast };
+enum class RoundingModel : std::uint8_t { Exact, Llvmpipe, Truncate, Swrast, Softpipe };
 
 // The largest width or height of Inputs.
 inline constexpr int max_image_dimension = 16384;

@@ -114,7 +114,7 @@ void add_analyze_command(CLI::App& app) {
     command->add_option("expression", options->expression, "The expression or program to analyze");
     command->add_option("-f,--file", options->file, "Read the program from FILE");
     command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
-    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast (default: the target's)");
+    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast, softpipe (default: the target's)");
     command->add_option("--framebuffer", options->framebuffer, "Framebuffer format (default: the target's)");
     command->add_option("--formats", options->formats, "Also consider plans for these framebuffer formats, e.g. rgba16,float32");
     command->add_option("-b,--bind", options->bindings, "NAME=SPEC as for run; unbound inputs get gradient:x, gradient:y, noise:1, noise:2, ...");

@@ -37,6 +37,7 @@ struct CheckCommandOptions {
 // The emulator's model of a device, by its renderer string; none when passplan has none.
 std::optional<RoundingModel> model_of(const std::string& renderer) {
     if (renderer.find("llvmpipe") != std::string::npos) return RoundingModel::Llvmpipe;
+    if (renderer.find("softpipe") != std::string::npos) return RoundingModel::Softpipe;
     return std::nullopt;
 }
 
@@ -149,7 +150,7 @@ void add_check_command(CLI::App& app) {
     command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
     command->add_option("-b,--bind", options->bindings, "NAME=SPEC for an input (others get gradient:x, gradient:y, noise:N)");
     command->add_option("-s,--size", options->size, "Framebuffer size WxH")->capture_default_str();
-    command->add_option("--rounding", options->rounding, "The emulator's model (default: the device's: llvmpipe for llvmpipe)");
+    command->add_option("--rounding", options->rounding, "The emulator's model (default: the device's: llvmpipe, softpipe)");
     command->add_option("--report", options->report, "Write a report: FILE.json, FILE.html, or text");
     command->add_flag("-q,--quiet", options->quiet, "Print nothing; the exit status says it");
     command->final_callback([options] {

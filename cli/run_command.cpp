@@ -179,7 +179,7 @@ void add_run_command(CLI::App& app) {
     command->add_option("-b,--bind", options->bindings, "NAME=SPEC: a texture (or color) from a file or gradient:x, gradient:y, const:r,g,b[,a], #rrggbb[aa], checker:N, noise:SEED");
     command->add_option("-s,--size", options->size, "Framebuffer size WxH")->capture_default_str();
     command->add_option("-o,--output", options->output, "Write the image to FILE (.png, .tga, .ppm, ...)");
-    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast (default: the target's)");
+    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast, softpipe (default: the target's)");
     command->add_option("--framebuffer", options->framebuffer, "Framebuffer format: rgba8888, rgb888, rgb565, rgba4444, rgba5551, l8, a8, rgba16, float32");
     command->add_option("--dither", options->dither, "Force dithering on or off in every pass")->check(CLI::IsMember({"on", "off"}));
     command->add_option("--report", options->report, "Write a report: FILE.json, FILE.html, or text");

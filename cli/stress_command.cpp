@@ -116,7 +116,7 @@ void add_stress_command(CLI::App& app) {
                         "Write the plot (SVG) to FILE (default: the report's name with .svg, else ./passplan-stress.svg)");
     command->add_flag("--quick", options->quick, "Feedback, equal mix and modulation only, N up to 100");
     command->add_option("--seed", options->seed, "Seed of the random chains")->capture_default_str();
-    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast")
+    command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast, softpipe")
         ->capture_default_str();
     command->add_option("--format", options->format, "Framebuffer format of every chain (integer formats)")
         ->capture_default_str();

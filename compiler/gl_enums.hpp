@@ -95,7 +95,7 @@ enum class TextureFormat : std::uint16_t {
 };
 
 // How each fixed-function unit rounds (docs/precision.md has the formulas).
-enum class RoundingModel : std::uint8_t { Exact, Llvmpipe, Truncate, Swrast };
+enum class RoundingModel : std::uint8_t { Exact, Llvmpipe, Truncate, Swrast, Softpipe };
 
 // --- names ------------------------------------------------------------------------------
 
@@ -162,7 +162,7 @@ PASSPLAN_ENUM_NAMES(TextureFormat, {TextureFormat::Alpha, "ALPHA"}, {TextureForm
                     {TextureFormat::LuminanceAlpha, "LUMINANCE_ALPHA"})
 PASSPLAN_ENUM_NAMES(RoundingModel, {RoundingModel::Exact, "exact"},
                     {RoundingModel::Llvmpipe, "llvmpipe"}, {RoundingModel::Truncate, "truncate"},
-                    {RoundingModel::Swrast, "swrast"})
+                    {RoundingModel::Swrast, "swrast"}, {RoundingModel::Softpipe, "softpipe"})
 #undef PASSPLAN_ENUM_NAMES
 
 template <class Enum> constexpr std::string_view name_of(Enum value) {

@@ -25,6 +25,11 @@ double dither_error(std::int64_t denominator) {
 
 std::int64_t code_max(int bits) { return (std::int64_t(1) << bits) - 1; }
 
+// softpipe blends in float32: how far its value may be from the real one, in [0, 1] units,
+// before it is packed (a chain of up to 8 units and a blend, a few float operations each, of
+// 2^−24 relative error apiece, well inside 2^−18).
+constexpr double softpipe_float_error = 0x1p-18;
+
 } // namespace
 
 double combine_error_lsb(RoundingModel model, CombineFunction function, int scale) {
@@ -58,7 +63,8 @@ double blend_term_error_lsb(RoundingModel model) {
     case RoundingModel::Llvmpipe: return 128.0 / 255.0; // mul_norm: 24 pairs round the wrong way
     case RoundingModel::Swrast: return 254.0 / 255.0;
     case RoundingModel::Exact:
-    case RoundingModel::Truncate: break;
+    case RoundingModel::Truncate:
+    case RoundingModel::Softpipe: break; // float products
     }
     return 0.0;
 }
@@ -68,12 +74,14 @@ double blend_finish_error_lsb(RoundingModel model, bool dither) {
     case RoundingModel::Llvmpipe:
     case RoundingModel::Swrast: return 0.0;
     case RoundingModel::Truncate: return dither ? dither_error(255) : floor_error(255);
+    case RoundingModel::Softpipe: return 0.5 + softpipe_float_error * 255; // rounded once, never dithered
     case RoundingModel::Exact: break;
     }
     return dither ? dither_error(255) : nearest_error(255);
 }
 
 double rational_store_error_lsb(RoundingModel model, bool dither) {
+    if (model == RoundingModel::Softpipe) return 0.5 + softpipe_float_error * 65535; // up to 16 bits
     if (dither) return 31.0 / 32.0;
     return model == RoundingModel::Truncate ? 1.0 : 0.5;
 }
@@ -94,7 +102,8 @@ double store_error_lsb(RoundingModel model, int bits, bool dither) {
     // k·(2^b − 1)/255 is a multiple of 1/D, D = 255/gcd.
     const std::int64_t denominator = 255 / std::gcd(max_code, std::int64_t(255));
     if (denominator == 1) return 0.0;
-    if (dither && model != RoundingModel::Llvmpipe) return dither_error(denominator); // llvmpipe does not dither
+    if (dither && model != RoundingModel::Llvmpipe && model != RoundingModel::Softpipe)
+        return dither_error(denominator); // llvmpipe and softpipe do not dither
     return model == RoundingModel::Truncate ? floor_error(denominator) : nearest_error(denominator);
 }
 

@@ -102,8 +102,10 @@ public:
             else if (const auto* copy = std::get_if<Copy>(&step)) copy_to(*copy);
             else clear(std::get<Clear>(step));
             check_error("step " + std::to_string(number));
+            // Each step's result is stored in the framebuffer's format before the next step
+            // reads it: softpipe keeps blended tiles in float until it flushes them.
+            glFinish();
         }
-        glFinish();
         GlRun result;
         result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         result.framebuffer = read_back();

@@ -4,6 +4,7 @@
 #include "runtime/rounding.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -82,27 +83,42 @@ Fraction factor_fraction(BlendFactor factor, int channel, const std::array<std::
     return {0, 1};
 }
 
-double factor_double(BlendFactor factor, int channel, const double (&source)[4], const double (&destination)[4],
-                     const Rgba8& constant) {
+// A factor in floating point: double for float32 framebuffers, float for softpipe.
+template <class Real>
+Real factor_real(BlendFactor factor, int channel, const Real (&source)[4], const Real (&destination)[4],
+                 const Rgba8& constant) {
     const auto c = std::size_t(channel);
+    const Real one = 1;
     switch (factor) {
     case BlendFactor::Zero: return 0;
-    case BlendFactor::One: return 1;
+    case BlendFactor::One: return one;
     case BlendFactor::SrcColor: return source[c];
-    case BlendFactor::OneMinusSrcColor: return 1 - source[c];
+    case BlendFactor::OneMinusSrcColor: return one - source[c];
     case BlendFactor::SrcAlpha: return source[3];
-    case BlendFactor::OneMinusSrcAlpha: return 1 - source[3];
+    case BlendFactor::OneMinusSrcAlpha: return one - source[3];
     case BlendFactor::DstAlpha: return destination[3];
-    case BlendFactor::OneMinusDstAlpha: return 1 - destination[3];
+    case BlendFactor::OneMinusDstAlpha: return one - destination[3];
     case BlendFactor::DstColor: return destination[c];
-    case BlendFactor::OneMinusDstColor: return 1 - destination[c];
-    case BlendFactor::SrcAlphaSaturate: return channel == 3 ? 1.0 : std::min(source[3], 1 - destination[3]);
-    case BlendFactor::ConstantColor: return constant[c] / 255.0;
-    case BlendFactor::OneMinusConstantColor: return 1 - constant[c] / 255.0;
-    case BlendFactor::ConstantAlpha: return constant[3] / 255.0;
-    case BlendFactor::OneMinusConstantAlpha: return 1 - constant[3] / 255.0;
+    case BlendFactor::OneMinusDstColor: return one - destination[c];
+    case BlendFactor::SrcAlphaSaturate: return channel == 3 ? one : std::min(source[3], one - destination[3]);
+    case BlendFactor::ConstantColor: return Real(constant[c]) / Real(255);
+    case BlendFactor::OneMinusConstantColor: return one - Real(constant[c]) / Real(255);
+    case BlendFactor::ConstantAlpha: return Real(constant[3]) / Real(255);
+    case BlendFactor::OneMinusConstantAlpha: return one - Real(constant[3]) / Real(255);
     }
     return 0;
+}
+
+// s·S (op) d·D, or min / max of s and d, in floating point.
+template <class Real> Real equation_real(BlendEquation equation, Real s, Real S, Real d, Real D) {
+    switch (equation) {
+    case BlendEquation::Subtract: return s * S - d * D;
+    case BlendEquation::ReverseSubtract: return d * D - s * S;
+    case BlendEquation::Min: return std::min(s, d);
+    case BlendEquation::Max: return std::max(s, d);
+    case BlendEquation::Add: break;
+    }
+    return s * S + d * D;
 }
 
 } // namespace
@@ -400,18 +416,53 @@ void blend_float(SpanState& span, const void* opaque) {
         for (int channel = 0; channel < 4; ++channel) {
             const double s = source[channel];
             const double d = destination[channel];
-            const double S = factor_double(source_factor_of(state, channel), channel, source, destination, state.constant);
+            const double S = factor_real(source_factor_of(state, channel), channel, source, destination, state.constant);
             const double D =
-                factor_double(destination_factor_of(state, channel), channel, source, destination, state.constant);
-            double value = 0;
-            switch (equation_of(state, channel)) {
-            case BlendEquation::Add: value = s * S + d * D; break;
-            case BlendEquation::Subtract: value = s * S - d * D; break;
-            case BlendEquation::ReverseSubtract: value = d * D - s * S; break;
-            case BlendEquation::Min: value = std::min(s, d); break;
-            case BlendEquation::Max: value = std::max(s, d); break;
+                factor_real(destination_factor_of(state, channel), channel, source, destination, state.constant);
+            span.output_float[channel][i] = float(std::clamp(equation_real(equation_of(state, channel), s, S, d, D), 0.0, 1.0));
+        }
+    }
+}
+
+// softpipe's float → unorm packing: to 8 bits as llvmpipe converts (round to nearest even
+// through 2^15); to other widths by adding ½ and truncating.
+std::uint32_t softpipe_pack(float value, int bits) {
+    if (bits == 0) return 0;
+    if (bits == 8) return llvmpipe_float_to_unorm8(value);
+    return std::uint32_t(std::floor(value * float(code_max(bits)) + 0.5f));
+}
+
+// softpipe blends the float fragment with the destination unpacked to float (k/(2^b − 1)),
+// all in float32, clamps, and packs by rounding to nearest, ties to even; without blending
+// it packs the fragment the same way. Dithering does not exist there.
+void blend_softpipe(SpanState& span, const void* opaque) {
+    const auto& context = *static_cast<const BlendContext*>(opaque);
+    const plan::BlendState& state = context.state;
+    const FormatLayout& layout = context.layout;
+    for (int i = 0; i < span.count; ++i) {
+        float source[4];
+        float destination[4];
+        for (int channel = 0; channel < 4; ++channel) {
+            source[channel] = std::clamp(context.float_source ? span.previous_float[channel][i]
+                                                              : float(span.previous.channel[channel][i]) / 255.0f,
+                                         0.0f, 1.0f);
+            const int bits = layout.bits[std::size_t(channel)];
+            // Loaded only for blending.
+            destination[channel] = bits == 0 || !context.blending
+                                       ? (channel == 3 ? 1.0f : 0.0f)
+                                       : float(span.destination.channel[channel][i]) * (1.0f / float(code_max(bits)));
+        }
+        for (int channel = 0; channel < 4; ++channel) {
+            const int bits = layout.bits[std::size_t(channel)];
+            float value = source[channel];
+            if (context.blending) {
+                const float S = factor_real(source_factor_of(state, channel), channel, source, destination, state.constant);
+                const float D =
+                    factor_real(destination_factor_of(state, channel), channel, source, destination, state.constant);
+                value = equation_real(equation_of(state, channel), source[channel], S, destination[channel], D);
             }
-            span.output_float[channel][i] = float(std::clamp(value, 0.0, 1.0));
+            value = std::clamp(value, 0.0f, 1.0f);
+            span.output.channel[channel][i] = std::uint16_t(softpipe_pack(value, bits));
         }
     }
 }
@@ -444,6 +495,7 @@ void convert_float(SpanState& span, const void*) {
 StageFunction blend_stage(const BlendContext& context) {
     const FormatLayout& layout = context.layout;
     if (layout.is_float) return context.blending ? &blend_float : &convert_float;
+    if (context.model == RoundingModel::Softpipe) return &blend_softpipe;
     if (layout.all_8_bit) {
         if (!context.blending) return &convert_8bit;
         return with_rounding_model(context.model, [&](auto constant) -> StageFunction {

@@ -52,6 +52,7 @@ struct BlendContext {
     RoundingModel model = RoundingModel::Exact;
     FormatLayout layout;
     Lanes constant; // BLEND_COLOR in every lane
+    bool float_source = false; // the fragment is SpanState::previous_float (float-chain models)
 };
 
 BlendContext make_blend_context(const plan::BlendState& state, bool blending, bool dither, RoundingModel model,

@@ -86,6 +86,7 @@ void load_operands(const SpanState& span, const UnitProgram& program, const Unit
 }
 
 // F of a non-DOT3 function, before saturation and scale, as the shader writes it.
+template <RoundingModel model>
 void combine_float(CombineFunction function, const Operands& operands, float* out, int count) {
     const float* a0 = operands.lanes[0];
     const float* a1 = operands.lanes[1];
@@ -108,10 +109,16 @@ void combine_float(CombineFunction function, const Operands& operands, float* ou
         }
         break;
     case CombineFunction::Interpolate:
-        for (int i = 0; i < count; ++i) {
-            const float first = a0[i] * a2[i];
-            const float second = a1[i] * (1.0f - a2[i]);
-            out[i] = first + second;
+        if constexpr (model == RoundingModel::Softpipe) {
+            // Mesa's optimiser turns a0·a2 + a1·(1 − a2) into a lerp, which softpipe's shader
+            // interpreter evaluates as a2·(a0 − a1) + a1 (llvmpipe asks for it to be expanded).
+            for (int i = 0; i < count; ++i) out[i] = a2[i] * (a0[i] - a1[i]) + a1[i];
+        } else {
+            for (int i = 0; i < count; ++i) {
+                const float first = a0[i] * a2[i];
+                const float second = a1[i] * (1.0f - a2[i]);
+                out[i] = first + second;
+            }
         }
         break;
     case CombineFunction::Subtract:
@@ -147,7 +154,9 @@ void primary_to_previous_float(SpanState& span, const void*) {
             span.previous_float[channel][i] = colour_code_to_float(span.primary.channel[channel][i]);
 }
 
-void run_unit_float(SpanState& span, const void* context) {
+namespace {
+
+template <RoundingModel model> void run_unit_float(SpanState& span, const void* context) {
     const auto& program = *static_cast<const UnitProgram*>(context);
     const int count = span.count;
     const UnitHalf& rgb = program.rgb;
@@ -173,7 +182,7 @@ void run_unit_float(SpanState& span, const void* context) {
         Operands operands;
         for (int channel = 0; channel < 3; ++channel) {
             load_operands(span, program, rgb, channel, operands);
-            combine_float(rgb.function, operands, result[channel], count);
+            combine_float<model>(rgb.function, operands, result[channel], count);
             note_replace(rgb, operands, channel);
         }
     }
@@ -182,7 +191,7 @@ void run_unit_float(SpanState& span, const void* context) {
     } else {
         Operands operands;
         load_operands(span, program, alpha, 3, operands);
-        combine_float(alpha.function, operands, result[3], count);
+        combine_float<model>(alpha.function, operands, result[3], count);
         note_replace(alpha, operands, 3);
     }
     const bool any_scale = rgb.scale_shift != 0 || alpha.scale_shift != 0;
@@ -211,6 +220,13 @@ void run_unit_float(SpanState& span, const void* context) {
         if (span.previous_is_complement[channel])
             std::copy_n(complemented[channel], count, span.previous_complemented[channel]);
     }
+}
+
+} // namespace
+
+StageFunction float_unit_stage(RoundingModel model) {
+    return model == RoundingModel::Softpipe ? &run_unit_float<RoundingModel::Softpipe>
+                                            : &run_unit_float<RoundingModel::Llvmpipe>;
 }
 
 void round_float_fragment(SpanState& span, const void*) {

@@ -16,7 +16,9 @@
 namespace passplan::runtime {
 
 // Whether a model computes a pass's units as one float chain.
-constexpr bool uses_float_chain(RoundingModel model) { return model == RoundingModel::Llvmpipe; }
+constexpr bool uses_float_chain(RoundingModel model) {
+    return model == RoundingModel::Llvmpipe || model == RoundingModel::Softpipe;
+}
 
 // A texel code as the sampler converts it (lp_build_unsigned_norm_to_float): k · fl(1/255).
 inline float texel_code_to_float(std::uint32_t code) { return float(code) * float(1.0 / 255.0); }
@@ -27,9 +29,10 @@ inline float colour_code_to_float(std::uint32_t code) { return float(code) / 255
 // previous_float = the primary colour, as unit 0's PREVIOUS. Context: none.
 void primary_to_previous_float(SpanState& span, const void* context);
 
-// One unit in float32 (context: UnitProgram): Mesa's formulas, saturated where its shader
-// saturates, scaled, the result in previous_float.
-void run_unit_float(SpanState& span, const void* context);
+// The stage of one unit in float32 (context: UnitProgram): Mesa's formulas, saturated where
+// its shader saturates, scaled, the result in previous_float; `model` picks the driver's
+// evaluation (softpipe interprets a lerp where llvmpipe expands it).
+StageFunction float_unit_stage(RoundingModel model);
 
 // previous = the codes of previous_float, clamped and converted as llvmpipe converts to
 // unorm8 (round to nearest even). Context: none.

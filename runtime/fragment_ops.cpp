@@ -121,11 +121,9 @@ void apply_logic_op(SpanState& span, const void* context) {
         const int bits = logic.bits[std::size_t(channel)];
         if (logic.widened && bits > 0 && bits < 8) {
             for (int i = 0; i < span.count; ++i) {
-                const std::uint32_t destination =
-                    read_to_8(RoundingModel::Llvmpipe, span.destination.channel[channel][i], bits);
+                const std::uint32_t destination = read_to_8(logic.model, span.destination.channel[channel][i], bits);
                 const std::uint32_t value = logic_op_result(logic.op, span.previous.channel[channel][i], destination, 255);
-                span.output.channel[channel][i] =
-                    std::uint16_t(store_from_8(RoundingModel::Llvmpipe, value, bits, false, 0));
+                span.output.channel[channel][i] = std::uint16_t(store_from_8(logic.model, value, bits, false, 0));
             }
             continue;
         }

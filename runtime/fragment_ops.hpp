@@ -114,14 +114,15 @@ void load_destination_8(SpanState& span, const void* context);
 void load_destination_codes(SpanState& span, const void* context);
 void load_destination_float(SpanState& span, const void* context);
 
-// `output` = op(output, destination) on the stored codes. Replaces blending. llvmpipe
-// applies the op in 8 bits instead (`widened`): the fragment's 8-bit value with the
+// `output` = op(output, destination) on the stored codes. Replaces blending. llvmpipe and
+// softpipe apply the op in 8 bits instead (`widened`): the fragment's 8-bit value with the
 // destination read as 8 bits, the result stored as any value is (the same as on the codes
-// where a store drops bits; not on rgba4444, which it rounds).
+// where a store drops bits; not where it rounds).
 struct LogicOpContext {
     LogicOp op = LogicOp::Copy;
     std::array<std::uint32_t, 4> max_codes{};
     bool widened = false;
+    RoundingModel model = RoundingModel::Exact;
     std::array<int, 4> bits{};
 };
 void apply_logic_op(SpanState& span, const void* context);

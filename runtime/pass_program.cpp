@@ -80,7 +80,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     }
     const bool float_chain = uses_float_chain(options.model) && !pass.stages.empty();
     if (float_chain && reads_primary_) stages_.push_back({&primary_to_previous_float, nullptr});
-    const StageFunction unit_function = float_chain ? &run_unit_float : unit_stage(options.model);
+    const StageFunction unit_function = float_chain ? float_unit_stage(options.model) : unit_stage(options.model);
     for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) stages_.push_back({unit_function, &units_[unit]});
     if (float_chain) stages_.push_back({&round_float_fragment, nullptr});
 
@@ -93,9 +93,10 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     }
     if (pass.alpha_test.enabled) {
         alpha_test_ = AlphaTestContext{pass.alpha_test.function, pass.alpha_test.reference};
-        // llvmpipe tests the rounded alpha on 8-bit colour buffers, the float one on others.
-        const bool float_alpha = float_chain && !(framebuffer.format == PixelFormat::Rgba8888 ||
-                                                  framebuffer.format == PixelFormat::Rgb888);
+        // llvmpipe tests the rounded alpha on 8-bit colour buffers, the float one on others;
+        // softpipe always tests the float alpha.
+        const bool eight_bit = framebuffer.format == PixelFormat::Rgba8888 || framebuffer.format == PixelFormat::Rgb888;
+        const bool float_alpha = float_chain && (options.model == RoundingModel::Softpipe || !eight_bit);
         stages_.push_back({float_alpha ? &alpha_test_float : &alpha_test, &alpha_test_});
     }
     StencilDepthContext& stencil_depth = stencil_depth_;
@@ -124,6 +125,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     const bool blending = pass.blend.enabled && !pass.logic_op;
     if (blending || pass.logic_op) stages_.push_back({destination_loader(layout), &framebuffer});
     blend_ = make_blend_context(pass.blend, blending, options.dither, options.model, framebuffer.format);
+    blend_.float_source = float_chain;
     stages_.push_back({blend_stage(blend_), &blend_});
     if (pass.logic_op) {
         logic_.op = *pass.logic_op;
@@ -131,7 +133,8 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
             logic_.max_codes[std::size_t(channel)] = code_max(layout.bits[std::size_t(channel)]);
             logic_.bits[std::size_t(channel)] = layout.bits[std::size_t(channel)];
         }
-        logic_.widened = options.model == RoundingModel::Llvmpipe && !layout.luminance;
+        logic_.widened = uses_float_chain(options.model) && !layout.luminance;
+        logic_.model = options.model;
         stages_.push_back({&apply_logic_op, &logic_});
     }
     store_.framebuffer = &framebuffer;

@@ -29,7 +29,8 @@ std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, b
 }
 
 std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither, std::uint32_t threshold) {
-    if (model == RoundingModel::Llvmpipe) return bits == 8 ? value : narrow_from_8(value, bits);
+    if (model == RoundingModel::Llvmpipe || model == RoundingModel::Softpipe)
+        return bits == 8 ? value : narrow_from_8(value, bits);
     return store_from_8(model, value, bits, dither, threshold);
 }
 

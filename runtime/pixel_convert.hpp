@@ -41,9 +41,9 @@ enum class Quantization : std::uint8_t {
 };
 
 // What a model does when it stores a value it holds in full precision, with dithering on
-// or off. llvmpipe ignores dithering.
+// or off. llvmpipe and softpipe ignore dithering.
 constexpr Quantization quantization_of(RoundingModel model, bool dither) {
-    if (dither && model != RoundingModel::Llvmpipe) return Quantization::Dither;
+    if (dither && model != RoundingModel::Llvmpipe && model != RoundingModel::Softpipe) return Quantization::Dither;
     return model == RoundingModel::Truncate ? Quantization::Floor : Quantization::Nearest;
 }
 
@@ -59,8 +59,8 @@ std::uint32_t quantize_fraction(int128 numerator, int128 denominator, std::uint3
 std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
                            std::uint32_t threshold);
 
-// A clear colour stored in `bits` bits: as store_from_8, except that llvmpipe converts the
-// clear colour's float to the format directly, rounding to nearest.
+// A clear colour stored in `bits` bits: as store_from_8, except that llvmpipe and softpipe
+// convert the clear colour's float to the format directly, rounding to nearest.
 std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither, std::uint32_t threshold);
 
 // A stored b-bit code read as an 8-bit value (copies to textures, the 8-bit blenders of

@@ -29,6 +29,7 @@ template <class Function> decltype(auto) with_rounding_model(RoundingModel model
         return function(std::integral_constant<RoundingModel, RoundingModel::Truncate>{});
     case RoundingModel::Swrast:
         return function(std::integral_constant<RoundingModel, RoundingModel::Swrast>{});
+    case RoundingModel::Softpipe: // its float stages (float_chain.hpp, blend_softpipe) replace these
     case RoundingModel::Exact: break;
     }
     return function(std::integral_constant<RoundingModel, RoundingModel::Exact>{});

@@ -250,7 +250,7 @@ TEST(BenchCommand, BadFlagsAreInputErrors) {
     expect_input_error("bench-repeat-huge", "--quick --repeat 1000000000",
                        "passplan: error: --repeat must be a whole number from 1 to 1000 (got '1000000000')\n");
     expect_input_error("bench-rounding", "--quick --rounding exact,nearest",
-                       "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate or swrast)\n");
+                       "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate, swrast or softpipe)\n");
     expect_input_error("bench-empty-item", "--quick --formats rgba8888,",
                        "passplan: error: --formats has an empty item in 'rgba8888,'\n");
     expect_input_error("bench-suite-name", "--suite nightly",

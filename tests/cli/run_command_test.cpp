@@ -283,7 +283,7 @@ TEST(RunCommandErrors, UnknownFramebufferFormat) {
 TEST(RunCommandErrors, UnknownRoundingModel) {
     const std::string folder = scratch_directory("run-error-rounding");
     expect_failure(run_failing(folder, "run 'AB'" + gradient_pairs + " --rounding nearest"),
-                   "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate or swrast)\n");
+                   "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate, swrast or softpipe)\n");
 }
 
 TEST(RunCommandErrors, BadSize) {

@@ -185,7 +185,7 @@ TEST(StressCommand, BadFlagsAreInputErrors) {
     expect_input_error("stress-seed", "--seed -1",
                        "passplan: error: --seed must be a whole number from 0 to 18446744073709551615 (got '-1')\n");
     expect_input_error("stress-rounding", "--quick --rounding nearest",
-                       "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate or swrast)\n");
+                       "passplan: error: unknown rounding model 'nearest' (use exact, llvmpipe, truncate, swrast or softpipe)\n");
     expect_input_error("stress-format", "--quick --format a8",
                        "passplan: error: passplan stress measures colour codes: framebuffer format 'a8' has none (use "
                        "rgba8888, rgb888, rgb565, rgba4444, rgba5551, l8 or rgba16)\n");

@@ -1,5 +1,7 @@
 #include "tests/common/pass_count_table.hpp"
 
+#include <string_view>
+
 namespace passplan::test_support {
 
 // Why each row is minimal, briefly (two units, GL_COMBINE, ADD-only blending on gles11):
@@ -47,5 +49,12 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gl11", "A + B", 2, 0},
     {"gl11", "0.5A", 1, 0},
 };
+
+std::vector<PassCountRow> es_pass_count_rows() {
+    std::vector<PassCountRow> rows;
+    for (const PassCountRow& row : pass_count_rows)
+        if (std::string_view(row.target).find("gles") != std::string_view::npos) rows.push_back(row);
+    return rows;
+}
 
 } // namespace passplan::test_support

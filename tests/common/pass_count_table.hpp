@@ -16,4 +16,7 @@ struct PassCountRow {
 
 extern const std::vector<PassCountRow> pass_count_rows;
 
+// The rows on GL ES targets (gles11, gles11-ext).
+std::vector<PassCountRow> es_pass_count_rows();
+
 } // namespace passplan::test_support

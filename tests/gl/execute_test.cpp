@@ -1,66 +1,26 @@
 // Plans on the real GL ES 1.1 device (Mesa's llvmpipe through EGL surfaceless) against the
-// emulator, byte for byte, for the plans whose passes round once: one unit, or units whose
-// chain rounds only at its end, joined by blending. Where Mesa is installed these tests
-// never skip; when no display opens they fail with the reason.
-
-#include "gl/execute.hpp"
+// emulator, byte for byte: compiled expressions under the exact and llvmpipe models, copies
+// and clears, refusals. Where Mesa is installed these tests never skip; when no display
+// opens they fail with the reason.
 
 #include "compiler/compile.hpp"
-#include "runtime/executor.hpp"
-#include "runtime/framebuffer.hpp"
-#include "runtime/procedural.hpp"
-#include "support/diagnostic.hpp"
 #include "tests/common/pass_count_table.hpp"
-
-#include <gtest/gtest.h>
-
-#include <cstdlib>
-#include <memory>
+#include "tests/gl/device_comparison.hpp"
 
 namespace passplan::gl {
 namespace {
 
-// One device for the whole program, on llvmpipe.
-Device& device() {
-    static std::unique_ptr<Device> shared = [] {
-        ::setenv("GALLIUM_DRIVER", "llvmpipe", 1);
-        ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 1);
-        return std::make_unique<Device>();
-    }();
-    return *shared;
-}
-
-runtime::Bindings noise_bindings(const plan::Plan& plan, int width, int height) {
-    runtime::Bindings bindings;
-    std::uint64_t seed = 1;
-    for (const std::string& name : plan.textures)
-        bindings.textures[name] = runtime::generate_procedural(runtime::Noise{seed++}, width, height);
-    // A quad carries one vertex colour.
-    if (plan.uses_primary_color) bindings.primary_color = runtime::generate_procedural(runtime::Noise{seed}, 1, 1);
-    return bindings;
-}
+Device& device() { return testing::device_on("llvmpipe"); }
 
 runtime::Framebuffer emulated(const plan::Plan& plan, const runtime::Bindings& bindings, int width, int height) {
-    runtime::Framebuffer framebuffer = runtime::make_framebuffer(width, height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
-    runtime::ExecuteOptions options;
-    options.rounding = plan.rounding;
-    runtime::execute(plan, bindings, framebuffer, options);
-    return framebuffer;
+    return testing::emulate(plan, bindings, width, height, plan.rounding);
 }
 
 std::string compare(const runtime::Framebuffer& device_result, const runtime::Framebuffer& emulator_result) {
-    std::size_t differing = 0;
-    std::string first;
-    for (std::size_t i = 0; i < device_result.color.size(); ++i) {
-        if (device_result.color[i] == emulator_result.color[i]) continue;
-        if (differing++ == 0)
-            first = "first at pixel " + std::to_string(i / 4 % std::size_t(device_result.width)) + "," +
-                    std::to_string(i / 4 / std::size_t(device_result.width)) + " channel " + std::to_string(i % 4) +
-                    ": device " + std::to_string(device_result.color[i]) + ", emulator " +
-                    std::to_string(emulator_result.color[i]);
-    }
-    return differing == 0 ? "" : std::to_string(differing) + " values differ, " + first;
+    return testing::differences(device_result, emulator_result);
 }
+
+using testing::noise_bindings;
 
 TEST(GlDevice, OpensAnEs11ContextWithWhatPlansUse) {
     const DeviceInfo& info = device().info();
@@ -108,13 +68,6 @@ INSTANTIATE_TEST_SUITE_P(MesaGles11, MesaTargetPlans,
 // The pass-count table's expressions on every ES target, under the llvmpipe model.
 class PassCountTableOnLlvmpipe : public ::testing::TestWithParam<test_support::PassCountRow> {};
 
-std::vector<test_support::PassCountRow> es_rows() {
-    std::vector<test_support::PassCountRow> rows;
-    for (const auto& row : test_support::pass_count_rows)
-        if (std::string(row.target).find("gles") != std::string::npos) rows.push_back(row);
-    return rows;
-}
-
 TEST_P(PassCountTableOnLlvmpipe, MatchesTheLlvmpipeModel) {
     const test_support::PassCountRow& row = GetParam();
     compiler::Compiled compiled = compiler::compile(row.expression, "<expr>", compiler::builtin_target(row.target));
@@ -126,7 +79,7 @@ TEST_P(PassCountTableOnLlvmpipe, MatchesTheLlvmpipeModel) {
         << row.expression << " on " << row.target;
 }
 
-INSTANTIATE_TEST_SUITE_P(EsTargets, PassCountTableOnLlvmpipe, ::testing::ValuesIn(es_rows()));
+INSTANTIATE_TEST_SUITE_P(EsTargets, PassCountTableOnLlvmpipe, ::testing::ValuesIn(test_support::es_pass_count_rows()));
 
 TEST(GlExecute, CopiesAndClearsMatchTheEmulator) {
     plan::Plan plan;

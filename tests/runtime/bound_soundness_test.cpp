@@ -45,7 +45,7 @@ using test_support::random_plan;
 using test_support::random_texture;
 
 constexpr RoundingModel all_models[] = {RoundingModel::Exact, RoundingModel::Llvmpipe, RoundingModel::Truncate,
-                                        RoundingModel::Swrast};
+                                        RoundingModel::Swrast, RoundingModel::Softpipe};
 
 bool long_run() {
     const char* value = std::getenv("PASSPLAN_LONG_TESTS");

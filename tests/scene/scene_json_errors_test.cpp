@@ -104,8 +104,8 @@ TEST(SceneJsonErrors, UnknownNames) {
     EXPECT_EQ(header_of(with(R"("objects": [)", R"("target": "mine.json", "objects": [)")),
               "s.json:5:13: error: /target: no such target file 'mine.json' (" + source_dir + "/mine.json)");
     EXPECT_EQ(header_of(with(R"("objects": [)", R"("rounding": "nearest", "objects": [)")),
-              "s.json:5:15: error: /rounding: unknown rounding model 'nearest'; expected exact, llvmpipe, truncate or "
-              "swrast");
+              "s.json:5:15: error: /rounding: unknown rounding model 'nearest'; expected exact, llvmpipe, truncate, "
+              "swrast or softpipe");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "filter": "bilinear")")),
               "s.json:4:70: error: /textures/A/filter: unknown filter 'bilinear'; expected nearest or linear");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "wrap": ["repeat", "clamp"])")),

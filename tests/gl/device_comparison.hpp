@@ -1,0 +1,157 @@
+#pragma once
+// Comparing the GL device with the emulator's model of it, for the GL tests: one device a
+// program (GALLIUM_DRIVER picks Mesa's driver once, when the display opens), value-by-value
+// comparison, and random plans (tests/common/random_plans.hpp) run on both.
+// PASSPLAN_DUMP_PLANS=DIR writes each differing plan to DIR/planN.json, for
+// `passplan check --plan`.
+
+#include "gl/execute.hpp"
+
+#include "compiler/emit_text.hpp"
+#include "compiler/plan_json.hpp"
+#include "runtime/executor.hpp"
+#include "runtime/framebuffer.hpp"
+#include "runtime/procedural.hpp"
+#include "support/diagnostic.hpp"
+#include "tests/common/random_plans.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+namespace passplan::gl::testing {
+
+using test_support::Random;
+
+inline Device& device_on(const char* driver) {
+    ::setenv("GALLIUM_DRIVER", driver, 1);
+    ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 1);
+    static std::unique_ptr<Device> shared = std::make_unique<Device>();
+    return *shared;
+}
+
+struct Comparison {
+    std::size_t values = 0;
+    std::size_t differing = 0;
+    std::string first;
+};
+
+inline Comparison compare(const runtime::Framebuffer& device_result, const runtime::Framebuffer& emulator_result) {
+    Comparison comparison;
+    comparison.values = device_result.color.size();
+    for (std::size_t i = 0; i < device_result.color.size(); ++i) {
+        if (device_result.color[i] == emulator_result.color[i]) continue;
+        if (comparison.differing++ == 0)
+            comparison.first = "pixel " + std::to_string(i / 4 % std::size_t(device_result.width)) + "," +
+                               std::to_string(i / 4 / std::size_t(device_result.width)) + " channel " +
+                               std::to_string(i % 4) + ": device " + std::to_string(device_result.color[i]) +
+                               ", emulator " + std::to_string(emulator_result.color[i]);
+    }
+    return comparison;
+}
+
+// "" when the two agree, else how many values differ and the first.
+inline std::string differences(const runtime::Framebuffer& device_result, const runtime::Framebuffer& emulator_result) {
+    const Comparison comparison = compare(device_result, emulator_result);
+    if (comparison.differing == 0) return "";
+    return std::to_string(comparison.differing) + " of " + std::to_string(comparison.values) + " values differ, first at " +
+           comparison.first;
+}
+
+inline std::string texture_formats(const runtime::Bindings& bindings) {
+    std::string text;
+    for (const auto& [name, texture] : bindings.textures) text += " " + name + " " + std::string(name_of(texture.base_format));
+    const plan::Rgba8& colour = bindings.primary_color->texels.at(0);
+    return text + ", colour (" + std::to_string(colour[0]) + ", " + std::to_string(colour[1]) + ", " +
+           std::to_string(colour[2]) + ", " + std::to_string(colour[3]) + ")";
+}
+
+// The emulator's result of `plan` under `model`.
+inline runtime::Framebuffer emulate(const plan::Plan& plan, const runtime::Bindings& bindings, int width, int height,
+                                    RoundingModel model) {
+    runtime::Framebuffer framebuffer =
+        runtime::make_framebuffer(width, height, plan.framebuffer, plan.depth_bits, plan.stencil_bits);
+    runtime::ExecuteOptions options;
+    options.rounding = model;
+    runtime::execute(plan, bindings, framebuffer, options);
+    return framebuffer;
+}
+
+// Noise in every texture the plan reads, and one vertex colour (a quad carries one).
+inline runtime::Bindings noise_bindings(const plan::Plan& plan, int width, int height) {
+    runtime::Bindings bindings;
+    std::uint64_t seed = 1;
+    for (const std::string& name : plan.textures)
+        bindings.textures[name] = runtime::generate_procedural(runtime::Noise{seed++}, width, height);
+    if (plan.uses_primary_color) bindings.primary_color = runtime::generate_procedural(runtime::Noise{seed}, 1, 1);
+    return bindings;
+}
+
+// The number of the first step after which the device and the emulator differ.
+inline std::size_t first_differing_step(Device& device, const plan::Plan& plan, const runtime::Bindings& bindings, int size,
+                                 RoundingModel model) {
+    for (std::size_t steps = 1; steps < plan.steps.size(); ++steps) {
+        plan::Plan prefix = plan;
+        prefix.steps.resize(steps);
+        const GlRun run = execute_on_device(device, prefix, bindings, size, size);
+        if (compare(run.framebuffer, emulate(prefix, bindings, size, size, model)).differing > 0) return steps;
+    }
+    return plan.steps.size();
+}
+
+// Runs `plans` random plans on the device and under `model`; every value must agree.
+inline void expect_random_plans_match(Device& device, RoundingModel model, int plans, std::uint64_t seed) {
+    static constexpr PixelFormat formats[] = {PixelFormat::Rgba8888, PixelFormat::Rgb888, PixelFormat::Rgb565,
+                                              PixelFormat::Rgba4444, PixelFormat::Rgba5551};
+    static constexpr TextureFormat input_formats[] = {TextureFormat::Rgba,  TextureFormat::Rgba,
+                                                      TextureFormat::Rgb,   TextureFormat::Alpha,
+                                                      TextureFormat::Luminance, TextureFormat::LuminanceAlpha};
+    constexpr int size = 8;
+    test_support::RandomPlanOptions options;
+    options.es_blend_factors = true;
+    options.depth_stencil = true;
+    Random random(seed);
+    std::size_t values = 0, differing = 0, failed_plans = 0;
+    for (int index = 0; index < plans; ++index) {
+        plan::Plan plan = test_support::random_plan(random, random.pick(formats), options);
+        plan.rounding = model;
+        runtime::Bindings bindings;
+        for (const std::string& name : plan.textures)
+            bindings.textures[name] = test_support::random_texture(random, size, random.pick(input_formats));
+        // A quad carries one vertex colour.
+        bindings.primary_color = test_support::random_texture(random, 1, TextureFormat::Rgba);
+        runtime::Framebuffer emulated;
+        GlRun run;
+        try {
+            emulated = emulate(plan, bindings, size, size, model);
+            run = execute_on_device(device, plan, bindings, size, size);
+        } catch (const InputError& error) {
+            ADD_FAILURE() << "random plan " << index << " was refused: " << error.what() << "\n" << plan::emit_text(plan);
+            continue;
+        }
+        const Comparison comparison = compare(run.framebuffer, emulated);
+        values += comparison.values;
+        differing += comparison.differing;
+        if (comparison.differing > 0 && std::getenv("PASSPLAN_DUMP_PLANS")) {
+            const std::string path = std::string(std::getenv("PASSPLAN_DUMP_PLANS")) + "/plan" + std::to_string(index) + ".json";
+            if (FILE* file = std::fopen(path.c_str(), "w")) {
+                std::fputs(plan::plan_to_json(plan).c_str(), file);
+                std::fclose(file);
+            }
+        }
+        if (comparison.differing > 0 && ++failed_plans <= 5)
+            ADD_FAILURE() << "random plan " << index << " into " << info(plan.framebuffer).name << ": "
+                          << comparison.differing << " of " << comparison.values << " values differ from step "
+                          << first_differing_step(device, plan, bindings, size, model) << " on, first at "
+                          << comparison.first << "; textures" << texture_formats(bindings) << "\n"
+                          << plan::emit_text(plan);
+    }
+    std::printf("%d random plans under %s: %zu of %zu values differ (%zu plans)\n", plans,
+                std::string(name_of(model)).c_str(), differing, values, failed_plans);
+    EXPECT_EQ(differing, 0u);
+}
+
+} // namespace passplan::gl::testing
