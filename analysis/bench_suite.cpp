@@ -147,6 +147,23 @@ BenchSuite parse_bench_suite(std::string text, std::string where) {
     return suite;
 }
 
+namespace {
+
+// One untimed run (the driver compiles its shaders), then config.repeat timed ones.
+void time_on_device(const BenchConfig& config, const plan::Plan& plan, const runtime::Bindings& inputs, bool dither,
+                    BenchPoint& point) {
+    try {
+        config.device_run_ms(plan, inputs, config.size, dither);
+        std::vector<double> runs;
+        for (int run = 0; run < config.repeat; ++run) runs.push_back(config.device_run_ms(plan, inputs, config.size, dither));
+        point.device_median_ms = median_of(runs);
+    } catch (const InputError& error) {
+        point.device_refusal = error.diagnostic().message;
+    }
+}
+
+} // namespace
+
 BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const BenchProgress& progress) {
     if (config.repeat < 1) throw InputError("--repeat must be at least 1");
     const auto started = std::chrono::steady_clock::now();
@@ -256,6 +273,7 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
             point.median_ms = median_of(point.run_ms);
             point.min_ms = *std::min_element(point.run_ms.begin(), point.run_ms.end());
             point.max_ms = *std::max_element(point.run_ms.begin(), point.run_ms.end());
+            if (config.device_run_ms) time_on_device(config, plan, inputs, dither, point);
             point.median_mpix_per_s = mpix_per_s(config.size, point.median_ms);
             point.min_mpix_per_s = mpix_per_s(config.size, point.max_ms);
             point.max_mpix_per_s = mpix_per_s(config.size, point.min_ms);

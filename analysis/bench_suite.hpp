@@ -23,6 +23,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,9 @@ struct BenchConfig {
     runtime::ImageSize size{256, 256};
     int repeat = 3;     // timed runs per point (after one untimed run), ≥ 1
     int tile_size = 64; // rows per tile, as `passplan run`
+    // When set (`bench --backend gl`), each point is also timed on a device: one run's time in
+    // milliseconds, or an InputError naming what the device cannot do.
+    std::function<double(const plan::Plan&, const runtime::Bindings&, runtime::ImageSize, bool dither)> device_run_ms;
 };
 
 // What one point is: an entry on a target, under a model, into a format, dithered or not.
@@ -80,6 +84,8 @@ struct BenchPoint {
     runtime::ErrorMetrics error;  // against the exact meaning, split into rounding and saturation
     double bound_lsb = 0;         // compiler::bound_plan's max_lsb for this model, format and dithering
     bool within_bound = true;
+    std::optional<double> device_median_ms; // with BenchConfig::device_run_ms, the device's median
+    std::string device_refusal;             // or why the device cannot run the plan
 };
 
 // An entry a target cannot compile (dot3 on a target without DOT3): no point, a reason.

@@ -9,6 +9,7 @@
 #include "cli/bench_report.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
+#include "cli/gl_backend.hpp"
 #include "cli/report.hpp"
 #include "support/diagnostic.hpp"
 #include "support/input_file.hpp"
@@ -37,6 +38,7 @@ struct BenchCommandOptions {
     std::string roundings = "exact,llvmpipe,truncate,swrast";
     std::string formats = "rgba8888,rgb565";
     std::string dither = "off,on";
+    std::string backend = "emulator";
     bool quick = false;
     bool quiet = false;
 };
@@ -68,6 +70,9 @@ analysis::BenchConfig parse_config(const BenchCommandOptions& options) {
         if (name != "off" && name != "on") throw InputError("unknown dither setting '" + name + "' (use off, on)");
         config.dither.push_back(name == "on");
     }
+    if (options.backend == "gl")
+        config.device_run_ms = [](const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
+                                  bool dither) { return run_on_gl(plan, bindings, size, dither).execute_ms; };
     return config;
 }
 
@@ -104,6 +109,7 @@ void run(const BenchCommandOptions& given, const CLI::App& command) {
     std::string text = fmt::format("passplan bench: {} ({} entries), {}x{}, median of {} runs\n", suite.where,
                                    suite.entries.size(), config.size.width, config.size.height, config.repeat);
     text += render_aligned(table);
+    if (config.device_run_ms) text += device_summary(result.points);
     for (const auto& skip : result.skipped)
         text += fmt::format("skipped: {} on {} ({}): {}\n", skip.entry, skip.target, info(skip.format).name, skip.reason);
     std::size_t over_bound = 0;
@@ -149,6 +155,7 @@ void add_bench_command(CLI::App& app) {
     command->add_flag("--quick", options->quick,
                       "A tiny subset: the first 3 entries, 64x64, 1 run, gles11, exact and truncate, rgba8888, no dithering "
                       "(flags given as well win)");
+    add_backend_option(command, options->backend);
     command->add_flag("-q,--quiet", options->quiet, "No progress line");
     command->final_callback([options, command] { run(*options, *command); });
 }

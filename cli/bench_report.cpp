@@ -19,10 +19,42 @@ std::string key_text(const analysis::BenchKey& key) {
                        dither_name(key.dither));
 }
 
+// The device's time and the emulator's against it, or why the device cannot run the plan.
+std::string device_ms_text(const analysis::BenchPoint& point) {
+    return point.device_median_ms ? fixed(*point.device_median_ms, 3) : "-";
+}
+std::string device_ratio_text(const analysis::BenchPoint& point) {
+    if (!point.device_median_ms || *point.device_median_ms <= 0) return "-";
+    return fixed(point.median_ms / *point.device_median_ms, 2);
+}
+
+bool timed_on_device(const std::vector<analysis::BenchPoint>& points) {
+    return std::any_of(points.begin(), points.end(),
+                       [](const auto& point) { return point.device_median_ms || !point.device_refusal.empty(); });
+}
+
+std::string device_summary(const std::vector<analysis::BenchPoint>& points) {
+    std::vector<double> ratios;
+    for (const auto& point : points)
+        if (point.device_median_ms && *point.device_median_ms > 0) ratios.push_back(point.median_ms / *point.device_median_ms);
+    std::string text;
+    if (!ratios.empty())
+        text += fmt::format("emulator/device time: median {:.2f} over {} points (below 1: the emulator is faster)\n",
+                            analysis::median_of(ratios), ratios.size());
+    for (const auto& point : points)
+        if (!point.device_refusal.empty()) text += fmt::format("not on the device: {}: {}\n", key_text(point.key), point.device_refusal);
+    return text;
+}
+
 Table point_table(const std::vector<analysis::BenchPoint>& points, const std::set<std::size_t>& front) {
     Table table;
     table.header = {"entry", "target", "rounding", "format", "dither", "passes", "ms", "Mpix/s", "Mpix/s min..max",
                     "max LSB", "rms LSB", "bound LSB", "front"};
+    const bool device = timed_on_device(points);
+    if (device) {
+        table.header.push_back("device ms");
+        table.header.push_back("emulator/device");
+    }
     for (std::size_t i = 0; i < points.size(); ++i) {
         const auto& point = points[i];
         table.rows.push_back({point.key.entry, point.key.target, std::string(name_of(point.key.rounding)),
@@ -31,6 +63,10 @@ Table point_table(const std::vector<analysis::BenchPoint>& points, const std::se
                               fixed(point.min_mpix_per_s, 1) + ".." + fixed(point.max_mpix_per_s, 1),
                               fixed(point.error.max_lsb), fixed(point.error.rms_lsb), fixed(point.bound_lsb),
                               front.contains(i) ? "*" : ""});
+        if (device) {
+            table.rows.back().push_back(device_ms_text(point));
+            table.rows.back().push_back(device_ratio_text(point));
+        }
     }
     return table;
 }
@@ -45,7 +81,6 @@ const std::vector<std::string> csv_header{
     "bound_lsb",     "within_bound",  "pareto"};
 
 } // namespace
-
 
 Table csv_table(const std::vector<analysis::BenchPoint>& points, const std::set<std::size_t>& front) {
     Table table;
@@ -115,6 +150,13 @@ nlohmann::ordered_json json_report(const analysis::BenchSuite& suite, const anal
         entry["bound_lsb"] = point.bound_lsb;
         entry["within_bound"] = point.within_bound;
         entry["pareto"] = front.contains(i);
+        if (point.device_median_ms || !point.device_refusal.empty()) {
+            entry["device_median_ms"] = point.device_median_ms ? nlohmann::ordered_json(*point.device_median_ms) : nullptr;
+            entry["emulator_over_device"] = point.device_median_ms && *point.device_median_ms > 0
+                                                ? nlohmann::ordered_json(point.median_ms / *point.device_median_ms)
+                                                : nullptr;
+            if (!point.device_refusal.empty()) entry["device_refusal"] = point.device_refusal;
+        }
         points.push_back(entry);
     }
     report["points"] = points;

@@ -19,6 +19,10 @@ namespace passplan::cli {
 std::string key_text(const analysis::BenchKey& key);
 
 // `front`: the indices of the points on a Pareto front.
+// With --backend gl: the median ratio of emulator to device time, and the points the device
+// could not run.
+std::string device_summary(const std::vector<analysis::BenchPoint>& points);
+
 Table point_table(const std::vector<analysis::BenchPoint>& points, const std::set<std::size_t>& front);
 Table csv_table(const std::vector<analysis::BenchPoint>& points, const std::set<std::size_t>& front);
 nlohmann::ordered_json json_report(const analysis::BenchSuite& suite, const analysis::BenchConfig& config,

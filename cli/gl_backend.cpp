@@ -15,15 +15,27 @@ void add_backend_option(CLI::App* command, std::string& backend) {
         ->capture_default_str();
 }
 
+namespace {
+
+// One device a program, opened on first use: a bench runs many plans on it.
+gl::Device& shared_device() {
+    static std::unique_ptr<gl::Device> device;
+    if (!device) {
+        try {
+            device = std::make_unique<gl::Device>();
+        } catch (const std::runtime_error& error) {
+            if (dynamic_cast<const InputError*>(&error)) throw;
+            throw InputError(std::string("--backend gl: ") + error.what());
+        }
+    }
+    return *device;
+}
+
+} // namespace
+
 DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
                     std::optional<bool> dither_override) {
-    std::unique_ptr<gl::Device> device;
-    try {
-        device = std::make_unique<gl::Device>();
-    } catch (const std::runtime_error& error) {
-        if (dynamic_cast<const InputError*>(&error)) throw;
-        throw InputError(std::string("--backend gl: ") + error.what());
-    }
+    gl::Device* device = &shared_device();
     gl::GlRun run = gl::execute_on_device(*device, plan, bindings, size.width, size.height, dither_override);
     DeviceRun result{std::move(run.framebuffer), run.execute_ms, {}};
     const gl::DeviceInfo& info = device->info();

@@ -80,5 +80,45 @@ TEST(GlBackend, CheckComparesEveryValueWithTheDevicesModel) {
     EXPECT_EQ(report["first_differences"][0]["inputs"]["C"], nlohmann::json::parse("[187, 93, 185, 41]"));
 }
 
+// softpipe has a model of its own, chosen from the renderer.
+TEST(GlBackend, CheckOnSoftpipeUsesTheSoftpipeModel) {
+    const CommandResult softpipe =
+        run_shell("GALLIUM_DRIVER=softpipe LIBGL_ALWAYS_SOFTWARE=1 \"$PASSPLAN\" check 'AB + CD' -s 32x32 </dev/null");
+    EXPECT_EQ(softpipe.exit_status, 0) << softpipe.err;
+    EXPECT_NE(softpipe.out.find("the GL device softpipe against the emulator's softpipe model: 0 of 4096 values differ\n"),
+              std::string::npos)
+        << softpipe.out;
+    // A lerp through the units: softpipe's interpreter lerps as a2·(a0 − a1) + a1, llvmpipe's
+    // model expands it, and the two differ.
+    const std::string lerp = "GALLIUM_DRIVER=softpipe LIBGL_ALWAYS_SOFTWARE=1 \"$PASSPLAN\" check 'A*B.a + C*(1 - B.a)' -s 32x32";
+    const CommandResult other = run_shell(lerp + " --rounding llvmpipe </dev/null");
+    EXPECT_EQ(other.exit_status, 1) << other.err;
+    EXPECT_NE(other.out.find("against the emulator's llvmpipe model: 716 of 4096 values differ"), std::string::npos) << other.out;
+    EXPECT_EQ(run_shell(lerp + " -q </dev/null").exit_status, 0);
+}
+
+// bench --backend gl times every point on the device too, and prints the ratio.
+TEST(GlBackend, BenchTimesEachPointOnTheDeviceBesideTheEmulator) {
+    const std::string folder = scratch_directory("gl-bench");
+    const CommandResult bench = run_shell(llvmpipe + "\"$PASSPLAN\" bench --quick --backend gl --rounding llvmpipe -q --plot " +
+                                          shell_quote(folder + "/b.svg") + " --report " + shell_quote(folder + "/b.json") +
+                                          " </dev/null");
+    ASSERT_EQ(bench.exit_status, 0) << bench.err;
+    EXPECT_NE(bench.out.find("device ms  emulator/device"), std::string::npos) << bench.out;
+    EXPECT_NE(bench.out.find("emulator/device time: median "), std::string::npos) << bench.out;
+    const nlohmann::json report = nlohmann::json::parse(run_shell("cat " + shell_quote(folder + "/b.json")).out);
+    ASSERT_EQ(report["points"].size(), 3u);
+    for (const auto& point : report["points"]) {
+        EXPECT_GT(point["device_median_ms"].get<double>(), 0.0) << point;
+        EXPECT_NEAR(point["emulator_over_device"].get<double>(),
+                    point["median_ms"].get<double>() / point["device_median_ms"].get<double>(), 1e-12);
+    }
+    // What the device cannot run is named, and the emulator's point stays.
+    const CommandResult l8 = run_shell(llvmpipe + "\"$PASSPLAN\" bench --quick --backend gl --formats l8 -q --plot " +
+                                       shell_quote(folder + "/l8.svg") + " </dev/null");
+    ASSERT_EQ(l8.exit_status, 0) << l8.err;
+    EXPECT_NE(l8.out.find("not on the device: AB + CD gles11 exact l8 dither off: the GL device"), std::string::npos) << l8.out;
+}
+
 } // namespace
 } // namespace passplan::cli
