@@ -237,22 +237,23 @@ private:
 
     void name_members() {
         MemberNames names;
-        for (const auto& texture : plan_.textures) member_[texture] = names.add(texture);
-        for (const auto& step : plan_.steps) {
-            if (const auto* copy = std::get_if<Copy>(&step)) {
-                if (member_.count(copy->temporary)) continue;
-                member_[copy->temporary] = names.add(copy->temporary);
-                temporaries_.emplace_back(member_[copy->temporary], gl(name_of(copy->format)));
-                reads_textures_ = true;
-            } else if (const auto* pass = std::get_if<Pass>(&step)) {
-                max_units_ = std::max(max_units_, int(pass->stages.size()));
-                for (const auto& stage : pass->stages) {
-                    reads_textures_ = true;
-                    if (stage.texture.empty() && no_texture_member_.empty()) no_texture_member_ = "no_texture";
-                }
+        for (const TextureMember& member : texture_members(plan_)) {
+            switch (member.kind) {
+            case TextureMember::Kind::Input: member_[member.name] = names.add(member.name); break;
+            case TextureMember::Kind::Temporary:
+                member_[member.name] = names.add(member.name);
+                temporaries_.emplace_back(member_[member.name], gl(name_of(member.format)));
+                break;
+            case TextureMember::Kind::AnyTexture: no_texture_member_ = names.add("no_texture"); break;
             }
         }
-        if (!no_texture_member_.empty()) no_texture_member_ = names.add(no_texture_member_);
+        for (const auto& step : plan_.steps) {
+            if (std::holds_alternative<Copy>(step)) reads_textures_ = true;
+            if (const auto* pass = std::get_if<Pass>(&step)) {
+                max_units_ = std::max(max_units_, int(pass->stages.size()));
+                if (!pass->stages.empty()) reads_textures_ = true;
+            }
+        }
     }
 
     std::string member_of(const std::string& texture) const {
@@ -495,6 +496,23 @@ private:
 };
 
 } // namespace
+
+std::vector<TextureMember> texture_members(const Plan& plan) {
+    std::vector<TextureMember> members;
+    std::set<std::string> named(plan.textures.begin(), plan.textures.end());
+    for (const auto& texture : plan.textures) members.push_back({TextureMember::Kind::Input, texture, TextureFormat::Rgba});
+    bool any_texture = false;
+    for (const auto& step : plan.steps) {
+        if (const auto* copy = std::get_if<Copy>(&step)) {
+            if (named.insert(copy->temporary).second)
+                members.push_back({TextureMember::Kind::Temporary, copy->temporary, copy->format});
+        } else if (const auto* pass = std::get_if<Pass>(&step)) {
+            for (const auto& stage : pass->stages) any_texture = any_texture || stage.texture.empty();
+        }
+    }
+    if (any_texture) members.push_back({TextureMember::Kind::AnyTexture, "", TextureFormat::Rgba});
+    return members;
+}
 
 std::string emit_c(const Plan& plan, std::string function_name) {
     return CWriter(plan, std::move(function_name)).write();

@@ -21,9 +21,21 @@
 #include "compiler/plan.hpp"
 
 #include <string>
+#include <vector>
 
 namespace passplan::plan {
 
 std::string emit_c(const Plan& plan, std::string function_name = "passplan_draw");
+
+// The members of the emitted textures struct, in order: each input (plan.textures), each
+// temporary in the order of its first copy (with the copy's format), and last, when some unit
+// reads no texture, one member for any complete texture.
+struct TextureMember {
+    enum class Kind { Input, Temporary, AnyTexture };
+    Kind kind = Kind::Input;
+    std::string name; // the input or temporary; empty for AnyTexture
+    TextureFormat format = TextureFormat::Rgba; // a temporary's
+};
+std::vector<TextureMember> texture_members(const Plan& plan);
 
 } // namespace passplan::plan

@@ -90,22 +90,60 @@ public:
           dither_override_(dither_override), units_enabled_(device.info().texture_units) {}
 
     GlRun run() {
+        return execute([&] {
+            std::size_t number = 0;
+            for (const plan::Step& step : plan_.steps) {
+                ++number;
+                if (const auto* pass = std::get_if<Pass>(&step)) draw(*pass);
+                else if (const auto* copy = std::get_if<Copy>(&step)) copy_to(*copy);
+                else clear(std::get<Clear>(step));
+                check_error("step " + std::to_string(number));
+                // Each step's result is stored in the framebuffer's format before the next step
+                // reads it: softpipe keeps blended tiles in float until it flushes them.
+                glFinish();
+            }
+        });
+    }
+
+    // The plan run by `body` on the same framebuffer and inputs, from GL's default state for
+    // what the emitted C does not set.
+    GlRun run_hosted(const HostedBody& body) {
+        return execute([&] {
+            HostedContext context;
+            glActiveTexture(GL_TEXTURE0);
+            for (const plan::Step& step : plan_.steps) {
+                const auto* copy = std::get_if<Copy>(&step);
+                if (!copy || textures_.count(copy->temporary)) continue;
+                textures_[copy->temporary] = new_texture();
+                temporaries_made_.insert(copy->temporary);
+                const GLenum format = GLenum(copy->format);
+                glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), width_, height_, 0, format, GL_UNSIGNED_BYTE, nullptr);
+            }
+            for (const auto& [name, texture] : textures_) context.textures[name] = texture;
+            context.any_texture = white_;
+            context.draw_quad = &Executor::hosted_draw_quad;
+            context.user_data = this;
+            for (int unit = 0; unit < device_.info().texture_units; ++unit) {
+                glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+                glDisable(GL_TEXTURE_2D);
+            }
+            glActiveTexture(GL_TEXTURE0);
+            if (blend_equation_) blend_equation_(GL_FUNC_ADD_OES);
+            check_error("the set-up of the hosted plan");
+            body(context);
+            check_error("the hosted plan");
+        });
+    }
+
+private:
+    template <class Steps> GlRun execute(const Steps& steps) {
         check_supported();
         load_entry_points();
         make_framebuffer();
         upload_inputs();
         const auto start = std::chrono::steady_clock::now();
-        std::size_t number = 0;
-        for (const plan::Step& step : plan_.steps) {
-            ++number;
-            if (const auto* pass = std::get_if<Pass>(&step)) draw(*pass);
-            else if (const auto* copy = std::get_if<Copy>(&step)) copy_to(*copy);
-            else clear(std::get<Clear>(step));
-            check_error("step " + std::to_string(number));
-            // Each step's result is stored in the framebuffer's format before the next step
-            // reads it: softpipe keeps blended tiles in float until it flushes them.
-            glFinish();
-        }
+        steps();
+        glFinish();
         GlRun result;
         result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         result.framebuffer = read_back();
@@ -114,7 +152,6 @@ public:
         return result;
     }
 
-private:
     Device& device_;
     const Plan& plan_;
     const runtime::Bindings& bindings_;
@@ -397,13 +434,26 @@ private:
         glColor4ub(colour[0], colour[1], colour[2], colour[3]);
         set_tests(pass);
         set_blend(pass.blend);
+        draw_quad(GLfloat(pass.depth.quad_depth), units, false);
+    }
 
-        // One quad over the viewport at the pass's window depth; texture coordinates 0..1.
-        const GLfloat z = GLfloat(2.0 * pass.depth.quad_depth - 1.0);
+    // One quad over the viewport at window depth window_z, texture coordinates 0..1 on units
+    // 0 .. units − 1; with vertex_color, the bound colour as its vertex colour, else the
+    // current colour.
+    void draw_quad(GLfloat window_z, int units, bool vertex_color) {
+        const GLfloat z = 2.0f * window_z - 1.0f;
         const GLfloat positions[] = {-1, -1, z, 1, -1, z, -1, 1, z, 1, 1, z};
         const GLfloat coordinates[] = {0, 0, 1, 0, 0, 1, 1, 1};
+        GLubyte colours[16];
+        const Rgba8 colour = bindings_.primary_color ? bindings_.primary_color->texels.front() : Rgba8{255, 255, 255, 255};
+        for (int vertex = 0; vertex < 4; ++vertex)
+            for (int channel = 0; channel < 4; ++channel) colours[vertex * 4 + channel] = colour[std::size_t(channel)];
         glEnableClientState(GL_VERTEX_ARRAY);
         glVertexPointer(3, GL_FLOAT, 0, positions);
+        if (vertex_color) {
+            glEnableClientState(GL_COLOR_ARRAY);
+            glColorPointer(4, GL_UNSIGNED_BYTE, 0, colours);
+        }
         for (int unit = 0; unit < device_.info().texture_units; ++unit) {
             glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
             if (unit < units) {
@@ -414,6 +464,11 @@ private:
             }
         }
         glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        if (vertex_color) glDisableClientState(GL_COLOR_ARRAY);
+    }
+
+    static void hosted_draw_quad(float window_z, int texture_units, unsigned char vertex_color, void* user_data) {
+        static_cast<Executor*>(user_data)->draw_quad(window_z, texture_units, vertex_color != 0);
     }
 
     void copy_to(const Copy& copy) {
@@ -538,6 +593,11 @@ GlRun execute_on_device(Device& device, const Plan& plan, const runtime::Binding
             throw InputError("the GL device (" + device.info().renderer + ") needs power-of-two sizes (no GL_OES_texture_npot), not " +
                              std::to_string(width) + "x" + std::to_string(height));
     return Executor(device, plan, bindings, width, height, dither_override).run();
+}
+
+GlRun execute_hosted(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width, int height,
+                     const HostedBody& body) {
+    return Executor(device, plan, bindings, width, height, std::nullopt).run_hosted(body);
 }
 
 } // namespace passplan::gl

@@ -14,6 +14,8 @@
 #include "gl/device.hpp"
 #include "runtime/image.hpp"
 
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +34,23 @@ struct GlRun {
 // `dither_override` forces dithering on or off in every pass, as the emulator's option does.
 GlRun execute_on_device(Device& device, const plan::Plan& plan, const runtime::Bindings& bindings, int width, int height,
                         std::optional<bool> dither_override = std::nullopt);
+
+// What a program that executes the plan itself (the emitted C of compiler/emit_c.hpp) is
+// handed: the GL names of the plan's inputs and temporaries by name (temporaries allocated at
+// the framebuffer's size in their copy's format), a complete texture for units that read
+// none, and a draw_quad callback that keeps the emitted C's contract.
+struct HostedContext {
+    std::map<std::string, unsigned> textures;
+    unsigned any_texture = 0;
+    void (*draw_quad)(float window_z, int texture_units, unsigned char vertex_color, void* user_data) = nullptr;
+    void* user_data = nullptr;
+};
+using HostedBody = std::function<void(const HostedContext&)>;
+
+// Runs `body` in place of the plan's steps, on the framebuffer and inputs execute_on_device
+// sets up, and reads the result back the same way.
+GlRun execute_hosted(Device& device, const plan::Plan& plan, const runtime::Bindings& bindings, int width, int height,
+                     const HostedBody& body);
 
 // The extensions a plan needs, by their GL names.
 std::vector<std::string> extensions_needed(const plan::Plan& plan);
