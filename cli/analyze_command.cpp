@@ -7,6 +7,7 @@
 #include "cli/analyze_report.hpp"
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
+#include "cli/gl_backend.hpp"
 #include "cli/report.hpp"
 #include "compiler/compile.hpp"
 #include "support/diagnostic.hpp"
@@ -54,7 +55,7 @@ std::vector<PixelFormat> parse_formats(const std::string& list, PixelFormat firs
 void analyze(const AnalyzeCommandOptions& options) {
     // --- what to analyze: every check before anything runs
     analysis::AnalyzeRequest request;
-    request.target = compiler::resolve_target(options.target);
+    request.target = resolve_target_option(options.target);
     apply_framebuffer_and_rounding(request.target, options.framebuffer, options.rounding);
     const auto optimize = compiler::optimize_from_name(options.optimize);
     if (!optimize) throw InputError("unknown --optimize '" + options.optimize + "' (use time, error or balanced)");

@@ -9,6 +9,7 @@
 #include "cli/report.hpp"
 #include "compiler/compile.hpp"
 #include "compiler/plan_json.hpp"
+#include "gl/device_target.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/measured_run.hpp"
@@ -34,17 +35,10 @@ struct CheckCommandOptions {
     bool quiet = false;
 };
 
-// The emulator's model of a device, by its renderer string; none when passplan has none.
-std::optional<RoundingModel> model_of(const std::string& renderer) {
-    if (renderer.find("llvmpipe") != std::string::npos) return RoundingModel::Llvmpipe;
-    if (renderer.find("softpipe") != std::string::npos) return RoundingModel::Softpipe;
-    return std::nullopt;
-}
-
 constexpr std::size_t max_differences_listed = 10;
 
 int check(const CheckCommandOptions& options) {
-    compiler::Target target = compiler::resolve_target(options.target);
+    compiler::Target target = resolve_target_option(options.target);
     const runtime::ImageSize size = runtime::parse_size(options.size);
     const plan::Plan plan = plan_from_arguments(options.expression, options.file, options.plan_file, target).plan;
     if (!options.report.empty()) OutputFiles::check_destination(options.report);
@@ -59,7 +53,7 @@ int check(const CheckCommandOptions& options) {
     RoundingModel model = plan.rounding;
     if (!options.rounding.empty()) {
         model = rounding_option(options.rounding);
-    } else if (const auto matching = model_of(renderer)) {
+    } else if (const auto matching = gl::rounding_model_of(renderer)) {
         model = *matching;
     } else {
         model_note = " (passplan has no model of this device: the plan's own)";

@@ -69,7 +69,7 @@ void write_output(const std::string& path, std::string_view content) {
 std::string target_option_help() {
     std::string names;
     for (const std::string& name : compiler::builtin_target_names()) names += (names.empty() ? "" : ", ") + name;
-    return "Built-in target (" + names + ") or a target FILE.json";
+    return "Built-in target (" + names + "), gl (what the GL device offers) or a target FILE.json";
 }
 
 std::uint64_t whole_number_option(const std::string& text, std::string_view flag, std::uint64_t min, std::uint64_t max) {

@@ -14,6 +14,7 @@ void add_bench_command(CLI::App& app);
 void add_stress_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_check_command(CLI::App& app);
+void add_target_command(CLI::App& app);
 
 // Thrown by a command that ran to the end but whose result is a failure the caller must see
 // in the exit status (`stress` finding a bound violated: 1). Its report is already written.

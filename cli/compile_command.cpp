@@ -2,6 +2,7 @@
 
 #include "cli/command_support.hpp"
 #include "cli/commands.hpp"
+#include "cli/gl_backend.hpp"
 #include "compiler/compile.hpp"
 #include "compiler/emit_c.hpp"
 #include "compiler/emit_text.hpp"
@@ -25,7 +26,7 @@ struct CompileCommandOptions {
 
 void run_compile(const CompileCommandOptions& options) {
     ProgramSource source = read_program_source(options.expression, options.file);
-    compiler::Target target = compiler::resolve_target(options.target);
+    compiler::Target target = resolve_target_option(options.target);
     compiler::CompileOptions compile_options;
     if (verbose_requested(options.verbose)) compile_options.log = &std::cerr;
     compiler::Compiled compiled = compiler::compile(source.text, source.where, target, compile_options);

@@ -1,6 +1,8 @@
 #include "cli/gl_backend.hpp"
 
 #include "gl/device.hpp"
+#include "gl/device_target.hpp"
+#include "support/json_document.hpp"
 #include "gl/execute.hpp"
 #include "support/diagnostic.hpp"
 
@@ -32,6 +34,16 @@ gl::Device& shared_device() {
 }
 
 } // namespace
+
+std::string device_target_text() { return gl::device_target_json(shared_device(), "gl"); }
+
+compiler::Target device_target() {
+    return compiler::load_target(JsonDocument(device_target_text(), "the GL device's target"));
+}
+
+compiler::Target resolve_target_option(const std::string& name) {
+    return name == "gl" ? device_target() : compiler::resolve_target(name);
+}
 
 DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
                     std::optional<bool> dither_override) {

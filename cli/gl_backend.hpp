@@ -3,6 +3,7 @@
 // with the device described for reports.
 
 #include "compiler/plan.hpp"
+#include "compiler/target.hpp"
 #include "runtime/binding_spec.hpp"
 #include "runtime/image.hpp"
 
@@ -25,6 +26,13 @@ struct DeviceRun {
 
 // Opens the device and runs the plan on it. A device that does not open, or that lacks what
 // the plan needs, is an InputError naming it.
+// The target the GL device offers (gl/device_target.hpp), as target-file JSON, and loaded.
+std::string device_target_text();
+compiler::Target device_target();
+
+// --target NAME: `gl` is the device's own target; anything else as compiler::resolve_target.
+compiler::Target resolve_target_option(const std::string& name);
+
 DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
                     std::optional<bool> dither_override);
 

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     passplan::cli::add_stress_command(app);
     passplan::cli::add_render_command(app);
     passplan::cli::add_check_command(app);
+    passplan::cli::add_target_command(app);
 
     // A first word that names no command is said so, with the commands, before CLI11 would
     // answer only that a subcommand is required.

@@ -45,7 +45,7 @@ struct RunCommandOptions {
 
 void run(const RunCommandOptions& options) {
     // --- what to run
-    compiler::Target target = compiler::resolve_target(options.target);
+    compiler::Target target = resolve_target_option(options.target);
     apply_framebuffer_and_rounding(target, options.framebuffer, options.rounding);
     runtime::ImageSize size = runtime::parse_size(options.size);
 

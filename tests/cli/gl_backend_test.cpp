@@ -120,5 +120,36 @@ TEST(GlBackend, BenchTimesEachPointOnTheDeviceBesideTheEmulator) {
     EXPECT_NE(l8.out.find("not on the device: AB + CD gles11 exact l8 dither off: the GL device"), std::string::npos) << l8.out;
 }
 
+// The device's own target: written by `target --from-gl`, read back by every command, and on
+// llvmpipe the same capabilities as the built-in mesa-gles11.
+TEST(GlBackend, TargetFromGlDescribesTheDeviceAndCompilesAsMesaGles11) {
+    const std::string folder = scratch_directory("gl-target");
+    const std::string file = shell_quote(folder + "/device.json");
+    const CommandResult written = run_shell(llvmpipe + "\"$PASSPLAN\" target --from-gl -o " + file + " </dev/null");
+    ASSERT_EQ(written.exit_status, 0) << written.err;
+    const nlohmann::json target = nlohmann::json::parse(run_shell("cat " + file).out);
+    EXPECT_EQ(target["name"], "gl");
+    EXPECT_EQ(target["texture_units"], 8);
+    EXPECT_EQ(target["combiner"]["kind"], "combine+crossbar");
+    EXPECT_EQ(target["blend"]["equations"], nlohmann::json::parse(R"(["FUNC_ADD", "FUNC_SUBTRACT", "FUNC_REVERSE_SUBTRACT", "MIN", "MAX"])"));
+    EXPECT_EQ(target["framebuffer"], nlohmann::json::parse(R"({"format": "rgba8888", "depth_bits": 24, "stencil_bits": 8})"));
+    EXPECT_EQ(target["rounding"], "llvmpipe");
+    for (const char* expression : {"min(A, B) + max(C, D)", "ABCDEFGH", "A - BC", "dot3(A, B) C"}) {
+        const std::string quoted = shell_quote(expression);
+        const std::string from_file = run_shell("\"$PASSPLAN\" compile " + quoted + " --target " + file + " --format json").out;
+        const std::string from_device =
+            run_shell(llvmpipe + "\"$PASSPLAN\" compile " + quoted + " --target gl --format json </dev/null").out;
+        std::string builtin = run_shell("\"$PASSPLAN\" compile " + quoted + " --target mesa-gles11 --format json").out;
+        EXPECT_EQ(from_file, from_device) << expression;
+        nlohmann::json device_plan = nlohmann::json::parse(from_device), builtin_plan = nlohmann::json::parse(builtin);
+        device_plan.erase("target");
+        builtin_plan.erase("target");
+        EXPECT_EQ(device_plan, builtin_plan) << expression;
+    }
+    const CommandResult bare = run_shell("\"$PASSPLAN\" target </dev/null");
+    EXPECT_EQ(bare.exit_status, 2);
+    EXPECT_EQ(bare.err, "passplan: error: target: give --from-gl (the device is the only source of a target this command reads)\n");
+}
+
 } // namespace
 } // namespace passplan::cli

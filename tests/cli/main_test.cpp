@@ -12,7 +12,7 @@ namespace {
 
 using passplan::testing::run_passplan;
 
-const std::string commands = "(commands: parse, compile, run, analyze, bench, stress, render or check)\n";
+const std::string commands = "(commands: parse, compile, run, analyze, bench, stress, render, check or target)\n";
 const std::string hint = "Run 'passplan --help' for the commands and their flags.\n";
 
 TEST(Main, AnUnknownCommandIsNamedWithTheCommands) {
