@@ -88,8 +88,18 @@ AnalysisResult analyze_plan(const AnalyzeRequest& request) {
     const runtime::ImageF clamped = runtime::reference_clamped(plan, result.inputs, width, height);
     runtime::MetricsOptions metrics_options;
     metrics_options.clamped_reference = &clamped;
-    result.error = runtime::measure_error(result.replay.framebuffer, exact, metrics_options);
-    result.error_image = runtime::error_image_lsb(result.replay.framebuffer, exact);
+    const runtime::Framebuffer* measured = &result.replay.framebuffer;
+    runtime::Framebuffer on_device;
+    if (request.device_run) {
+        on_device = request.device_run(plan, result.inputs, request.size);
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < on_device.color.size(); ++i)
+            differing += on_device.color[i] != result.replay.framebuffer.color[i] ? 1 : 0;
+        result.device_differing_values = differing;
+        measured = &on_device;
+    }
+    result.error = runtime::measure_error(*measured, exact, metrics_options);
+    result.error_image = runtime::error_image_lsb(*measured, exact);
 
     result.worst = search_worst_case(plan, result.graph, request.search);
     result.found = found_of(result.worst, result.error, result.error_image, result.inputs);

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <optional>
@@ -34,6 +35,9 @@ struct AnalyzeRequest {
     runtime::ImageSize size{256, 256};
     WorstCaseOptions search;
     std::ostream* log = nullptr; // the compiler's log (--verbose)
+    // When set (`analyze --backend gl`), the measured error is the device's: it runs the chosen
+    // plan on the bound inputs and returns what it stored (an InputError when it cannot).
+    std::function<runtime::Framebuffer(const plan::Plan&, const runtime::Bindings&, runtime::ImageSize)> device_run;
 };
 
 // The worst error seen: the search's, or the bound inputs' where they did worse (a sampled
@@ -57,6 +61,9 @@ struct AnalysisResult {
     runtime::ImageF error_image;       // |error| per channel, in LSB
     WorstCase worst;                   // the search
     Found found;
+    // With AnalyzeRequest::device_run: the stored values in which the device and the
+    // emulator's replay differ (the error above is the device's).
+    std::optional<std::size_t> device_differing_values;
 
     const compiler::PlanCandidate& chosen_candidate() const { return candidates[chosen]; }
     const plan::Plan& plan() const { return candidates[chosen].plan; }

@@ -38,6 +38,7 @@ struct AnalyzeCommandOptions {
     bool pareto = false;
     std::string seed = "1";
     std::string samples = "262144";
+    std::string backend = "emulator";
     bool verbose = false;
     bool quiet = false;
 };
@@ -73,13 +74,25 @@ void analyze(const AnalyzeCommandOptions& options) {
     request.search.seed = whole_number_option(options.seed, "--seed", 0, UINT64_MAX);
     request.search.random_samples = whole_number_option(options.samples, "--samples", 1, max_search_samples);
     if (verbose_requested(options.verbose)) request.log = &std::cerr;
+    nlohmann::ordered_json device;
+    if (options.backend == "gl")
+        request.device_run = [&device](const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size) {
+            DeviceRun run = run_on_gl(plan, bindings, size, std::nullopt);
+            device = std::move(run.device);
+            return std::move(run.framebuffer);
+        };
     if (!options.report.empty()) {
         OutputFiles::check_destination(options.report);
         OutputFiles::check_destination(heat_map_path(options.report));
     }
 
     const analysis::AnalysisResult result = analysis::analyze_plan(request);
-    const nlohmann::ordered_json report = analyze_report_json(request, result, options.report, options.pareto);
+    nlohmann::ordered_json report = analyze_report_json(request, result, options.report, options.pareto);
+    if (request.device_run) {
+        report["backend"] = "gl";
+        report["device"] = device;
+        report["device_differing_values"] = *result.device_differing_values;
+    }
 
     // --- outputs: the report and its heat map, both or neither
     const std::string text = render_analyze_text(report);
@@ -114,6 +127,7 @@ void add_analyze_command(CLI::App& app) {
     CLI::App* command = app.add_subcommand("analyze", "Bound and measure the precision of a compiled expression");
     command->add_option("expression", options->expression, "The expression or program to analyze");
     command->add_option("-f,--file", options->file, "Read the program from FILE");
+    add_backend_option(command, options->backend);
     command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
     command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast, softpipe (default: the target's)");
     command->add_option("--framebuffer", options->framebuffer, "Framebuffer format (default: the target's)");

@@ -88,6 +88,10 @@ std::string render_analyze_text(const Json& report) {
         << ", " << bindings_text(report.at("bindings")) << "): max " << number(error.at("max_lsb")) << ", mean "
         << number(error.at("mean_lsb")) << ", rms " << number(error.at("rms_lsb")) << " LSB; saturated pixels "
         << error.at("saturated_pixels").get<std::uint64_t>() << "\n";
+    if (report.contains("device"))
+        out << "  measured on the GL device " << report.at("device").at("renderer").get<std::string>() << "; it differs from "
+            << "the emulator's " << report.at("rounding").get<std::string>() << " model in "
+            << report.at("device_differing_values").get<std::size_t>() << " values (found and the per-pass figures are the emulator's)\n";
 
     out << "\n" << padded("pass", 6) << padded("function", 34) << padded("blend", 22) << padded("roundings", 11)
         << padded("bound", 9) << padded("rounding", 10) << "measured\n";

@@ -120,6 +120,25 @@ TEST(GlBackend, BenchTimesEachPointOnTheDeviceBesideTheEmulator) {
     EXPECT_NE(l8.out.find("not on the device: AB + CD gles11 exact l8 dither off: the GL device"), std::string::npos) << l8.out;
 }
 
+// analyze --backend gl measures the device's result; the bound and the search stay.
+TEST(GlBackend, AnalyzeMeasuresTheDevicesResultAndCountsWhereTheModelDiffers) {
+    const std::string folder = scratch_directory("gl-analyze");
+    const std::string report = shell_quote(folder + "/a.json");
+    const CommandResult same = run_shell(llvmpipe + "\"$PASSPLAN\" analyze ABCD --target gles11-ext --rounding llvmpipe "
+                                                    "--backend gl -s 32x32 -q --report " + report + " </dev/null");
+    ASSERT_EQ(same.exit_status, 0) << same.err;
+    nlohmann::json json = nlohmann::json::parse(run_shell("cat " + report).out);
+    EXPECT_EQ(json["backend"], "gl");
+    EXPECT_NE(json["device"]["renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+    EXPECT_EQ(json["device_differing_values"], 0);
+    // Rounding after every unit is not what llvmpipe does: the device's error is measured.
+    const CommandResult other = run_shell(llvmpipe + "\"$PASSPLAN\" analyze ABCD --target gles11-ext --rounding exact "
+                                                     "--backend gl -s 32x32 </dev/null");
+    ASSERT_EQ(other.exit_status, 0) << other.err;
+    EXPECT_NE(other.out.find("measured on the GL device llvmpipe"), std::string::npos) << other.out;
+    EXPECT_EQ(other.out.find("model in 0 values"), std::string::npos) << other.out;
+}
+
 // The device's own target: written by `target --from-gl`, read back by every command, and on
 // llvmpipe the same capabilities as the built-in mesa-gles11.
 TEST(GlBackend, TargetFromGlDescribesTheDeviceAndCompilesAsMesaGles11) {
