@@ -12,6 +12,8 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace passplan::gl {
 
@@ -211,9 +213,6 @@ private:
                 if (blend.enabled && factor == BlendFactor::SrcAlphaSaturate)
                     refuse("step " + std::to_string(number) +
                            " has SRC_ALPHA_SATURATE as a destination factor, which GL ES 1.1 allows only as a source factor");
-            if (!pass->primary_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color))
-                refuse("step " + std::to_string(number) +
-                       " reads the vertex colour, and a quad carries one colour: bind color to one colour (const:r,g,b,a)");
         }
     }
 
@@ -434,36 +433,57 @@ private:
         glColor4ub(colour[0], colour[1], colour[2], colour[3]);
         set_tests(pass);
         set_blend(pass.blend);
-        draw_quad(GLfloat(pass.depth.quad_depth), units, false);
+        // A colour that varies per pixel goes with the vertices; a uniform one is the current colour.
+        const bool per_pixel = !pass.primary_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color);
+        draw_quad(GLfloat(pass.depth.quad_depth), units, per_pixel);
     }
 
-    // One quad over the viewport at window depth window_z, texture coordinates 0..1 on units
+    // The quad over the viewport at window depth window_z, texture coordinates 0..1 on units
     // 0 .. units − 1; with vertex_color, the bound colour as its vertex colour, else the
-    // current colour.
+    // current colour. A colour that varies per pixel is drawn as one small quad a pixel,
+    // each carrying its pixel's colour: a constant over a triangle interpolates to itself.
     void draw_quad(GLfloat window_z, int units, bool vertex_color) {
+        const bool per_pixel = vertex_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color);
+        const int columns = per_pixel ? width_ : 1, rows = per_pixel ? height_ : 1;
         const GLfloat z = 2.0f * window_z - 1.0f;
-        const GLfloat positions[] = {-1, -1, z, 1, -1, z, -1, 1, z, 1, 1, z};
-        const GLfloat coordinates[] = {0, 0, 1, 0, 0, 1, 1, 1};
-        GLubyte colours[16];
-        const Rgba8 colour = bindings_.primary_color ? bindings_.primary_color->texels.front() : Rgba8{255, 255, 255, 255};
-        for (int vertex = 0; vertex < 4; ++vertex)
-            for (int channel = 0; channel < 4; ++channel) colours[vertex * 4 + channel] = colour[std::size_t(channel)];
+        // Colours as floats k/255, as Mesa stores a glColor4ub (an unsigned-byte array would
+        // be converted as k·(1/255), one rounding apart).
+        std::vector<GLfloat> positions, coordinates, colours;
+        const std::size_t vertices = std::size_t(columns) * std::size_t(rows) * 6;
+        positions.reserve(vertices * 3);
+        coordinates.reserve(vertices * 2);
+        colours.reserve(vertices * 4);
+        for (int row = 0; row < rows; ++row) {
+            for (int column = 0; column < columns; ++column) {
+                // Window row `row` from the bottom is image row rows − 1 − row.
+                const Rgba8 colour = !bindings_.primary_color ? Rgba8{255, 255, 255, 255}
+                                     : per_pixel ? bindings_.primary_color->at(column, rows - 1 - row)
+                                                 : bindings_.primary_color->texels.front();
+                const GLfloat s0 = GLfloat(column) / GLfloat(columns), s1 = GLfloat(column + 1) / GLfloat(columns);
+                const GLfloat t0 = GLfloat(row) / GLfloat(rows), t1 = GLfloat(row + 1) / GLfloat(rows);
+                for (const auto& [s, t] : {std::pair{s0, t0}, {s1, t0}, {s0, t1}, {s0, t1}, {s1, t0}, {s1, t1}}) {
+                    positions.insert(positions.end(), {2 * s - 1, 2 * t - 1, z});
+                    coordinates.insert(coordinates.end(), {s, t});
+                    for (const std::uint8_t code : colour) colours.push_back(GLfloat(code) / 255.0f);
+                }
+            }
+        }
         glEnableClientState(GL_VERTEX_ARRAY);
-        glVertexPointer(3, GL_FLOAT, 0, positions);
+        glVertexPointer(3, GL_FLOAT, 0, positions.data());
         if (vertex_color) {
             glEnableClientState(GL_COLOR_ARRAY);
-            glColorPointer(4, GL_UNSIGNED_BYTE, 0, colours);
+            glColorPointer(4, GL_FLOAT, 0, colours.data());
         }
         for (int unit = 0; unit < device_.info().texture_units; ++unit) {
             glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
             if (unit < units) {
                 glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-                glTexCoordPointer(2, GL_FLOAT, 0, coordinates);
+                glTexCoordPointer(2, GL_FLOAT, 0, coordinates.data());
             } else {
                 glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             }
         }
-        glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        glDrawArrays(GL_TRIANGLES, 0, GLsizei(vertices));
         if (vertex_color) glDisableClientState(GL_COLOR_ARRAY);
     }
 

@@ -82,7 +82,7 @@ std::string legal_copy_formats(PixelFormat framebuffer_format) {
     return list;
 }
 
-// One pixel as 8-bit RGBA: `exact_rounding` for image files, else the model's read_to_8.
+// One pixel as 8-bit RGBA: `exact_rounding` for image files, else the model's copy_read_to_8.
 Rgba8 pixel_as_8(const Framebuffer& framebuffer, const FormatLayout& layout, std::size_t pixel, RoundingModel model) {
     Rgba8 result{0, 0, 0, 255};
     for (int channel = 0; channel < 4; ++channel) {
@@ -93,7 +93,7 @@ Rgba8 pixel_as_8(const Framebuffer& framebuffer, const FormatLayout& layout, std
             const double f = std::clamp(double(framebuffer.color_float[pixel * 4 + std::size_t(channel)]), 0.0, 1.0);
             value = model == RoundingModel::Truncate ? std::uint32_t(f * 255.0) : std::uint32_t(std::floor(f * 255.0 + 0.5));
         } else {
-            value = read_to_8(model, framebuffer.color[pixel * 4 + std::size_t(channel)], bits);
+            value = copy_read_to_8(model, framebuffer.color[pixel * 4 + std::size_t(channel)], bits);
         }
         result[std::size_t(channel)] = std::uint8_t(value);
     }

@@ -34,6 +34,10 @@ std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, b
     return store_from_8(model, value, bits, dither, threshold);
 }
 
+std::uint32_t copy_read_to_8(RoundingModel model, std::uint32_t code, int bits) {
+    return read_to_8(model == RoundingModel::Llvmpipe ? RoundingModel::Exact : model, code, bits);
+}
+
 std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits) {
     if (model == RoundingModel::Llvmpipe && bits < 8) return widen_to_8_replicated(code, bits);
     return model == RoundingModel::Truncate ? widen_to_8_floor(code, bits) : widen_to_8(code, bits);

@@ -63,6 +63,10 @@ std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, b
 // convert the clear colour's float to the format directly, rounding to nearest.
 std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither, std::uint32_t threshold);
 
+// A stored b-bit code read into an 8-bit texture by a copy: as read_to_8, except that llvmpipe
+// copies through float and rounds (round(k·255/(2^b − 1))) where its blender replicates bits.
+std::uint32_t copy_read_to_8(RoundingModel model, std::uint32_t code, int bits);
+
 // A stored b-bit code read as an 8-bit value (copies to textures, the 8-bit blenders of
 // swrast): round(k·255/(2^b − 1)); truncate floors; llvmpipe replicates bits.
 std::uint32_t read_to_8(RoundingModel model, std::uint32_t code, int bits);

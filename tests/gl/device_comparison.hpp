@@ -64,9 +64,11 @@ inline std::string differences(const runtime::Framebuffer& device_result, const 
 inline std::string texture_formats(const runtime::Bindings& bindings) {
     std::string text;
     for (const auto& [name, texture] : bindings.textures) text += " " + name + " " + std::string(name_of(texture.base_format));
-    const plan::Rgba8& colour = bindings.primary_color->texels.at(0);
-    return text + ", colour (" + std::to_string(colour[0]) + ", " + std::to_string(colour[1]) + ", " +
-           std::to_string(colour[2]) + ", " + std::to_string(colour[3]) + ")";
+    const runtime::Texture& colour = *bindings.primary_color;
+    if (colour.width > 1) return text + ", a colour a pixel";
+    const plan::Rgba8& texel = colour.texels.at(0);
+    return text + ", colour (" + std::to_string(texel[0]) + ", " + std::to_string(texel[1]) + ", " +
+           std::to_string(texel[2]) + ", " + std::to_string(texel[3]) + ")";
 }
 
 // The emulator's result of `plan` under `model`.
@@ -80,7 +82,7 @@ inline runtime::Framebuffer emulate(const plan::Plan& plan, const runtime::Bindi
     return framebuffer;
 }
 
-// Noise in every texture the plan reads, and one vertex colour (a quad carries one).
+// Noise in every texture the plan reads, and one vertex colour.
 inline runtime::Bindings noise_bindings(const plan::Plan& plan, int width, int height) {
     runtime::Bindings bindings;
     std::uint64_t seed = 1;
@@ -121,8 +123,8 @@ inline void expect_random_plans_match(Device& device, RoundingModel model, int p
         runtime::Bindings bindings;
         for (const std::string& name : plan.textures)
             bindings.textures[name] = test_support::random_texture(random, size, random.pick(input_formats));
-        // A quad carries one vertex colour.
-        bindings.primary_color = test_support::random_texture(random, 1, TextureFormat::Rgba);
+        // One vertex colour, or one a pixel.
+        bindings.primary_color = test_support::random_texture(random, random.chance(0.5) ? 1 : size, TextureFormat::Rgba);
         runtime::Framebuffer emulated;
         GlRun run;
         try {

@@ -55,7 +55,7 @@ std::vector<Case> cases() {
         item.size = 8;
         for (const std::string& name : item.plan.textures)
             item.bindings.textures[name] = test_support::random_texture(random, item.size, random.pick(input_formats));
-        item.bindings.primary_color = test_support::random_texture(random, 1, TextureFormat::Rgba);
+        item.bindings.primary_color = test_support::random_texture(random, random.chance(0.5) ? 1 : item.size, TextureFormat::Rgba);
         all.push_back(std::move(item));
     }
     return all;

@@ -3,6 +3,7 @@
 // and clears, refusals. Where Mesa is installed these tests never skip; when no display
 // opens they fail with the reason.
 
+#include "compiler/base_format.hpp"
 #include "compiler/compile.hpp"
 #include "tests/common/pass_count_table.hpp"
 #include "tests/gl/device_comparison.hpp"
@@ -80,6 +81,53 @@ TEST_P(PassCountTableOnLlvmpipe, MatchesTheLlvmpipeModel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EsTargets, PassCountTableOnLlvmpipe, ::testing::ValuesIn(test_support::es_pass_count_rows()));
+
+// Every code of a narrow framebuffer copied into a texture, read back 16 times amplified
+// (SUBTRACT(T, k)·4, then ·4 again) so that a one-code difference in the copied texel shows
+// in the 5-bit result: llvmpipe copies by rounding, where its blender replicates bits.
+TEST(GlExecute, CopiesFromNarrowFormatsMatchCodeForCode) {
+    const runtime::Texture gradient = runtime::generate_procedural(runtime::Gradient{runtime::GradientAxis::X}, 256, 1);
+    for (const PixelFormat format : {PixelFormat::Rgba5551, PixelFormat::Rgb565, PixelFormat::Rgba4444}) {
+        for (const TextureFormat copy_format : {TextureFormat::Rgba, TextureFormat::Rgb, TextureFormat::Luminance,
+                                                TextureFormat::LuminanceAlpha, TextureFormat::Alpha}) {
+            if (!can_copy(format, copy_format)) continue;
+            for (int k = 0; k < 256; k += 16) {
+                plan::Plan plan;
+                plan.framebuffer = format;
+                plan.rounding = RoundingModel::Llvmpipe;
+                plan.textures = {"A"};
+                plan::Pass first;
+                first.stages.push_back(plan::TextureStage{"A", TexEnvMode::Replace, {}, plan::default_alpha_combiner(), {0, 0, 0, 0}});
+                plan::Pass amplify;
+                plan::TextureStage subtract;
+                subtract.texture = "T";
+                subtract.mode = TexEnvMode::Combine;
+                subtract.rgb = {CombineFunction::Subtract,
+                                {{{CombineSource::Texture, 0, CombineOperand::SrcColor},
+                                  {CombineSource::Constant, 0, CombineOperand::SrcColor},
+                                  {CombineSource::Constant, 0, CombineOperand::SrcColor}}},
+                                4};
+                subtract.alpha = {CombineFunction::Subtract,
+                                  {{{CombineSource::Texture, 0, CombineOperand::SrcAlpha},
+                                    {CombineSource::Constant, 0, CombineOperand::SrcAlpha},
+                                    {CombineSource::Constant, 0, CombineOperand::SrcAlpha}}},
+                                  4};
+                subtract.constant = {std::uint8_t(k), std::uint8_t(k), std::uint8_t(k), std::uint8_t(k)};
+                plan::TextureStage scale;
+                scale.mode = TexEnvMode::Combine;
+                scale.rgb = {CombineFunction::Replace, {{{CombineSource::Previous, 0, CombineOperand::SrcColor}}}, 4};
+                scale.alpha = {CombineFunction::Replace, {{{CombineSource::Previous, 0, CombineOperand::SrcAlpha}}}, 4};
+                amplify.stages = {subtract, scale};
+                plan.steps = {first, plan::Copy{"T", copy_format, ""}, amplify};
+                runtime::Bindings bindings;
+                bindings.textures["A"] = gradient;
+                const GlRun run = execute_on_device(device(), plan, bindings, 256, 1);
+                EXPECT_EQ(compare(run.framebuffer, emulated(plan, bindings, 256, 1)), "")
+                    << info(format).name << " copied to " << name_of(copy_format) << ", k " << k;
+            }
+        }
+    }
+}
 
 TEST(GlExecute, CopiesAndClearsMatchTheEmulator) {
     plan::Plan plan;
