@@ -126,13 +126,18 @@ std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebu
     const plan::Pass& pass = *shape.pass;
     const auto& units = shape.units;
     const auto& textures = shape.textures;
-    if (shape.model != RoundingModel::Exact || framebuffer.format != PixelFormat::Rgba8888) return std::nullopt;
+    if (framebuffer.format != PixelFormat::Rgba8888) return std::nullopt;
     if (shape.tests_active || pass.logic_op) return std::nullopt;
     if (!std::all_of(pass.color_mask.begin(), pass.color_mask.end(), [](bool write) { return write; }))
         return std::nullopt;
     const auto blend = fast_blend_of(pass);
     // Dithering changes OVER's rounding; ADD and no blending produce whole codes.
     if (!blend || (shape.dither && *blend == FastBlend::Over)) return std::nullopt;
+    // The float chains of llvmpipe and softpipe compute one texel or one product of two
+    // exactly as `exact` rounds it (a product of codes over 255 never ties), and adding whole
+    // codes is the same everywhere; their OVER is not exact's.
+    const bool float_chain = shape.model == RoundingModel::Llvmpipe || shape.model == RoundingModel::Softpipe;
+    if (!(shape.model == RoundingModel::Exact || (float_chain && *blend != FastBlend::Over))) return std::nullopt;
     if (units.empty() || units.size() > 2) return std::nullopt;
     for (std::size_t unit = 0; unit < units.size(); ++unit)
         if (!textures[unit] || textures[unit]->base_format != TextureFormat::Rgba) return std::nullopt;

@@ -109,7 +109,14 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
     rgb_texture.stages[0].texture = "RGB";
     EXPECT_EQ(fused_count(rgb_texture), 0);
     EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgb888), 0);
-    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, RoundingModel::Llvmpipe), 0);
+    // The float-chain models round one product as exact does; their OVER differs.
+    for (RoundingModel model : {RoundingModel::Llvmpipe, RoundingModel::Softpipe}) {
+        EXPECT_EQ(fused_count(shaped_pass(true, 0), PixelFormat::Rgba8888, model), 1);
+        EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, model), 1);
+        EXPECT_EQ(fused_count(shaped_pass(false, 1), PixelFormat::Rgba8888, model), 1);
+        EXPECT_EQ(fused_count(shaped_pass(true, 2), PixelFormat::Rgba8888, model), 0);
+    }
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, RoundingModel::Truncate), 0);
     plan::Pass masked = shaped_pass(false, 0);
     masked.color_mask[3] = false;
     EXPECT_EQ(fused_count(masked), 0);
