@@ -45,19 +45,91 @@ compiler::Target resolve_target_option(const std::string& name) {
     return name == "gl" ? device_target() : compiler::resolve_target(name);
 }
 
+namespace {
+
+nlohmann::ordered_json device_json(const gl::Device& device, const std::vector<std::string>& extensions_used) {
+    const gl::DeviceInfo& info = device.info();
+    nlohmann::ordered_json json;
+    json["platform"] = info.platform;
+    json["vendor"] = info.vendor;
+    json["renderer"] = info.renderer;
+    json["version"] = info.version;
+    json["texture_units"] = info.texture_units;
+    json["extensions_used"] = extensions_used;
+    return json;
+}
+
+// A window-space vertex (pixels, y down, depth in [0,1], clip w) in clip coordinates.
+gl::GlVertex clip_vertex(const raster::RasterVertex& vertex, int width, int height) {
+    gl::GlVertex out{};
+    const double w = vertex.w;
+    const double x = 2 * vertex.x / width - 1, y = 1 - 2 * vertex.y / height, z = 2 * vertex.z - 1;
+    const double position[4] = {x * w, y * w, z * w, w};
+    for (int k = 0; k < 4; ++k) {
+        out.position[k] = float(position[k]);
+        out.colour[k] = float(vertex.color[std::size_t(k)]);
+    }
+    for (std::size_t set = 0; set < 4; ++set)
+        for (std::size_t k = 0; k < 2; ++k) out.texcoord[set][k] = float(vertex.texcoord[set][k]);
+    return out;
+}
+
+} // namespace
+
+DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
+    const scene::Scene& scene = *prepared.scene;
+    plan::Plan plan;
+    plan.target = prepared.target.name;
+    plan.rounding = prepared.rounding;
+    plan.framebuffer = scene.format;
+    plan.depth_bits = scene.depth_bits;
+    plan.stencil_bits = scene.stencil_bits;
+    plan::Clear clear;
+    clear.color = scene.clear.color;
+    if (scene.depth_bits > 0) clear.depth = scene.clear.depth;
+    if (scene.stencil_bits > 0) clear.stencil = scene.clear.stencil;
+    plan.steps.push_back(clear);
+    runtime::Bindings bindings;
+    gl::SceneGeometry geometry;
+    for (std::size_t index = 0; index < prepared.objects.size(); ++index) {
+        const scene::PreparedObject& object = prepared.objects[index];
+        std::vector<gl::GlVertex> vertices;
+        for (const scene::WindowTriangle& triangle : object.triangles)
+            for (const raster::RasterVertex& vertex : triangle) vertices.push_back(clip_vertex(vertex, scene.width, scene.height));
+        for (plan::Pass pass : object.passes) {
+            gl::PassGeometry pass_geometry;
+            pass_geometry.vertices = vertices;
+            for (plan::TextureStage& stage : pass.stages) {
+                if (stage.texture.empty()) {
+                    pass_geometry.unit_coordinate_set.push_back(0);
+                    continue;
+                }
+                // Textures are named per object: two objects may sample one image differently.
+                const scene::ObjectTexture& texture = object.textures.at(stage.texture);
+                const std::string name = "object " + std::to_string(index) + " " + stage.texture;
+                stage.texture = name;
+                pass_geometry.unit_coordinate_set.push_back(texture.coordinate_set);
+                if (bindings.textures.count(name)) continue;
+                bindings.textures[name] = *texture.texture;
+                plan.textures.push_back(name);
+                geometry.sampling[name] = {texture.sampler.filter == raster::SampleFilter::Linear,
+                                           texture.sampler.wrap_s == raster::WrapMode::Repeat,
+                                           texture.sampler.wrap_t == raster::WrapMode::Repeat};
+            }
+            geometry.passes[plan.steps.size()] = std::move(pass_geometry);
+            plan.steps.push_back(std::move(pass));
+        }
+    }
+    gl::Device& device = shared_device();
+    gl::GlRun run = gl::execute_geometry_on_device(device, plan, bindings, scene.width, scene.height, geometry, scene.dither);
+    return DeviceRun{std::move(run.framebuffer), run.execute_ms, device_json(device, run.extensions_used)};
+}
+
 DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
                     std::optional<bool> dither_override) {
     gl::Device* device = &shared_device();
     gl::GlRun run = gl::execute_on_device(*device, plan, bindings, size.width, size.height, dither_override);
-    DeviceRun result{std::move(run.framebuffer), run.execute_ms, {}};
-    const gl::DeviceInfo& info = device->info();
-    result.device["platform"] = info.platform;
-    result.device["vendor"] = info.vendor;
-    result.device["renderer"] = info.renderer;
-    result.device["version"] = info.version;
-    result.device["texture_units"] = info.texture_units;
-    result.device["extensions_used"] = run.extensions_used;
-    return result;
+    return DeviceRun{std::move(run.framebuffer), run.execute_ms, device_json(*device, run.extensions_used)};
 }
 
 } // namespace passplan::cli

@@ -6,6 +6,7 @@
 #include "compiler/target.hpp"
 #include "runtime/binding_spec.hpp"
 #include "runtime/image.hpp"
+#include "scene/prepare.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -35,5 +36,9 @@ compiler::Target resolve_target_option(const std::string& name);
 
 DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
                     std::optional<bool> dither_override);
+
+// A prepared scene drawn on the device: a clear, then each object's passes over its
+// triangles (vertex arrays in clip space, its textures sampled as the scene says).
+DeviceRun render_on_gl(const scene::PreparedScene& scene);
 
 } // namespace passplan::cli

@@ -3,6 +3,7 @@
 // skip counters, the timing and the error against the exact render of the same scene.
 
 #include "cli/commands.hpp"
+#include "cli/gl_backend.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/report.hpp"
 #include "runtime/framebuffer.hpp"
@@ -28,6 +29,7 @@ struct RenderCommandOptions {
     std::string scene;
     std::string output;
     std::string report;
+    std::string backend = "emulator";
     bool no_skip = false;
     bool quiet = false;
 };
@@ -70,6 +72,46 @@ MemoryEstimate render_memory(const scene::Scene& scene, bool with_report) {
     return memory;
 }
 
+// The fields every render report opens with.
+nlohmann::ordered_json report_header(const RenderCommandOptions& options, const scene::Scene& scene,
+                                     const scene::PreparedScene& prepared) {
+    nlohmann::ordered_json report;
+    report["scene"] = options.scene;
+    report["size"] = std::to_string(scene.width) + "x" + std::to_string(scene.height);
+    report["target"] = prepared.target.name;
+    report["rounding"] = std::string(name_of(prepared.rounding));
+    report["framebuffer"] = std::string(info(scene.format).name);
+    return report;
+}
+
+// --backend gl: the scene drawn on the device; the image and the error as the emulator's
+// report them, and the device in place of the counters (the device counts nothing).
+void render_on_device(const RenderCommandOptions& options, const scene::Scene& scene, const scene::PreparedScene& prepared,
+                      OutputFiles& outputs) {
+    const DeviceRun run = render_on_gl(prepared);
+    const runtime::Texture image = runtime::read_rgba8(run.framebuffer);
+    outputs.add(options.output, runtime::encode_image(options.output, image.width, image.height, image.texels));
+    if (!options.report.empty()) {
+        const runtime::ImageF exact = scene::render_exact(prepared);
+        nlohmann::ordered_json report = report_header(options, scene, prepared);
+        report["backend"] = "gl";
+        report["device"] = run.device;
+        nlohmann::ordered_json timing;
+        timing["render_ms"] = run.execute_ms;
+        report["timing"] = timing;
+        report["error"] = error_json(runtime::measure_error(run.framebuffer, exact));
+        outputs.add(options.report, render_report(report, report_format_for(options.report), "passplan render " + options.scene));
+    }
+    outputs.commit();
+    if (options.quiet) return;
+    std::cout << "passplan render: " << options.scene << ": " << scene.width << "x" << scene.height << ", "
+              << prepared.objects.size() << " objects on the GL device " << run.device["renderer"].get<std::string>()
+              << " in " << run.execute_ms << " ms\n";
+    std::cout << "wrote " << options.output << "\n";
+    if (!options.report.empty()) std::cout << "wrote " << options.report << "\n";
+}
+
+
 void run_render(const RenderCommandOptions& options) {
     const scene::Scene scene = scene::load_scene_file(options.scene);
     check_memory(render_memory(scene, !options.report.empty()), "rendering " + options.scene);
@@ -77,6 +119,10 @@ void run_render(const RenderCommandOptions& options) {
     for (const std::string& path : {options.output, options.report})
         if (!path.empty()) OutputFiles::check_destination(path);
     OutputFiles outputs;
+    if (options.backend == "gl") {
+        render_on_device(options, scene, prepared, outputs);
+        return;
+    }
     scene::RenderOptions render_options;
     render_options.skip = !options.no_skip;
     const auto start = std::chrono::steady_clock::now();
@@ -104,12 +150,7 @@ void run_render(const RenderCommandOptions& options) {
 
     const runtime::ImageF exact = scene::render_exact(prepared);
     const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, exact);
-    nlohmann::ordered_json report;
-    report["scene"] = options.scene;
-    report["size"] = std::to_string(scene.width) + "x" + std::to_string(scene.height);
-    report["target"] = prepared.target.name;
-    report["rounding"] = std::string(name_of(prepared.rounding));
-    report["framebuffer"] = std::string(info(scene.format).name);
+    nlohmann::ordered_json report = report_header(options, scene, prepared);
     report["skip"] = render_options.skip;
     report["fragments"] = fragments_json(counters.fragments);
     report["passes"] = passes_json(counters.passes);
@@ -139,6 +180,7 @@ void run_render(const RenderCommandOptions& options) {
     if (!options.quiet) std::cout << "wrote " << options.report << "\n";
 }
 
+
 } // namespace
 
 void add_render_command(CLI::App& app) {
@@ -148,6 +190,7 @@ void add_render_command(CLI::App& app) {
     command->add_option("-o,--output", options->output, "The image to write (.png, .ppm, …)")->required();
     command->add_option("--report", options->report, "Write counters, timing and error: FILE.json, FILE.html, or text");
     command->add_flag("--no-skip", options->no_skip, "Draw everything: no early depth, tile rejection or specialization");
+    add_backend_option(command, options->backend);
     command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
     command->callback([options] { run_render(*options); });
 }

@@ -56,15 +56,17 @@ GLenum source_enum(const plan::CombineArgument& argument) {
     return GLenum(argument.source);
 }
 
-// Texels in the layout glTexImage2D reads for the base format, rows bottom-up (window order).
-std::vector<std::uint8_t> upload_bytes(const runtime::Texture& texture, int& components) {
+// Texels in the layout glTexImage2D reads for the base format, rows bottom-up (window order)
+// or, with top_row_first, as the image stores them.
+std::vector<std::uint8_t> upload_bytes(const runtime::Texture& texture, int& components, bool top_row_first) {
     components = texture.base_format == TextureFormat::Rgba          ? 4
                  : texture.base_format == TextureFormat::Rgb         ? 3
                  : texture.base_format == TextureFormat::LuminanceAlpha ? 2
                                                                      : 1;
     std::vector<std::uint8_t> bytes;
     bytes.reserve(std::size_t(texture.width) * std::size_t(texture.height) * std::size_t(components));
-    for (int row = texture.height; row-- > 0;) {
+    for (int index = 0; index < texture.height; ++index) {
+        const int row = top_row_first ? index : texture.height - 1 - index;
         for (int x = 0; x < texture.width; ++x) {
             const Rgba8& texel = texture.at(x, row);
             switch (texture.base_format) {
@@ -87,16 +89,16 @@ bool is_uniform(const runtime::Texture& texture) {
 class Executor {
 public:
     Executor(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width, int height,
-             std::optional<bool> dither_override)
+             std::optional<bool> dither_override, const SceneGeometry* geometry = nullptr)
         : device_(device), plan_(plan), bindings_(bindings), width_(width), height_(height),
-          dither_override_(dither_override), units_enabled_(device.info().texture_units) {}
+          dither_override_(dither_override), units_enabled_(device.info().texture_units), geometry_(geometry) {}
 
     GlRun run() {
         return execute([&] {
             std::size_t number = 0;
             for (const plan::Step& step : plan_.steps) {
                 ++number;
-                if (const auto* pass = std::get_if<Pass>(&step)) draw(*pass);
+                if (const auto* pass = std::get_if<Pass>(&step)) draw(*pass, number - 1);
                 else if (const auto* copy = std::get_if<Copy>(&step)) copy_to(*copy);
                 else clear(std::get<Clear>(step));
                 check_error("step " + std::to_string(number));
@@ -159,6 +161,8 @@ private:
     const runtime::Bindings& bindings_;
     int width_, height_;
     std::optional<bool> dither_override_;
+    int units_enabled_;
+    const SceneGeometry* geometry_;
 
     PFNGLGENFRAMEBUFFERSOESPROC gen_framebuffers_ = nullptr;
     PFNGLBINDFRAMEBUFFEROESPROC bind_framebuffer_ = nullptr;
@@ -178,9 +182,8 @@ private:
     std::map<std::string, GLuint> textures_; // inputs and temporaries
     std::set<std::string> temporaries_made_;
     GLuint white_ = 0; // bound to units that combine without reading a texture
-    // Units that may have texturing enabled: at first every unit, since an earlier run on the
-    // same context may have left any of them on.
-    int units_enabled_;
+    // Units that may have texturing enabled (units_enabled_): at first every unit, since an
+    // earlier run on the same context may have left any of them on.
 
     [[noreturn]] void refuse(const std::string& why) const {
         throw InputError("the GL device (" + device_.info().renderer + ") cannot run this plan: " + why);
@@ -307,14 +310,27 @@ private:
             const auto found = bindings_.textures.find(name);
             if (found == bindings_.textures.end()) throw InputError("no binding for texture '" + name + "'");
             const runtime::Texture& texture = found->second;
-            if (texture.width != width_ || texture.height != height_)
+            if (!geometry_ && (texture.width != width_ || texture.height != height_))
                 throw InputError("texture '" + name + "' is " + std::to_string(texture.width) + "x" +
                                  std::to_string(texture.height) + ", not the framebuffer's size");
             int components = 0;
-            const std::vector<std::uint8_t> bytes = upload_bytes(texture, components);
+            // A plan's quad has t = 0 at the bottom, window row 0; a scene's coordinates put
+            // t = 0 at the texture's first, top row.
+            const std::vector<std::uint8_t> bytes = upload_bytes(texture, components, geometry_ != nullptr);
             textures_[name] = new_texture();
+            if (geometry_) {
+                if (const auto found = geometry_->sampling.find(name); found != geometry_->sampling.end()) {
+                    const TextureSampling& sampling = found->second;
+                    const GLint filter = sampling.linear ? GL_LINEAR : GL_NEAREST;
+                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampling.repeat_s ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampling.repeat_t ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+                }
+            }
             const GLenum format = GLenum(texture.base_format);
-            glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), width_, height_, 0, format, GL_UNSIGNED_BYTE, bytes.data());
+            glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), texture.width, texture.height, 0, format, GL_UNSIGNED_BYTE,
+                         bytes.data());
         }
         white_ = new_texture();
         const std::uint8_t white[4] = {255, 255, 255, 255};
@@ -419,7 +435,7 @@ private:
         glColorMask(pass.color_mask[0], pass.color_mask[1], pass.color_mask[2], pass.color_mask[3]);
     }
 
-    void draw(const Pass& pass) {
+    void draw(const Pass& pass, std::size_t step) {
         const int units = int(pass.stages.size());
         for (int unit = 0; unit < units; ++unit) set_stage(pass.stages[std::size_t(unit)], unit);
         for (int unit = units; unit < units_enabled_; ++unit) {
@@ -433,9 +449,40 @@ private:
         glColor4ub(colour[0], colour[1], colour[2], colour[3]);
         set_tests(pass);
         set_blend(pass.blend);
+        if (geometry_) {
+            if (const auto found = geometry_->passes.find(step); found != geometry_->passes.end()) {
+                draw_triangles(found->second, units, !pass.primary_color);
+                return;
+            }
+        }
         // A colour that varies per pixel goes with the vertices; a uniform one is the current colour.
         const bool per_pixel = !pass.primary_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color);
         draw_quad(GLfloat(pass.depth.quad_depth), units, per_pixel);
+    }
+
+    void draw_triangles(const PassGeometry& geometry, int units, bool vertex_color) {
+        const GLsizei stride = sizeof(GlVertex);
+        const GlVertex* first = geometry.vertices.data();
+        glEnableClientState(GL_VERTEX_ARRAY);
+        glVertexPointer(4, GL_FLOAT, stride, first->position);
+        if (vertex_color) {
+            glEnableClientState(GL_COLOR_ARRAY);
+            glColorPointer(4, GL_FLOAT, stride, first->colour);
+        }
+        for (int unit = 0; unit < device_.info().texture_units; ++unit) {
+            glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
+            if (unit < units) {
+                const std::size_t set = std::size_t(unit) < geometry.unit_coordinate_set.size()
+                                            ? std::size_t(geometry.unit_coordinate_set[std::size_t(unit)])
+                                            : 0;
+                glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+                glTexCoordPointer(2, GL_FLOAT, stride, first->texcoord[set]);
+            } else {
+                glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+            }
+        }
+        glDrawArrays(GL_TRIANGLES, 0, GLsizei(geometry.vertices.size()));
+        if (vertex_color) glDisableClientState(GL_COLOR_ARRAY);
     }
 
     // The quad over the viewport at window depth window_z, texture coordinates 0..1 on units
@@ -613,6 +660,11 @@ GlRun execute_on_device(Device& device, const Plan& plan, const runtime::Binding
             throw InputError("the GL device (" + device.info().renderer + ") needs power-of-two sizes (no GL_OES_texture_npot), not " +
                              std::to_string(width) + "x" + std::to_string(height));
     return Executor(device, plan, bindings, width, height, dither_override).run();
+}
+
+GlRun execute_geometry_on_device(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width,
+                                 int height, const SceneGeometry& geometry, std::optional<bool> dither_override) {
+    return Executor(device, plan, bindings, width, height, dither_override, &geometry).run();
 }
 
 GlRun execute_hosted(Device& device, const Plan& plan, const runtime::Bindings& bindings, int width, int height,

@@ -52,6 +52,34 @@ using HostedBody = std::function<void(const HostedContext&)>;
 GlRun execute_hosted(Device& device, const plan::Plan& plan, const runtime::Bindings& bindings, int width, int height,
                      const HostedBody& body);
 
+// Geometry that a pass draws instead of the full-screen quad (a scene's triangles): clip-space
+// vertices, three a triangle, with a colour and up to four texture-coordinate sets each, and
+// the set each texture unit reads.
+struct GlVertex {
+    float position[4]; // clip coordinates
+    float colour[4];
+    float texcoord[4][2];
+};
+struct PassGeometry {
+    std::vector<GlVertex> vertices;
+    std::vector<int> unit_coordinate_set; // by unit; missing units read set 0
+};
+// How a texture is sampled; plans sample NEAREST and clamp to the edge.
+struct TextureSampling {
+    bool linear = false;
+    bool repeat_s = false, repeat_t = false;
+};
+struct SceneGeometry {
+    std::map<std::size_t, PassGeometry> passes;      // by step index
+    std::map<std::string, TextureSampling> sampling; // by texture name
+};
+
+// As execute_on_device, with the passes of `geometry` drawn as its triangles and textures of
+// any size sampled as it says. The vertex colours are the primary colour of a pass that has
+// none of its own.
+GlRun execute_geometry_on_device(Device& device, const plan::Plan& plan, const runtime::Bindings& bindings, int width,
+                                 int height, const SceneGeometry& geometry, std::optional<bool> dither_override);
+
 // The extensions a plan needs, by their GL names.
 std::vector<std::string> extensions_needed(const plan::Plan& plan);
 

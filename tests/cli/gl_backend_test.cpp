@@ -139,6 +139,28 @@ TEST(GlBackend, AnalyzeMeasuresTheDevicesResultAndCountsWhereTheModelDiffers) {
     EXPECT_EQ(other.out.find("model in 0 values"), std::string::npos) << other.out;
 }
 
+// render --backend gl draws each object's triangles through vertex arrays: on the book's
+// AB + CD, a decal and a perspective floor the device stores the emulator's bytes.
+TEST(GlBackend, RenderDrawsTheScenesTrianglesOnTheDevice) {
+    const std::string folder = scratch_directory("gl-render");
+    for (const char* name : {"ab_plus_cd", "decal", "perspective"}) {
+        const std::string scene = shell_quote(std::string(PASSPLAN_SOURCE_DIR) + "/examples/scenes/" + name + ".json");
+        const std::string device_image = shell_quote(folder + "/" + name + "-gl.png");
+        const std::string emulator_image = shell_quote(folder + "/" + name + ".png");
+        const CommandResult device = run_shell(llvmpipe + "\"$PASSPLAN\" render " + scene + " --backend gl -o " + device_image +
+                                               " --report " + shell_quote(folder + "/" + name + ".json") + " </dev/null");
+        ASSERT_EQ(device.exit_status, 0) << device.err;
+        EXPECT_NE(device.out.find("objects on the GL device llvmpipe"), std::string::npos) << device.out;
+        ASSERT_EQ(run_shell("\"$PASSPLAN\" render " + scene + " -q -o " + emulator_image).exit_status, 0);
+        EXPECT_EQ(run_shell("cmp " + device_image + " " + emulator_image).exit_status, 0) << name;
+        const nlohmann::json report = nlohmann::json::parse(run_shell("cat " + shell_quote(folder + "/" + name + ".json")).out);
+        EXPECT_EQ(report["backend"], "gl");
+        EXPECT_NE(report["device"]["renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+        EXPECT_TRUE(report["error"].contains("max_lsb"));
+        EXPECT_FALSE(report.contains("fragments")); // the device counts nothing
+    }
+}
+
 // The device's own target: written by `target --from-gl`, read back by every command, and on
 // llvmpipe the same capabilities as the built-in mesa-gles11.
 TEST(GlBackend, TargetFromGlDescribesTheDeviceAndCompilesAsMesaGles11) {
