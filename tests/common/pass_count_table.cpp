@@ -1,5 +1,10 @@
 #include "tests/common/pass_count_table.hpp"
 
+#include "compiler/compile.hpp"
+#include "support/diagnostic.hpp"
+
+#include <set>
+#include <string>
 #include <string_view>
 
 namespace passplan::test_support {
@@ -52,8 +57,21 @@ const std::vector<PassCountRow> pass_count_rows = {
 
 std::vector<PassCountRow> es_pass_count_rows() {
     std::vector<PassCountRow> rows;
-    for (const PassCountRow& row : pass_count_rows)
-        if (std::string_view(row.target).find("gles") != std::string_view::npos) rows.push_back(row);
+    std::set<std::string> expressions;
+    for (const PassCountRow& row : pass_count_rows) {
+        if (!expressions.insert(row.expression).second) continue;
+        for (const char* target : {"gles11", "gles11-ext", "mesa-gles11"}) {
+            const PassCountRow* own = nullptr;
+            for (const PassCountRow& other : pass_count_rows)
+                if (std::string_view(other.target) == target && std::string_view(other.expression) == row.expression) own = &other;
+            try {
+                compiler::compile(row.expression, "<expr>", compiler::builtin_target(target));
+            } catch (const InputError&) {
+                continue; // the target cannot compute it (min on gles11)
+            }
+            rows.push_back(own ? *own : PassCountRow{target, row.expression, -1, -1});
+        }
+    }
     return rows;
 }
 
