@@ -32,8 +32,15 @@ foreach(folder support grammar compiler runtime raster scene api analysis gl gl_
   add_executable(${folder}_tests ${sources})
   target_link_libraries(${folder}_tests PRIVATE passplan_test_common ${library_of_${folder}} GTest::gtest_main)
   passplan_warnings(${folder}_tests)
+  set(environment "")
+  if(folder MATCHES "^gl")
+    # The GL programs keep Mesa's driver loaded to the end, with its threads; LeakSanitizer's
+    # exit-time scan of them crashes now and then ("Tracer caught signal 11"), so it is off
+    # there. Every other program keeps it.
+    set(environment "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
   gtest_discover_tests(${folder}_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS ${folder})
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES LABELS ${folder} ENVIRONMENT "${environment}")
 endforeach()
 # The command-line tests run bin/passplan.
 if(TARGET cli_tests)

@@ -15,7 +15,10 @@ using passplan::testing::run_shell;
 using passplan::testing::scratch_directory;
 using passplan::testing::shell_quote;
 
-const std::string llvmpipe = "GALLIUM_DRIVER=llvmpipe LIBGL_ALWAYS_SOFTWARE=1 ";
+// LeakSanitizer is off for the programs that keep Mesa's driver loaded (tests/CMakeLists.txt).
+const std::string no_leak_scan = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
+const std::string llvmpipe = no_leak_scan + "GALLIUM_DRIVER=llvmpipe LIBGL_ALWAYS_SOFTWARE=1 ";
+const std::string on_softpipe = no_leak_scan + "GALLIUM_DRIVER=softpipe LIBGL_ALWAYS_SOFTWARE=1 ";
 const std::string inputs = " -b A=gradient:x -b B=gradient:y -b C=noise:1 -b D=noise:2 -s 64x48";
 
 TEST(GlBackend, RunWritesTheEmulatorsImageAndAReportWithTheDevice) {
@@ -83,14 +86,14 @@ TEST(GlBackend, CheckComparesEveryValueWithTheDevicesModel) {
 // softpipe has a model of its own, chosen from the renderer.
 TEST(GlBackend, CheckOnSoftpipeUsesTheSoftpipeModel) {
     const CommandResult softpipe =
-        run_shell("GALLIUM_DRIVER=softpipe LIBGL_ALWAYS_SOFTWARE=1 \"$PASSPLAN\" check 'AB + CD' -s 32x32 </dev/null");
+        run_shell(on_softpipe + "\"$PASSPLAN\" check 'AB + CD' -s 32x32 </dev/null");
     EXPECT_EQ(softpipe.exit_status, 0) << softpipe.err;
     EXPECT_NE(softpipe.out.find("the GL device softpipe against the emulator's softpipe model: 0 of 4096 values differ\n"),
               std::string::npos)
         << softpipe.out;
     // A lerp through the units: softpipe's interpreter lerps as a2·(a0 − a1) + a1, llvmpipe's
     // model expands it, and the two differ.
-    const std::string lerp = "GALLIUM_DRIVER=softpipe LIBGL_ALWAYS_SOFTWARE=1 \"$PASSPLAN\" check 'A*B.a + C*(1 - B.a)' -s 32x32";
+    const std::string lerp = on_softpipe + "\"$PASSPLAN\" check 'A*B.a + C*(1 - B.a)' -s 32x32";
     const CommandResult other = run_shell(lerp + " --rounding llvmpipe </dev/null");
     EXPECT_EQ(other.exit_status, 1) << other.err;
     EXPECT_NE(other.out.find("against the emulator's llvmpipe model: 716 of 4096 values differ"), std::string::npos) << other.out;
