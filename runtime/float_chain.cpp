@@ -194,7 +194,6 @@ template <RoundingModel model> void run_unit_float(SpanState& span, const void* 
         combine_float<model>(alpha.function, operands, result[3], count);
         note_replace(alpha, operands, 3);
     }
-    const bool any_scale = rgb.scale_shift != 0 || alpha.scale_shift != 0;
 
     // DOT3_RGBA puts the scaled RGB result in alpha too (the GL backend sets ALPHA_SCALE to
     // RGB_SCALE for it, so that Mesa's shader, which scales alpha by ALPHA_SCALE, agrees).
@@ -216,7 +215,7 @@ template <RoundingModel model> void run_unit_float(SpanState& span, const void* 
             out[i] = value;
         }
         // A scale on the other half saturates this one too: no longer a bare complement.
-        span.previous_is_complement[channel] = is_complement[channel] && !any_scale;
+        span.previous_is_complement[channel] = is_complement[channel] && !scaled;
         if (span.previous_is_complement[channel])
             std::copy_n(complemented[channel], count, span.previous_complemented[channel]);
     }
