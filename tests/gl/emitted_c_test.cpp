@@ -1,8 +1,8 @@
 // The emitted C of compiler/emit_c.hpp, built with the system's C compiler and linked with
 // -lGLESv1_CM -lEGL alone, called in the GL backend's context on the framebuffer and inputs
 // execute_on_device sets up: its bytes must be the plan's own execution on the device, for
-// the pass-count table's ES rows and 200 random plans (copies, clears, every test and blend
-// state, all five framebuffer formats).
+// the pass-count table on every ES target and 200 random plans (copies, clears, every test
+// and blend state, all five framebuffer formats, per-pixel vertex colours).
 
 #include "compiler/compile.hpp"
 #include "compiler/emit_c.hpp"
