@@ -2,9 +2,9 @@
 
 #include "gl/device.hpp"
 #include "gl/device_target.hpp"
-#include "support/json_document.hpp"
 #include "gl/execute.hpp"
 #include "support/diagnostic.hpp"
+#include "support/json_document.hpp"
 
 #include <memory>
 #include <stdexcept>
@@ -127,9 +127,9 @@ DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
 
 DeviceRun run_on_gl(const plan::Plan& plan, const runtime::Bindings& bindings, runtime::ImageSize size,
                     std::optional<bool> dither_override) {
-    gl::Device* device = &shared_device();
-    gl::GlRun run = gl::execute_on_device(*device, plan, bindings, size.width, size.height, dither_override);
-    return DeviceRun{std::move(run.framebuffer), run.execute_ms, device_json(*device, run.extensions_used)};
+    gl::Device& device = shared_device();
+    gl::GlRun run = gl::execute_on_device(device, plan, bindings, size.width, size.height, dither_override);
+    return DeviceRun{std::move(run.framebuffer), run.execute_ms, device_json(device, run.extensions_used)};
 }
 
 } // namespace passplan::cli

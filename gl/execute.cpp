@@ -161,6 +161,8 @@ private:
     const runtime::Bindings& bindings_;
     int width_, height_;
     std::optional<bool> dither_override_;
+    // Units that may have texturing enabled: at first every unit, since an earlier run on the
+    // same context may have left any of them on.
     int units_enabled_;
     const SceneGeometry* geometry_;
 
@@ -182,8 +184,6 @@ private:
     std::map<std::string, GLuint> textures_; // inputs and temporaries
     std::set<std::string> temporaries_made_;
     GLuint white_ = 0; // bound to units that combine without reading a texture
-    // Units that may have texturing enabled (units_enabled_): at first every unit, since an
-    // earlier run on the same context may have left any of them on.
 
     [[noreturn]] void refuse(const std::string& why) const {
         throw InputError("the GL device (" + device_.info().renderer + ") cannot run this plan: " + why);

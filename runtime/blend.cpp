@@ -1,5 +1,6 @@
 #include "runtime/blend.hpp"
 
+#include "runtime/float_chain.hpp"
 #include "runtime/fragment_ops.hpp"
 #include "runtime/rounding.hpp"
 
@@ -433,8 +434,8 @@ std::uint32_t softpipe_pack(float value, int bits) {
 }
 
 // softpipe blends the float fragment with the destination unpacked to float (k/(2^b − 1)),
-// all in float32, clamps, and packs by rounding to nearest, ties to even; without blending
-// it packs the fragment the same way. Dithering does not exist there.
+// all in float32, clamps, and packs as softpipe_pack; without blending it packs the fragment
+// the same way. Dithering does not exist there.
 void blend_softpipe(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const BlendContext*>(opaque);
     const plan::BlendState& state = context.state;
@@ -444,7 +445,7 @@ void blend_softpipe(SpanState& span, const void* opaque) {
         float destination[4];
         for (int channel = 0; channel < 4; ++channel) {
             source[channel] = std::clamp(context.float_source ? span.previous_float[channel][i]
-                                                              : float(span.previous.channel[channel][i]) / 255.0f,
+                                                              : colour_code_to_float(span.previous.channel[channel][i]),
                                          0.0f, 1.0f);
             const int bits = layout.bits[std::size_t(channel)];
             // Loaded only for blending.
