@@ -62,7 +62,7 @@ function(passplan_library name folder)
 endfunction()
 
 passplan_library(support support)
-target_link_libraries(passplan_support PUBLIC fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(passplan_support PUBLIC fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 
 passplan_library(grammar grammar)
 target_link_libraries(passplan_grammar PUBLIC passplan_support PRIVATE Boost::headers nlohmann_json::nlohmann_json)

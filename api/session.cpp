@@ -263,6 +263,7 @@ RunResult execute(const Program& program, const Inputs& inputs, std::span<std::u
     execute_options.rounding = options.rounding ? passplan::RoundingModel(*options.rounding) : plan.rounding;
     execute_options.dither_override = options.dither;
     execute_options.tile_size = options.tile_size;
+    execute_options.threads = options.threads;
     const runtime::MeasuredRun run = runtime::run_measured(plan, program.graph(), inputs.bindings(), inputs.width(),
                                                            inputs.height(), execute_options, options.measure_error);
 

@@ -155,6 +155,7 @@ struct RunOptions {
     std::optional<RoundingModel> rounding; // empty: the plan's (the target's) rounding model
     std::optional<bool> dither;            // set: every pass dithers, or none does
     int tile_size = 64;                    // rows per tile; every size gives the same bytes
+    int threads = 0;                       // threads running tiles, 1..256; 0: one per core
     bool measure_error = true;             // false: skip the reference evaluations
 };
 

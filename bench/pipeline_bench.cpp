@@ -29,29 +29,31 @@ using runtime::Texture;
 
 constexpr int side = 1024;
 constexpr std::int64_t pixels = std::int64_t(side) * side;
+constexpr int threads_side = 2048; // the thread-scaling plan's size
 
-Texture noise_texture(std::uint32_t seed) {
+Texture noise_texture(std::uint32_t seed, int size) {
     std::mt19937 random(seed);
     Texture texture;
-    texture.width = texture.height = side;
-    texture.texels.resize(std::size_t(pixels));
+    texture.width = texture.height = size;
+    texture.texels.resize(std::size_t(size) * std::size_t(size));
     for (auto& texel : texture.texels)
         for (auto& channel : texel) channel = std::uint8_t(random());
     return texture;
 }
 
-const Bindings& bindings() {
-    static const Bindings shared = [] {
-        Bindings result;
+// Textures A..D of size² noise, made once per size.
+const Bindings& bindings(int size = side) {
+    static std::map<int, Bindings> shared;
+    Bindings& result = shared[size];
+    if (result.textures.empty()) {
         const char* names[] = {"A", "B", "C", "D"};
-        for (std::uint32_t index = 0; index < 4; ++index) result.textures[names[index]] = noise_texture(index + 1);
-        return result;
-    }();
-    return shared;
+        for (std::uint32_t index = 0; index < 4; ++index) result.textures[names[index]] = noise_texture(index + 1, size);
+    }
+    return result;
 }
 
-void set_rate(benchmark::State& state) {
-    state.counters["Mpix/s"] = benchmark::Counter(double(pixels) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+void set_rate(benchmark::State& state, int size = side) {
+    state.counters["Mpix/s"] = benchmark::Counter(double(size) * double(size) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 plan::TextureStage stage(const std::string& texture, TexEnvMode mode) {
@@ -61,17 +63,19 @@ plan::TextureStage stage(const std::string& texture, TexEnvMode mode) {
     return result;
 }
 
-void run_plan(benchmark::State& state, const plan::Plan& plan) {
-    Framebuffer framebuffer = runtime::make_framebuffer(side, side, PixelFormat::Rgba8888);
+// Runs `plan` at size² on `threads` threads (one unless a benchmark measures scaling).
+void run_plan(benchmark::State& state, const plan::Plan& plan, int threads = 1, int size = side) {
+    Framebuffer framebuffer = runtime::make_framebuffer(size, size, PixelFormat::Rgba8888);
     runtime::ExecuteOptions options;
+    options.threads = threads;
     if (const char* tile = std::getenv("PASSPLAN_TILE")) options.tile_size = std::atoi(tile);
-    runtime::execute(plan, bindings(), framebuffer, options); // warm the framebuffer
+    runtime::execute(plan, bindings(size), framebuffer, options); // warm the framebuffer
     for (auto _ : state) {
-        runtime::execute(plan, bindings(), framebuffer, options);
+        runtime::execute(plan, bindings(size), framebuffer, options);
         benchmark::DoNotOptimize(framebuffer.color.data());
         benchmark::ClobberMemory();
     }
-    set_rate(state);
+    set_rate(state, size);
 }
 
 void memcpy_bench(benchmark::State& state) {
@@ -145,7 +149,7 @@ void register_combines() {
 }
 
 // AB + CD: pass 1 A·B, pass 2 C·D blended ONE, ONE.
-void ab_plus_cd(benchmark::State& state) {
+plan::Plan ab_plus_cd_plan() {
     plan::Pass first;
     first.stages = {stage("A", TexEnvMode::Replace), stage("B", TexEnvMode::Modulate)};
     plan::Pass second;
@@ -155,9 +159,17 @@ void ab_plus_cd(benchmark::State& state) {
     second.blend.destination_rgb = second.blend.destination_alpha = BlendFactor::One;
     plan::Plan plan;
     plan.steps = {first, second};
-    run_plan(state, plan);
+    return plan;
 }
+void ab_plus_cd(benchmark::State& state) { run_plan(state, ab_plus_cd_plan()); }
 BENCHMARK(ab_plus_cd)->Name("plan_AB_plus_CD_2pass")->Unit(benchmark::kMillisecond);
+
+// The same at 2048² on 1 and 2 threads, for the speed-up.
+void ab_plus_cd_threads(benchmark::State& state, int threads) {
+    run_plan(state, ab_plus_cd_plan(), threads, threads_side);
+}
+BENCHMARK_CAPTURE(ab_plus_cd_threads, one, 1)->Name("plan_AB_plus_CD_2048_1thread")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(ab_plus_cd_threads, two, 2)->Name("plan_AB_plus_CD_2048_2threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void pixman_bench(benchmark::State& state, pixman_op_t op) {
     std::mt19937 random(7);
@@ -216,10 +228,16 @@ int main(int argc, char** argv) {
         return found == times.end() ? 0.0 : found->second;
     };
     const double memcpy_time = time_of("memcpy_rgba8");
-    std::printf("\n%-28s %10s %10s %12s\n", "benchmark (1024x1024)", "ms", "Mpix/s", "vs memcpy");
+    // Pixel rates in Mpix/s; the 2048 benchmarks cover four times the pixels.
+    auto rate_of = [&](const std::string& name, double time_ms) {
+        const double size = name.find("2048") != std::string::npos ? threads_side : side;
+        return time_ms > 0 ? size * size / 1e3 / time_ms : 0.0;
+    };
+    const double memcpy_rate = rate_of("memcpy_rgba8", memcpy_time);
+    std::printf("\n%-30s %10s %10s %12s\n", "benchmark (1024x1024)", "ms", "Mpix/s", "vs memcpy");
     for (const auto& [name, time_ms] : times)
-        std::printf("%-28s %10.3f %10.1f %11.3fx\n", name.c_str(), time_ms, double(pixels) / 1e3 / time_ms,
-                    time_ms > 0 ? memcpy_time / time_ms : 0.0);
+        std::printf("%-30s %10.3f %10.1f %11.3fx\n", name.c_str(), time_ms, rate_of(name, time_ms),
+                    memcpy_rate > 0 ? rate_of(name, time_ms) / memcpy_rate : 0.0);
     auto ratio = [&](const char* ours, const char* theirs) {
         const double our_time = time_of(ours);
         const double their_time = time_of(theirs);
@@ -229,5 +247,22 @@ int main(int argc, char** argv) {
     std::printf("\n");
     ratio("blend_ADD_one_one", "pixman_ADD");
     ratio("blend_OVER", "pixman_OVER");
+    ratio("plan_AB_plus_CD_2048_2threads", "plan_AB_plus_CD_2048_1thread");
+    // Every combine function and blend equation against MODULATE, the slowest first.
+    const double modulate_time = time_of("combine_MODULATE");
+    double slowest = 0;
+    std::string slowest_name;
+    for (const auto& [name, time_ms] : times)
+        if ((name.rfind("combine_", 0) == 0 || name.rfind("blend_", 0) == 0) && time_ms > slowest) {
+            slowest = time_ms;
+            slowest_name = name;
+        }
+    if (modulate_time > 0 && slowest > 0)
+        std::printf("slowest path %s: %.2fx MODULATE's time, %.3fx memcpy's pixel rate\n", slowest_name.c_str(),
+                    slowest / modulate_time, rate_of(slowest_name, slowest) / memcpy_rate);
+    // AB + CD reads four RGBA8 textures and writes one RGBA8 image: 20 bytes a pixel,
+    // where memcpy moves 8 (4 read, 4 written).
+    if (const double plan_time = time_of("plan_AB_plus_CD_2pass"); plan_time > 0 && memcpy_time > 0)
+        std::printf("plan_AB_plus_CD_2pass byte rate / memcpy's: %.3fx\n", 20.0 / 8.0 * memcpy_time / plan_time);
     return 0;
 }

@@ -128,6 +128,7 @@ void add_analyze_command(CLI::App& app) {
     command->add_option("expression", options->expression, "The expression or program to analyze");
     command->add_option("-f,--file", options->file, "Read the program from FILE");
     add_backend_option(command, options->backend);
+    add_threads_option(command);
     command->add_option("-t,--target", options->target, target_option_help())->capture_default_str();
     command->add_option("--rounding", options->rounding, "Rounding model: exact, llvmpipe, truncate, swrast, softpipe (default: the target's)");
     command->add_option("--framebuffer", options->framebuffer, "Framebuffer format (default: the target's)");

@@ -156,6 +156,7 @@ void add_bench_command(CLI::App& app) {
                       "A tiny subset: the first 3 entries, 64x64, 1 run, gles11, exact and truncate, rgba8888, no dithering "
                       "(flags given as well win)");
     add_backend_option(command, options->backend);
+    add_threads_option(command);
     command->add_flag("-q,--quiet", options->quiet, "No progress line");
     command->final_callback([options, command] { run(*options, *command); });
 }

@@ -146,6 +146,7 @@ void add_check_command(CLI::App& app) {
     command->add_option("-s,--size", options->size, "Framebuffer size WxH")->capture_default_str();
     command->add_option("--rounding", options->rounding, "The emulator's model (default: the device's: llvmpipe, softpipe)");
     command->add_option("--report", options->report, "Write a report: FILE.json, FILE.html, or text");
+    add_threads_option(command);
     command->add_flag("-q,--quiet", options->quiet, "Print nothing; the exit status says it");
     command->final_callback([options] {
         if (check(*options) != 0) throw ExitStatus{1};

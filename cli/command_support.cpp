@@ -4,6 +4,9 @@
 #include "support/diagnostic.hpp"
 #include "support/input_file.hpp"
 #include "support/output_files.hpp"
+#include "support/thread_pool.hpp"
+
+#include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <iostream>
@@ -85,6 +88,15 @@ std::uint64_t whole_number_option(const std::string& text, std::string_view flag
         throw InputError(std::string(flag) + " must be a whole number from " + std::to_string(min) + " to " +
                          std::to_string(max) + " (got '" + text + "')");
     return value;
+}
+
+void add_threads_option(CLI::App* command) {
+    command->add_option_function<std::string>(
+        "--threads",
+        [](const std::string& text) {
+            set_default_thread_count(int(whole_number_option(text, "--threads", 1, max_thread_count)));
+        },
+        "Threads that run tiles (default: one per core; every count gives the same bytes)");
 }
 
 bool verbose_requested(bool flag) {

@@ -11,6 +11,10 @@
 #include <string>
 #include <string_view>
 
+namespace CLI {
+class App;
+}
+
 namespace passplan::cli {
 
 struct ProgramSource {
@@ -53,6 +57,11 @@ std::uint64_t whole_number_option(const std::string& text, std::string_view flag
 inline constexpr std::uint64_t max_search_samples = 100'000'000;
 inline constexpr std::uint64_t max_bench_repeats = 1000;
 inline constexpr std::uint64_t max_stress_passes = 100'000;
+
+// --threads N on a command that executes: the threads that run tiles (default: one per
+// core; the bytes are the same for every count). Checked like a count, it sets the
+// process's default thread count (support/thread_pool.hpp).
+void add_threads_option(CLI::App* command);
 
 // --verbose, or PASSPLAN_DEBUG=1 in the environment.
 bool verbose_requested(bool flag);

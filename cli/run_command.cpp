@@ -187,6 +187,7 @@ void add_run_command(CLI::App& app) {
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
     add_backend_option(command, options->backend);
+    add_threads_option(command);
     command->add_flag("-v,--verbose", options->verbose, "Log each compiler pass with its result and time");
     command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
     command->final_callback([options] { run(*options); });

@@ -122,6 +122,7 @@ void add_stress_command(CLI::App& app) {
         ->capture_default_str();
     // For tests: multiplies every bound, so that a value below 1 makes a violation to catch.
     command->add_option("--scale-bound", options->bound_scale)->group("");
+    add_threads_option(command);
     command->add_flag("-q,--quiet", options->quiet, "No progress line");
     command->final_callback([options, command] { run(*options, *command); });
 }

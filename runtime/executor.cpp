@@ -6,6 +6,7 @@
 #include "runtime/pass_program.hpp"
 #include "runtime/span.hpp"
 #include "support/diagnostic.hpp"
+#include "support/thread_pool.hpp"
 
 #include <algorithm>
 #include <map>
@@ -68,6 +69,9 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
                         const ExecuteOptions& options) {
     if (options.tile_size < 1)
         throw InputError("tile size " + std::to_string(options.tile_size) + " is not at least 1");
+    if (options.threads < 0 || options.threads > max_thread_count)
+        throw InputError("thread count " + std::to_string(options.threads) + " is not from 0 (one per core) to " +
+                         std::to_string(max_thread_count));
     const RoundingModel model = options.rounding.value_or(plan.rounding);
     const bool clear_dither = options.dither_override.value_or(false);
 
@@ -97,7 +101,17 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
 
     ExecuteCounters counters;
     const std::uint64_t pixels = std::uint64_t(framebuffer.width) * std::uint64_t(framebuffer.height);
-    auto span = std::make_unique<SpanState>();
+    const int tile_size = options.tile_size;
+    const std::size_t tile_count = std::size_t((framebuffer.height + tile_size - 1) / tile_size);
+    ThreadPool& pool = shared_pool(resolved_thread_count(options.threads));
+    // Each worker has its own span and counts what it stores; the sums do not depend on
+    // which worker ran which tile.
+    struct WorkerState {
+        std::unique_ptr<SpanState> span = std::make_unique<SpanState>();
+        std::uint64_t fragments_written = 0;
+        std::uint64_t spans = 0;
+    };
+    std::vector<WorkerState> workers(std::size_t(pool.size()));
     std::size_t begin = 0;
     while (begin < steps.size()) {
         // A run of passes and clears between copies (one step when after_step wants each).
@@ -119,26 +133,31 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
                     ++counters.clears;
                 }
             }
-            const int tile_size = options.tile_size;
-            for (int y0 = 0; y0 < framebuffer.height; y0 += tile_size) {
-                {
-                    const Tile tile{0, y0, framebuffer.width, std::min(y0 + tile_size, framebuffer.height)};
-                    ++counters.tiles;
-                    for (std::size_t index = begin; index < end; ++index) {
-                        if (steps[index].pass) {
-                            counters.fragments_written += run_full_screen(
-                                *steps[index].pass, framebuffer, tile.x0, tile.y0, tile.x1, tile.y1, *span, counters.spans);
-                        } else {
-                            const auto& clear = std::get<plan::Clear>(*steps[index].step);
-                            clear_rectangle(framebuffer, clear, model, clear_dither, tile.x0, tile.y0, tile.x1, tile.y1);
-                        }
+            // Tiles are bands of whole rows: each pixel depends only on its own history, so
+            // the bands run on any threads in any order with the same bytes.
+            pool.parallel_for(tile_count, [&](std::size_t tile_index, int worker_index) {
+                WorkerState& worker = workers[std::size_t(worker_index)];
+                const int y0 = int(tile_index) * tile_size;
+                const Tile tile{0, y0, framebuffer.width, std::min(y0 + tile_size, framebuffer.height)};
+                for (std::size_t index = begin; index < end; ++index) {
+                    if (steps[index].pass) {
+                        worker.fragments_written += run_full_screen(*steps[index].pass, framebuffer, tile.x0, tile.y0,
+                                                                    tile.x1, tile.y1, *worker.span, worker.spans);
+                    } else {
+                        const auto& clear = std::get<plan::Clear>(*steps[index].step);
+                        clear_rectangle(framebuffer, clear, model, clear_dither, tile.x0, tile.y0, tile.x1, tile.y1);
                     }
                 }
-            }
+            });
+            counters.tiles += tile_count;
         }
         if (options.after_step)
             for (std::size_t index = begin; index < end; ++index) options.after_step(index, framebuffer);
         begin = end;
+    }
+    for (const WorkerState& worker : workers) {
+        counters.fragments_written += worker.fragments_written;
+        counters.spans += worker.spans;
     }
     return counters;
 }

@@ -6,7 +6,8 @@
 // whose rows are a power of two bytes apart would evict each other from the cache. Between
 // two copies, all passes and clears of a tile run while the tile is in cache; a copy reads
 // the whole framebuffer, so it ends such a run. Results are the same bytes for every tile
-// size, since each pixel depends only on its own history and its position.
+// size and thread count, since each pixel depends only on its own history and its position:
+// tiles run in parallel on the process's thread pool (support/thread_pool.hpp).
 //
 // Full-screen passes: every pixel is one fragment, texel (x, y) of every texture feeds pixel
 // (x, y), so textures must have the framebuffer's size. The primary colour is the pass's
@@ -27,6 +28,7 @@ struct ExecuteOptions {
     std::optional<RoundingModel> rounding; // empty: the plan's model
     std::optional<bool> dither_override;   // set: every pass and clear dithers (or not)
     int tile_size = 16;                    // rows per tile (band), ≥ 1
+    int threads = 0;                       // threads running tiles; 0: default_thread_count()
     bool fast_paths = true;                // false: always the general stage lists
     // Called after every step with its index, e.g. for per-pass error metrics. Setting it runs
     // the steps one at a time over the whole framebuffer (same results).

@@ -171,18 +171,28 @@ TEST(RunCommand, PlanFromCompileGivesTheSameImageBytes) {
               runtime::read_image_file(folder + "/direct.png").texels);
 }
 
-TEST(RunCommand, EveryTileSizeGivesTheSameBytes) {
+TEST(RunCommand, EveryTileSizeAndThreadCountGivesTheSameBytes) {
     const std::string folder = scratch_directory("run-tiles");
     std::string expected;
-    for (int tile_size : {64, 1, 7, 4096}) {
-        const std::string out = folder + "/tile" + std::to_string(tile_size) + ".png";
+    const std::pair<int, int> layouts[] = {{64, 1}, {1, 2}, {7, 3}, {4096, 1}, {16, 8}};
+    for (const auto& [tile_size, threads] : layouts) {
+        const std::string out = folder + "/tile" + std::to_string(tile_size) + "_" + std::to_string(threads) + ".png";
         auto result = run_passplan("run 'AB + CD' -q --bind A=gradient:x --bind B=noise:9 --bind C=checker:3 --bind "
                                    "D=gradient:y --size 200x150 --tile-size " +
-                                   std::to_string(tile_size) + " -o " + shell_quote(out));
+                                   std::to_string(tile_size) + " --threads " + std::to_string(threads) + " -o " +
+                                   shell_quote(out));
         ASSERT_EQ(result.exit_status, 0) << result.err;
         const std::string bytes = read_file(out);
         if (expected.empty()) expected = bytes;
-        EXPECT_EQ(bytes, expected) << "tile size " << tile_size;
+        EXPECT_EQ(bytes, expected) << "tile size " << tile_size << ", threads " << threads;
+    }
+    for (const char* threads : {"0", "257", "-1", "two"}) {
+        auto bad = run_passplan("run 'AB'" + gradient_pairs + " --threads " + threads + " -o " +
+                                shell_quote(folder + "/bad.png"));
+        EXPECT_EQ(bad.exit_status, 2) << threads;
+        EXPECT_EQ(bad.err, "passplan: error: --threads must be a whole number from 1 to 256 (got '" + std::string(threads) + "')\n")
+            << threads;
+        EXPECT_FALSE(std::filesystem::exists(folder + "/bad.png"));
     }
     auto zero = run_passplan("run 'AB'" + gradient_pairs + " --tile-size 0 -o " + shell_quote(folder + "/zero.png"));
     EXPECT_EQ(zero.exit_status, 2);

@@ -247,6 +247,10 @@ TEST(Executor, BadInputsAreInputErrors) {
     ExecuteOptions no_tiles;
     no_tiles.tile_size = 0;
     EXPECT_EQ(error_of([&] { execute(uses_color, {}, framebuffer, no_tiles); }), "tile size 0 is not at least 1");
+    ExecuteOptions too_many_threads;
+    too_many_threads.threads = 257;
+    EXPECT_EQ(error_of([&] { execute(uses_color, {}, framebuffer, too_many_threads); }),
+              "thread count 257 is not from 0 (one per core) to 256");
 
     Plan many_units;
     Pass wide;
@@ -400,7 +404,7 @@ Plan random_plan(std::mt19937& random, PixelFormat format) {
     return plan;
 }
 
-TEST(Executor, SameBytesForEveryTileSize) {
+TEST(Executor, SameBytesForEveryTileSizeAndThreadCount) {
     std::mt19937 random(2024);
     const int width = 83;
     const int height = 47;
@@ -418,20 +422,30 @@ TEST(Executor, SameBytesForEveryTileSize) {
         const Plan plan = random_plan(random, format);
         const RoundingModel model = RoundingModel(trial / int(std::size(formats)) % 4);
         Framebuffer reference;
-        for (int tile_size : {4096, 1, 7, 64}) {
+        ExecuteCounters reference_counters;
+        // One tile on one thread first, then bands of every height on 1 to 8 threads (0: the
+        // core count); more threads than tiles leaves some idle.
+        const std::pair<int, int> layouts[] = {{4096, 1}, {1, 1}, {7, 3}, {64, 2}, {1, 8}, {5, 0}, {16, 2}};
+        for (const auto& [tile_size, threads] : layouts) {
             Framebuffer framebuffer = make_framebuffer(width, height, format, trial % 3 == 0 ? 0 : 16, trial % 2 ? 8 : 0);
             ExecuteOptions options;
             options.rounding = model;
             options.tile_size = tile_size;
-            execute(plan, bindings, framebuffer, options);
+            options.threads = threads;
+            const ExecuteCounters counters = execute(plan, bindings, framebuffer, options);
             if (tile_size == 4096) {
                 reference = framebuffer;
+                reference_counters = counters;
                 const bool wrote = std::any_of(framebuffer.color.begin(), framebuffer.color.end(), [](auto code) { return code != 0; }) ||
                                    std::any_of(framebuffer.color_float.begin(), framebuffer.color_float.end(), [](float value) { return value != 0; });
                 nonzero_results += wrote;
                 continue;
             }
-            ASSERT_EQ(framebuffer.color, reference.color) << "trial " << trial << " tile " << tile_size;
+            ASSERT_EQ(framebuffer.color, reference.color) << "trial " << trial << " tile " << tile_size << " threads " << threads;
+            EXPECT_EQ(counters.fragments_written, reference_counters.fragments_written) << "trial " << trial;
+            EXPECT_EQ(counters.spans, reference_counters.spans) << "trial " << trial;
+            // The reference runs every run of passes as one tile.
+            EXPECT_EQ(counters.tiles, reference_counters.tiles * std::uint64_t((height + tile_size - 1) / tile_size));
             ASSERT_EQ(framebuffer.color_float, reference.color_float) << "trial " << trial;
             ASSERT_EQ(framebuffer.depth, reference.depth) << "trial " << trial;
             ASSERT_EQ(framebuffer.stencil, reference.stencil) << "trial " << trial;
