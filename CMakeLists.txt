@@ -94,7 +94,7 @@ endif()
 target_sources(passplan_compiler PRIVATE ${builtin_targets_cpp})
 
 passplan_library(runtime runtime)
-target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support PRIVATE hwy::hwy ${CMAKE_DL_LIBS})
 # The image library (OpenImageIO) is a module the runtime loads on first use
 # (runtime/image_codec.hpp), so that a program which reads and writes no image does not load
 # it at start.

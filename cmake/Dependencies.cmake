@@ -4,6 +4,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(hwy REQUIRED) # Highway: the SIMD kernels' dynamic dispatch (runtime/lane_kernels.cpp)
 find_package(PkgConfig REQUIRED)
 
 # OpenImageIO 2.4's CMake config lists include directories that Debian does not ship

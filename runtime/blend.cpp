@@ -2,15 +2,13 @@
 
 #include "runtime/float_chain.hpp"
 #include "runtime/fragment_ops.hpp"
+#include "runtime/lane_kernels.hpp"
 #include "runtime/rounding.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace passplan::runtime {
 
@@ -170,7 +168,7 @@ namespace {
 
 // The lanes of one factor: straight from the span where they exist, materialised otherwise.
 const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& source, const Lanes& destination,
-                                  const Lanes& constant, int count, std::uint16_t* scratch) {
+                                  const Lanes& constant, std::uint16_t* scratch) {
     // ZERO and ONE come from shared constant lanes instead of being filled per span.
     static const Lanes zeros = [] {
         Lanes lanes{};
@@ -181,14 +179,15 @@ const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& 
         std::fill_n(&lanes.channel[0][0], 4 * span_capacity, std::uint16_t(255));
         return lanes;
     }();
+    // Every lane of `scratch` is written: the blend kernels read span_capacity lanes.
     auto fill = [&](std::uint16_t value) -> const std::uint16_t* {
         if (value == 0) return zeros.channel[0];
         if (value == 255) return ones.channel[0];
-        std::fill_n(scratch, count, value);
+        std::fill_n(scratch, span_capacity, value);
         return scratch;
     };
     auto complement = [&](const std::uint16_t* lanes) {
-        for (int i = 0; i < count; ++i) scratch[i] = std::uint16_t(255 - lanes[i]);
+        lanes::complement(lanes, scratch);
         return scratch;
     };
     switch (factor) {
@@ -204,7 +203,7 @@ const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& 
     case BlendFactor::OneMinusDstColor: return complement(destination.channel[channel]);
     case BlendFactor::SrcAlphaSaturate:
         if (channel == 3) return fill(255);
-        for (int i = 0; i < count; ++i)
+        for (int i = 0; i < span_capacity; ++i)
             scratch[i] = std::uint16_t(std::min(source.channel[3][i], std::uint16_t(255 - destination.channel[3][i])));
         return scratch;
     case BlendFactor::ConstantColor: return constant.channel[channel];
@@ -215,88 +214,11 @@ const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& 
     return fill(0);
 }
 
-#if defined(__SSE2__)
-// exact and truncate on 16-bit lanes, 8 at a time: each term s·S ≤ 255² fits 16 bits, the sum
-// saturates (adds_epu16) and is clamped to 255² with min(x, c) = x − subs(x, c). Returns how
-// many lanes it did; the scalar loop finishes the rest with the same arithmetic.
-template <RoundingModel model, bool dithered>
-int blend_channel_sse2(BlendEquation equation, const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d,
-                       const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out, int count) {
-    static_assert(model == RoundingModel::Exact || model == RoundingModel::Truncate);
-    const __m128i one = _mm_set1_epi16(std::int16_t(unorm8_one_squared));
-    const __m128i bias = _mm_set1_epi16(model == RoundingModel::Exact && !dithered ? 128 : 1);
-    const __m128i c255 = _mm_set1_epi16(255);
-    auto load = [](const std::uint16_t* lanes, int i) {
-        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(lanes + i));
-    };
-    int i = 0;
-    for (; i + 8 <= count; i += 8) {
-        const __m128i source_term = _mm_mullo_epi16(load(s, i), load(S, i));
-        const __m128i destination_term = _mm_mullo_epi16(load(d, i), load(D, i));
-        __m128i combined;
-        if (equation == BlendEquation::Add) {
-            combined = _mm_adds_epu16(source_term, destination_term);
-            combined = _mm_sub_epi16(combined, _mm_subs_epu16(combined, one));
-        } else if (equation == BlendEquation::Subtract) {
-            combined = _mm_subs_epu16(source_term, destination_term);
-        } else {
-            combined = _mm_subs_epu16(destination_term, source_term);
-        }
-        // (x + bias + ((x + bias) >> 8)) >> 8: bias 128 rounds, bias 1 floors.
-        const __m128i biased = _mm_add_epi16(combined, bias);
-        __m128i result = _mm_srli_epi16(_mm_add_epi16(biased, _mm_srli_epi16(biased, 8)), 8);
-        if constexpr (dithered) {
-            const __m128i remainder = _mm_sub_epi16(combined, _mm_mullo_epi16(result, c255));
-            const __m128i t = load(threshold, i);
-            const __m128i limit = _mm_mullo_epi16(_mm_add_epi16(_mm_slli_epi16(t, 1), _mm_set1_epi16(1)), c255);
-            result = _mm_sub_epi16(result, _mm_cmpgt_epi16(_mm_slli_epi16(remainder, 5), limit));
-        }
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), result);
-    }
-    return i;
-}
-#endif
-
+// One channel of the 8-bit blender, on the SIMD kernels (lane_kernels.hpp).
 template <RoundingModel model, bool dithered>
 void blend_channel_8(BlendEquation equation, const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d,
-                     const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out, int count) {
-    using Arithmetic = BlendArithmetic<model>;
-    auto finish = [&](std::uint32_t combined, int i) {
-        if constexpr (dithered) return Arithmetic::finish_dithered(combined, threshold[i]);
-        else return Arithmetic::finish(combined);
-    };
-    // MIN and MAX ignore the factors and give a whole code under every model.
-    if (equation == BlendEquation::Min) {
-        for (int i = 0; i < count; ++i) out[i] = std::min(s[i], d[i]);
-        return;
-    }
-    if (equation == BlendEquation::Max) {
-        for (int i = 0; i < count; ++i) out[i] = std::max(s[i], d[i]);
-        return;
-    }
-    int start = 0;
-#if defined(__SSE2__)
-    if constexpr (model == RoundingModel::Exact || model == RoundingModel::Truncate)
-        start = blend_channel_sse2<model, dithered>(equation, s, S, d, D, threshold, out, count);
-#endif
-    switch (equation) {
-    case BlendEquation::Add:
-        for (int i = start; i < count; ++i)
-            out[i] = std::uint16_t(finish(Arithmetic::add(Arithmetic::term(s[i], S[i]), Arithmetic::term(d[i], D[i])), i));
-        break;
-    case BlendEquation::Subtract:
-        for (int i = start; i < count; ++i)
-            out[i] = std::uint16_t(
-                finish(Arithmetic::subtract(Arithmetic::term(s[i], S[i]), Arithmetic::term(d[i], D[i])), i));
-        break;
-    case BlendEquation::ReverseSubtract:
-        for (int i = start; i < count; ++i)
-            out[i] = std::uint16_t(
-                finish(Arithmetic::subtract(Arithmetic::term(d[i], D[i]), Arithmetic::term(s[i], S[i])), i));
-        break;
-    case BlendEquation::Min:
-    case BlendEquation::Max: break;
-    }
+                     const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out) {
+    lanes::blend_channel(model, dithered, equation, s, S, d, D, threshold, out);
 }
 
 // Fast paths for the two blends every plan uses, exact model, no dithering; they compute the
@@ -340,12 +262,12 @@ void blend_lanes_8(const BlendContext& context, SpanState& span, const Lanes& de
     std::uint16_t destination_scratch[span_capacity];
     for (int channel = 0; channel < 4; ++channel) {
         const std::uint16_t* S = factor_lanes(source_factor_of(context.state, channel), channel, span.previous,
-                                              destination, context.constant, span.count, source_scratch);
+                                              destination, context.constant, source_scratch);
         const std::uint16_t* D = factor_lanes(destination_factor_of(context.state, channel), channel, span.previous,
-                                              destination, context.constant, span.count, destination_scratch);
+                                              destination, context.constant, destination_scratch);
         blend_channel_8<model, dithered>(equation_of(context.state, channel), span.previous.channel[channel], S,
                                          destination.channel[channel], D, span.dither_threshold,
-                                         out.channel[channel], span.count);
+                                         out.channel[channel]);
     }
 }
 

@@ -4,6 +4,7 @@
 #include "compiler/classic_modes.hpp"
 
 #include "runtime/lane_io.hpp"
+#include "runtime/lane_kernels.hpp"
 #include "runtime/rounding.hpp"
 #include "support/diagnostic.hpp"
 
@@ -135,13 +136,22 @@ const std::uint16_t* operand_lanes(SpanState& span, const UnitProgram& program, 
         argument.operand == CombineOperand::SrcAlpha || argument.operand == CombineOperand::OneMinusSrcAlpha;
     const std::uint16_t* lanes = source.channel[reads_alpha ? 3 : channel];
     if (argument.operand == CombineOperand::SrcColor || argument.operand == CombineOperand::SrcAlpha) return lanes;
-    for (int i = 0; i < span.count; ++i) scratch[i] = std::uint16_t(255 - lanes[i]);
+    lanes::complement(lanes, scratch);
     return scratch;
 }
 
 template <RoundingModel model>
 void combine_lanes(CombineFunction function, const std::uint16_t* a0, const std::uint16_t* a1,
                    const std::uint16_t* a2, std::uint16_t* out, int count, int shift) {
+    if constexpr (lanes::has_combine_kernel(model)) {
+        if (function == CombineFunction::Replace && shift == 0) {
+            if (out != a0) std::memcpy(out, a0, sizeof(std::uint16_t) * std::size_t(count));
+        } else {
+            lanes::combine(model, function, shift, a0, a1, a2, out);
+        }
+        return;
+    }
+    // llvmpipe's integer units (its passes run as float chains; this serves the tests).
     using Arithmetic = CombineArithmetic<model>;
     switch (function) {
     case CombineFunction::Replace:
@@ -192,9 +202,13 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
             a1[channel] = operand_lanes(span, program, rgb.arguments[1], channel, span.scratch[1].channel[channel]);
         }
         std::uint16_t* result = span.next.channel[0];
-        for (int i = 0; i < count; ++i)
-            result[i] = std::uint16_t(CombineArithmetic<model>::dot3_channels(
-                a0[0][i], a0[1][i], a0[2][i], a1[0][i], a1[1][i], a1[2][i], rgb.scale_shift));
+        if constexpr (lanes::has_combine_kernel(model)) {
+            lanes::dot3(model, rgb.scale_shift, a0, a1, result);
+        } else {
+            for (int i = 0; i < count; ++i)
+                result[i] = std::uint16_t(CombineArithmetic<model>::dot3_channels(
+                    a0[0][i], a0[1][i], a0[2][i], a1[0][i], a1[1][i], a1[2][i], rgb.scale_shift));
+        }
         for (int channel = 0; channel < 3; ++channel)
             std::memcpy(span.previous.channel[channel], result, sizeof(std::uint16_t) * std::size_t(count));
     } else {

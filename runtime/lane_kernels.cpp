@@ -1,0 +1,288 @@
+// The SIMD kernels of lane_kernels.hpp. Highway compiles this file once per instruction set
+// (foreach_target re-includes it); the part under HWY_ONCE, compiled once, dispatches.
+//
+// Every value fits 16 bits where the kernels keep it in 16 bits: codes ≤ 255, sums of two
+// codes scaled by 4 ≤ 2040, products of two codes ≤ 255² = 65025 (and the bias of a rounding
+// added to one stays below 2^16). DOT3 sums three signed products and runs in 32 bits.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "runtime/lane_kernels.cpp"
+#include <hwy/foreach_target.h> // before highway.h
+
+#include <hwy/highway.h>
+
+#include "runtime/lane_kernels.hpp"
+#include "runtime/span.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace passplan::runtime::lanes::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D16 = hn::ScalableTag<std::uint16_t>;
+using V16 = hn::Vec<D16>;
+using DI16 = hn::ScalableTag<std::int16_t>;
+constexpr std::size_t capacity = std::size_t(span_capacity);
+
+// round(x/255) or floor(x/255) for x ≤ 65025: (x + b + ((x + b) >> 8)) >> 8, b = 128 or 1.
+template <RoundingModel model> HWY_INLINE V16 divide_255(D16 d, V16 x) {
+    const V16 biased = hn::Add(x, hn::Set(d, model == RoundingModel::Truncate ? 1 : 128));
+    return hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
+}
+
+// min(x·2^shift, 255²) for x ≤ 255²: x·2^shift wraps in 16 bits exactly when it exceeds the limit.
+HWY_INLINE V16 scale_product(D16 d, V16 x, int shift) {
+    if (shift == 0) return x;
+    const V16 one = hn::Set(d, std::uint16_t(255 * 255));
+    return hn::IfThenElse(hn::Gt(x, hn::Set(d, std::uint16_t((255 * 255) >> shift))), one, hn::ShiftLeftSame(x, shift));
+}
+
+// The old software rasterisers' product (a·(b + 1)) >> 8.
+HWY_INLINE V16 swrast_product(D16 d, V16 a, V16 b) { return hn::ShiftRight<8>(hn::Mul(a, hn::Add(b, hn::Set(d, 1)))); }
+
+template <RoundingModel model, CombineFunction function>
+HWY_INLINE V16 combine_vector(D16 d, V16 a0, V16 a1, V16 a2, int shift) {
+    const V16 max = hn::Set(d, 255);
+    constexpr bool swrast = model == RoundingModel::Swrast;
+    if constexpr (function == CombineFunction::Replace) {
+        return hn::Min(hn::ShiftLeftSame(a0, shift), max);
+    } else if constexpr (function == CombineFunction::Modulate) {
+        if constexpr (swrast) return hn::Min(hn::ShiftLeftSame(swrast_product(d, a0, a1), shift), max);
+        return divide_255<model>(d, scale_product(d, hn::Mul(a0, a1), shift));
+    } else if constexpr (function == CombineFunction::Add) {
+        return hn::Min(hn::ShiftLeftSame(hn::Add(a0, a1), shift), max);
+    } else if constexpr (function == CombineFunction::Subtract) {
+        return hn::Min(hn::ShiftLeftSame(hn::SaturatedSub(a0, a1), shift), max);
+    } else if constexpr (function == CombineFunction::AddSigned) {
+        // (2(a0 + a1) − 255)·2^shift halved: rounded half up by exact, floored by the others.
+        const DI16 di;
+        const auto twice = hn::ShiftLeftSame(
+            hn::Sub(hn::BitCast(di, hn::ShiftLeft<1>(hn::Add(a0, a1))), hn::Set(di, 255)), shift);
+        const auto rounded = model == RoundingModel::Exact ? hn::ShiftRight<1>(hn::Add(twice, hn::Set(di, 1)))
+                                                           : hn::ShiftRight<1>(twice);
+        return hn::BitCast(d, hn::Min(hn::Max(rounded, hn::Zero(di)), hn::Set(di, 255)));
+    } else { // Interpolate: a0·a2 + a1·(1 − a2)
+        const V16 inverse = hn::Sub(max, a2);
+        if constexpr (swrast)
+            return hn::Min(hn::ShiftLeftSame(hn::Add(swrast_product(d, a0, a2), swrast_product(d, a1, inverse)), shift),
+                           max);
+        return divide_255<model>(d, scale_product(d, hn::Add(hn::Mul(a0, a2), hn::Mul(a1, inverse)), shift));
+    }
+}
+
+template <RoundingModel model, CombineFunction function>
+void combine_span(const std::uint16_t* a0, const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out,
+                  int shift) {
+    const D16 d;
+    const std::size_t step = hn::Lanes(d);
+    for (std::size_t i = 0; i < capacity; i += step) {
+        const V16 v0 = hn::LoadU(d, a0 + i);
+        const V16 v1 = a1 ? hn::LoadU(d, a1 + i) : hn::Zero(d);
+        const V16 v2 = a2 ? hn::LoadU(d, a2 + i) : hn::Zero(d);
+        hn::StoreU(combine_vector<model, function>(d, v0, v1, v2, shift), d, out + i);
+    }
+}
+
+template <RoundingModel model>
+void combine_model(CombineFunction function, int shift, const std::uint16_t* a0, const std::uint16_t* a1,
+                   const std::uint16_t* a2, std::uint16_t* out) {
+    switch (function) {
+    case CombineFunction::Replace: return combine_span<model, CombineFunction::Replace>(a0, a1, a2, out, shift);
+    case CombineFunction::Modulate: return combine_span<model, CombineFunction::Modulate>(a0, a1, a2, out, shift);
+    case CombineFunction::Add: return combine_span<model, CombineFunction::Add>(a0, a1, a2, out, shift);
+    case CombineFunction::AddSigned: return combine_span<model, CombineFunction::AddSigned>(a0, a1, a2, out, shift);
+    case CombineFunction::Subtract: return combine_span<model, CombineFunction::Subtract>(a0, a1, a2, out, shift);
+    case CombineFunction::Interpolate:
+        return combine_span<model, CombineFunction::Interpolate>(a0, a1, a2, out, shift);
+    case CombineFunction::Dot3Rgb:
+    case CombineFunction::Dot3Rgba: break; // dot3()
+    }
+}
+
+void Combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
+             const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
+    switch (model) {
+    case RoundingModel::Truncate: return combine_model<RoundingModel::Truncate>(function, shift, a0, a1, a2, out);
+    case RoundingModel::Swrast: return combine_model<RoundingModel::Swrast>(function, shift, a0, a1, a2, out);
+    default: return combine_model<RoundingModel::Exact>(function, shift, a0, a1, a2, out);
+    }
+}
+
+// DOT3 in 32-bit lanes: 4·Σ(a0 − ½)(a1 − ½) is N/255 with N = Σ(2a0 − 255)(2a1 − 255).
+template <RoundingModel model>
+void dot3_model(int shift, const std::uint16_t* const (&first)[3], const std::uint16_t* const (&second)[3],
+                std::uint16_t* out) {
+    const hn::ScalableTag<std::int32_t> d32;
+    const hn::Rebind<std::uint16_t, decltype(d32)> d16;
+    const std::size_t step = hn::Lanes(d32);
+    const auto c255 = hn::Set(d32, 255);
+    for (std::size_t i = 0; i < capacity; i += step) {
+        auto signed_term = [&](const std::uint16_t* lanes) {
+            return hn::Sub(hn::ShiftLeft<1>(hn::PromoteTo(d32, hn::LoadU(d16, lanes + i))), c255);
+        };
+        hn::Vec<decltype(d32)> result;
+        if constexpr (model == RoundingModel::Swrast) {
+            // Each signed product shifted (arithmetically) by 8 instead of divided by 255.
+            auto sum = hn::Zero(d32);
+            for (int channel = 0; channel < 3; ++channel)
+                sum = hn::Add(sum, hn::ShiftRight<8>(hn::Mul(signed_term(first[channel]), signed_term(second[channel]))));
+            result = hn::Min(hn::Max(hn::ShiftLeftSame(sum, shift), hn::Zero(d32)), c255);
+        } else {
+            auto sum = hn::Zero(d32);
+            for (int channel = 0; channel < 3; ++channel)
+                sum = hn::Add(sum, hn::Mul(signed_term(first[channel]), signed_term(second[channel])));
+            // sum ≤ 3·255²: clamp to [0, 255²] after the scale, then round or floor over 255.
+            const auto clamped = hn::Min(hn::ShiftLeftSame(hn::Max(sum, hn::Zero(d32)), shift), hn::Set(d32, 255 * 255));
+            const auto biased = hn::Add(clamped, hn::Set(d32, model == RoundingModel::Truncate ? 1 : 128));
+            result = hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
+        }
+        hn::StoreU(hn::DemoteTo(d16, result), d16, out + i);
+    }
+}
+
+void Dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
+          const std::uint16_t* const (&second)[3], std::uint16_t* out) {
+    switch (model) {
+    case RoundingModel::Truncate: return dot3_model<RoundingModel::Truncate>(shift, first, second, out);
+    case RoundingModel::Swrast: return dot3_model<RoundingModel::Swrast>(shift, first, second, out);
+    default: return dot3_model<RoundingModel::Exact>(shift, first, second, out);
+    }
+}
+
+void Complement(const std::uint16_t* in, std::uint16_t* out) {
+    const D16 d;
+    for (std::size_t i = 0; i < capacity; i += hn::Lanes(d))
+        hn::StoreU(hn::Sub(hn::Set(d, 255), hn::LoadU(d, in + i)), d, out + i);
+}
+
+// The blender of BlendArithmetic<model>: exact and truncate keep the products (one = 255²)
+// and round once; llvmpipe and swrast round each product to a code (one = 255) and add.
+template <RoundingModel model, bool dithered, BlendEquation equation>
+void blend_span(const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d_values, const std::uint16_t* D,
+                const std::uint16_t* threshold, std::uint16_t* out) {
+    constexpr bool rounds_each_product = model == RoundingModel::Llvmpipe || model == RoundingModel::Swrast;
+    const D16 d;
+    const V16 one = hn::Set(d, rounds_each_product ? 255 : 255 * 255);
+    const V16 c255 = hn::Set(d, 255);
+    auto term = [&](V16 value, V16 factor) {
+        if constexpr (model == RoundingModel::Llvmpipe) {
+            const V16 product = hn::Mul(value, factor); // (p + (p >> 8) + 128) >> 8 ≤ 65407
+            return hn::ShiftRight<8>(hn::Add(hn::Add(product, hn::ShiftRight<8>(product)), hn::Set(d, 128)));
+        } else if constexpr (model == RoundingModel::Swrast) {
+            return swrast_product(d, value, factor);
+        } else {
+            return hn::Mul(value, factor);
+        }
+    };
+    for (std::size_t i = 0; i < capacity; i += hn::Lanes(d)) {
+        const V16 source = hn::LoadU(d, s + i);
+        const V16 destination = hn::LoadU(d, d_values + i);
+        V16 result;
+        if constexpr (equation == BlendEquation::Min) {
+            result = hn::Min(source, destination);
+        } else if constexpr (equation == BlendEquation::Max) {
+            result = hn::Max(source, destination);
+        } else {
+            const V16 source_term = term(source, hn::LoadU(d, S + i));
+            const V16 destination_term = term(destination, hn::LoadU(d, D + i));
+            V16 combined;
+            if constexpr (equation == BlendEquation::Add)
+                combined = hn::Min(hn::SaturatedAdd(source_term, destination_term), one);
+            else if constexpr (equation == BlendEquation::Subtract)
+                combined = hn::SaturatedSub(source_term, destination_term);
+            else
+                combined = hn::SaturatedSub(destination_term, source_term);
+            if constexpr (rounds_each_product) {
+                result = combined;
+            } else if constexpr (dithered) {
+                // floor(c) plus one when frac(c)·255·32 > 255·(2·threshold + 1).
+                const V16 whole = divide_255<RoundingModel::Truncate>(d, combined);
+                const V16 remainder = hn::Sub(combined, hn::Mul(whole, c255));
+                const V16 limit = hn::Mul(hn::Add(hn::ShiftLeft<1>(hn::LoadU(d, threshold + i)), hn::Set(d, 1)), c255);
+                result = hn::IfThenElse(hn::Gt(hn::ShiftLeft<5>(remainder), limit), hn::Add(whole, hn::Set(d, 1)), whole);
+            } else {
+                result = divide_255<model>(d, combined);
+            }
+        }
+        hn::StoreU(result, d, out + i);
+    }
+}
+
+template <RoundingModel model, bool dithered>
+void blend_model(BlendEquation equation, const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d,
+                 const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out) {
+    switch (equation) {
+    case BlendEquation::Add: return blend_span<model, dithered, BlendEquation::Add>(s, S, d, D, threshold, out);
+    case BlendEquation::Subtract:
+        return blend_span<model, dithered, BlendEquation::Subtract>(s, S, d, D, threshold, out);
+    case BlendEquation::ReverseSubtract:
+        return blend_span<model, dithered, BlendEquation::ReverseSubtract>(s, S, d, D, threshold, out);
+    case BlendEquation::Min: return blend_span<model, dithered, BlendEquation::Min>(s, S, d, D, threshold, out);
+    case BlendEquation::Max: return blend_span<model, dithered, BlendEquation::Max>(s, S, d, D, threshold, out);
+    }
+}
+
+void BlendChannel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
+                  const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D, const std::uint16_t* threshold,
+                  std::uint16_t* out) {
+    switch (model) {
+    case RoundingModel::Truncate:
+        return dithered ? blend_model<RoundingModel::Truncate, true>(equation, s, S, d, D, threshold, out)
+                        : blend_model<RoundingModel::Truncate, false>(equation, s, S, d, D, threshold, out);
+    case RoundingModel::Llvmpipe: return blend_model<RoundingModel::Llvmpipe, false>(equation, s, S, d, D, threshold, out);
+    case RoundingModel::Swrast: return blend_model<RoundingModel::Swrast, false>(equation, s, S, d, D, threshold, out);
+    default:
+        return dithered ? blend_model<RoundingModel::Exact, true>(equation, s, S, d, D, threshold, out)
+                        : blend_model<RoundingModel::Exact, false>(equation, s, S, d, D, threshold, out);
+    }
+}
+
+} // namespace passplan::runtime::lanes::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace passplan::runtime::lanes {
+
+HWY_EXPORT(Combine);
+HWY_EXPORT(Dot3);
+HWY_EXPORT(Complement);
+HWY_EXPORT(BlendChannel);
+
+void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
+             const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
+    HWY_DYNAMIC_DISPATCH(Combine)(model, function, shift, a0, a1, a2, out);
+}
+
+void dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
+          const std::uint16_t* const (&second)[3], std::uint16_t* out) {
+    HWY_DYNAMIC_DISPATCH(Dot3)(model, shift, first, second, out);
+}
+
+void complement(const std::uint16_t* in, std::uint16_t* out) { HWY_DYNAMIC_DISPATCH(Complement)(in, out); }
+
+void blend_channel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
+                   const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
+                   const std::uint16_t* threshold, std::uint16_t* out) {
+    HWY_DYNAMIC_DISPATCH(BlendChannel)(model, dithered, equation, s, S, d, D, threshold, out);
+}
+
+std::string instruction_set() {
+    // Better targets have lower bits: the list starts with the best one this machine runs.
+    const auto targets = hwy::SupportedAndGeneratedTargets();
+    return targets.empty() ? "scalar" : hwy::TargetName(targets.front());
+}
+
+std::vector<std::string> instruction_sets() {
+    std::vector<std::string> names;
+    for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) names.push_back(hwy::TargetName(target));
+    return names;
+}
+
+void use_instruction_set(int index) {
+    hwy::SetSupportedTargetsForTest(0);
+    const auto targets = hwy::SupportedAndGeneratedTargets();
+    if (index >= 0 && std::size_t(index) < targets.size()) hwy::SetSupportedTargetsForTest(targets[std::size_t(index)]);
+    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+}
+
+} // namespace passplan::runtime::lanes
+#endif

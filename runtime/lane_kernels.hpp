@@ -1,0 +1,55 @@
+#pragma once
+// The span stages' arithmetic on SIMD lanes: texture-combine functions and the 8-bit
+// blender, for the integer rounding models, compiled for every instruction set Highway
+// targets (SSSE3, SSE4, AVX2, AVX-512 on x86, and a portable 128-bit fallback) and chosen
+// at run time for the machine (dynamic dispatch): one binary, the widest lanes it can use.
+//
+// Every kernel works on exactly span_capacity lanes of 16-bit values, used or not (lanes
+// past a span's count hold leftovers that are computed and never stored), so no kernel has
+// a tail loop or a per-lane branch. Each computes the same codes as the scalar formulas of
+// runtime/rounding.hpp: tests/runtime/lane_kernels_test.cpp compares them exhaustively on
+// every instruction set the machine runs.
+
+#include "compiler/gl_enums.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace passplan::runtime::lanes {
+
+// The models whose combine and blend arithmetic the kernels do (llvmpipe's and softpipe's
+// texture units are float chains, float_chain.hpp; their blending here is llvmpipe's).
+constexpr bool has_combine_kernel(RoundingModel model) {
+    return model == RoundingModel::Exact || model == RoundingModel::Truncate || model == RoundingModel::Swrast;
+}
+constexpr bool has_blend_kernel(RoundingModel model) { return model != RoundingModel::Softpipe; }
+
+// out = function(a0, a1, a2) scaled by 2^shift, as CombineArithmetic<model> (not DOT3).
+// Arguments a function does not read may be null.
+void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
+             const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out);
+
+// out = DOT3 of the channel triples (r0, g0, b0) and (r1, g1, b1), as
+// CombineArithmetic<model>::dot3_channels.
+void dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
+          const std::uint16_t* const (&second)[3], std::uint16_t* out);
+
+// out = 255 − in.
+void complement(const std::uint16_t* in, std::uint16_t* out);
+
+// One channel of the 8-bit blender: out = equation(s·S, d·D) finished as
+// BlendArithmetic<model> does, dithered by `threshold` when `dithered` (exact, truncate).
+void blend_channel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
+                   const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
+                   const std::uint16_t* threshold, std::uint16_t* out);
+
+// The instruction set the kernels run on, e.g. "AVX2".
+std::string instruction_set();
+
+// For tests: every instruction set compiled in that this machine runs, and a way to run the
+// kernels on one of them (index into that list; -1 restores the best).
+std::vector<std::string> instruction_sets();
+void use_instruction_set(int index);
+
+} // namespace passplan::runtime::lanes
