@@ -436,6 +436,8 @@ StageFunction blend_stage(const BlendContext& context) {
 
 StageFunction rational_blend_stage() { return &blend_rational; }
 
+bool stores_fragment_as_is(const BlendContext& context) { return blend_stage(context) == &convert_8bit; }
+
 StageFunction destination_loader(const FormatLayout& layout) {
     if (layout.is_float) return &load_destination_float;
     return layout.all_8_bit ? &load_destination_8 : &load_destination_codes;

@@ -58,6 +58,10 @@ struct BlendContext {
 BlendContext make_blend_context(const plan::BlendState& state, bool blending, bool dither, RoundingModel model,
                                 PixelFormat format);
 
+// Whether blend_stage(context) only copies `previous` to `output` (8-bit codes, no blending):
+// the store can then read `previous` itself.
+bool stores_fragment_as_is(const BlendContext& context);
+
 // Reads `previous` (the fragment) and `destination`, writes `output` (or `output_float`).
 // The destination must have been loaded by the loader destination_loader returns.
 StageFunction blend_stage(const BlendContext& context);

@@ -13,14 +13,6 @@
 
 namespace passplan::runtime {
 
-int argument_count(CombineFunction function) {
-    switch (function) {
-    case CombineFunction::Replace: return 1;
-    case CombineFunction::Interpolate: return 3;
-    default: return 2;
-    }
-}
-
 
 plan::TextureStage as_combine(const plan::TextureStage& stage, TextureFormat base_format) {
     return classic_as_combine(stage, base_format);
@@ -106,13 +98,24 @@ UnitProgram resolve_unit(const plan::TextureStage& stage, int unit,
     return program;
 }
 
-bool unit_reads(const UnitProgram& program, ArgumentSourceKind kind) {
+bool unit_reads(const UnitProgram& program, ArgumentSourceKind kind, int unit) {
     auto half_reads = [&](const UnitHalf& half) {
-        for (int index = 0; index < argument_count(half.function); ++index)
-            if (half.arguments[std::size_t(index)].kind == kind) return true;
+        for (int index = 0; index < argument_count(half.function); ++index) {
+            const UnitArgument& argument = half.arguments[std::size_t(index)];
+            if (argument.kind == kind && (unit < 0 || argument.unit == unit)) return true;
+        }
         return false;
     };
     return half_reads(program.rgb) || (program.rgb.function != CombineFunction::Dot3Rgba && half_reads(program.alpha));
+}
+
+bool replaces_with_own_texel(const UnitProgram& program) {
+    auto replaces = [](const UnitHalf& half, CombineOperand operand) {
+        const UnitArgument& argument = half.arguments[0];
+        return half.function == CombineFunction::Replace && half.scale_shift == 0 &&
+               argument.kind == ArgumentSourceKind::Texel && argument.unit == 0 && argument.operand == operand;
+    };
+    return replaces(program.rgb, CombineOperand::SrcColor) && replaces(program.alpha, CombineOperand::SrcAlpha);
 }
 
 namespace {
@@ -254,7 +257,7 @@ template <TextureFormat base_format> void sample(SpanState& span, const void* co
     const auto& sample_context = *static_cast<const SampleContext*>(context);
     const Texture& texture = *sample_context.texture;
     const Rgba8* texels = &texture.texels[std::size_t(span.row) * std::size_t(texture.width) + std::size_t(span.x)];
-    Lanes& out = span.texel[std::size_t(sample_context.unit)];
+    Lanes& out = sample_context.into_previous ? span.previous : span.texel[std::size_t(sample_context.unit)];
     widen_rgba8(texels, out, span.count);
     map_base_format<base_format>(out, span.count);
 }
@@ -308,6 +311,7 @@ void load_primary(SpanState& span, const void* context) {
         for (int channel = 0; channel < 4; ++channel)
             std::fill_n(span.primary.channel[channel], span.count, primary.constant[std::size_t(channel)]);
     }
+    if (!primary.to_previous) return;
     for (int channel = 0; channel < 4; ++channel)
         std::memcpy(span.previous.channel[channel], span.primary.channel[channel],
                     sizeof(std::uint16_t) * std::size_t(span.count));

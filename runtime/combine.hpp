@@ -27,7 +27,13 @@
 namespace passplan::runtime {
 
 // How many of arg0..arg2 a function reads.
-int argument_count(CombineFunction function);
+constexpr int argument_count(CombineFunction function) {
+    switch (function) {
+    case CombineFunction::Replace: return 1;
+    case CombineFunction::Interpolate: return 3;
+    default: return 2;
+    }
+}
 
 // The COMBINE stage a classic TEXTURE_ENV mode performs on a texture of `base_format`.
 // A COMBINE stage is returned unchanged.
@@ -61,8 +67,12 @@ UnitProgram resolve_unit(const plan::TextureStage& stage, int unit,
                          std::string_view where);
 
 // Whether a resolved unit reads `kind` in an argument its functions use (the executor skips
-// loading the primary colour when no unit needs it).
-bool unit_reads(const UnitProgram& program, ArgumentSourceKind kind);
+// loading the primary colour when no unit needs it); for Texel, unit `unit`'s texel.
+bool unit_reads(const UnitProgram& program, ArgumentSourceKind kind, int unit = -1);
+
+// Whether unit 0 is REPLACE of its own texel on both halves at scale 1, so that sampling
+// into `previous` is the unit (the identity stage is dropped).
+bool replaces_with_own_texel(const UnitProgram& program);
 
 // The stage that evaluates a resolved unit (context: UnitProgram) and makes its result the
 // new `previous`.
@@ -74,6 +84,7 @@ StageFunction unit_stage(RoundingModel model);
 struct SampleContext {
     const Texture* texture = nullptr;
     int unit = 0;
+    bool into_previous = false; // unit 0 REPLACEs with its texel: sample straight into `previous`
 };
 StageFunction sample_stage(TextureFormat base_format);
 
@@ -86,6 +97,7 @@ StageFunction texel_format_stage(TextureFormat base_format);
 struct PrimaryContext {
     const Texture* image = nullptr; // null: `constant` everywhere
     Rgba8 constant{255, 255, 255, 255};
+    bool to_previous = true; // also as `previous` (unit 0 reads PREVIOUS, or there is no unit)
 };
 void load_primary(SpanState& span, const void* context);
 

@@ -137,31 +137,32 @@ void apply_logic_op(SpanState& span, const void* context) {
 void store_codes(SpanState& span, const void* context) {
     const auto& store = *static_cast<const StoreContext*>(context);
     std::uint16_t* codes = &store.framebuffer->color[span.first_pixel * 4];
+    const Lanes& output = store.from_fragment ? span.previous : span.output;
     if (store.luminance) {
         if (!store.write[0]) return;
         for (int i = 0; i < span.count; ++i) {
             if (!span.alive[i]) continue;
-            const std::uint16_t luminance = span.output.channel[0][i];
+            const std::uint16_t luminance = output.channel[0][i];
             codes[std::size_t(i) * 4 + 0] = codes[std::size_t(i) * 4 + 1] = codes[std::size_t(i) * 4 + 2] = luminance;
         }
         return;
     }
     const bool all = store.write[0] && store.write[1] && store.write[2] && store.write[3];
-    if (all && std::memchr(span.alive, 0, std::size_t(span.count)) == nullptr) {
-        interleave_rgba16(span.output, codes, span.count);
+    if (all && (!store.may_discard || std::memchr(span.alive, 0, std::size_t(span.count)) == nullptr)) {
+        interleave_rgba16(output, codes, span.count);
         return;
     }
     for (int i = 0; i < span.count; ++i) {
         if (!span.alive[i]) continue;
         std::uint16_t* pixel = codes + std::size_t(i) * 4;
         if (all) {
-            pixel[0] = span.output.channel[0][i];
-            pixel[1] = span.output.channel[1][i];
-            pixel[2] = span.output.channel[2][i];
-            pixel[3] = span.output.channel[3][i];
+            pixel[0] = output.channel[0][i];
+            pixel[1] = output.channel[1][i];
+            pixel[2] = output.channel[2][i];
+            pixel[3] = output.channel[3][i];
         } else {
             for (int channel = 0; channel < 4; ++channel)
-                if (store.write[std::size_t(channel)]) pixel[channel] = span.output.channel[channel][i];
+                if (store.write[std::size_t(channel)]) pixel[channel] = output.channel[channel][i];
         }
     }
 }

@@ -133,6 +133,8 @@ struct StoreContext {
     Framebuffer* framebuffer = nullptr;
     std::array<bool, 4> write{}; // per stored channel, after the colour mask
     bool luminance = false;
+    bool may_discard = true; // false: every lane is alive, alive[] is not read
+    bool from_fragment = false; // store `previous` (the fragment's codes) instead of `output`
 };
 void store_codes(SpanState& span, const void* context);
 void store_float(SpanState& span, const void* context);

@@ -236,6 +236,53 @@ void BlendChannel(RoundingModel model, bool dithered, BlendEquation equation, co
     }
 }
 
+// Interleaved pixels to channel lanes and back, whole vectors of pixels at a time; the
+// pixels past the last whole vector go one by one (a span's count need not be a multiple).
+void WidenRgba8(const std::uint8_t* texels, std::uint16_t* lanes, int count) {
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d);
+    std::size_t i = 0;
+    for (; i + step <= std::size_t(count); i += step) {
+        hn::Vec<decltype(d8)> r, g, b, a;
+        hn::LoadInterleaved4(d8, texels + 4 * i, r, g, b, a);
+        hn::StoreU(hn::PromoteTo(d, r), d, lanes + i);
+        hn::StoreU(hn::PromoteTo(d, g), d, lanes + capacity + i);
+        hn::StoreU(hn::PromoteTo(d, b), d, lanes + 2 * capacity + i);
+        hn::StoreU(hn::PromoteTo(d, a), d, lanes + 3 * capacity + i);
+    }
+    for (; i < std::size_t(count); ++i)
+        for (std::size_t channel = 0; channel < 4; ++channel) lanes[channel * capacity + i] = texels[4 * i + channel];
+}
+
+void DeinterleaveRgba16(const std::uint16_t* pixels, std::uint16_t* lanes, int count) {
+    const D16 d;
+    const std::size_t step = hn::Lanes(d);
+    std::size_t i = 0;
+    for (; i + step <= std::size_t(count); i += step) {
+        V16 r, g, b, a;
+        hn::LoadInterleaved4(d, pixels + 4 * i, r, g, b, a);
+        hn::StoreU(r, d, lanes + i);
+        hn::StoreU(g, d, lanes + capacity + i);
+        hn::StoreU(b, d, lanes + 2 * capacity + i);
+        hn::StoreU(a, d, lanes + 3 * capacity + i);
+    }
+    for (; i < std::size_t(count); ++i)
+        for (std::size_t channel = 0; channel < 4; ++channel) lanes[channel * capacity + i] = pixels[4 * i + channel];
+}
+
+void InterleaveRgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int count) {
+    const D16 d;
+    const std::size_t step = hn::Lanes(d);
+    std::size_t i = 0;
+    for (; i + step <= std::size_t(count); i += step)
+        hn::StoreInterleaved4(hn::LoadU(d, lanes + i), hn::LoadU(d, lanes + capacity + i),
+                              hn::LoadU(d, lanes + 2 * capacity + i), hn::LoadU(d, lanes + 3 * capacity + i), d,
+                              pixels + 4 * i);
+    for (; i < std::size_t(count); ++i)
+        for (std::size_t channel = 0; channel < 4; ++channel) pixels[4 * i + channel] = lanes[channel * capacity + i];
+}
+
 } // namespace passplan::runtime::lanes::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -246,23 +293,17 @@ HWY_EXPORT(Combine);
 HWY_EXPORT(Dot3);
 HWY_EXPORT(Complement);
 HWY_EXPORT(BlendChannel);
+HWY_EXPORT(WidenRgba8);
+HWY_EXPORT(DeinterleaveRgba16);
+HWY_EXPORT(InterleaveRgba16);
 
-void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
-             const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
-    HWY_DYNAMIC_DISPATCH(Combine)(model, function, shift, a0, a1, a2, out);
-}
-
-void dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
-          const std::uint16_t* const (&second)[3], std::uint16_t* out) {
-    HWY_DYNAMIC_DISPATCH(Dot3)(model, shift, first, second, out);
-}
-
-void complement(const std::uint16_t* in, std::uint16_t* out) { HWY_DYNAMIC_DISPATCH(Complement)(in, out); }
-
-void blend_channel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
-                   const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
-                   const std::uint16_t* threshold, std::uint16_t* out) {
-    HWY_DYNAMIC_DISPATCH(BlendChannel)(model, dithered, equation, s, S, d, D, threshold, out);
+KernelTable chosen_kernel_table() {
+    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+    const auto index = hwy::GetChosenTarget().GetIndex();
+    return KernelTable{HWY_DISPATCH_TABLE(Combine)[index],         HWY_DISPATCH_TABLE(Dot3)[index],
+                       HWY_DISPATCH_TABLE(Complement)[index],      HWY_DISPATCH_TABLE(BlendChannel)[index],
+                       HWY_DISPATCH_TABLE(WidenRgba8)[index],      HWY_DISPATCH_TABLE(DeinterleaveRgba16)[index],
+                       HWY_DISPATCH_TABLE(InterleaveRgba16)[index]};
 }
 
 std::string instruction_set() {
@@ -281,7 +322,7 @@ void use_instruction_set(int index) {
     hwy::SetSupportedTargetsForTest(0);
     const auto targets = hwy::SupportedAndGeneratedTargets();
     if (index >= 0 && std::size_t(index) < targets.size()) hwy::SetSupportedTargetsForTest(targets[std::size_t(index)]);
-    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+    kernel_table() = chosen_kernel_table();
 }
 
 } // namespace passplan::runtime::lanes

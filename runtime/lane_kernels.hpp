@@ -4,7 +4,7 @@
 // targets (SSSE3, SSE4, AVX2, AVX-512 on x86, and a portable 128-bit fallback) and chosen
 // at run time for the machine (dynamic dispatch): one binary, the widest lanes it can use.
 //
-// Every kernel works on exactly span_capacity lanes of 16-bit values, used or not (lanes
+// Every arithmetic kernel works on exactly span_capacity lanes of 16-bit values, used or not (lanes
 // past a span's count hold leftovers that are computed and never stored), so no kernel has
 // a tail loop or a per-lane branch. Each computes the same codes as the scalar formulas of
 // runtime/rounding.hpp: tests/runtime/lane_kernels_test.cpp compares them exhaustively on
@@ -25,24 +25,61 @@ constexpr bool has_combine_kernel(RoundingModel model) {
 }
 constexpr bool has_blend_kernel(RoundingModel model) { return model != RoundingModel::Softpipe; }
 
+// The kernels for the instruction set in use, resolved once (not per call).
+struct KernelTable {
+    void (*combine)(RoundingModel, CombineFunction, int, const std::uint16_t*, const std::uint16_t*,
+                    const std::uint16_t*, std::uint16_t*);
+    void (*dot3)(RoundingModel, int, const std::uint16_t* const (&)[3], const std::uint16_t* const (&)[3],
+                 std::uint16_t*);
+    void (*complement)(const std::uint16_t*, std::uint16_t*);
+    void (*blend_channel)(RoundingModel, bool, BlendEquation, const std::uint16_t*, const std::uint16_t*,
+                          const std::uint16_t*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*);
+    void (*widen_rgba8)(const std::uint8_t*, std::uint16_t*, int);
+    void (*deinterleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
+    void (*interleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
+};
+KernelTable chosen_kernel_table();
+inline KernelTable& kernel_table() {
+    static KernelTable table = chosen_kernel_table();
+    return table;
+}
+
 // out = function(a0, a1, a2) scaled by 2^shift, as CombineArithmetic<model> (not DOT3).
 // Arguments a function does not read may be null.
-void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
-             const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out);
+inline void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
+                    const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
+    kernel_table().combine(model, function, shift, a0, a1, a2, out);
+}
 
 // out = DOT3 of the channel triples (r0, g0, b0) and (r1, g1, b1), as
 // CombineArithmetic<model>::dot3_channels.
-void dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
-          const std::uint16_t* const (&second)[3], std::uint16_t* out);
+inline void dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
+                 const std::uint16_t* const (&second)[3], std::uint16_t* out) {
+    kernel_table().dot3(model, shift, first, second, out);
+}
 
 // out = 255 − in.
-void complement(const std::uint16_t* in, std::uint16_t* out);
+inline void complement(const std::uint16_t* in, std::uint16_t* out) { kernel_table().complement(in, out); }
 
 // One channel of the 8-bit blender: out = equation(s·S, d·D) finished as
 // BlendArithmetic<model> does, dithered by `threshold` when `dithered` (exact, truncate).
-void blend_channel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
-                   const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
-                   const std::uint16_t* threshold, std::uint16_t* out);
+inline void blend_channel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
+                          const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
+                          const std::uint16_t* threshold, std::uint16_t* out) {
+    kernel_table().blend_channel(model, dithered, equation, s, S, d, D, threshold, out);
+}
+
+// `count` interleaved pixels and the four channel arrays of span lanes (lanes[c·span_capacity
+// + i]): RGBA8 texels widened to 16 bits, 16-bit framebuffer codes out and back.
+inline void widen_rgba8(const std::uint8_t* texels, std::uint16_t* lanes, int count) {
+    kernel_table().widen_rgba8(texels, lanes, count);
+}
+inline void deinterleave_rgba16(const std::uint16_t* pixels, std::uint16_t* lanes, int count) {
+    kernel_table().deinterleave_rgba16(pixels, lanes, count);
+}
+inline void interleave_rgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int count) {
+    kernel_table().interleave_rgba16(lanes, pixels, count);
+}
 
 // The instruction set the kernels run on, e.g. "AVX2".
 std::string instruction_set();

@@ -73,15 +73,26 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         reads_primary_ = reads_primary_ || unit_reads(units_[unit], ArgumentSourceKind::Primary) ||
                          (unit == 0 && unit_reads(units_[unit], ArgumentSourceKind::Previous));
     }
+    const bool float_chain = uses_float_chain(options.model) && !pass.stages.empty();
+    // Unit 0 REPLACE of its own texel is the sampling itself, when no later unit reads that
+    // texel: it samples into `previous`, and the unit's stage is gone.
+    bool sampled_into_previous = !external && !float_chain && base_formats.size() > 0 && base_formats[0] &&
+                                 replaces_with_own_texel(units_[0]);
+    for (std::size_t unit = 1; unit < pass.stages.size(); ++unit)
+        if (unit_reads(units_[unit], ArgumentSourceKind::Texel, 0)) sampled_into_previous = false;
+    samples_[0].into_previous = sampled_into_previous;
+    // The primary colour is `previous` only for a unit 0 that reads PREVIOUS (or no unit).
+    primary_.to_previous = pass.stages.empty() || (!float_chain && !sampled_into_previous &&
+                                                   unit_reads(units_[0], ArgumentSourceKind::Previous));
     // A pass constant overrides the interpolated colour for geometry too (glColor for the pass).
     if (reads_primary_) {
         const bool interpolated = external && !pass.primary_color;
         stages_.push_back({interpolated ? &primary_to_previous : &load_primary, &primary_});
     }
-    const bool float_chain = uses_float_chain(options.model) && !pass.stages.empty();
     if (float_chain && reads_primary_) stages_.push_back({&primary_to_previous_float, nullptr});
     const StageFunction unit_function = float_chain ? float_unit_stage(options.model) : unit_stage(options.model);
-    for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) stages_.push_back({unit_function, &units_[unit]});
+    for (std::size_t unit = sampled_into_previous ? 1 : 0; unit < pass.stages.size(); ++unit)
+        stages_.push_back({unit_function, &units_[unit]});
     if (float_chain) stages_.push_back({&round_float_fragment, nullptr});
 
     // Tests run before texturing for geometry unless an alpha test may discard afterwards.
@@ -120,13 +131,17 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         stencil_depth.per_fragment_depth = external;
     }
     if (stencil_depth.stencil_test || stencil_depth.depth_test) tests.push_back({&stencil_depth_test, &stencil_depth_});
+    may_discard_ = pass.scissor || pass.alpha_test.enabled || stencil_depth.stencil_test || stencil_depth.depth_test;
 
     if (options.dither) stages_.push_back({&load_dither_thresholds, nullptr});
     const bool blending = pass.blend.enabled && !pass.logic_op;
     if (blending || pass.logic_op) stages_.push_back({destination_loader(layout), &framebuffer});
     blend_ = make_blend_context(pass.blend, blending, options.dither, options.model, framebuffer.format);
     blend_.float_source = float_chain;
-    stages_.push_back({blend_stage(blend_), &blend_});
+    // A fragment stored as it is (8-bit codes, no blending or logic op) goes from `previous`
+    // to memory without the copy into `output`.
+    store_.from_fragment = !pass.logic_op && stores_fragment_as_is(blend_);
+    if (!store_.from_fragment) stages_.push_back({blend_stage(blend_), &blend_});
     if (pass.logic_op) {
         logic_.op = *pass.logic_op;
         for (int channel = 0; channel < 4; ++channel) {
@@ -139,6 +154,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     }
     store_.framebuffer = &framebuffer;
     store_.luminance = layout.luminance;
+    store_.may_discard = may_discard_ || external;
     for (int channel = 0; channel < 4; ++channel)
         store_.write[std::size_t(channel)] = pass.color_mask[std::size_t(channel)] && layout.bits[std::size_t(channel)] > 0;
     stages_.push_back({layout.is_float ? &store_float : &store_codes, &store_});
@@ -153,13 +169,30 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         shape.textures = std::span<const Texture* const>(unit_textures.data(), pass.stages.size());
         shape.model = options.model;
         shape.dither = options.dither;
-        shape.tests_active = pass.scissor || pass.alpha_test.enabled || stencil_depth.stencil_test || stencil_depth.depth_test;
+        shape.tests_active = may_discard_;
         if (const auto fused = find_fast_path(shape, framebuffer, fast_path_)) {
             stages_ = {*fused};
             fused_ = true;
         }
     }
 }
+
+namespace {
+
+// The live lanes of a span: alive holds 0 or 1, so eight bytes at a time sum by one multiply.
+std::uint64_t alive_count(const SpanState& span) {
+    std::uint64_t live = 0;
+    int i = 0;
+    for (; i + 8 <= span.count; i += 8) {
+        std::uint64_t word = 0;
+        std::memcpy(&word, span.alive + i, sizeof word);
+        live += (word * 0x0101010101010101ull) >> 56;
+    }
+    for (; i < span.count; ++i) live += span.alive[i];
+    return live;
+}
+
+} // namespace
 
 std::uint64_t run_full_screen(const PassProgram& program, const Framebuffer& framebuffer, int x0, int y0, int x1,
                               int y1, SpanState& span, std::uint64_t& spans) {
@@ -184,8 +217,7 @@ std::uint64_t run_full_screen(const PassProgram& program, const Framebuffer& fra
             span.first_pixel = std::size_t(y) * std::size_t(framebuffer.width) + std::size_t(x);
             std::memset(span.alive, 1, std::size_t(span.count));
             program.run(span);
-            const auto discarded = std::count(span.alive, span.alive + span.count, std::uint8_t(0));
-            written += std::uint64_t(span.count - discarded);
+            written += program.may_discard() ? alive_count(span) : std::uint64_t(span.count);
             ++spans;
         }
     }

@@ -63,6 +63,8 @@ public:
     bool reads_primary() const { return reads_primary_; }
     // External inputs: whether the depth and stencil tests run before texturing.
     bool tests_first() const { return !tests_.empty(); }
+    // Whether a test (scissor, alpha, stencil, depth) may discard fragments.
+    bool may_discard() const { return may_discard_; }
 
     // External inputs: the tests that may run before texturing (none when !tests_first()).
     void run_tests(SpanState& span) const { run_stages(tests_, span); }
@@ -84,6 +86,7 @@ private:
     StoreContext store_;
     FastPathContext fast_path_;
     bool fused_ = false;
+    bool may_discard_ = false;
     std::vector<Stage> tests_;
     std::vector<Stage> stages_;
 };
