@@ -85,6 +85,7 @@ Json candidate_json(const compiler::PlanCandidate& candidate, bool chosen) {
     for (auto objective : candidate.objectives) objectives.push_back(compiler::name_of(objective));
     return {{"chosen", chosen}, {"objectives", objectives}, {"framebuffer", std::string(info(candidate.format).name)},
             {"passes", candidate.passes}, {"copies", candidate.copies}, {"stages", candidate.stages},
+            {"sync_points", plan::sync_points_of(candidate.copies)},
             {"rounding_steps", candidate.bound.rounding_steps}, {"bound_lsb", candidate.bound.max_lsb},
             {"bound_8bit_lsb", candidate.bound_8bit_lsb}};
 }
@@ -139,6 +140,7 @@ Json analyze_report_json(const analysis::AnalyzeRequest& request, const analysis
     report["passes"] = chosen.passes;
     report["copies"] = chosen.copies;
     report["stages"] = chosen.stages;
+    report["sync_points"] = plan::summarize(plan).sync_points;
     report["interval_lsb"] = {result.found.max_lsb, bound.max_lsb};
     report["bound"] = bound_json(bound, passes);
     report["found"] = found_json(result, request.search.seed);

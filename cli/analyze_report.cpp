@@ -2,6 +2,7 @@
 
 #include "support/markup.hpp"
 #include "support/png_encode.hpp"
+#include "support/wording.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -62,8 +63,10 @@ std::string bindings_text(const Json& bindings) {
 }
 
 std::string plan_line(const Json& report) {
-    return std::to_string(report.at("passes").get<int>()) + " passes, " + std::to_string(report.at("copies").get<int>()) +
-           " copies, " + std::to_string(report.at("stages").get<int>()) + " stages";
+    return counted(report.at("passes").get<int>(), "pass", "passes") + ", " +
+           counted(report.at("copies").get<int>(), "copy", "copies") + ", " +
+           counted(report.at("stages").get<int>(), "stage", "stages") + ", " +
+           counted(report.at("sync_points").get<int>(), "sync point", "sync points");
 }
 
 } // namespace

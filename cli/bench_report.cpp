@@ -78,7 +78,7 @@ const std::vector<std::string> csv_header{
     "dither",        "passes",        "copies",           "stages",          "median_ms",
     "min_ms",        "max_ms",        "median_mpix_per_s", "min_mpix_per_s", "max_mpix_per_s",
     "max_lsb",       "mean_lsb",      "rms_lsb",          "rounding_max_lsb", "saturation_max_lsb",
-    "bound_lsb",     "within_bound",  "pareto"};
+    "bound_lsb",     "within_bound",  "pareto",           "sync_points"};
 
 } // namespace
 
@@ -96,7 +96,8 @@ Table csv_table(const std::vector<analysis::BenchPoint>& points, const std::set<
                               number(point.max_mpix_per_s), number(point.error.max_lsb), number(point.error.mean_lsb),
                               number(point.error.rms_lsb), number(point.error.rounding_max_lsb),
                               number(point.error.saturation_max_lsb), number(point.bound_lsb),
-                              point.within_bound ? "true" : "false", front.contains(i) ? "true" : "false"});
+                              point.within_bound ? "true" : "false", front.contains(i) ? "true" : "false",
+                              std::to_string(plan::sync_points_of(point.copies))});
     }
     return table;
 }
@@ -133,6 +134,7 @@ nlohmann::ordered_json json_report(const analysis::BenchSuite& suite, const anal
         entry["passes"] = point.passes;
         entry["copies"] = point.copies;
         entry["stages"] = point.stages;
+        entry["sync_points"] = plan::sync_points_of(point.copies);
         entry["median_ms"] = point.median_ms;
         entry["min_ms"] = point.min_ms;
         entry["max_ms"] = point.max_ms;

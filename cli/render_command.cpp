@@ -154,6 +154,11 @@ void run_render(const RenderCommandOptions& options) {
     report["skip"] = render_options.skip;
     report["fragments"] = fragments_json(counters.fragments);
     report["passes"] = passes_json(counters.passes);
+    // Objects draw their passes into the framebuffer (a scene's plans copy nothing): the one
+    // synchronisation point is the read-back.
+    int copies = 0;
+    for (const auto& object : prepared.objects) copies += plan::summarize(object.compiled.plan).copies;
+    report["sync_points"] = plan::sync_points_of(copies);
     nlohmann::ordered_json buffers;
     buffers["allocated"] = counters.buffers_allocated.size();
     buffers["names"] = counters.buffers_allocated;

@@ -17,6 +17,7 @@
 #include "runtime/metrics.hpp"
 #include "support/memory_limit.hpp"
 #include "support/output_files.hpp"
+#include "support/thread_pool.hpp"
 
 #include <iostream>
 #include <memory>
@@ -137,13 +138,16 @@ void run(const RunCommandOptions& options) {
         report["passes"] = summary.passes;
         report["copies"] = summary.copies;
         report["stages"] = summary.stages;
+        report["sync_points"] = summary.sync_points;
         report["error"] = metrics ? error_json(*metrics) : nlohmann::ordered_json(nullptr);
         report["per_pass"] = per_pass;
         report["timing"]["execute_ms"] = execute_ms;
         report["timing"]["mpix_per_s"] = execute_ms > 0 ? size.width * double(size.height) / (execute_ms * 1000.0) : 0.0;
+        if (!on_device) report["timing"]["threads"] = default_thread_count();
         if (!on_device) { // the device counts nothing
             report["counters"]["passes_run"] = counters.passes_run;
             report["counters"]["copies"] = counters.copies;
+            report["counters"]["tiles"] = counters.tiles;
             report["counters"]["fragments"] = counters.fragments;
             report["counters"]["fragments_written"] = counters.fragments_written;
             report["counters"]["stage_evaluations"] = counters.stage_evaluations;

@@ -1,5 +1,7 @@
 #include "compiler/emit_text.hpp"
 
+#include "support/wording.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -219,10 +221,6 @@ std::string clear_text(const Clear& clear) {
     return text;
 }
 
-std::string counted(int count, const char* singular, const char* plural) {
-    return std::to_string(count) + " " + (count == 1 ? singular : plural);
-}
-
 std::string header_text(const Plan& plan) {
     std::string buffers = std::string(info(plan.framebuffer).name);
     if (plan.depth_bits > 0) buffers += ", depth " + std::to_string(plan.depth_bits);
@@ -254,7 +252,8 @@ std::string emit_text(const Plan& plan) {
     }
     PlanSummary summary = summarize(plan);
     text += "\n" + counted(summary.passes, "pass", "passes") + ", " + counted(summary.copies, "copy", "copies") +
-            ", " + counted(summary.stages, "stage", "stages") + "\n";
+            ", " + counted(summary.stages, "stage", "stages") + ", " +
+            counted(summary.sync_points, "sync point", "sync points") + "\n";
     return text;
 }
 

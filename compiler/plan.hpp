@@ -176,7 +176,13 @@ struct PlanSummary {
     int passes = 0;
     int copies = 0;
     int stages = 0; // texture stages over all passes
+    // Where a GPU must finish drawing before it goes on: each copy to a temporary (a later
+    // pass reads what was rendered) and the read-back of the result.
+    int sync_points = 0;
 };
+
+// The sync points of a plan with `copies` copies: those and the read-back of the result.
+constexpr int sync_points_of(int copies) { return copies + 1; }
 
 inline PlanSummary summarize(const Plan& plan) {
     PlanSummary summary;
@@ -188,6 +194,7 @@ inline PlanSummary summarize(const Plan& plan) {
             ++summary.copies;
         }
     }
+    summary.sync_points = sync_points_of(summary.copies);
     return summary;
 }
 

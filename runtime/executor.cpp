@@ -112,48 +112,49 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
         std::uint64_t spans = 0;
     };
     std::vector<WorkerState> workers(std::size_t(pool.size()));
-    std::size_t begin = 0;
-    while (begin < steps.size()) {
-        // A run of passes and clears between copies (one step when after_step wants each).
-        std::size_t end = begin + 1;
-        if (!std::holds_alternative<plan::Copy>(*steps[begin].step) && !options.after_step) {
-            while (end < steps.size() && !std::holds_alternative<plan::Copy>(*steps[end].step)) ++end;
-        }
-        if (const auto* copy = std::get_if<plan::Copy>(steps[begin].step)) {
-            *steps[begin].temporary = copy_to_texture(framebuffer, copy->format, model, copy->temporary);
+    for (const CompiledStep& step : steps) {
+        if (step.pass) {
+            ++counters.passes_run;
+            counters.fast_path_passes += step.pass->fused() ? 1 : 0;
+            counters.fragments += pixels;
+            counters.stage_evaluations += pixels * std::uint64_t(step.pass->unit_count());
+        } else if (step.temporary) {
             ++counters.copies;
         } else {
+            ++counters.clears;
+        }
+    }
+    // Runs steps [begin, end) over every tile. Every step is pixel for pixel (a full-screen
+    // pass reads texel (x, y) of its textures for pixel (x, y), a copy writes texel (x, y)
+    // from pixel (x, y)), so a tile runs all of them, copies included, while it is in
+    // cache, and the tiles run on any threads in any order with the same bytes.
+    auto run_steps = [&](std::size_t begin, std::size_t end) {
+        pool.parallel_for(tile_count, [&](std::size_t tile_index, int worker_index) {
+            WorkerState& worker = workers[std::size_t(worker_index)];
+            const int y0 = int(tile_index) * tile_size;
+            const Tile tile{0, y0, framebuffer.width, std::min(y0 + tile_size, framebuffer.height)};
             for (std::size_t index = begin; index < end; ++index) {
-                if (steps[index].pass) {
-                    ++counters.passes_run;
-                    counters.fast_path_passes += steps[index].pass->fused() ? 1 : 0;
-                    counters.fragments += pixels;
-                    counters.stage_evaluations += pixels * std::uint64_t(steps[index].pass->unit_count());
+                const CompiledStep& step = steps[index];
+                if (step.pass) {
+                    worker.fragments_written += run_full_screen(*step.pass, framebuffer, tile.x0, tile.y0, tile.x1,
+                                                                tile.y1, *worker.span, worker.spans);
+                } else if (step.temporary) {
+                    copy_rows_to_texture(framebuffer, *step.temporary, model, tile.y0, tile.y1);
                 } else {
-                    ++counters.clears;
+                    const auto& clear = std::get<plan::Clear>(*step.step);
+                    clear_rectangle(framebuffer, clear, model, clear_dither, tile.x0, tile.y0, tile.x1, tile.y1);
                 }
             }
-            // Tiles are bands of whole rows: each pixel depends only on its own history, so
-            // the bands run on any threads in any order with the same bytes.
-            pool.parallel_for(tile_count, [&](std::size_t tile_index, int worker_index) {
-                WorkerState& worker = workers[std::size_t(worker_index)];
-                const int y0 = int(tile_index) * tile_size;
-                const Tile tile{0, y0, framebuffer.width, std::min(y0 + tile_size, framebuffer.height)};
-                for (std::size_t index = begin; index < end; ++index) {
-                    if (steps[index].pass) {
-                        worker.fragments_written += run_full_screen(*steps[index].pass, framebuffer, tile.x0, tile.y0,
-                                                                    tile.x1, tile.y1, *worker.span, worker.spans);
-                    } else {
-                        const auto& clear = std::get<plan::Clear>(*steps[index].step);
-                        clear_rectangle(framebuffer, clear, model, clear_dither, tile.x0, tile.y0, tile.x1, tile.y1);
-                    }
-                }
-            });
-            counters.tiles += tile_count;
+        });
+        counters.tiles += tile_count;
+    };
+    if (options.after_step) {
+        for (std::size_t index = 0; index < steps.size(); ++index) {
+            run_steps(index, index + 1);
+            options.after_step(index, framebuffer);
         }
-        if (options.after_step)
-            for (std::size_t index = begin; index < end; ++index) options.after_step(index, framebuffer);
-        begin = end;
+    } else if (!steps.empty()) {
+        run_steps(0, steps.size());
     }
     for (const WorkerState& worker : workers) {
         counters.fragments_written += worker.fragments_written;

@@ -3,11 +3,11 @@
 // stage list (combine.hpp, fragment_ops.hpp, blend.hpp), or into one fused stage when a
 // fast path matches (fast_paths.hpp), and run over 64-pixel spans, tile by tile. A tile is a
 // band of whole rows: full rows keep memory access sequential, where square tiles of an image
-// whose rows are a power of two bytes apart would evict each other from the cache. Between
-// two copies, all passes and clears of a tile run while the tile is in cache; a copy reads
-// the whole framebuffer, so it ends such a run. Results are the same bytes for every tile
-// size and thread count, since each pixel depends only on its own history and its position:
-// tiles run in parallel on the process's thread pool (support/thread_pool.hpp).
+// whose rows are a power of two bytes apart would evict each other from the cache. Every
+// step of the plan, copies to temporaries included, runs on a tile while the tile is in
+// cache: each is pixel for pixel. Results are the same bytes for every tile size and thread
+// count, since each pixel depends only on its own history and its position: tiles run in
+// parallel on the process's thread pool (support/thread_pool.hpp).
 //
 // Full-screen passes: every pixel is one fragment, texel (x, y) of every texture feeds pixel
 // (x, y), so textures must have the framebuffer's size. The primary colour is the pass's
@@ -44,7 +44,7 @@ struct ExecuteCounters {
     std::uint64_t fragments_written = 0; // fragments that passed every test and were stored
     std::uint64_t stage_evaluations = 0; // texture-unit evaluations (units × fragments)
     std::uint64_t spans = 0;             // stage-list runs
-    std::uint64_t tiles = 0;             // tile visits
+    std::uint64_t tiles = 0;             // tile visits (each runs every step, or one with after_step)
 };
 
 // Runs every step of `plan` into `framebuffer`. Bad input (a texture without binding, a

@@ -108,17 +108,21 @@ Texture copy_to_texture(const Framebuffer& framebuffer, TextureFormat format, Ro
         throw InputError("copy to '" + std::string(temporary) + "' as " + std::string(name_of(format)) + ": a " +
                          std::string(info(framebuffer.format).name) + " framebuffer allows only " +
                          legal_copy_formats(framebuffer.format));
-    const FormatLayout layout = layout_of(framebuffer.format);
     Texture texture;
     texture.width = framebuffer.width;
     texture.height = framebuffer.height;
     texture.base_format = format;
     texture.texels.resize(std::size_t(framebuffer.width) * std::size_t(framebuffer.height));
-    for (std::size_t pixel = 0; pixel < texture.texels.size(); ++pixel) {
-        texture.texels[pixel] =
-            texel_as_read<std::uint8_t>(format, pixel_as_8(framebuffer, layout, pixel, model), 0, 255);
-    }
+    copy_rows_to_texture(framebuffer, texture, model, 0, framebuffer.height);
     return texture;
+}
+
+void copy_rows_to_texture(const Framebuffer& framebuffer, Texture& texture, RoundingModel model, int y0, int y1) {
+    const FormatLayout layout = layout_of(framebuffer.format);
+    const std::size_t end = std::size_t(y1) * std::size_t(framebuffer.width);
+    for (std::size_t pixel = std::size_t(y0) * std::size_t(framebuffer.width); pixel < end; ++pixel)
+        texture.texels[pixel] =
+            texel_as_read<std::uint8_t>(texture.base_format, pixel_as_8(framebuffer, layout, pixel, model), 0, 255);
 }
 
 Texture read_rgba8(const Framebuffer& framebuffer) {

@@ -34,6 +34,10 @@ void clear_framebuffer(Framebuffer& framebuffer, const plan::Clear& clear, Round
 Texture copy_to_texture(const Framebuffer& framebuffer, TextureFormat format, RoundingModel model,
                         std::string_view temporary = "");
 
+// Rows [y0, y1) of that copy into `texture`, which has the framebuffer's size and the copy's
+// format as its base format (a copy is pixel for pixel, so it can go a tile at a time).
+void copy_rows_to_texture(const Framebuffer& framebuffer, Texture& texture, RoundingModel model, int y0, int y1);
+
 // Every pixel as RGBA8 for image files: round(k·255/(2^b − 1)); absent alpha 255,
 // luminance as (L, L, L), alpha-only as (0, 0, 0, A); float32 clamped and rounded.
 Texture read_rgba8(const Framebuffer& framebuffer);

@@ -1,6 +1,6 @@
 #pragma once
-// The wording of diagnostics about names: lists of what is accepted, and the closest name
-// to a misspelt one.
+// The wording of diagnostics and summaries: lists of what is accepted, the closest name to a
+// misspelt one, counts with their noun.
 
 #include <cstddef>
 #include <string>
@@ -11,6 +11,9 @@ namespace passplan {
 
 // "a, b or c".
 std::string or_list(const std::vector<std::string>& names);
+
+// "1 pass", "2 passes".
+std::string counted(int count, std::string_view singular, std::string_view plural);
 
 // Levenshtein distance (insertions, deletions, substitutions), for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);

@@ -167,7 +167,7 @@ TEST(AnalyzeCommand, TextReportGoesToStandardOutput) {
     auto result = run_passplan("analyze 'AB + CD' --samples 65536");
     ASSERT_EQ(result.exit_status, 0) << result.err;
     EXPECT_EQ(result.out.rfind("passplan analyze: out = ((A * B) + (C * D)); on gles11 (exact, rgba8888)\n"
-                               "plan: 2 passes, 0 copies, 4 stages (optimize time)\n"
+                               "plan: 2 passes, 0 copies, 4 stages, 1 sync point (optimize time)\n"
                                "error interval [found, bound]: [",
                                0),
               0u)

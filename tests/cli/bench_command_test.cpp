@@ -28,7 +28,7 @@ using passplan::testing::shell_quote;
 const std::string csv_header =
     "entry,expression,target,rounding,format,dither,passes,copies,stages,median_ms,min_ms,max_ms,median_mpix_per_s,"
     "min_mpix_per_s,max_mpix_per_s,max_lsb,mean_lsb,rms_lsb,rounding_max_lsb,saturation_max_lsb,bound_lsb,"
-    "within_bound,pareto";
+    "within_bound,pareto,sync_points";
 
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> lines;
@@ -110,7 +110,7 @@ TEST(BenchCommand, QuickWritesTheTableTheCsvAndThePlotBesideIt) {
         {"AB", "truncate"},   {"lerp(A, B, C)", "exact"}, {"lerp(A, B, C)", "truncate"}};
     for (std::size_t i = 0; i < expected_rows.size(); ++i) {
         const auto cells = cells_of(csv[i + 1]);
-        ASSERT_EQ(cells.size(), 23u) << csv[i + 1];
+        ASSERT_EQ(cells.size(), 24u) << csv[i + 1];
         EXPECT_EQ(cells[0], expected_rows[i].first);
         EXPECT_EQ(csv[i + 1].rfind(i < 4 ? cells[0] + "," : "\"lerp(A, B, C)\",", 0), 0u) << "quoted when it has commas";
         EXPECT_EQ(cells[2], "gles11");
@@ -160,7 +160,7 @@ TEST(BenchCommand, JsonReportHasTheDocumentedFields) {
     ASSERT_EQ(json["points"].size(), 6u);
     const std::vector<std::string> fields{
         "entry",    "expression", "target",   "rounding",  "format",           "dither",
-        "passes",   "copies",     "stages",   "median_ms", "min_ms",           "max_ms",
+        "passes",   "copies",     "stages",   "sync_points", "median_ms", "min_ms",       "max_ms",
         "run_ms",   "median_mpix_per_s",      "min_mpix_per_s",   "max_mpix_per_s", "max_lsb",
         "mean_lsb", "rms_lsb",    "psnr_db",  "rounding_max_lsb", "saturation_max_lsb", "saturated_pixels",
         "bound_lsb", "within_bound", "pareto"};

@@ -60,7 +60,7 @@ TEST(CompileCommand, AbPlusCdOnGles11IsTwoPassesJoinedByOneOne) {
               (std::vector<std::string>{"pass 2 → framebuffer", "  unit 0      C  rgba   REPLACE(TEXTURE)",
                                         "  unit 1      D  rgba   MODULATE(PREVIOUS, TEXTURE)",
                                         "  blend       src·ONE + dst·ONE", "  result      ((A * B) + (C * D))"}));
-    EXPECT_EQ(lines_of(listing).back(), "2 passes, 0 copies, 4 stages");
+    EXPECT_EQ(lines_of(listing).back(), "2 passes, 0 copies, 4 stages, 1 sync point");
 }
 
 TEST(CompileCommand, JsonIsThePlanWithTwoPassesAndAnAdditiveSecondBlend) {

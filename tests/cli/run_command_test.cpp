@@ -111,6 +111,10 @@ TEST(RunCommand, TheDoneCommandWritesImageAndReport) {
     const auto report = nlohmann::json::parse(read_file(folder + "/r.json"));
     EXPECT_EQ(report.at("passes"), 2);
     EXPECT_EQ(report.at("copies"), 0);
+    EXPECT_EQ(report.at("sync_points"), 1); // the read-back
+    // 256 rows in bands of 64 (the default), every band through both passes.
+    EXPECT_EQ(report.at("counters").at("tiles"), 4);
+    EXPECT_GE(report.at("timing").at("threads").get<int>(), 1);
     // C is 0 or 255, so C·D is exact and blending adds codes: all the error is A·B's rounding,
     // at most 127/255 LSB (a·b mod 255 = 127 or 128), which the squares where C = 0 reach.
     EXPECT_NEAR(report.at("error").at("max_lsb").get<double>(), 127.0 / 255.0, 1e-9);
@@ -130,6 +134,18 @@ TEST(RunCommand, TheDoneCommandWritesImageAndReport) {
     EXPECT_EQ(per_pass[1].at("blend"), true);
     EXPECT_EQ(per_pass[1].at("rounding_max_lsb").get<double>(), report.at("error").at("rounding_max_lsb").get<double>());
     EXPECT_EQ(per_pass[1].at("rounding_rms_lsb").get<double>(), report.at("error").at("rms_lsb").get<double>());
+}
+
+TEST(RunCommand, ACopyToATemporaryIsASyncPoint) {
+    // dot3(A + B, N) on gles11 spills A + B to a temporary: one copy, then the read-back.
+    const std::string folder = scratch_directory("run-sync");
+    auto result = run_passplan("run 'dot3(A + B, N)' -q --bind A=gradient:x --bind B=gradient:y --bind N=noise:2 "
+                               "--size 64x64 --report " + shell_quote(folder + "/r.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const auto report = nlohmann::json::parse(read_file(folder + "/r.json"));
+    EXPECT_EQ(report.at("copies"), 1);
+    EXPECT_EQ(report.at("sync_points"), 2);
+    EXPECT_EQ(report.at("counters").at("copies"), 1);
 }
 
 TEST(RunCommand, HtmlAndTextReportsShowTheSameFields) {

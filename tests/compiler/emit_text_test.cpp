@@ -63,7 +63,7 @@ TEST(EmitText, ADefaultPassShowsNoStateAtAll) {
                                "  units       none (primary colour only)\n"
                                "  result      color\n"
                                "\n"
-                               "1 pass, 0 copies, 0 stages\n");
+                               "1 pass, 0 copies, 0 stages, 1 sync point\n");
 }
 
 TEST(EmitText, MatchingRgbAndAlphaCombinersShareOneLine) {
@@ -124,7 +124,7 @@ TEST(EmitText, TheSummaryCountsInTheSingularToo) {
     copy.temporary = "T0";
     plan.steps.push_back(copy);
     std::string listing = emit_text(plan);
-    EXPECT_EQ(listing.substr(listing.rfind('\n', listing.size() - 2) + 1), "1 pass, 1 copy, 1 stage\n");
+    EXPECT_EQ(listing.substr(listing.rfind('\n', listing.size() - 2) + 1), "1 pass, 1 copy, 1 stage, 2 sync points\n");
 }
 
 } // namespace
