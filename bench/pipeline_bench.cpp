@@ -63,11 +63,14 @@ plan::TextureStage stage(const std::string& texture, TexEnvMode mode) {
     return result;
 }
 
-// Runs `plan` at size² on `threads` threads (one unless a benchmark measures scaling).
-void run_plan(benchmark::State& state, const plan::Plan& plan, int threads = 1, int size = side) {
-    Framebuffer framebuffer = runtime::make_framebuffer(size, size, PixelFormat::Rgba8888);
+// Runs `plan` at size² on `threads` threads (one unless a benchmark measures scaling), into
+// `format` under `model` (exact rgba8888 unless a benchmark compares them).
+void run_plan(benchmark::State& state, const plan::Plan& plan, int threads = 1, int size = side,
+              PixelFormat format = PixelFormat::Rgba8888, RoundingModel model = RoundingModel::Exact) {
+    Framebuffer framebuffer = runtime::make_framebuffer(size, size, format);
     runtime::ExecuteOptions options;
     options.threads = threads;
+    options.rounding = model;
     if (const char* tile = std::getenv("PASSPLAN_TILE")) options.tile_size = std::atoi(tile);
     runtime::execute(plan, bindings(size), framebuffer, options); // warm the framebuffer
     for (auto _ : state) {
@@ -164,6 +167,24 @@ plan::Plan ab_plus_cd_plan() {
 void ab_plus_cd(benchmark::State& state) { run_plan(state, ab_plus_cd_plan()); }
 BENCHMARK(ab_plus_cd)->Name("plan_AB_plus_CD_2pass")->Unit(benchmark::kMillisecond);
 
+// The same under every other rounding model and into every other framebuffer format.
+void register_models_and_formats() {
+    for (RoundingModel model : {RoundingModel::Llvmpipe, RoundingModel::Truncate, RoundingModel::Swrast,
+                                RoundingModel::Softpipe}) {
+        const std::string name = "model_" + std::string(name_of(model)) + "_AB_plus_CD";
+        benchmark::RegisterBenchmark(name.c_str(), [model](benchmark::State& state) {
+            run_plan(state, ab_plus_cd_plan(), 1, side, PixelFormat::Rgba8888, model);
+        })->Unit(benchmark::kMillisecond);
+    }
+    for (PixelFormat format : {PixelFormat::Rgb888, PixelFormat::Rgb565, PixelFormat::Rgba4444, PixelFormat::Rgba5551,
+                               PixelFormat::L8, PixelFormat::A8, PixelFormat::Rgba16, PixelFormat::Float32}) {
+        const std::string name = "format_" + std::string(info(format).name) + "_AB_plus_CD";
+        benchmark::RegisterBenchmark(name.c_str(), [format](benchmark::State& state) {
+            run_plan(state, ab_plus_cd_plan(), 1, side, format);
+        })->Unit(benchmark::kMillisecond);
+    }
+}
+
 // The same at 2048² on 1 and 2 threads, for the speed-up.
 void ab_plus_cd_threads(benchmark::State& state, int threads) {
     run_plan(state, ab_plus_cd_plan(), threads, threads_side);
@@ -216,6 +237,7 @@ private:
 int main(int argc, char** argv) {
     register_blends();
     register_combines();
+    register_models_and_formats();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     RatioReporter reporter;
@@ -248,6 +270,17 @@ int main(int argc, char** argv) {
     ratio("blend_ADD_one_one", "pixman_ADD");
     ratio("blend_OVER", "pixman_OVER");
     ratio("plan_AB_plus_CD_2048_2threads", "plan_AB_plus_CD_2048_1thread");
+    // Every other model and format against exact rgba8888 on the same plan.
+    double worst_ratio = 0;
+    std::string worst_name;
+    for (const auto& [name, time_ms] : times)
+        if ((name.rfind("model_", 0) == 0 || name.rfind("format_", 0) == 0) && time_of("plan_AB_plus_CD_2pass") > 0 &&
+            time_ms / time_of("plan_AB_plus_CD_2pass") > worst_ratio) {
+            worst_ratio = time_ms / time_of("plan_AB_plus_CD_2pass");
+            worst_name = name;
+        }
+    if (worst_ratio > 0)
+        std::printf("slowest model or format %s: %.2fx exact rgba8888's time\n", worst_name.c_str(), worst_ratio);
     // Every combine function and blend equation against MODULATE, the slowest first.
     const double modulate_time = time_of("combine_MODULATE");
     double slowest = 0;

@@ -138,33 +138,20 @@ void store_codes(SpanState& span, const void* context) {
     const auto& store = *static_cast<const StoreContext*>(context);
     std::uint16_t* codes = &store.framebuffer->color[span.first_pixel * 4];
     const Lanes& output = store.from_fragment ? span.previous : span.output;
-    if (store.luminance) {
-        if (!store.write[0]) return;
-        for (int i = 0; i < span.count; ++i) {
-            if (!span.alive[i]) continue;
-            const std::uint16_t luminance = output.channel[0][i];
-            codes[std::size_t(i) * 4 + 0] = codes[std::size_t(i) * 4 + 1] = codes[std::size_t(i) * 4 + 2] = luminance;
-        }
-        return;
-    }
-    const bool all = store.write[0] && store.write[1] && store.write[2] && store.write[3];
-    if (all && (!store.may_discard || std::memchr(span.alive, 0, std::size_t(span.count)) == nullptr)) {
+    const bool every_lane = !store.may_discard || std::memchr(span.alive, 0, std::size_t(span.count)) == nullptr;
+    // Luminance keeps L in r, g and b alike.
+    const std::uint16_t* const sources[4] = {output.channel[0], output.channel[store.luminance ? 0 : 1],
+                                             output.channel[store.luminance ? 0 : 2], output.channel[3]};
+    unsigned channels = 0;
+    for (int channel = 0; channel < 4; ++channel)
+        if (store.write[std::size_t(store.luminance && channel < 3 ? 0 : channel)]) channels |= 1u << channel;
+    if (store.luminance) channels &= 7u;
+    if (channels == 0) return;
+    if (channels == 15 && every_lane) {
         interleave_rgba16(output, codes, span.count);
         return;
     }
-    for (int i = 0; i < span.count; ++i) {
-        if (!span.alive[i]) continue;
-        std::uint16_t* pixel = codes + std::size_t(i) * 4;
-        if (all) {
-            pixel[0] = output.channel[0][i];
-            pixel[1] = output.channel[1][i];
-            pixel[2] = output.channel[2][i];
-            pixel[3] = output.channel[3][i];
-        } else {
-            for (int channel = 0; channel < 4; ++channel)
-                if (store.write[std::size_t(channel)]) pixel[channel] = output.channel[channel][i];
-        }
-    }
+    lanes::store_rgba16_masked(sources, codes, span.count, channels, every_lane ? nullptr : span.alive);
 }
 
 void store_float(SpanState& span, const void* context) {

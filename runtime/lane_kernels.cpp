@@ -283,6 +283,30 @@ void InterleaveRgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int cou
         for (std::size_t channel = 0; channel < 4; ++channel) pixels[4 * i + channel] = lanes[channel * capacity + i];
 }
 
+// Stores channel c of `sources[c]` into the interleaved pixels where bit c of `channels` is
+// set and the lane is alive (alive null: every lane); the other values stay as they were.
+void StoreRgba16Masked(const std::uint16_t* const (&sources)[4], std::uint16_t* pixels, int count,
+                       unsigned channels, const std::uint8_t* alive) {
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d);
+    std::size_t i = 0;
+    for (; i + step <= std::size_t(count); i += step) {
+        V16 stored[4];
+        hn::LoadInterleaved4(d, pixels + 4 * i, stored[0], stored[1], stored[2], stored[3]);
+        const auto live = alive ? hn::Ne(hn::PromoteTo(d, hn::LoadU(d8, alive + i)), hn::Zero(d)) : hn::Eq(hn::Zero(d), hn::Zero(d));
+        for (int channel = 0; channel < 4; ++channel)
+            if (channels & (1u << channel))
+                stored[channel] = hn::IfThenElse(live, hn::LoadU(d, sources[channel] + i), stored[channel]);
+        hn::StoreInterleaved4(stored[0], stored[1], stored[2], stored[3], d, pixels + 4 * i);
+    }
+    for (; i < std::size_t(count); ++i) {
+        if (alive && !alive[i]) continue;
+        for (std::size_t channel = 0; channel < 4; ++channel)
+            if (channels & (1u << channel)) pixels[4 * i + channel] = sources[channel][i];
+    }
+}
+
 } // namespace passplan::runtime::lanes::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -296,6 +320,7 @@ HWY_EXPORT(BlendChannel);
 HWY_EXPORT(WidenRgba8);
 HWY_EXPORT(DeinterleaveRgba16);
 HWY_EXPORT(InterleaveRgba16);
+HWY_EXPORT(StoreRgba16Masked);
 
 KernelTable chosen_kernel_table() {
     hwy::GetChosenTarget().Update(hwy::SupportedTargets());
@@ -303,7 +328,7 @@ KernelTable chosen_kernel_table() {
     return KernelTable{HWY_DISPATCH_TABLE(Combine)[index],         HWY_DISPATCH_TABLE(Dot3)[index],
                        HWY_DISPATCH_TABLE(Complement)[index],      HWY_DISPATCH_TABLE(BlendChannel)[index],
                        HWY_DISPATCH_TABLE(WidenRgba8)[index],      HWY_DISPATCH_TABLE(DeinterleaveRgba16)[index],
-                       HWY_DISPATCH_TABLE(InterleaveRgba16)[index]};
+                       HWY_DISPATCH_TABLE(InterleaveRgba16)[index],  HWY_DISPATCH_TABLE(StoreRgba16Masked)[index]};
 }
 
 std::string instruction_set() {

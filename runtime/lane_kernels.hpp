@@ -37,6 +37,8 @@ struct KernelTable {
     void (*widen_rgba8)(const std::uint8_t*, std::uint16_t*, int);
     void (*deinterleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
     void (*interleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
+    void (*store_rgba16_masked)(const std::uint16_t* const (&)[4], std::uint16_t*, int, unsigned,
+                                const std::uint8_t*);
 };
 KernelTable chosen_kernel_table();
 inline KernelTable& kernel_table() {
@@ -79,6 +81,13 @@ inline void deinterleave_rgba16(const std::uint16_t* pixels, std::uint16_t* lane
 }
 inline void interleave_rgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int count) {
     kernel_table().interleave_rgba16(lanes, pixels, count);
+}
+
+// Stores channel c of sources[c] into `count` interleaved pixels where bit c of `channels` is
+// set and the lane is alive (alive null: all of them), keeping the rest of each pixel.
+inline void store_rgba16_masked(const std::uint16_t* const (&sources)[4], std::uint16_t* pixels, int count,
+                                unsigned channels, const std::uint8_t* alive) {
+    kernel_table().store_rgba16_masked(sources, pixels, count, channels, alive);
 }
 
 // The instruction set the kernels run on, e.g. "AVX2".
