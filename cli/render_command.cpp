@@ -2,6 +2,7 @@
 // through the 8-bit pipeline (scene/render.hpp), writes the image and, with --report, the
 // skip counters, the timing and the error against the exact render of the same scene.
 
+#include "cli/command_support.hpp"
 #include "cli/commands.hpp"
 #include "cli/gl_backend.hpp"
 #include "cli/metrics_json.hpp"
@@ -196,6 +197,7 @@ void add_render_command(CLI::App& app) {
     command->add_option("--report", options->report, "Write counters, timing and error: FILE.json, FILE.html, or text");
     command->add_flag("--no-skip", options->no_skip, "Draw everything: no early depth, tile rejection or specialization");
     add_backend_option(command, options->backend);
+    add_threads_option(command);
     command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
     command->callback([options] { run_render(*options); });
 }

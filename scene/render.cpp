@@ -7,6 +7,7 @@
 #include "scene/depth_tiles.hpp"
 #include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"
+#include "support/thread_pool.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -202,8 +203,9 @@ public:
         std::unique_ptr<DepthTiles> tiles;
         if (options_.skip && depth_bits > 0) tiles = std::make_unique<DepthTiles>(framebuffer);
         std::vector<std::uint8_t> visible(std::size_t(scene_.width) * std::size_t(scene_.height), 0);
-        span_ = std::make_unique<runtime::SpanState>();
 
+        // What to draw, in order: each object's passes after specialization, compiled once.
+        std::vector<std::unique_ptr<DrawItem>> items;
         for (std::size_t index = 0; index < prepared_.objects.size(); ++index) {
             const PreparedObject& object = prepared_.objects[index];
             ObjectCounters object_counters;
@@ -229,10 +231,8 @@ public:
                 }
                 ++object_counters.passes.run;
                 object_counters.passes.stages_run += int(pass.stages.size());
-                draw_pass(object, pass, int(pass_index) + 1, pass_inputs(object, pass, constants), framebuffer, tiles.get(),
-                          visible, object_counters.fragments);
+                items.push_back(make_item(index, std::move(pass), int(pass_index) + 1, constants, framebuffer, tiles.get()));
             }
-            counters.fragments += object_counters.fragments;
             counters.passes.planned += object_counters.passes.planned;
             counters.passes.run += object_counters.passes.run;
             counters.passes.skipped += object_counters.passes.skipped;
@@ -240,6 +240,31 @@ public:
             counters.passes.stages_planned += object_counters.passes.stages_planned;
             counters.passes.stages_run += object_counters.passes.stages_run;
             counters.objects.push_back(std::move(object_counters));
+        }
+
+        // Bands of rows, whole depth tiles each, run every item in order on any thread: a
+        // fragment's history is its pixel's alone, so the bytes do not depend on the bands.
+        // A band is one row of depth tiles whatever the thread count, so that the counts (a
+        // triangle is set up and tile-tested per band) do not depend on it either.
+        ThreadPool& pool = shared_pool(resolved_thread_count(options_.threads));
+        constexpr int band_rows = DepthTiles::tile_size;
+        const std::size_t band_count = std::size_t((scene_.height + band_rows - 1) / band_rows);
+        struct Worker {
+            std::unique_ptr<runtime::SpanState> span = std::make_unique<runtime::SpanState>();
+            std::vector<FragmentCounters> objects;
+        };
+        std::vector<Worker> workers(std::size_t(pool.size()));
+        for (Worker& worker : workers) worker.objects.resize(prepared_.objects.size());
+        pool.parallel_for(band_count, [&](std::size_t band, int worker_index) {
+            Worker& worker = workers[std::size_t(worker_index)];
+            const int y0 = int(band) * band_rows, y1 = std::min(y0 + band_rows, scene_.height);
+            for (const auto& item : items)
+                draw_pass(*item, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
+                          worker.objects[item->object]);
+        });
+        for (std::size_t index = 0; index < prepared_.objects.size(); ++index) {
+            for (const Worker& worker : workers) counters.objects[index].fragments += worker.objects[index];
+            counters.fragments += counters.objects[index].fragments;
         }
         counters.visible_pixels = std::uint64_t(std::count(visible.begin(), visible.end(), std::uint8_t(1)));
         return result;
@@ -283,24 +308,49 @@ private:
         return formats;
     }
 
-    void draw_pass(const PreparedObject& object, const plan::Pass& pass, int pass_number, const PassInputs& inputs,
-                   runtime::Framebuffer& framebuffer, DepthTiles* tiles, std::vector<std::uint8_t>& visible,
-                   FragmentCounters& counters) {
+    // One pass of one object, compiled for the span pipeline.
+    struct DrawItem {
+        std::size_t object = 0;
+        plan::Pass pass;
+        PassInputs inputs;
+        std::unique_ptr<runtime::PassProgram> program;
+        raster::RasterOptions raster;
+        bool writes_depth = false;
+        bool reject_tiles = false;
+    };
+
+    std::unique_ptr<DrawItem> make_item(std::size_t index, plan::Pass pass, int pass_number,
+                                        const ConstantInputs& constants, runtime::Framebuffer& framebuffer,
+                                        const DepthTiles* tiles) const {
+        const PreparedObject& object = prepared_.objects[index];
+        auto item = std::make_unique<DrawItem>();
+        item->object = index;
+        item->pass = std::move(pass);
+        item->inputs = pass_inputs(object, item->pass, constants);
         const runtime::TextureLookup find_texture = [&](const std::string& name) -> const runtime::Texture& {
             return *object.textures.at(name).texture;
         };
         runtime::PassProgramOptions program_options;
         program_options.model = prepared_.rounding;
-        program_options.dither = pass.dither;
+        program_options.dither = item->pass.dither;
         program_options.fast_paths = false;
         program_options.inputs = runtime::FragmentInputs::External;
         program_options.early_tests = options_.skip;
-        const runtime::PassProgram program(object.compiled.plan, pass, pass_number, find_texture, runtime::Bindings{},
-                                           framebuffer, program_options);
-        const bool writes_depth = pass.depth.enabled && pass.depth.write && framebuffer.depth_bits > 0;
-        const bool reject_tiles = tiles && hidden_fragments_inert(pass) && framebuffer.depth_bits > 0;
-        runtime::SpanState& span = *span_;
+        item->program = std::make_unique<runtime::PassProgram>(object.compiled.plan, item->pass, pass_number,
+                                                               find_texture, runtime::Bindings{}, framebuffer,
+                                                               program_options);
+        item->raster = raster_options(object, item->pass, framebuffer);
+        item->writes_depth = item->pass.depth.enabled && item->pass.depth.write && framebuffer.depth_bits > 0;
+        item->reject_tiles = tiles && hidden_fragments_inert(item->pass) && framebuffer.depth_bits > 0;
+        return item;
+    }
 
+    // Draws `item` over rows [y0, y1), which are whole depth tiles.
+    void draw_pass(const DrawItem& item, int y0, int y1, runtime::Framebuffer& framebuffer, DepthTiles* tiles,
+                   std::vector<std::uint8_t>& visible, runtime::SpanState& span, FragmentCounters& counters) const {
+        const PreparedObject& object = prepared_.objects[item.object];
+        const plan::Pass& pass = item.pass;
+        const runtime::PassProgram& program = *item.program;
         auto shade = [&](const FragmentSpan& fragments) {
             span.row = fragments.row;
             span.x = fragments.x;
@@ -317,7 +367,7 @@ private:
                 counters.early_z_rejected += std::uint64_t(span.count - alive);
                 if (alive == 0) return;
             }
-            load_inputs(inputs, fragments, span, alive == span.count);
+            load_inputs(item.inputs, fragments, span, alive == span.count);
             program.run(span);
             counters.shaded += std::uint64_t(alive);
             for (int i = 0; i < span.count; ++i) {
@@ -325,12 +375,15 @@ private:
                 ++counters.written;
                 visible[span.first_pixel + std::size_t(i)] = 1;
             }
-            if (tiles && writes_depth) tiles->mark_written(span.row, span.x, span.x + span.count);
+            if (tiles && item.writes_depth) tiles->mark_written(span.row, span.x, span.x + span.count);
         };
 
-        raster::RasterOptions options = raster_options(object, pass, framebuffer);
+        raster::RasterOptions options = item.raster;
+        options.region.y0 = std::max(options.region.y0, y0);
+        options.region.y1 = std::min(options.region.y1, y1);
+        if (options.region.empty()) return;
         for (const WindowTriangle& triangle : object.triangles) {
-            const auto range = reject_tiles ? depth_code_range(triangle, pass, framebuffer.depth_bits) : std::nullopt;
+            const auto range = item.reject_tiles ? depth_code_range(triangle, pass, framebuffer.depth_bits) : std::nullopt;
             if (!range) {
                 raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
                 continue;
@@ -358,7 +411,6 @@ private:
     const PreparedScene& prepared_;
     const Scene& scene_;
     RenderOptions options_;
-    std::unique_ptr<runtime::SpanState> span_;
 };
 
 } // namespace

@@ -15,7 +15,9 @@
 //   - clears: the colour clear is elided when the first object's first pass covers every
 //     pixel and writes it; the depth clear too when it also covers every pixel exactly once.
 //
-// Every skip is counted, for the scene and per object.
+// Every skip is counted, for the scene and per object. Bands of rows are drawn in parallel,
+// each through every object's passes in order; the bytes and counts are the same for every
+// thread count.
 
 #include "runtime/image.hpp"
 #include "scene/prepare.hpp"
@@ -28,6 +30,7 @@ namespace passplan::scene {
 
 struct RenderOptions {
     bool skip = true;
+    int threads = 0; // threads drawing bands of rows (whole 16-row depth tiles); 0: the default
 };
 
 struct FragmentCounters {

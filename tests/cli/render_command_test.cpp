@@ -30,6 +30,7 @@ TEST(RenderCommand, WritesTheImageAndAReportWithTheCounters) {
     EXPECT_EQ(report["buffers"]["allocated"], 2);
     EXPECT_EQ(report["shaded_per_visible_pixel"], 1.0);
     EXPECT_EQ(report["objects"].size(), 32u);
+    EXPECT_EQ(report["sync_points"], 1); // the read-back
     EXPECT_EQ(report["error"]["max_lsb"], 0.0); // the front layer is white × gradient × white: exact
     EXPECT_NE(result.out.find("1 per visible pixel"), std::string::npos) << result.out;
 }
@@ -42,6 +43,25 @@ TEST(RenderCommand, NoSkipGivesTheSameBytes) {
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q --no-skip -o " + shell_quote(full)).exit_status, 0);
         EXPECT_EQ(read_file(skipped), read_file(full)) << scene;
     }
+}
+
+TEST(RenderCommand, EveryThreadCountGivesTheSameBytes) {
+    const std::string dir = scratch_directory("render_threads");
+    std::string expected;
+    for (const char* threads : {"1", "2", "5"}) {
+        const std::string out = dir + "/out" + threads + ".png";
+        ASSERT_EQ(run_passplan("render " + shell_quote(examples + "lightmap_room.json") + " -q --threads " + threads +
+                               " -o " + shell_quote(out))
+                      .exit_status,
+                  0);
+        if (expected.empty()) expected = read_file(out);
+        EXPECT_EQ(read_file(out), expected) << threads << " threads";
+    }
+    const auto bad = run_passplan("render " + shell_quote(examples + "glass.json") + " --threads 0 -o " +
+                                  shell_quote(dir + "/bad.png"));
+    EXPECT_EQ(bad.exit_status, 2);
+    EXPECT_EQ(bad.err, "passplan: error: --threads must be a whole number from 1 to 256 (got '0')\n");
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad.png"));
 }
 
 TEST(RenderCommand, GlassReportStatesTheErrorOfTheBooksValue) {

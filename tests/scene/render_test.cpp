@@ -23,11 +23,17 @@ namespace {
 
 const std::string examples_dir = source_dir + "/examples/scenes";
 
-RenderResult render(const Scene& scene, bool skip) {
+RenderResult render(const Scene& scene, bool skip, int threads = 0) {
     const PreparedScene prepared = prepare_scene(scene);
     RenderOptions options;
     options.skip = skip;
+    options.threads = threads;
     return render_scene(prepared, options);
+}
+
+bool same_fragments(const FragmentCounters& a, const FragmentCounters& b) {
+    return a.rasterized == b.rasterized && a.shaded == b.shaded && a.early_z_rejected == b.early_z_rejected &&
+           a.written == b.written && a.tiles_rejected == b.tiles_rejected;
 }
 
 plan::Rgba8 pixel(const runtime::Framebuffer& framebuffer, int x, int y) {
@@ -48,6 +54,25 @@ TEST_P(EveryExampleScene, SkippingChangesNoByte) {
     EXPECT_EQ(full.counters.passes.skipped, 0);
     EXPECT_EQ(full.counters.fragments.shaded, full.counters.fragments.rasterized);
     EXPECT_EQ(skipped.counters.visible_pixels, full.counters.visible_pixels);
+}
+
+TEST_P(EveryExampleScene, EveryThreadCountGivesTheSameBytesAndCounts) {
+    const Scene scene = load_scene_file(examples_dir + "/" + GetParam());
+    for (bool skip : {true, false}) {
+        const RenderResult one = render(scene, skip, 1);
+        for (int threads : {2, 3, 8}) {
+            const RenderResult many = render(scene, skip, threads);
+            EXPECT_EQ(many.framebuffer.color, one.framebuffer.color) << threads << " threads";
+            EXPECT_EQ(many.framebuffer.depth, one.framebuffer.depth) << threads << " threads";
+            EXPECT_EQ(many.framebuffer.stencil, one.framebuffer.stencil) << threads << " threads";
+            EXPECT_TRUE(same_fragments(many.counters.fragments, one.counters.fragments)) << threads << " threads";
+            EXPECT_EQ(many.counters.visible_pixels, one.counters.visible_pixels);
+            ASSERT_EQ(many.counters.objects.size(), one.counters.objects.size());
+            for (std::size_t index = 0; index < one.counters.objects.size(); ++index)
+                EXPECT_TRUE(same_fragments(many.counters.objects[index].fragments, one.counters.objects[index].fragments))
+                    << one.counters.objects[index].name;
+        }
+    }
 }
 
 
@@ -82,8 +107,11 @@ TEST(SceneRender, OverdrawShadesEachVisiblePixelOnce) {
     // Front to back with tile rejection: only the front layer is even rasterized.
     EXPECT_EQ(skipped.counters.fragments.shaded, pixels);
     EXPECT_EQ(skipped.counters.fragments.rasterized, pixels);
-    // Each hidden layer is two triangles, each rejected in every 16×16 tile it touches.
-    EXPECT_EQ(skipped.counters.fragments.tiles_rejected, std::uint64_t(scene.objects.size() - 1) * 2 * (pixels / 256));
+    // Each hidden layer is two triangles, halves of the square along its diagonal, each
+    // rejected in every 16×16 tile it touches: n(n + 1)/2 of the n × n tiles.
+    const std::uint64_t n = std::uint64_t(scene.width) / 16;
+    ASSERT_EQ(scene.width, scene.height);
+    EXPECT_EQ(skipped.counters.fragments.tiles_rejected, std::uint64_t(scene.objects.size() - 1) * n * (n + 1));
     EXPECT_EQ(full.counters.fragments.shaded, pixels * scene.objects.size());
 }
 
