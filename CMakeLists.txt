@@ -125,7 +125,7 @@ target_link_libraries(passplan_scene PUBLIC passplan_raster passplan_runtime pas
 # so that their headers are not on a user's include path unless the user links them.
 passplan_library(api api)
 set(passplan_public_headers passplan.hpp:api/passplan.hpp session.hpp:api/session.hpp
-  diagnostic.hpp:support/diagnostic.hpp)
+  frame_queue.hpp:api/frame_queue.hpp diagnostic.hpp:support/diagnostic.hpp)
 foreach(entry ${passplan_public_headers})
   string(REPLACE ":" ";" entry ${entry})
   list(GET entry 0 public_name)

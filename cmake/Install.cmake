@@ -13,6 +13,7 @@ install(TARGETS passplan_support passplan_grammar passplan_compiler passplan_run
 # The public headers, the stable interface (docs/api.md), at the top of include/passplan/.
 set(public_include ${CMAKE_INSTALL_INCLUDEDIR}/passplan)
 install(FILES ${PROJECT_SOURCE_DIR}/api/passplan.hpp ${PROJECT_SOURCE_DIR}/api/session.hpp
+  ${PROJECT_SOURCE_DIR}/api/frame_queue.hpp
   ${PROJECT_BINARY_DIR}/include/passplan/version.hpp DESTINATION ${public_include})
 install(FILES ${PROJECT_SOURCE_DIR}/support/diagnostic.hpp DESTINATION ${public_include})
 

@@ -28,7 +28,7 @@ run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix})
 
 # The public headers at the top, the stage headers under detail/, nothing else.
 set(include ${prefix}/include/passplan)
-expect_entries(${include} "detail;diagnostic.hpp;passplan.hpp;session.hpp;version.hpp")
+expect_entries(${include} "detail;diagnostic.hpp;frame_queue.hpp;passplan.hpp;session.hpp;version.hpp")
 expect_entries(${include}/detail "compiler;grammar;raster;runtime;scene;support")
 
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${build} -G ${GENERATOR}

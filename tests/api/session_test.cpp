@@ -245,7 +245,8 @@ TEST(Session, VersionIsTheProjectVersion) {
 // that includes <passplan/passplan.hpp> needs no stage header (the consumer test builds one
 // that cannot see them).
 TEST(Session, PublicHeadersIncludeNoStageHeader) {
-    for (const char* header : {"api/passplan.hpp", "api/session.hpp", "api/version.hpp.in", "support/diagnostic.hpp"}) {
+    for (const char* header :
+         {"api/passplan.hpp", "api/session.hpp", "api/frame_queue.hpp", "api/version.hpp.in", "support/diagnostic.hpp"}) {
         std::istringstream text(read_file(std::string(PASSPLAN_SOURCE_DIR) + "/" + header));
         int includes = 0;
         for (std::string line; std::getline(text, line);) {
@@ -255,7 +256,7 @@ TEST(Session, PublicHeadersIncludeNoStageHeader) {
                 << header << ": " << line;
         }
         if (std::string(header) == "api/passplan.hpp") {
-            EXPECT_EQ(includes, 3);
+            EXPECT_EQ(includes, 4);
         }
     }
 }
