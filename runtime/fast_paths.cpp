@@ -24,14 +24,18 @@ bool replaces_with_texture(const UnitProgram& program) {
            is_argument(program.alpha.arguments[0], ArgumentSourceKind::Texel, 0, CombineOperand::SrcAlpha);
 }
 
-bool modulates_previous(const UnitHalf& half, CombineOperand operand) {
-    if (half.function != CombineFunction::Modulate || half.scale_shift != 0) return false;
+// MODULATE(TEXTURE1, PREVIOUS) in either order at scale 1: which argument is PREVIOUS, if so.
+std::optional<bool> modulates_previous(const UnitHalf& half, CombineOperand operand) {
+    if (half.function != CombineFunction::Modulate || half.scale_shift != 0) return std::nullopt;
     const auto& first = half.arguments[0];
     const auto& second = half.arguments[1];
-    return (is_argument(first, ArgumentSourceKind::Texel, 1, operand) &&
-            is_argument(second, ArgumentSourceKind::Previous, 0, operand)) ||
-           (is_argument(second, ArgumentSourceKind::Texel, 1, operand) &&
-            is_argument(first, ArgumentSourceKind::Previous, 0, operand));
+    if (is_argument(first, ArgumentSourceKind::Texel, 1, operand) &&
+        is_argument(second, ArgumentSourceKind::Previous, 0, operand))
+        return false;
+    if (is_argument(second, ArgumentSourceKind::Texel, 1, operand) &&
+        is_argument(first, ArgumentSourceKind::Previous, 0, operand))
+        return true;
+    return std::nullopt;
 }
 
 std::optional<FastBlend> fast_blend_of(const plan::Pass& pass) {
@@ -46,45 +50,66 @@ std::optional<FastBlend> fast_blend_of(const plan::Pass& pass) {
     return std::nullopt;
 }
 
-// One channel of one pixel, the scalar tail (same formulas as the general path).
-template <bool modulate, FastBlend blend>
-inline void fused_pixel(const Rgba8& first, const Rgba8* second, std::uint16_t* destination) {
+// The product of two codes as MODULATE forms it under each model: a0 is PREVIOUS's code
+// when the unit reads PREVIOUS first (swrast's (a0·(a1 + 1)) >> 8 is not symmetric).
+template <RoundingModel model> constexpr std::uint16_t product(std::uint16_t a0, std::uint16_t a1) {
+    if constexpr (model == RoundingModel::Truncate) return std::uint16_t(div255_floor(std::uint32_t(a0) * a1));
+    else if constexpr (model == RoundingModel::Swrast) return std::uint16_t(swrast_product(a0, a1));
+    else return div255_round16(std::uint16_t(a0 * a1));
+}
+
+// One pixel, the scalar tail (same formulas as the general path).
+template <RoundingModel model, bool modulate, FastBlend blend>
+inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_first, std::uint16_t* destination) {
     std::uint16_t source[4];
     for (int channel = 0; channel < 4; ++channel) {
         source[channel] = first[std::size_t(channel)];
-        if constexpr (modulate) source[channel] = div255_round16(std::uint16_t(source[channel] * (*second)[std::size_t(channel)]));
+        if constexpr (modulate) {
+            const std::uint16_t other = (*second)[std::size_t(channel)];
+            source[channel] = previous_first ? product<model>(source[channel], other) : product<model>(other, source[channel]);
+        }
     }
     for (int channel = 0; channel < 4; ++channel) {
         if constexpr (blend == FastBlend::None) destination[channel] = source[channel];
         if constexpr (blend == FastBlend::Add)
             destination[channel] = std::min(std::uint16_t(source[channel] + destination[channel]), std::uint16_t(255));
-        if constexpr (blend == FastBlend::Over)
-            destination[channel] = div255_round16(std::uint16_t(source[channel] * source[3] +
-                                                                destination[channel] * std::uint16_t(255 - source[3])));
+        if constexpr (blend == FastBlend::Over) {
+            const auto x = std::uint32_t(source[channel] * source[3] + destination[channel] * std::uint16_t(255 - source[3]));
+            destination[channel] = std::uint16_t(model == RoundingModel::Truncate ? div255_floor(x) : div255_round(x));
+        }
     }
 }
 
 #if defined(__SSE2__)
-inline __m128i div255_round_vector(__m128i x) {
-    const __m128i biased = _mm_add_epi16(x, _mm_set1_epi16(128));
+// x/255 for x ≤ 255², rounded (exact) or floored (truncate).
+template <RoundingModel model> inline __m128i div255_vector(__m128i x) {
+    const __m128i biased = _mm_add_epi16(x, _mm_set1_epi16(model == RoundingModel::Truncate ? 1 : 128));
     return _mm_srli_epi16(_mm_add_epi16(biased, _mm_srli_epi16(biased, 8)), 8);
 }
 
+template <RoundingModel model> inline __m128i product_vector(__m128i a0, __m128i a1) {
+    if constexpr (model == RoundingModel::Swrast)
+        return _mm_srli_epi16(_mm_mullo_epi16(a0, _mm_add_epi16(a1, _mm_set1_epi16(1))), 8);
+    else
+        return div255_vector<model>(_mm_mullo_epi16(a0, a1));
+}
+
 // Two pixels in one register: eight 16-bit channels.
-template <FastBlend blend> inline __m128i blend_two(__m128i source, __m128i destination) {
+template <RoundingModel model, FastBlend blend> inline __m128i blend_two(__m128i source, __m128i destination) {
     if constexpr (blend == FastBlend::None) return source;
     if constexpr (blend == FastBlend::Add) return _mm_min_epi16(_mm_add_epi16(source, destination), _mm_set1_epi16(255));
     const __m128i alpha = _mm_shufflehi_epi16(_mm_shufflelo_epi16(source, 0xFF), 0xFF);
     const __m128i inverse = _mm_sub_epi16(_mm_set1_epi16(255), alpha);
-    return div255_round_vector(_mm_add_epi16(_mm_mullo_epi16(source, alpha), _mm_mullo_epi16(destination, inverse)));
+    return div255_vector<model>(_mm_add_epi16(_mm_mullo_epi16(source, alpha), _mm_mullo_epi16(destination, inverse)));
 }
 #endif
 
-template <bool modulate, FastBlend blend> void fused_pass(SpanState& span, const void* opaque) {
+template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const FastPathContext*>(opaque);
     const Rgba8* first = &context.first->texels[span.first_pixel];
     const Rgba8* second = modulate ? &context.second->texels[span.first_pixel] : nullptr;
     std::uint16_t* destination = &context.framebuffer->color[span.first_pixel * 4];
+    const bool previous_first = context.previous_first;
     int i = 0;
 #if defined(__SSE2__)
     const __m128i zero = _mm_setzero_si128();
@@ -94,8 +119,9 @@ template <bool modulate, FastBlend blend> void fused_pass(SpanState& span, const
         __m128i high = _mm_unpackhi_epi8(texels, zero);
         if constexpr (modulate) {
             const __m128i others = _mm_loadu_si128(reinterpret_cast<const __m128i*>(second + i));
-            low = div255_round_vector(_mm_mullo_epi16(low, _mm_unpacklo_epi8(others, zero)));
-            high = div255_round_vector(_mm_mullo_epi16(high, _mm_unpackhi_epi8(others, zero)));
+            const __m128i other_low = _mm_unpacklo_epi8(others, zero), other_high = _mm_unpackhi_epi8(others, zero);
+            low = previous_first ? product_vector<model>(low, other_low) : product_vector<model>(other_low, low);
+            high = previous_first ? product_vector<model>(high, other_high) : product_vector<model>(other_high, high);
         }
         auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i) * 4);
         __m128i stored_low = zero, stored_high = zero;
@@ -103,21 +129,26 @@ template <bool modulate, FastBlend blend> void fused_pass(SpanState& span, const
             stored_low = _mm_loadu_si128(target);
             stored_high = _mm_loadu_si128(target + 1);
         }
-        _mm_storeu_si128(target, blend_two<blend>(low, stored_low));
-        _mm_storeu_si128(target + 1, blend_two<blend>(high, stored_high));
+        _mm_storeu_si128(target, blend_two<model, blend>(low, stored_low));
+        _mm_storeu_si128(target + 1, blend_two<model, blend>(high, stored_high));
     }
 #endif
     for (; i < span.count; ++i)
-        fused_pixel<modulate, blend>(first[i], modulate ? second + i : nullptr, destination + std::size_t(i) * 4);
+        fused_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first,
+                                            destination + std::size_t(i) * 4);
 }
 
-template <bool modulate> StageFunction fused_function(FastBlend blend) {
+template <RoundingModel model, bool modulate> StageFunction fused_function(FastBlend blend) {
     switch (blend) {
-    case FastBlend::Add: return &fused_pass<modulate, FastBlend::Add>;
-    case FastBlend::Over: return &fused_pass<modulate, FastBlend::Over>;
+    case FastBlend::Add: return &fused_pass<model, modulate, FastBlend::Add>;
+    case FastBlend::Over: return &fused_pass<model, modulate, FastBlend::Over>;
     case FastBlend::None: break;
     }
-    return &fused_pass<modulate, FastBlend::None>;
+    return &fused_pass<model, modulate, FastBlend::None>;
+}
+
+template <RoundingModel model> StageFunction fused_function(bool modulate, FastBlend blend) {
+    return modulate ? fused_function<model, true>(blend) : fused_function<model, false>(blend);
 }
 
 } // namespace
@@ -135,22 +166,33 @@ std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebu
     if (!blend || (shape.dither && *blend == FastBlend::Over)) return std::nullopt;
     // The float chains of llvmpipe and softpipe compute one texel or one product of two
     // exactly as `exact` rounds it (a product of codes over 255 never ties), and adding whole
-    // codes is the same everywhere; their OVER is not exact's.
-    const bool float_chain = shape.model == RoundingModel::Llvmpipe || shape.model == RoundingModel::Softpipe;
-    if (!(shape.model == RoundingModel::Exact || (float_chain && *blend != FastBlend::Over))) return std::nullopt;
+    // codes is the same everywhere; their OVER is not exact's, nor is swrast's.
+    const bool over_as_modelled = shape.model == RoundingModel::Exact || shape.model == RoundingModel::Truncate;
+    if (*blend == FastBlend::Over && !over_as_modelled) return std::nullopt;
     if (units.empty() || units.size() > 2) return std::nullopt;
     for (std::size_t unit = 0; unit < units.size(); ++unit)
         if (!textures[unit] || textures[unit]->base_format != TextureFormat::Rgba) return std::nullopt;
     if (!replaces_with_texture(units[0])) return std::nullopt;
     const bool modulate = units.size() == 2;
-    if (modulate && !(modulates_previous(units[1].rgb, CombineOperand::SrcColor) &&
-                      modulates_previous(units[1].alpha, CombineOperand::SrcAlpha)))
-        return std::nullopt;
+    bool previous_first = true;
+    if (modulate) {
+        const auto rgb = modulates_previous(units[1].rgb, CombineOperand::SrcColor);
+        const auto alpha = modulates_previous(units[1].alpha, CombineOperand::SrcAlpha);
+        if (!rgb || !alpha || *rgb != *alpha) return std::nullopt;
+        previous_first = *rgb;
+    }
     context.first = textures[0];
     context.second = modulate ? textures[1] : nullptr;
     context.framebuffer = &framebuffer;
     context.blend = *blend;
-    return Stage{modulate ? fused_function<true>(*blend) : fused_function<false>(*blend), &context};
+    context.previous_first = previous_first;
+    StageFunction function = nullptr;
+    switch (shape.model) {
+    case RoundingModel::Truncate: function = fused_function<RoundingModel::Truncate>(modulate, *blend); break;
+    case RoundingModel::Swrast: function = fused_function<RoundingModel::Swrast>(modulate, *blend); break;
+    default: function = fused_function<RoundingModel::Exact>(modulate, *blend); break; // exact and the float chains
+    }
+    return Stage{function, &context};
 }
 
 } // namespace passplan::runtime

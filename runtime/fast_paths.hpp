@@ -2,9 +2,10 @@
 // Whole-pass fast paths, as pixman's fast_path tables: a few pass shapes that plans use all
 // the time run fused on interleaved pixels instead of through the general stage list.
 //
-// A shape matches only where it computes the same codes as the general path (exact model,
-// rgba8888, RGBA textures, no tests, no masks, no dithering effect), so the table is purely
-// a speed-up: tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes.
+// A shape matches only where it computes the same codes as the general path (rgba8888, RGBA
+// textures, no tests, no masks, no dithering effect; every rounding model's product, OVER
+// under exact and truncate), so the table is purely a speed-up:
+// tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes.
 //
 // Shapes: unit 0 REPLACE(T0), optionally unit 1 MODULATE(T1, PREVIOUS) on both halves, then
 // no blending, ADD (ONE, ONE) or OVER (SRC_ALPHA, ONE_MINUS_SRC_ALPHA).
@@ -26,6 +27,7 @@ struct FastPathContext {
     const Texture* second = nullptr; // null: no MODULATE unit
     Framebuffer* framebuffer = nullptr;
     FastBlend blend = FastBlend::None;
+    bool previous_first = true; // MODULATE reads PREVIOUS as its first argument
 };
 
 // What the executor knows about a compiled pass, for matching.

@@ -74,18 +74,35 @@ protected:
     Bindings bindings;
 };
 
-TEST_F(FastPaths, EveryShapeMatchesTheGeneralPath) {
-    for (bool modulate : {false, true})
-        for (int blend : {0, 1, 2}) {
-            plan::Plan plan;
-            plan.steps = {shaped_pass(modulate, blend), shaped_pass(modulate, blend)};
-            const Outcome fast = run(plan, bindings, true);
-            const Outcome general = run(plan, bindings, false);
-            EXPECT_EQ(fast.counters.fast_path_passes, 2) << modulate << " " << blend;
-            EXPECT_EQ(general.counters.fast_path_passes, 0);
-            EXPECT_EQ(fast.counters.fragments_written, general.counters.fragments_written);
-            ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color) << modulate << " " << blend;
-        }
+// MODULATE(PREVIOUS, TEXTURE) instead of MODULATE(TEXTURE, PREVIOUS) in unit 1.
+plan::Pass swapped_arguments(plan::Pass pass) {
+    pass.stages[1].mode = TexEnvMode::Combine;
+    std::swap(pass.stages[1].rgb.arguments[0], pass.stages[1].rgb.arguments[1]);
+    std::swap(pass.stages[1].alpha.arguments[0], pass.stages[1].alpha.arguments[1]);
+    return pass;
+}
+
+TEST_F(FastPaths, EveryShapeMatchesTheGeneralPathUnderEveryModel) {
+    for (RoundingModel model : {RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Swrast,
+                                RoundingModel::Llvmpipe, RoundingModel::Softpipe})
+        for (bool modulate : {false, true})
+            for (bool swapped : {false, true})
+                for (int blend : {0, 1, 2}) {
+                    if (swapped && !modulate) continue;
+                    const plan::Pass pass = swapped ? swapped_arguments(shaped_pass(modulate, blend)) : shaped_pass(modulate, blend);
+                    plan::Plan plan;
+                    plan.steps = {pass, pass};
+                    const Outcome fast = run(plan, bindings, true, PixelFormat::Rgba8888, model);
+                    const Outcome general = run(plan, bindings, false, PixelFormat::Rgba8888, model);
+                    // OVER is fused where the model blends as exact or truncate does.
+                    const bool fused = blend != 2 || model == RoundingModel::Exact || model == RoundingModel::Truncate;
+                    const std::string where = std::string(name_of(model)) + (modulate ? " modulate" : "") +
+                                              (swapped ? " swapped" : "") + " blend " + std::to_string(blend);
+                    EXPECT_EQ(fast.counters.fast_path_passes, fused ? 2 : 0) << where;
+                    EXPECT_EQ(general.counters.fast_path_passes, 0);
+                    EXPECT_EQ(fast.counters.fragments_written, general.counters.fragments_written);
+                    ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color) << where;
+                }
 }
 
 TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
@@ -116,7 +133,8 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
         EXPECT_EQ(fused_count(shaped_pass(false, 1), PixelFormat::Rgba8888, model), 1);
         EXPECT_EQ(fused_count(shaped_pass(true, 2), PixelFormat::Rgba8888, model), 0);
     }
-    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, RoundingModel::Truncate), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, RoundingModel::Truncate), 1);
+    EXPECT_EQ(fused_count(shaped_pass(true, 2), PixelFormat::Rgba8888, RoundingModel::Swrast), 0);
     plan::Pass masked = shaped_pass(false, 0);
     masked.color_mask[3] = false;
     EXPECT_EQ(fused_count(masked), 0);
@@ -127,11 +145,10 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
     scaled.stages[1].mode = TexEnvMode::Combine;
     scaled.stages[1].rgb.scale = 2;
     EXPECT_EQ(fused_count(scaled), 0);
-    plan::Pass swapped = shaped_pass(true, 0);
-    swapped.stages[1].mode = TexEnvMode::Combine;
-    std::swap(swapped.stages[1].rgb.arguments[0], swapped.stages[1].rgb.arguments[1]);
-    std::swap(swapped.stages[1].alpha.arguments[0], swapped.stages[1].alpha.arguments[1]);
-    EXPECT_EQ(fused_count(swapped), 1); // MODULATE(PREVIOUS, TEXTURE) is the same product
+    EXPECT_EQ(fused_count(swapped_arguments(shaped_pass(true, 0))), 1); // MODULATE(PREVIOUS, TEXTURE) too
+    plan::Pass mixed = swapped_arguments(shaped_pass(true, 0)); // RGB and alpha read them in other orders
+    std::swap(mixed.stages[1].alpha.arguments[0], mixed.stages[1].alpha.arguments[1]);
+    EXPECT_EQ(fused_count(mixed, PixelFormat::Rgba8888, RoundingModel::Swrast), 0);
     plan::Pass separate = shaped_pass(false, 1);
     separate.blend.destination_alpha = BlendFactor::Zero;
     EXPECT_EQ(fused_count(separate), 0);
