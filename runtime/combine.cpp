@@ -214,6 +214,29 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
         }
         for (int channel = 0; channel < 3; ++channel)
             std::memcpy(span.previous.channel[channel], result, sizeof(std::uint16_t) * std::size_t(count));
+    } else if constexpr (lanes::has_combine_kernel(model)) {
+        // All three channels in one call: a colour operand's channels are span_capacity
+        // apart, an alpha operand is the same lanes for each.
+        lanes::Operands operands;
+        for (int index = 0; index < argument_count(rgb.function); ++index) {
+            const UnitArgument& argument = rgb.arguments[std::size_t(index)];
+            const bool reads_alpha =
+                argument.operand == CombineOperand::SrcAlpha || argument.operand == CombineOperand::OneMinusSrcAlpha;
+            const std::uint16_t* source = source_lanes(span, program, argument).channel[reads_alpha ? 3 : 0];
+            if (argument.operand == CombineOperand::OneMinusSrcColor || argument.operand == CombineOperand::OneMinusSrcAlpha) {
+                std::uint16_t* scratch = span.scratch[index].channel[0];
+                lanes::complement(source, scratch, reads_alpha ? 1 : 3);
+                source = scratch;
+            }
+            operands.lanes[index] = source;
+            operands.stride[index] = reads_alpha ? 0 : std::size_t(span_capacity);
+        }
+        if (rgb.function == CombineFunction::Replace && rgb.scale_shift == 0 && operands.stride[0] != 0) {
+            if (operands.lanes[0] != span.previous.channel[0])
+                std::memcpy(span.previous.channel[0], operands.lanes[0], sizeof(std::uint16_t) * 3 * span_capacity);
+        } else {
+            lanes::combine(model, rgb.function, rgb.scale_shift, operands, span.previous.channel[0], 3);
+        }
     } else {
         const int used = argument_count(rgb.function);
         for (int channel = 0; channel < 3; ++channel) {

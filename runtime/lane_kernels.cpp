@@ -98,12 +98,18 @@ void combine_model(CombineFunction function, int shift, const std::uint16_t* a0,
     }
 }
 
-void Combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
-             const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
-    switch (model) {
-    case RoundingModel::Truncate: return combine_model<RoundingModel::Truncate>(function, shift, a0, a1, a2, out);
-    case RoundingModel::Swrast: return combine_model<RoundingModel::Swrast>(function, shift, a0, a1, a2, out);
-    default: return combine_model<RoundingModel::Exact>(function, shift, a0, a1, a2, out);
+void Combine(RoundingModel model, CombineFunction function, int shift, const Operands& operands, std::uint16_t* out,
+             int channels) {
+    for (int channel = 0; channel < channels; ++channel) {
+        const std::uint16_t* a[3];
+        for (int index = 0; index < 3; ++index)
+            a[index] = operands.lanes[index] ? operands.lanes[index] + std::size_t(channel) * operands.stride[index] : nullptr;
+        std::uint16_t* target = out + std::size_t(channel) * capacity;
+        switch (model) {
+        case RoundingModel::Truncate: combine_model<RoundingModel::Truncate>(function, shift, a[0], a[1], a[2], target); break;
+        case RoundingModel::Swrast: combine_model<RoundingModel::Swrast>(function, shift, a[0], a[1], a[2], target); break;
+        default: combine_model<RoundingModel::Exact>(function, shift, a[0], a[1], a[2], target); break;
+        }
     }
 }
 
@@ -148,9 +154,9 @@ void Dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3]
     }
 }
 
-void Complement(const std::uint16_t* in, std::uint16_t* out) {
+void Complement(const std::uint16_t* in, std::uint16_t* out, int channels) {
     const D16 d;
-    for (std::size_t i = 0; i < capacity; i += hn::Lanes(d))
+    for (std::size_t i = 0; i < capacity * std::size_t(channels); i += hn::Lanes(d))
         hn::StoreU(hn::Sub(hn::Set(d, 255), hn::LoadU(d, in + i)), d, out + i);
 }
 

@@ -12,6 +12,7 @@
 
 #include "compiler/gl_enums.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,13 +26,20 @@ constexpr bool has_combine_kernel(RoundingModel model) {
 }
 constexpr bool has_blend_kernel(RoundingModel model) { return model != RoundingModel::Softpipe; }
 
+// The arguments of a combine function over one or more channels: argument k of channel c is
+// lanes[k] + c·stride[k] (stride span_capacity for a colour operand, 0 for alpha read by
+// every channel); null for an argument the function does not read.
+struct Operands {
+    const std::uint16_t* lanes[3] = {nullptr, nullptr, nullptr};
+    std::size_t stride[3] = {0, 0, 0};
+};
+
 // The kernels for the instruction set in use, resolved once (not per call).
 struct KernelTable {
-    void (*combine)(RoundingModel, CombineFunction, int, const std::uint16_t*, const std::uint16_t*,
-                    const std::uint16_t*, std::uint16_t*);
+    void (*combine)(RoundingModel, CombineFunction, int, const Operands&, std::uint16_t*, int);
     void (*dot3)(RoundingModel, int, const std::uint16_t* const (&)[3], const std::uint16_t* const (&)[3],
                  std::uint16_t*);
-    void (*complement)(const std::uint16_t*, std::uint16_t*);
+    void (*complement)(const std::uint16_t*, std::uint16_t*, int);
     void (*blend_channel)(RoundingModel, bool, BlendEquation, const std::uint16_t*, const std::uint16_t*,
                           const std::uint16_t*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*);
     void (*widen_rgba8)(const std::uint8_t*, std::uint16_t*, int);
@@ -46,11 +54,20 @@ inline KernelTable& kernel_table() {
     return table;
 }
 
-// out = function(a0, a1, a2) scaled by 2^shift, as CombineArithmetic<model> (not DOT3).
-// Arguments a function does not read may be null.
+// out = function(a0, a1, a2) scaled by 2^shift, as CombineArithmetic<model> (not DOT3), for
+// `channels` channels: channel c goes to out + c·span_capacity.
+inline void combine(RoundingModel model, CombineFunction function, int shift, const Operands& operands,
+                    std::uint16_t* out, int channels = 1) {
+    kernel_table().combine(model, function, shift, operands, out, channels);
+}
+// One channel; arguments a function does not read may be null.
 inline void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
                     const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
-    kernel_table().combine(model, function, shift, a0, a1, a2, out);
+    Operands operands;
+    operands.lanes[0] = a0;
+    operands.lanes[1] = a1;
+    operands.lanes[2] = a2;
+    kernel_table().combine(model, function, shift, operands, out, 1);
 }
 
 // out = DOT3 of the channel triples (r0, g0, b0) and (r1, g1, b1), as
@@ -60,8 +77,10 @@ inline void dot3(RoundingModel model, int shift, const std::uint16_t* const (&fi
     kernel_table().dot3(model, shift, first, second, out);
 }
 
-// out = 255 − in.
-inline void complement(const std::uint16_t* in, std::uint16_t* out) { kernel_table().complement(in, out); }
+// out = 255 − in over `channels` · span_capacity contiguous lanes.
+inline void complement(const std::uint16_t* in, std::uint16_t* out, int channels = 1) {
+    kernel_table().complement(in, out, channels);
+}
 
 // One channel of the 8-bit blender: out = equation(s·S, d·D) finished as
 // BlendArithmetic<model> does, dithered by `threshold` when `dithered` (exact, truncate).

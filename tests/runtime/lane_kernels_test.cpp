@@ -127,6 +127,42 @@ TEST(LaneKernels, Dot3MatchesTheScalarFormulas) {
     });
 }
 
+TEST(LaneKernels, SeveralChannelsAreEachChannelAlone) {
+    // Three channels of colour operands (stride span_capacity) and one alpha operand read by
+    // every channel (stride 0), against one call per channel.
+    std::array<std::uint16_t, 4 * span_capacity> colour{}, other{}, alpha{};
+    for (int i = 0; i < 4 * span_capacity; ++i) {
+        colour[std::size_t(i)] = std::uint16_t((i * 37) % 256);
+        other[std::size_t(i)] = std::uint16_t((i * 91 + 5) % 256);
+        alpha[std::size_t(i)] = std::uint16_t((i * 13 + 200) % 256);
+    }
+    on_every_instruction_set([&] {
+        for (CombineFunction function : {CombineFunction::Modulate, CombineFunction::Interpolate, CombineFunction::AddSigned})
+            for (int shift = 0; shift <= 2; ++shift) {
+                lanes::Operands operands;
+                operands.lanes[0] = colour.data();
+                operands.stride[0] = span_capacity;
+                operands.lanes[1] = other.data();
+                operands.stride[1] = span_capacity;
+                operands.lanes[2] = alpha.data() + 3 * span_capacity;
+                operands.stride[2] = 0;
+                std::array<std::uint16_t, 3 * span_capacity> together{};
+                lanes::combine(RoundingModel::Exact, function, shift, operands, together.data(), 3);
+                for (int channel = 0; channel < 3; ++channel) {
+                    Block alone;
+                    lanes::combine(RoundingModel::Exact, function, shift, colour.data() + channel * span_capacity,
+                                   other.data() + channel * span_capacity, alpha.data() + 3 * span_capacity, alone.data());
+                    for (int i = 0; i < span_capacity; ++i)
+                        EXPECT_EQ(together[std::size_t(channel * span_capacity + i)], alone[std::size_t(i)])
+                            << name_of(function) << " channel " << channel << " lane " << i;
+                }
+            }
+        std::array<std::uint16_t, 3 * span_capacity> complemented{};
+        lanes::complement(colour.data(), complemented.data(), 3);
+        for (int i = 0; i < 3 * span_capacity; ++i) EXPECT_EQ(complemented[std::size_t(i)], 255 - colour[std::size_t(i)]);
+    });
+}
+
 TEST(LaneKernels, ComplementOfEveryCode) {
     on_every_instruction_set([] {
         for (std::uint32_t first = 0; first < 256; first += span_capacity) {
