@@ -302,10 +302,54 @@ template <RoundingModel model> void blend_widened(SpanState& span, const void* o
     }
 }
 
+// c = x/255 in codes of a b-bit channel (x = s·M for s/255 scaled to M, or s·d for the
+// product of s/255 and d/M scaled to M), quantised once as `quantization` says.
+inline std::uint32_t quantize_over_255(std::uint32_t x, Quantization quantization, std::uint32_t threshold) {
+    const std::uint32_t whole = x / 255, remainder = x - whole * 255;
+    switch (quantization) {
+    case Quantization::Floor: return whole;
+    case Quantization::Dither: return whole + (32 * remainder > 255 * (2 * threshold + 1) ? 1u : 0u);
+    case Quantization::Nearest: break;
+    }
+    return whole + (2 * remainder >= 255 ? 1u : 0u);
+}
+
+// The two blends multi-pass plans use most, in integers: ONE + ONE (an accumulation) gives
+// min(M, d + Q(s·M/255)), since d is whole; DST_COLOR·s + ZERO (a modulation by the
+// framebuffer) gives Q(s·d/255). Both equal the exact rational result (tested against it).
+bool blend_integer(const BlendContext& context, SpanState& span, Quantization quantization) {
+    const plan::BlendState& state = context.state;
+    const bool same = state.source_rgb == state.source_alpha && state.destination_rgb == state.destination_alpha &&
+                      state.equation_rgb == BlendEquation::Add && state.equation_alpha == BlendEquation::Add;
+    if (!same) return false;
+    const bool accumulate = state.source_rgb == BlendFactor::One && state.destination_rgb == BlendFactor::One;
+    const bool modulate = (state.source_rgb == BlendFactor::DstColor && state.destination_rgb == BlendFactor::Zero) ||
+                          (state.source_rgb == BlendFactor::Zero && state.destination_rgb == BlendFactor::SrcColor);
+    if (!accumulate && !modulate) return false;
+    for (int channel = 0; channel < 4; ++channel) {
+        const int bits = context.layout.bits[std::size_t(channel)];
+        std::uint16_t* out = span.output.channel[channel];
+        if (bits == 0) {
+            std::fill_n(out, span.count, std::uint16_t(0));
+            continue;
+        }
+        const std::uint32_t max = code_max(bits);
+        const std::uint16_t* s = span.previous.channel[channel];
+        const std::uint16_t* d = span.destination.channel[channel];
+        for (int i = 0; i < span.count; ++i) {
+            const std::uint32_t threshold = span.dither_threshold[i];
+            out[i] = std::uint16_t(accumulate ? std::min(max, d[i] + quantize_over_255(s[i] * max, quantization, threshold))
+                                              : quantize_over_255(std::uint32_t(s[i]) * d[i], quantization, threshold));
+        }
+    }
+    return true;
+}
+
 // exact and truncate on formats that are not 8 bits: exact rationals, one rounding.
 void blend_rational(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const BlendContext*>(opaque);
     const Quantization quantization = quantization_of(context.model, context.dither);
+    if (context.integer_shortcuts && blend_integer(context, span, quantization)) return;
     for (int i = 0; i < span.count; ++i) {
         const std::array<std::uint32_t, 4> source{span.previous.channel[0][i], span.previous.channel[1][i],
                                                   span.previous.channel[2][i], span.previous.channel[3][i]};

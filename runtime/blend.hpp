@@ -53,6 +53,7 @@ struct BlendContext {
     FormatLayout layout;
     Lanes constant; // BLEND_COLOR in every lane
     bool float_source = false; // the fragment is SpanState::previous_float (float-chain models)
+    bool integer_shortcuts = true; // false: every blend in exact rationals (the tests' reference)
 };
 
 BlendContext make_blend_context(const plan::BlendState& state, bool blending, bool dither, RoundingModel model,

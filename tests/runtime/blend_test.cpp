@@ -84,8 +84,10 @@ TEST(Blend, EightBitLanesEqualExactRationalsForEveryFactorAndEquation) {
                             }
                         std::memcpy(reference.get(), span.get(), sizeof(SpanState));
                         const BlendContext context = make_blend_context(state, true, dither, model, PixelFormat::Rgba8888);
+                        BlendContext rational = context;
+                        rational.integer_shortcuts = false;
                         blend_stage(context)(*span, &context);
-                        rational_blend_stage()(*reference, &context);
+                        rational_blend_stage()(*reference, &rational);
                         for (int channel = 0; channel < 4; ++channel)
                             for (int i = 0; i < span_capacity; ++i)
                                 ASSERT_EQ(span->output.channel[channel][i], reference->output.channel[channel][i])
@@ -94,6 +96,57 @@ TEST(Blend, EightBitLanesEqualExactRationalsForEveryFactorAndEquation) {
                         ++checked;
                     }
     EXPECT_EQ(checked, 2 * 2 * 15 * 15 * 5);
+}
+
+// ONE + ONE and DST_COLOR·s + ZERO (and ZERO + SRC_COLOR·d) in integers into formats that
+// are not 8 bits, against the exact rationals: every source code with every destination code
+// (a sample of them at 16 bits), every model that quantises exactly, with and without
+// dithering at every threshold.
+TEST(Blend, IntegerShortcutsEqualExactRationals) {
+    auto span = std::make_unique<SpanState>();
+    auto reference = std::make_unique<SpanState>();
+    int checked = 0;
+    for (PixelFormat format : {PixelFormat::Rgb565, PixelFormat::Rgba4444, PixelFormat::Rgba5551, PixelFormat::Rgba16})
+        for (RoundingModel model : {RoundingModel::Exact, RoundingModel::Truncate})
+            for (bool dither : {false, true})
+                for (int shape = 0; shape < 3; ++shape) {
+                    plan::BlendState state;
+                    state.enabled = true;
+                    const BlendFactor sources[] = {BlendFactor::One, BlendFactor::DstColor, BlendFactor::Zero};
+                    const BlendFactor destinations[] = {BlendFactor::One, BlendFactor::Zero, BlendFactor::SrcColor};
+                    state.source_rgb = state.source_alpha = sources[shape];
+                    state.destination_rgb = state.destination_alpha = destinations[shape];
+                    const BlendContext context = make_blend_context(state, true, dither, model, format);
+                    BlendContext rational = context;
+                    rational.integer_shortcuts = false;
+                    const auto& bits = info(format).bits;
+                    const std::uint32_t max_code = code_max(bits[0]);
+                    const std::uint32_t step = max_code > 255 ? 257 : 1;
+                    for (std::uint32_t source = 0; source < 256; ++source)
+                        for (std::uint32_t first = 0; first <= max_code; first += step * span_capacity) {
+                            span->count = span_capacity;
+                            span->x = int(source % 4);
+                            span->window_y = int(source / 4 % 4);
+                            load_dither_thresholds(*span, nullptr);
+                            for (int channel = 0; channel < 4; ++channel)
+                                for (int i = 0; i < span_capacity; ++i) {
+                                    span->previous.channel[channel][i] = std::uint16_t(source);
+                                    span->destination.channel[channel][i] = std::uint16_t(
+                                        std::min(first + std::uint32_t(i) * step, code_max(std::max(bits[std::size_t(channel)], 1))));
+                                }
+                            std::memcpy(reference.get(), span.get(), sizeof(SpanState));
+                            blend_stage(context)(*span, &context);
+                            rational_blend_stage()(*reference, &rational);
+                            for (int channel = 0; channel < 4; ++channel)
+                                for (int i = 0; i < span_capacity; ++i)
+                                    ASSERT_EQ(span->output.channel[channel][i], reference->output.channel[channel][i])
+                                        << info(format).name << " " << name_of(model) << " shape " << shape << " dither "
+                                        << dither << " s " << source << " d "
+                                        << span->destination.channel[channel][i];
+                            ++checked;
+                        }
+                }
+    EXPECT_GT(checked, 10000);
 }
 
 // The ADD and OVER fast paths over every pair / triple.
