@@ -302,18 +302,6 @@ template <RoundingModel model> void blend_widened(SpanState& span, const void* o
     }
 }
 
-// c = x/255 in codes of a b-bit channel (x = s·M for s/255 scaled to M, or s·d for the
-// product of s/255 and d/M scaled to M), quantised once as `quantization` says.
-inline std::uint32_t quantize_over_255(std::uint32_t x, Quantization quantization, std::uint32_t threshold) {
-    const std::uint32_t whole = x / 255, remainder = x - whole * 255;
-    switch (quantization) {
-    case Quantization::Floor: return whole;
-    case Quantization::Dither: return whole + (32 * remainder > 255 * (2 * threshold + 1) ? 1u : 0u);
-    case Quantization::Nearest: break;
-    }
-    return whole + (2 * remainder >= 255 ? 1u : 0u);
-}
-
 // The two blends multi-pass plans use most, in integers: ONE + ONE (an accumulation) gives
 // min(M, d + Q(s·M/255)), since d is whole; DST_COLOR·s + ZERO (a modulation by the
 // framebuffer) gives Q(s·d/255). Both equal the exact rational result (tested against it).

@@ -36,7 +36,7 @@ std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, b
     if (model == RoundingModel::Llvmpipe && bits == 4) return narrow_from_8(value, bits);
     const bool drops_bits = model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither);
     if (drops_bits) return narrow_from_8_shift(value, bits);
-    return quantize_fraction(value, 255, code_max(bits), quantization_of(model, dither), threshold);
+    return quantize_over_255(value * code_max(bits), quantization_of(model, dither), threshold);
 }
 
 std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither, std::uint32_t threshold) {

@@ -51,6 +51,18 @@ constexpr Quantization quantization_of(RoundingModel model, bool dither) {
 std::uint32_t quantize_fraction(int128 numerator, int128 denominator, std::uint32_t max_code,
                                 Quantization quantization, std::uint32_t threshold);
 
+// The same for x/255 (x ≥ 0, below 2^26): c = x/255 in codes of a channel, for x = k·M (an
+// 8-bit value k stored in M = 2^b − 1 levels) or x = s·d (s/255 times d/M, scaled to M).
+constexpr std::uint32_t quantize_over_255(std::uint32_t x, Quantization quantization, std::uint32_t threshold) {
+    const std::uint32_t whole = x / 255, remainder = x - whole * 255;
+    switch (quantization) {
+    case Quantization::Floor: return whole;
+    case Quantization::Dither: return whole + (32 * remainder > 255 * (2 * threshold + 1) ? 1u : 0u);
+    case Quantization::Nearest: break;
+    }
+    return whole + (2 * remainder >= 255 ? 1u : 0u);
+}
+
 // An 8-bit fragment value stored in a channel of `bits` bits (1..16): exact and truncate
 // convert k/255 once (nearest / floor / dither); llvmpipe rounds to 4 bits and drops low
 // bits to 5 and 6 (k >> (8 − b)), and to 1;
