@@ -428,15 +428,18 @@ void convert_8bit(SpanState& span, const void*) {
                     sizeof(std::uint16_t) * std::size_t(span.count));
 }
 
-void convert_codes(SpanState& span, const void* opaque) {
+template <RoundingModel model> void convert_codes(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const BlendContext*>(opaque);
     for (int channel = 0; channel < 4; ++channel) {
         const int bits = context.layout.bits[std::size_t(channel)];
+        std::uint16_t* out = span.output.channel[channel];
+        if (bits == 0) {
+            std::fill_n(out, span.count, std::uint16_t(0));
+            continue;
+        }
+        const std::uint16_t* values = span.previous.channel[channel];
         for (int i = 0; i < span.count; ++i)
-            span.output.channel[channel][i] =
-                bits == 0 ? 0
-                          : std::uint16_t(store_from_8(context.model, span.previous.channel[channel][i], bits,
-                                                       context.dither, span.dither_threshold[i]));
+            out[i] = std::uint16_t(store_from_8(model, values[i], bits, context.dither, span.dither_threshold[i]));
     }
 }
 
@@ -458,7 +461,16 @@ StageFunction blend_stage(const BlendContext& context) {
             return context.dither ? &blend_8bit<model, true> : &blend_8bit<model, false>;
         });
     }
-    if (!context.blending) return &convert_codes;
+    if (!context.blending) {
+        switch (context.model) {
+        case RoundingModel::Llvmpipe: return &convert_codes<RoundingModel::Llvmpipe>;
+        case RoundingModel::Truncate: return &convert_codes<RoundingModel::Truncate>;
+        case RoundingModel::Swrast: return &convert_codes<RoundingModel::Swrast>;
+        case RoundingModel::Softpipe:
+        case RoundingModel::Exact: break;
+        }
+        return &convert_codes<RoundingModel::Exact>;
+    }
     switch (context.model) {
     case RoundingModel::Llvmpipe: return &blend_widened<RoundingModel::Llvmpipe>;
     case RoundingModel::Swrast: return &blend_widened<RoundingModel::Swrast>;

@@ -29,16 +29,6 @@ std::uint32_t quantize_fraction(int128 numerator, int128 denominator, std::uint3
     return finish(whole, scaled - whole * denominator, denominator);
 }
 
-std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
-                           std::uint32_t threshold) {
-    if (bits == 8) return value;
-    // llvmpipe converts to 4 bits as to 8, by rounding; to 5 and 6 bits it drops bits.
-    if (model == RoundingModel::Llvmpipe && bits == 4) return narrow_from_8(value, bits);
-    const bool drops_bits = model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither);
-    if (drops_bits) return narrow_from_8_shift(value, bits);
-    return quantize_over_255(value * code_max(bits), quantization_of(model, dither), threshold);
-}
-
 std::uint32_t clear_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither, std::uint32_t threshold) {
     if (model == RoundingModel::Llvmpipe || model == RoundingModel::Softpipe)
         return bits == 8 ? value : narrow_from_8(value, bits);

@@ -68,8 +68,16 @@ constexpr std::uint32_t quantize_over_255(std::uint32_t x, Quantization quantiza
 // bits to 5 and 6 (k >> (8 − b)), and to 1;
 // swrast drops low bits, or dithers when dithering is on. 8 bits: the code is k under every
 // model; 16 bits: k·257 (exact).
-std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
-                           std::uint32_t threshold);
+// Inline, so that a stage instantiated per model loses the branches on it.
+inline std::uint32_t store_from_8(RoundingModel model, std::uint32_t value, int bits, bool dither,
+                                  std::uint32_t threshold) {
+    if (bits == 8) return value;
+    // llvmpipe converts to 4 bits as to 8, by rounding; to 5 and 6 bits it drops bits.
+    if (model == RoundingModel::Llvmpipe && bits == 4) return narrow_from_8(value, bits);
+    const bool drops_bits = model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither);
+    if (drops_bits) return narrow_from_8_shift(value, bits);
+    return quantize_over_255(value * code_max(bits), quantization_of(model, dither), threshold);
+}
 
 // A clear colour stored in `bits` bits: as store_from_8, except that llvmpipe and softpipe
 // convert the clear colour's float to the format directly, rounding to nearest.
