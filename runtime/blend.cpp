@@ -224,9 +224,7 @@ void blend_channel_8(BlendEquation equation, const std::uint16_t* s, const std::
 // Fast paths for the two blends every plan uses, exact model, no dithering; they compute the
 // same codes as the general loop (tests/runtime/blend_test.cpp checks every triple).
 bool blend_fast_exact(const plan::BlendState& state, SpanState& span) {
-    const bool same = state.source_rgb == state.source_alpha && state.destination_rgb == state.destination_alpha &&
-                      state.equation_rgb == BlendEquation::Add && state.equation_alpha == BlendEquation::Add;
-    if (!same) return false;
+    if (!adds_alike_in_every_channel(state)) return false;
     const int count = span.count;
     if (state.source_rgb == BlendFactor::One && state.destination_rgb == BlendFactor::One) {
         // round((255s + 255d)/255) clamped = min(s + d, 255)
@@ -307,9 +305,7 @@ template <RoundingModel model> void blend_widened(SpanState& span, const void* o
 // framebuffer) gives Q(s·d/255). Both equal the exact rational result (tested against it).
 bool blend_integer(const BlendContext& context, SpanState& span, Quantization quantization) {
     const plan::BlendState& state = context.state;
-    const bool same = state.source_rgb == state.source_alpha && state.destination_rgb == state.destination_alpha &&
-                      state.equation_rgb == BlendEquation::Add && state.equation_alpha == BlendEquation::Add;
-    if (!same) return false;
+    if (!adds_alike_in_every_channel(state)) return false;
     const bool accumulate = state.source_rgb == BlendFactor::One && state.destination_rgb == BlendFactor::One;
     const bool modulate = (state.source_rgb == BlendFactor::DstColor && state.destination_rgb == BlendFactor::Zero) ||
                           (state.source_rgb == BlendFactor::Zero && state.destination_rgb == BlendFactor::SrcColor);

@@ -44,6 +44,13 @@ struct FractionResult {
 FractionResult blend_fraction(const plan::BlendState& state, int channel, const std::array<std::uint32_t, 4>& source,
                               const std::array<ChannelValue, 4>& destination);
 
+// Whether RGB and alpha blend alike, by FUNC_ADD with the same two factors: the shape the
+// shortcuts of one factor pair for every channel (fast paths, integer blends) look for.
+constexpr bool adds_alike_in_every_channel(const plan::BlendState& state) {
+    return state.source_rgb == state.source_alpha && state.destination_rgb == state.destination_alpha &&
+           state.equation_rgb == BlendEquation::Add && state.equation_alpha == BlendEquation::Add;
+}
+
 // The per-pass blend context; blend_stage picks the stage function for it.
 struct BlendContext {
     plan::BlendState state;

@@ -1,5 +1,6 @@
 #include "runtime/fast_paths.hpp"
 
+#include "runtime/blend.hpp"
 #include "runtime/unorm.hpp"
 
 #include <algorithm>
@@ -41,9 +42,7 @@ std::optional<bool> modulates_previous(const UnitHalf& half, CombineOperand oper
 std::optional<FastBlend> fast_blend_of(const plan::Pass& pass) {
     const plan::BlendState& blend = pass.blend;
     if (!blend.enabled) return FastBlend::None;
-    const bool same = blend.source_rgb == blend.source_alpha && blend.destination_rgb == blend.destination_alpha &&
-                      blend.equation_rgb == BlendEquation::Add && blend.equation_alpha == BlendEquation::Add;
-    if (!same) return std::nullopt;
+    if (!adds_alike_in_every_channel(blend)) return std::nullopt;
     if (blend.source_rgb == BlendFactor::One && blend.destination_rgb == BlendFactor::One) return FastBlend::Add;
     if (blend.source_rgb == BlendFactor::SrcAlpha && blend.destination_rgb == BlendFactor::OneMinusSrcAlpha)
         return FastBlend::Over;
