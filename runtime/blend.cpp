@@ -159,8 +159,9 @@ BlendContext make_blend_context(const plan::BlendState& state, bool blending, bo
     context.dither = dither;
     context.model = model;
     context.layout = layout_of(format);
-    for (int channel = 0; channel < 4; ++channel)
-        std::fill_n(context.constant.channel[channel], span_capacity, state.constant[std::size_t(channel)]);
+    if (is_constant_blend_factor(state.source_rgb) || is_constant_blend_factor(state.source_alpha) ||
+        is_constant_blend_factor(state.destination_rgb) || is_constant_blend_factor(state.destination_alpha))
+        context.constant = constant_lanes(state.constant[0], state.constant[1], state.constant[2], state.constant[3]);
     return context;
 }
 
@@ -168,7 +169,7 @@ namespace {
 
 // The lanes of one factor: straight from the span where they exist, materialised otherwise.
 const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& source, const Lanes& destination,
-                                  const Lanes& constant, std::uint16_t* scratch) {
+                                  const Lanes* constant, std::uint16_t* scratch, int count) {
     // ZERO and ONE come from shared constant lanes instead of being filled per span.
     static const Lanes zeros = [] {
         Lanes lanes{};
@@ -179,15 +180,16 @@ const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& 
         std::fill_n(&lanes.channel[0][0], 4 * span_capacity, std::uint16_t(255));
         return lanes;
     }();
-    // Every lane of `scratch` is written: the blend kernels read span_capacity lanes.
+    // The lanes the blend kernels read are written: the span's, rounded up to whole blocks.
+    const int used = lanes_in_use(count);
     auto fill = [&](std::uint16_t value) -> const std::uint16_t* {
         if (value == 0) return zeros.channel[0];
         if (value == 255) return ones.channel[0];
-        std::fill_n(scratch, span_capacity, value);
+        std::fill_n(scratch, used, value);
         return scratch;
     };
     auto complement = [&](const std::uint16_t* lanes) {
-        lanes::complement(lanes, scratch);
+        lanes::complement(lanes, scratch, 1, used);
         return scratch;
     };
     switch (factor) {
@@ -203,22 +205,15 @@ const std::uint16_t* factor_lanes(BlendFactor factor, int channel, const Lanes& 
     case BlendFactor::OneMinusDstColor: return complement(destination.channel[channel]);
     case BlendFactor::SrcAlphaSaturate:
         if (channel == 3) return fill(255);
-        for (int i = 0; i < span_capacity; ++i)
+        for (int i = 0; i < used; ++i)
             scratch[i] = std::uint16_t(std::min(source.channel[3][i], std::uint16_t(255 - destination.channel[3][i])));
         return scratch;
-    case BlendFactor::ConstantColor: return constant.channel[channel];
-    case BlendFactor::OneMinusConstantColor: return complement(constant.channel[channel]);
-    case BlendFactor::ConstantAlpha: return constant.channel[3];
-    case BlendFactor::OneMinusConstantAlpha: return complement(constant.channel[3]);
+    case BlendFactor::ConstantColor: return constant->channel[channel];
+    case BlendFactor::OneMinusConstantColor: return complement(constant->channel[channel]);
+    case BlendFactor::ConstantAlpha: return constant->channel[3];
+    case BlendFactor::OneMinusConstantAlpha: return complement(constant->channel[3]);
     }
     return fill(0);
-}
-
-// One channel of the 8-bit blender, on the SIMD kernels (lane_kernels.hpp).
-template <RoundingModel model, bool dithered>
-void blend_channel_8(BlendEquation equation, const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d,
-                     const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out) {
-    lanes::blend_channel(model, dithered, equation, s, S, d, D, threshold, out);
 }
 
 // Fast paths for the two blends every plan uses, exact model, no dithering; they compute the
@@ -260,12 +255,12 @@ void blend_lanes_8(const BlendContext& context, SpanState& span, const Lanes& de
     std::uint16_t destination_scratch[span_capacity];
     for (int channel = 0; channel < 4; ++channel) {
         const std::uint16_t* S = factor_lanes(source_factor_of(context.state, channel), channel, span.previous,
-                                              destination, context.constant, source_scratch);
+                                              destination, context.constant.get(), source_scratch, span.count);
         const std::uint16_t* D = factor_lanes(destination_factor_of(context.state, channel), channel, span.previous,
-                                              destination, context.constant, destination_scratch);
-        blend_channel_8<model, dithered>(equation_of(context.state, channel), span.previous.channel[channel], S,
-                                         destination.channel[channel], D, span.dither_threshold,
-                                         out.channel[channel]);
+                                              destination, context.constant.get(), destination_scratch, span.count);
+        // One channel of the 8-bit blender, on the SIMD kernels (lane_kernels.hpp).
+        lanes::blend_channel(model, dithered, equation_of(context.state, channel), span.previous.channel[channel], S,
+                             destination.channel[channel], D, span.dither_threshold, out.channel[channel], span.count);
     }
 }
 

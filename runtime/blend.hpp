@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 
 namespace passplan::runtime {
 
@@ -58,7 +59,7 @@ struct BlendContext {
     bool dither = false;
     RoundingModel model = RoundingModel::Exact;
     FormatLayout layout;
-    Lanes constant; // BLEND_COLOR in every lane
+    std::shared_ptr<const Lanes> constant; // BLEND_COLOR in every lane, if a factor reads it
     bool float_source = false; // the fragment is SpanState::previous_float (float-chain models)
     bool integer_shortcuts = true; // false: every blend in exact rationals (the tests' reference)
 };

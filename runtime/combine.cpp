@@ -93,8 +93,8 @@ UnitProgram resolve_unit(const plan::TextureStage& stage, int unit,
     // DOT3_RGBA writes alpha itself; the alpha combiner is not evaluated.
     if (combine.rgb.function != CombineFunction::Dot3Rgba)
         program.alpha = resolve_half(combine.alpha, true, unit, base_formats, where);
-    for (int channel = 0; channel < 4; ++channel)
-        std::fill_n(program.constant.channel[channel], span_capacity, stage.constant[std::size_t(channel)]);
+    if (unit_reads(program, ArgumentSourceKind::Constant))
+        program.constant = constant_lanes(stage.constant[0], stage.constant[1], stage.constant[2], stage.constant[3]);
     return program;
 }
 
@@ -123,7 +123,7 @@ namespace {
 const Lanes& source_lanes(const SpanState& span, const UnitProgram& program, const UnitArgument& argument) {
     switch (argument.kind) {
     case ArgumentSourceKind::Texel: return span.texel[std::size_t(argument.unit)];
-    case ArgumentSourceKind::Constant: return program.constant;
+    case ArgumentSourceKind::Constant: return *program.constant;
     case ArgumentSourceKind::Primary: return span.primary;
     case ArgumentSourceKind::Previous: break;
     }
@@ -139,7 +139,7 @@ const std::uint16_t* operand_lanes(SpanState& span, const UnitProgram& program, 
         argument.operand == CombineOperand::SrcAlpha || argument.operand == CombineOperand::OneMinusSrcAlpha;
     const std::uint16_t* lanes = source.channel[reads_alpha ? 3 : channel];
     if (argument.operand == CombineOperand::SrcColor || argument.operand == CombineOperand::SrcAlpha) return lanes;
-    lanes::complement(lanes, scratch);
+    lanes::complement(lanes, scratch, 1, span.count);
     return scratch;
 }
 
@@ -150,7 +150,7 @@ void combine_lanes(CombineFunction function, const std::uint16_t* a0, const std:
         if (function == CombineFunction::Replace && shift == 0) {
             if (out != a0) std::memcpy(out, a0, sizeof(std::uint16_t) * std::size_t(count));
         } else {
-            lanes::combine(model, function, shift, a0, a1, a2, out);
+            lanes::combine(model, function, shift, a0, a1, a2, out, count);
         }
         return;
     }
@@ -206,7 +206,7 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
         }
         std::uint16_t* result = span.next.channel[0];
         if constexpr (lanes::has_combine_kernel(model)) {
-            lanes::dot3(model, rgb.scale_shift, a0, a1, result);
+            lanes::dot3(model, rgb.scale_shift, a0, a1, result, count);
         } else {
             for (int i = 0; i < count; ++i)
                 result[i] = std::uint16_t(CombineArithmetic<model>::dot3_channels(
@@ -225,7 +225,7 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
             const std::uint16_t* source = source_lanes(span, program, argument).channel[reads_alpha ? 3 : 0];
             if (argument.operand == CombineOperand::OneMinusSrcColor || argument.operand == CombineOperand::OneMinusSrcAlpha) {
                 std::uint16_t* scratch = span.scratch[index].channel[0];
-                lanes::complement(source, scratch, reads_alpha ? 1 : 3);
+                lanes::complement(source, scratch, reads_alpha ? 1 : 3, count);
                 source = scratch;
             }
             operands.lanes[index] = source;
@@ -233,9 +233,11 @@ template <RoundingModel model> void run_unit(SpanState& span, const void* contex
         }
         if (rgb.function == CombineFunction::Replace && rgb.scale_shift == 0 && operands.stride[0] != 0) {
             if (operands.lanes[0] != span.previous.channel[0])
-                std::memcpy(span.previous.channel[0], operands.lanes[0], sizeof(std::uint16_t) * 3 * span_capacity);
+                for (int channel = 0; channel < 3; ++channel)
+                    std::memcpy(span.previous.channel[channel], operands.lanes[0] + channel * span_capacity,
+                                sizeof(std::uint16_t) * std::size_t(count));
         } else {
-            lanes::combine(model, rgb.function, rgb.scale_shift, operands, span.previous.channel[0], 3);
+            lanes::combine(model, rgb.function, rgb.scale_shift, operands, span.previous.channel[0], 3, count);
         }
     } else {
         const int used = argument_count(rgb.function);

@@ -19,6 +19,7 @@
 #include "runtime/span.hpp"
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -57,7 +58,7 @@ struct UnitHalf {
 struct UnitProgram {
     UnitHalf rgb;
     UnitHalf alpha;
-    Lanes constant; // TEXTURE_ENV_COLOR in every lane
+    std::shared_ptr<const Lanes> constant; // TEXTURE_ENV_COLOR in every lane, if an argument reads it
 };
 
 // Resolves stage `unit` of a pass. `base_formats[k]` is the base format of unit k's texture,

@@ -42,7 +42,7 @@ bool load_operand(const SpanState& span, const UnitProgram& program, const UnitA
         break;
     }
     case ArgumentSourceKind::Constant:
-        std::fill_n(out, count, colour_code_to_float(program.constant.channel[source_channel][0]));
+        std::fill_n(out, count, colour_code_to_float(program.constant->channel[source_channel][0]));
         break;
     case ArgumentSourceKind::Primary: {
         const std::uint16_t* codes = span.primary.channel[source_channel];

@@ -71,10 +71,10 @@ HWY_INLINE V16 combine_vector(D16 d, V16 a0, V16 a1, V16 a2, int shift) {
 
 template <RoundingModel model, CombineFunction function>
 void combine_span(const std::uint16_t* a0, const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out,
-                  int shift) {
+                  int shift, std::size_t count) {
     const D16 d;
     const std::size_t step = hn::Lanes(d);
-    for (std::size_t i = 0; i < capacity; i += step) {
+    for (std::size_t i = 0; i < count; i += step) {
         const V16 v0 = hn::LoadU(d, a0 + i);
         const V16 v1 = a1 ? hn::LoadU(d, a1 + i) : hn::Zero(d);
         const V16 v2 = a2 ? hn::LoadU(d, a2 + i) : hn::Zero(d);
@@ -84,31 +84,31 @@ void combine_span(const std::uint16_t* a0, const std::uint16_t* a1, const std::u
 
 template <RoundingModel model>
 void combine_model(CombineFunction function, int shift, const std::uint16_t* a0, const std::uint16_t* a1,
-                   const std::uint16_t* a2, std::uint16_t* out) {
+                   const std::uint16_t* a2, std::uint16_t* out, std::size_t count) {
     switch (function) {
-    case CombineFunction::Replace: return combine_span<model, CombineFunction::Replace>(a0, a1, a2, out, shift);
-    case CombineFunction::Modulate: return combine_span<model, CombineFunction::Modulate>(a0, a1, a2, out, shift);
-    case CombineFunction::Add: return combine_span<model, CombineFunction::Add>(a0, a1, a2, out, shift);
-    case CombineFunction::AddSigned: return combine_span<model, CombineFunction::AddSigned>(a0, a1, a2, out, shift);
-    case CombineFunction::Subtract: return combine_span<model, CombineFunction::Subtract>(a0, a1, a2, out, shift);
+    case CombineFunction::Replace: return combine_span<model, CombineFunction::Replace>(a0, a1, a2, out, shift, count);
+    case CombineFunction::Modulate: return combine_span<model, CombineFunction::Modulate>(a0, a1, a2, out, shift, count);
+    case CombineFunction::Add: return combine_span<model, CombineFunction::Add>(a0, a1, a2, out, shift, count);
+    case CombineFunction::AddSigned: return combine_span<model, CombineFunction::AddSigned>(a0, a1, a2, out, shift, count);
+    case CombineFunction::Subtract: return combine_span<model, CombineFunction::Subtract>(a0, a1, a2, out, shift, count);
     case CombineFunction::Interpolate:
-        return combine_span<model, CombineFunction::Interpolate>(a0, a1, a2, out, shift);
+        return combine_span<model, CombineFunction::Interpolate>(a0, a1, a2, out, shift, count);
     case CombineFunction::Dot3Rgb:
     case CombineFunction::Dot3Rgba: break; // dot3()
     }
 }
 
 void Combine(RoundingModel model, CombineFunction function, int shift, const Operands& operands, std::uint16_t* out,
-             int channels) {
+             int channels, int count) {
     for (int channel = 0; channel < channels; ++channel) {
         const std::uint16_t* a[3];
         for (int index = 0; index < 3; ++index)
             a[index] = operands.lanes[index] ? operands.lanes[index] + std::size_t(channel) * operands.stride[index] : nullptr;
         std::uint16_t* target = out + std::size_t(channel) * capacity;
         switch (model) {
-        case RoundingModel::Truncate: combine_model<RoundingModel::Truncate>(function, shift, a[0], a[1], a[2], target); break;
-        case RoundingModel::Swrast: combine_model<RoundingModel::Swrast>(function, shift, a[0], a[1], a[2], target); break;
-        default: combine_model<RoundingModel::Exact>(function, shift, a[0], a[1], a[2], target); break;
+        case RoundingModel::Truncate: combine_model<RoundingModel::Truncate>(function, shift, a[0], a[1], a[2], target, std::size_t(count)); break;
+        case RoundingModel::Swrast: combine_model<RoundingModel::Swrast>(function, shift, a[0], a[1], a[2], target, std::size_t(count)); break;
+        default: combine_model<RoundingModel::Exact>(function, shift, a[0], a[1], a[2], target, std::size_t(count)); break;
         }
     }
 }
@@ -116,12 +116,12 @@ void Combine(RoundingModel model, CombineFunction function, int shift, const Ope
 // DOT3 in 32-bit lanes: 4·Σ(a0 − ½)(a1 − ½) is N/255 with N = Σ(2a0 − 255)(2a1 − 255).
 template <RoundingModel model>
 void dot3_model(int shift, const std::uint16_t* const (&first)[3], const std::uint16_t* const (&second)[3],
-                std::uint16_t* out) {
+                std::uint16_t* out, std::size_t count) {
     const hn::ScalableTag<std::int32_t> d32;
     const hn::Rebind<std::uint16_t, decltype(d32)> d16;
     const std::size_t step = hn::Lanes(d32);
     const auto c255 = hn::Set(d32, 255);
-    for (std::size_t i = 0; i < capacity; i += step) {
+    for (std::size_t i = 0; i < count; i += step) {
         auto signed_term = [&](const std::uint16_t* lanes) {
             return hn::Sub(hn::ShiftLeft<1>(hn::PromoteTo(d32, hn::LoadU(d16, lanes + i))), c255);
         };
@@ -146,25 +146,27 @@ void dot3_model(int shift, const std::uint16_t* const (&first)[3], const std::ui
 }
 
 void Dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
-          const std::uint16_t* const (&second)[3], std::uint16_t* out) {
+          const std::uint16_t* const (&second)[3], std::uint16_t* out, int count) {
+    const std::size_t lanes = std::size_t(count);
     switch (model) {
-    case RoundingModel::Truncate: return dot3_model<RoundingModel::Truncate>(shift, first, second, out);
-    case RoundingModel::Swrast: return dot3_model<RoundingModel::Swrast>(shift, first, second, out);
-    default: return dot3_model<RoundingModel::Exact>(shift, first, second, out);
+    case RoundingModel::Truncate: return dot3_model<RoundingModel::Truncate>(shift, first, second, out, lanes);
+    case RoundingModel::Swrast: return dot3_model<RoundingModel::Swrast>(shift, first, second, out, lanes);
+    default: return dot3_model<RoundingModel::Exact>(shift, first, second, out, lanes);
     }
 }
 
-void Complement(const std::uint16_t* in, std::uint16_t* out, int channels) {
+void Complement(const std::uint16_t* in, std::uint16_t* out, int channels, int count) {
     const D16 d;
-    for (std::size_t i = 0; i < capacity * std::size_t(channels); i += hn::Lanes(d))
-        hn::StoreU(hn::Sub(hn::Set(d, 255), hn::LoadU(d, in + i)), d, out + i);
+    for (std::size_t channel = 0; channel < std::size_t(channels); ++channel)
+        for (std::size_t i = channel * capacity; i < channel * capacity + std::size_t(count); i += hn::Lanes(d))
+            hn::StoreU(hn::Sub(hn::Set(d, 255), hn::LoadU(d, in + i)), d, out + i);
 }
 
 // The blender of BlendArithmetic<model>: exact and truncate keep the products (one = 255²)
 // and round once; llvmpipe and swrast round each product to a code (one = 255) and add.
 template <RoundingModel model, bool dithered, BlendEquation equation>
 void blend_span(const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d_values, const std::uint16_t* D,
-                const std::uint16_t* threshold, std::uint16_t* out) {
+                const std::uint16_t* threshold, std::uint16_t* out, std::size_t count) {
     constexpr bool rounds_each_product = model == RoundingModel::Llvmpipe || model == RoundingModel::Swrast;
     const D16 d;
     const V16 one = hn::Set(d, rounds_each_product ? 255 : 255 * 255);
@@ -179,7 +181,7 @@ void blend_span(const std::uint16_t* s, const std::uint16_t* S, const std::uint1
             return hn::Mul(value, factor);
         }
     };
-    for (std::size_t i = 0; i < capacity; i += hn::Lanes(d)) {
+    for (std::size_t i = 0; i < count; i += hn::Lanes(d)) {
         const V16 source = hn::LoadU(d, s + i);
         const V16 destination = hn::LoadU(d, d_values + i);
         V16 result;
@@ -215,30 +217,31 @@ void blend_span(const std::uint16_t* s, const std::uint16_t* S, const std::uint1
 
 template <RoundingModel model, bool dithered>
 void blend_model(BlendEquation equation, const std::uint16_t* s, const std::uint16_t* S, const std::uint16_t* d,
-                 const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out) {
+                 const std::uint16_t* D, const std::uint16_t* threshold, std::uint16_t* out, std::size_t count) {
     switch (equation) {
-    case BlendEquation::Add: return blend_span<model, dithered, BlendEquation::Add>(s, S, d, D, threshold, out);
+    case BlendEquation::Add: return blend_span<model, dithered, BlendEquation::Add>(s, S, d, D, threshold, out, count);
     case BlendEquation::Subtract:
-        return blend_span<model, dithered, BlendEquation::Subtract>(s, S, d, D, threshold, out);
+        return blend_span<model, dithered, BlendEquation::Subtract>(s, S, d, D, threshold, out, count);
     case BlendEquation::ReverseSubtract:
-        return blend_span<model, dithered, BlendEquation::ReverseSubtract>(s, S, d, D, threshold, out);
-    case BlendEquation::Min: return blend_span<model, dithered, BlendEquation::Min>(s, S, d, D, threshold, out);
-    case BlendEquation::Max: return blend_span<model, dithered, BlendEquation::Max>(s, S, d, D, threshold, out);
+        return blend_span<model, dithered, BlendEquation::ReverseSubtract>(s, S, d, D, threshold, out, count);
+    case BlendEquation::Min: return blend_span<model, dithered, BlendEquation::Min>(s, S, d, D, threshold, out, count);
+    case BlendEquation::Max: return blend_span<model, dithered, BlendEquation::Max>(s, S, d, D, threshold, out, count);
     }
 }
 
 void BlendChannel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
                   const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D, const std::uint16_t* threshold,
-                  std::uint16_t* out) {
+                  std::uint16_t* out, int count) {
+    const std::size_t lanes = std::size_t(count);
     switch (model) {
     case RoundingModel::Truncate:
-        return dithered ? blend_model<RoundingModel::Truncate, true>(equation, s, S, d, D, threshold, out)
-                        : blend_model<RoundingModel::Truncate, false>(equation, s, S, d, D, threshold, out);
-    case RoundingModel::Llvmpipe: return blend_model<RoundingModel::Llvmpipe, false>(equation, s, S, d, D, threshold, out);
-    case RoundingModel::Swrast: return blend_model<RoundingModel::Swrast, false>(equation, s, S, d, D, threshold, out);
+        return dithered ? blend_model<RoundingModel::Truncate, true>(equation, s, S, d, D, threshold, out, lanes)
+                        : blend_model<RoundingModel::Truncate, false>(equation, s, S, d, D, threshold, out, lanes);
+    case RoundingModel::Llvmpipe: return blend_model<RoundingModel::Llvmpipe, false>(equation, s, S, d, D, threshold, out, lanes);
+    case RoundingModel::Swrast: return blend_model<RoundingModel::Swrast, false>(equation, s, S, d, D, threshold, out, lanes);
     default:
-        return dithered ? blend_model<RoundingModel::Exact, true>(equation, s, S, d, D, threshold, out)
-                        : blend_model<RoundingModel::Exact, false>(equation, s, S, d, D, threshold, out);
+        return dithered ? blend_model<RoundingModel::Exact, true>(equation, s, S, d, D, threshold, out, lanes)
+                        : blend_model<RoundingModel::Exact, false>(equation, s, S, d, D, threshold, out, lanes);
     }
 }
 

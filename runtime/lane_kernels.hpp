@@ -4,9 +4,9 @@
 // targets (SSSE3, SSE4, AVX2, AVX-512 on x86, and a portable 128-bit fallback) and chosen
 // at run time for the machine (dynamic dispatch): one binary, the widest lanes it can use.
 //
-// Every arithmetic kernel works on exactly span_capacity lanes of 16-bit values, used or not (lanes
-// past a span's count hold leftovers that are computed and never stored), so no kernel has
-// a tail loop or a per-lane branch. Each computes the same codes as the scalar formulas of
+// Every arithmetic kernel works on a span's `count` lanes of 16-bit values rounded up to whole
+// vectors, never past lanes_in_use(count) (span.hpp): lanes past the count hold leftovers
+// that are computed and never stored, so no kernel has a tail loop or a per-lane branch. Each computes the same codes as the scalar formulas of
 // runtime/rounding.hpp: tests/runtime/lane_kernels_test.cpp compares them exhaustively on
 // every instruction set the machine runs.
 
@@ -36,12 +36,12 @@ struct Operands {
 
 // The kernels for the instruction set in use, resolved once (not per call).
 struct KernelTable {
-    void (*combine)(RoundingModel, CombineFunction, int, const Operands&, std::uint16_t*, int);
+    void (*combine)(RoundingModel, CombineFunction, int, const Operands&, std::uint16_t*, int, int);
     void (*dot3)(RoundingModel, int, const std::uint16_t* const (&)[3], const std::uint16_t* const (&)[3],
-                 std::uint16_t*);
-    void (*complement)(const std::uint16_t*, std::uint16_t*, int);
+                 std::uint16_t*, int);
+    void (*complement)(const std::uint16_t*, std::uint16_t*, int, int);
     void (*blend_channel)(RoundingModel, bool, BlendEquation, const std::uint16_t*, const std::uint16_t*,
-                          const std::uint16_t*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*);
+                          const std::uint16_t*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*, int);
     void (*widen_rgba8)(const std::uint8_t*, std::uint16_t*, int);
     void (*deinterleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
     void (*interleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
@@ -55,39 +55,39 @@ inline KernelTable& kernel_table() {
 }
 
 // out = function(a0, a1, a2) scaled by 2^shift, as CombineArithmetic<model> (not DOT3), for
-// `channels` channels: channel c goes to out + c·span_capacity.
+// `channels` channels of `count` lanes: channel c goes to out + c·span_capacity.
 inline void combine(RoundingModel model, CombineFunction function, int shift, const Operands& operands,
-                    std::uint16_t* out, int channels = 1) {
-    kernel_table().combine(model, function, shift, operands, out, channels);
+                    std::uint16_t* out, int channels, int count) {
+    kernel_table().combine(model, function, shift, operands, out, channels, count);
 }
 // One channel; arguments a function does not read may be null.
 inline void combine(RoundingModel model, CombineFunction function, int shift, const std::uint16_t* a0,
-                    const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out) {
+                    const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out, int count) {
     Operands operands;
     operands.lanes[0] = a0;
     operands.lanes[1] = a1;
     operands.lanes[2] = a2;
-    kernel_table().combine(model, function, shift, operands, out, 1);
+    kernel_table().combine(model, function, shift, operands, out, 1, count);
 }
 
 // out = DOT3 of the channel triples (r0, g0, b0) and (r1, g1, b1), as
 // CombineArithmetic<model>::dot3_channels.
 inline void dot3(RoundingModel model, int shift, const std::uint16_t* const (&first)[3],
-                 const std::uint16_t* const (&second)[3], std::uint16_t* out) {
-    kernel_table().dot3(model, shift, first, second, out);
+                 const std::uint16_t* const (&second)[3], std::uint16_t* out, int count) {
+    kernel_table().dot3(model, shift, first, second, out, count);
 }
 
-// out = 255 − in over `channels` · span_capacity contiguous lanes.
-inline void complement(const std::uint16_t* in, std::uint16_t* out, int channels = 1) {
-    kernel_table().complement(in, out, channels);
+// out = 255 − in over `count` lanes of `channels` channels, span_capacity apart.
+inline void complement(const std::uint16_t* in, std::uint16_t* out, int channels, int count) {
+    kernel_table().complement(in, out, channels, count);
 }
 
 // One channel of the 8-bit blender: out = equation(s·S, d·D) finished as
 // BlendArithmetic<model> does, dithered by `threshold` when `dithered` (exact, truncate).
 inline void blend_channel(RoundingModel model, bool dithered, BlendEquation equation, const std::uint16_t* s,
                           const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
-                          const std::uint16_t* threshold, std::uint16_t* out) {
-    kernel_table().blend_channel(model, dithered, equation, s, S, d, D, threshold, out);
+                          const std::uint16_t* threshold, std::uint16_t* out, int count) {
+    kernel_table().blend_channel(model, dithered, equation, s, S, d, D, threshold, out, count);
 }
 
 // `count` interleaved pixels and the four channel arrays of span lanes (lanes[c·span_capacity

@@ -1,6 +1,6 @@
 #pragma once
-// A span: up to 64 horizontally adjacent pixels of one row, the unit of work of the
-// executor, and the stage list that runs over it (the SkRasterPipeline pattern).
+// A span: up to span_capacity (512) horizontally adjacent pixels of one row, the unit of
+// work of the executor, and the stage list that runs over it (the SkRasterPipeline pattern).
 //
 // Every stage is a plain function that loops over the span's lanes; a compiled pass is a
 // vector of {function, context} built once, so nothing per pixel is virtual or allocated.
@@ -10,17 +10,34 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace passplan::runtime {
 
-inline constexpr int span_capacity = 64;
+inline constexpr int span_capacity = 512;
 inline constexpr int max_texture_units = 8;
+
+// The lanes a stage may read or write for a span of `count`: whole blocks of 64, a multiple
+// of every SIMD width (lane_kernels.hpp), so that materialised operands cover what a
+// kernel rounds the count up to.
+constexpr int lanes_in_use(int count) { return (count + 63) / 64 * 64; }
+static_assert(span_capacity % 64 == 0);
 
 // Four channels (r, g, b, a) of span_capacity lanes.
 struct Lanes {
     alignas(64) std::uint16_t channel[4][span_capacity];
 };
+
+// One RGBA value in every lane, shared: a constant operand or blend factor that a pass reads
+// (built only for the passes that read one, a span's worth of lanes per channel).
+inline std::shared_ptr<const Lanes> constant_lanes(std::uint16_t r, std::uint16_t g, std::uint16_t b, std::uint16_t a) {
+    auto lanes = std::make_shared<Lanes>();
+    const std::uint16_t value[4] = {r, g, b, a};
+    for (int channel = 0; channel < 4; ++channel)
+        for (int i = 0; i < span_capacity; ++i) lanes->channel[channel][i] = value[channel];
+    return lanes;
+}
 
 struct SpanState {
     int x = 0;                // column of lane 0

@@ -508,18 +508,20 @@ TEST(RasterDepth, OffsetDepthIsClampedToTheUnitRange) {
 }
 
 TEST(RasterSpans, RowsSplitAtSpanCapacity) {
+    static_assert(runtime::span_capacity == 512, "the expected spans below are in blocks of 512");
     // A wide flat triangle: top edge y = 2 (centres at y = 2.5 are in), left edge x = 5, and
-    // the hypotenuse x = 805 − 800·(y − 2)/6 (a right edge).
+    // the hypotenuse x = 6405 − 6400·(y − 2)/6 (a right edge).
     std::vector<std::tuple<int, int, int>> spans;
     auto record = [&](const FragmentSpan& span) { spans.push_back({span.row, span.x, span.count}); };
-    const RasterOptions options = options_for(RasterRegion{0, 0, 300, 10});
-    EXPECT_GT(rasterize_triangle(at(5, 2), at(805, 2), at(5, 8), options, record), 0u);
-    // Row 2: x < 738.33, so columns 5..299 of the region: 295 pixels = 64·4 + 39.
-    const std::vector<std::tuple<int, int, int>> row2 = {{2, 5, 64}, {2, 69, 64}, {2, 133, 64}, {2, 197, 64}, {2, 261, 39}};
+    const RasterOptions options = options_for(RasterRegion{0, 0, 2400, 10});
+    EXPECT_GT(rasterize_triangle(at(5, 2), at(6405, 2), at(5, 8), options, record), 0u);
+    // Row 2: x < 5871.67, so columns 5..2399 of the region: 2395 pixels = 512·4 + 347.
+    const std::vector<std::tuple<int, int, int>> row2 = {
+        {2, 5, 512}, {2, 517, 512}, {2, 1029, 512}, {2, 1541, 512}, {2, 2053, 347}};
     ASSERT_GE(spans.size(), 7u);
     EXPECT_EQ(std::vector(spans.begin(), spans.begin() + 5), row2);
-    // Row 7 (y = 7.5): x < 71.67, columns 5..71: 67 pixels = 64 + 3.
-    const std::vector<std::tuple<int, int, int>> row7 = {{7, 5, 64}, {7, 69, 3}};
+    // Row 7 (y = 7.5): x < 538.33, columns 5..537: 533 pixels = 512 + 21.
+    const std::vector<std::tuple<int, int, int>> row7 = {{7, 5, 512}, {7, 517, 21}};
     EXPECT_EQ(std::vector(spans.end() - 2, spans.end()), row7);
 }
 

@@ -152,7 +152,7 @@ TEST(Blend, IntegerShortcutsEqualExactRationals) {
 // The ADD and OVER fast paths over every pair / triple.
 TEST(Blend, FastPathsOverEveryInput) {
     auto span = std::make_unique<SpanState>();
-    span->count = span_capacity;
+    span->count = 256; // one lane per alpha code
     plan::BlendState over;
     over.enabled = true;
     over.source_rgb = over.source_alpha = BlendFactor::SrcAlpha;
@@ -163,24 +163,22 @@ TEST(Blend, FastPathsOverEveryInput) {
     const BlendContext add_context = make_blend_context(add, true, false, RoundingModel::Exact, PixelFormat::Rgba8888);
     for (int s = 0; s < 256; ++s)
         for (int d = 0; d < 256; ++d)
-            for (int alpha0 = 0; alpha0 < 256; alpha0 += span_capacity) {
-                for (int i = 0; i < span_capacity; ++i) {
+            {
+                for (int i = 0; i < 256; ++i) {
                     for (int channel = 0; channel < 3; ++channel) {
                         span->previous.channel[channel][i] = std::uint16_t(s);
                         span->destination.channel[channel][i] = std::uint16_t(d);
                     }
-                    span->previous.channel[3][i] = std::uint16_t(alpha0 + i);
+                    span->previous.channel[3][i] = std::uint16_t(i);
                     span->destination.channel[3][i] = std::uint16_t(d);
                 }
                 blend_stage(over_context)(*span, &over_context);
-                for (int i = 0; i < span_capacity; ++i) {
-                    const double alpha = alpha0 + i;
+                for (int i = 0; i < 256; ++i) {
+                    const double alpha = i;
                     ASSERT_EQ(span->output.channel[0][i], std::floor((s * alpha + d * (255 - alpha)) / 255 + 0.5));
                 }
-                if (alpha0 == 0) {
-                    blend_stage(add_context)(*span, &add_context);
-                    ASSERT_EQ(span->output.channel[1][0], std::min(255, s + d));
-                }
+                blend_stage(add_context)(*span, &add_context);
+                ASSERT_EQ(span->output.channel[1][0], std::min(255, s + d));
             }
 }
 

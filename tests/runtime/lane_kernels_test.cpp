@@ -18,6 +18,7 @@ namespace passplan::runtime {
 namespace {
 
 using Block = std::array<std::uint16_t, span_capacity>;
+constexpr int codes = 256; // lanes a block of every code uses (the kernels' count)
 
 // Runs `check` once per instruction set, with the kernels dispatched to it.
 template <class Check> void on_every_instruction_set(Check check) {
@@ -57,15 +58,15 @@ template <RoundingModel model> void check_combine_model() {
             // grid with the extremes (every code for the two-argument functions is a1's).
             for (std::uint32_t a2 = 0; a2 < 256; a2 += function == CombineFunction::Interpolate ? 5 : 256)
                 for (std::uint32_t a0 = 0; a0 < 256; ++a0)
-                    for (std::uint32_t first_a1 = 0; first_a1 < 256; first_a1 += span_capacity) {
+                    for (std::uint32_t first_a1 = 0; first_a1 < 256; first_a1 += codes) {
                         Block in0, in1, in2, out;
-                        for (int i = 0; i < span_capacity; ++i) {
+                        for (int i = 0; i < codes; ++i) {
                             in0[std::size_t(i)] = std::uint16_t(a0);
                             in1[std::size_t(i)] = std::uint16_t(first_a1 + std::uint32_t(i));
                             in2[std::size_t(i)] = std::uint16_t(a2);
                         }
-                        lanes::combine(model, function, shift, in0.data(), in1.data(), in2.data(), out.data());
-                        for (int i = 0; i < span_capacity; ++i) {
+                        lanes::combine(model, function, shift, in0.data(), in1.data(), in2.data(), out.data(), codes);
+                        for (int i = 0; i < codes; ++i) {
                             const std::uint32_t expected =
                                 scalar_combine<model>(function, a0, in1[std::size_t(i)], in2[std::size_t(i)], shift);
                             if (out[std::size_t(i)] != expected && ++mismatches <= 5)
@@ -94,9 +95,9 @@ template <RoundingModel model> void check_dot3_model() {
                 for (std::uint32_t b0 = 0; b0 < 256; b0 += 85)
                     for (std::uint32_t g1 : {0u, 100u, 128u, 255u})
                         for (std::uint32_t b1 : {0u, 127u, 200u, 255u})
-                            for (std::uint32_t first_r1 = 0; first_r1 < 256; first_r1 += span_capacity) {
+                            for (std::uint32_t first_r1 = 0; first_r1 < 256; first_r1 += codes) {
                                 Block first[3], second[3], out;
-                                for (int i = 0; i < span_capacity; ++i) {
+                                for (int i = 0; i < codes; ++i) {
                                     first[0][std::size_t(i)] = std::uint16_t(r0);
                                     first[1][std::size_t(i)] = std::uint16_t(g0);
                                     first[2][std::size_t(i)] = std::uint16_t(b0);
@@ -106,8 +107,8 @@ template <RoundingModel model> void check_dot3_model() {
                                 }
                                 const std::uint16_t* const a0[3] = {first[0].data(), first[1].data(), first[2].data()};
                                 const std::uint16_t* const a1[3] = {second[0].data(), second[1].data(), second[2].data()};
-                                lanes::dot3(model, shift, a0, a1, out.data());
-                                for (int i = 0; i < span_capacity; ++i) {
+                                lanes::dot3(model, shift, a0, a1, out.data(), codes);
+                                for (int i = 0; i < codes; ++i) {
                                     const std::uint32_t expected = CombineArithmetic<model>::dot3_channels(
                                         std::int32_t(r0), std::int32_t(g0), std::int32_t(b0),
                                         second[0][std::size_t(i)], std::int32_t(g1), std::int32_t(b1), shift);
@@ -147,29 +148,78 @@ TEST(LaneKernels, SeveralChannelsAreEachChannelAlone) {
                 operands.lanes[2] = alpha.data() + 3 * span_capacity;
                 operands.stride[2] = 0;
                 std::array<std::uint16_t, 3 * span_capacity> together{};
-                lanes::combine(RoundingModel::Exact, function, shift, operands, together.data(), 3);
+                lanes::combine(RoundingModel::Exact, function, shift, operands, together.data(), 3, span_capacity);
                 for (int channel = 0; channel < 3; ++channel) {
                     Block alone;
                     lanes::combine(RoundingModel::Exact, function, shift, colour.data() + channel * span_capacity,
-                                   other.data() + channel * span_capacity, alpha.data() + 3 * span_capacity, alone.data());
+                                   other.data() + channel * span_capacity, alpha.data() + 3 * span_capacity, alone.data(),
+                                   span_capacity);
                     for (int i = 0; i < span_capacity; ++i)
                         EXPECT_EQ(together[std::size_t(channel * span_capacity + i)], alone[std::size_t(i)])
                             << name_of(function) << " channel " << channel << " lane " << i;
                 }
             }
         std::array<std::uint16_t, 3 * span_capacity> complemented{};
-        lanes::complement(colour.data(), complemented.data(), 3);
+        lanes::complement(colour.data(), complemented.data(), 3, span_capacity);
         for (int i = 0; i < 3 * span_capacity; ++i) EXPECT_EQ(complemented[std::size_t(i)], 255 - colour[std::size_t(i)]);
     });
 }
 
 TEST(LaneKernels, ComplementOfEveryCode) {
     on_every_instruction_set([] {
-        for (std::uint32_t first = 0; first < 256; first += span_capacity) {
+        for (std::uint32_t first = 0; first < 256; first += codes) {
             Block in, out;
-            for (int i = 0; i < span_capacity; ++i) in[std::size_t(i)] = std::uint16_t(first + std::uint32_t(i));
-            lanes::complement(in.data(), out.data());
-            for (int i = 0; i < span_capacity; ++i) EXPECT_EQ(out[std::size_t(i)], 255 - in[std::size_t(i)]);
+            for (int i = 0; i < codes; ++i) in[std::size_t(i)] = std::uint16_t(first + std::uint32_t(i));
+            lanes::complement(in.data(), out.data(), 1, codes);
+            for (int i = 0; i < codes; ++i) EXPECT_EQ(out[std::size_t(i)], 255 - in[std::size_t(i)]);
+        }
+    });
+}
+
+TEST(LaneKernels, ASpanOfFewLanesWritesNoLaneBeyondItsBlocks) {
+    // A short span costs its own lanes, not span_capacity's: every kernel stops within
+    // lanes_in_use(count), and what it writes below count is right.
+    on_every_instruction_set([] {
+        constexpr std::uint16_t untouched = 0xBEEF;
+        for (int count : {1, 3, 64, 65, 200}) {
+            SCOPED_TRACE(count);
+            const int used = lanes_in_use(count);
+            std::array<std::uint16_t, 4 * span_capacity> in{};
+            for (int i = 0; i < 4 * span_capacity; ++i) in[std::size_t(i)] = std::uint16_t(i % 256);
+            auto check = [&](const std::array<std::uint16_t, 4 * span_capacity>& out, int channels, auto expected) {
+                for (int channel = 0; channel < channels; ++channel)
+                    for (int i = 0; i < span_capacity; ++i) {
+                        const std::size_t at = std::size_t(channel * span_capacity + i);
+                        if (i < count) {
+                            EXPECT_EQ(out[at], expected(at)) << "lane " << i;
+                        } else if (i >= used) {
+                            EXPECT_EQ(out[at], untouched) << "lane " << i;
+                        }
+                    }
+            };
+            std::array<std::uint16_t, 4 * span_capacity> out;
+            out.fill(untouched);
+            lanes::complement(in.data(), out.data(), 3, count);
+            check(out, 3, [&](std::size_t at) { return std::uint16_t(255 - in[at]); });
+            out.fill(untouched);
+            lanes::Operands operands;
+            operands.lanes[0] = in.data();
+            operands.stride[0] = span_capacity;
+            operands.lanes[1] = in.data();
+            operands.stride[1] = span_capacity;
+            lanes::combine(RoundingModel::Exact, CombineFunction::Add, 0, operands, out.data(), 3, count);
+            check(out, 3, [&](std::size_t at) { return std::uint16_t(std::min(2 * in[at], 255)); });
+            out.fill(untouched);
+            const std::uint16_t* const triple[3] = {in.data(), in.data(), in.data()};
+            lanes::dot3(RoundingModel::Exact, 0, triple, triple, out.data(), count);
+            check(out, 1, [&](std::size_t at) {
+                const std::int32_t v = in[at];
+                return std::uint16_t(CombineArithmetic<RoundingModel::Exact>::dot3_channels(v, v, v, v, v, v, 0));
+            });
+            out.fill(untouched);
+            lanes::blend_channel(RoundingModel::Exact, false, BlendEquation::Max, in.data(), in.data(), in.data(),
+                                 in.data(), in.data(), out.data(), count);
+            check(out, 1, [&](std::size_t at) { return in[at]; });
         }
     });
 }
@@ -201,9 +251,9 @@ template <RoundingModel model, bool dithered> void check_blend_model() {
         for (std::uint32_t S : {0u, 1u, 77u, 128u, 200u, 254u, 255u})
             for (std::uint32_t D : {0u, 1u, 100u, 127u, 255u})
                 for (std::uint32_t s = 0; s < 256; ++s)
-                    for (std::uint32_t first_d = 0; first_d < 256; first_d += span_capacity) {
+                    for (std::uint32_t first_d = 0; first_d < 256; first_d += codes) {
                         Block sv, Sv, dv, Dv, tv, out;
-                        for (int i = 0; i < span_capacity; ++i) {
+                        for (int i = 0; i < codes; ++i) {
                             sv[std::size_t(i)] = std::uint16_t(s);
                             Sv[std::size_t(i)] = std::uint16_t(S);
                             dv[std::size_t(i)] = std::uint16_t(first_d + std::uint32_t(i));
@@ -211,8 +261,8 @@ template <RoundingModel model, bool dithered> void check_blend_model() {
                             tv[std::size_t(i)] = std::uint16_t((s + std::uint32_t(i)) % 16);
                         }
                         lanes::blend_channel(model, dithered, equation, sv.data(), Sv.data(), dv.data(), Dv.data(),
-                                             tv.data(), out.data());
-                        for (int i = 0; i < span_capacity; ++i) {
+                                             tv.data(), out.data(), codes);
+                        for (int i = 0; i < codes; ++i) {
                             const std::uint32_t expected = scalar_blend<model, dithered>(
                                 equation, s, S, dv[std::size_t(i)], D, tv[std::size_t(i)]);
                             if (out[std::size_t(i)] != expected && ++mismatches <= 5)
