@@ -4,6 +4,7 @@
 #include "runtime/unorm.hpp"
 
 #include <algorithm>
+#include <functional>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -59,7 +60,9 @@ template <RoundingModel model> constexpr std::uint16_t product(std::uint16_t a0,
 
 // One pixel, the scalar tail (same formulas as the general path).
 template <RoundingModel model, bool modulate, FastBlend blend>
-inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_first, std::uint16_t* destination) {
+inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_first, const FastPathContext& context,
+                        std::uint16_t* stored) {
+    std::uint16_t destination[4] = {stored[0], stored[1], stored[2], stored[3]};
     std::uint16_t source[4];
     for (int channel = 0; channel < 4; ++channel) {
         source[channel] = first[std::size_t(channel)];
@@ -77,6 +80,10 @@ inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_f
             destination[channel] = std::uint16_t(model == RoundingModel::Truncate ? div255_floor(x) : div255_round(x));
         }
     }
+    // The channels the format stores: luminance keeps r in r, g and b.
+    for (int channel = 0; channel < 4; ++channel)
+        if (context.writes[std::size_t(channel)])
+            stored[channel] = destination[context.luminance && channel < 3 ? 0 : channel];
 }
 
 #if defined(__SSE2__)
@@ -109,9 +116,20 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
     const Rgba8* second = modulate ? &context.second->texels[span.first_pixel] : nullptr;
     std::uint16_t* destination = &context.framebuffer->color[span.first_pixel * 4];
     const bool previous_first = context.previous_first;
+    // A format with fewer channels than rgba8888 (rgb888, l8, a8) keeps what it does not store.
+    const bool partial = context.luminance || !std::all_of(context.writes.begin(), context.writes.end(), std::identity());
     int i = 0;
 #if defined(__SSE2__)
     const __m128i zero = _mm_setzero_si128();
+    const __m128i written = _mm_setr_epi16(
+        context.writes[0] ? -1 : 0, context.writes[1] ? -1 : 0, context.writes[2] ? -1 : 0, context.writes[3] ? -1 : 0,
+        context.writes[0] ? -1 : 0, context.writes[1] ? -1 : 0, context.writes[2] ? -1 : 0, context.writes[3] ? -1 : 0);
+    const bool luminance = context.luminance; // a local: the stores below may alias the context
+    auto finish = [partial, luminance, written](__m128i value, __m128i stored) {
+        if (!partial) return value;
+        if (luminance) value = _mm_shufflehi_epi16(_mm_shufflelo_epi16(value, 0xC0), 0xC0); // (r, r, r, a)
+        return _mm_or_si128(_mm_and_si128(written, value), _mm_andnot_si128(written, stored));
+    };
     for (; i + 4 <= span.count; i += 4) {
         const __m128i texels = _mm_loadu_si128(reinterpret_cast<const __m128i*>(first + i));
         __m128i low = _mm_unpacklo_epi8(texels, zero);
@@ -124,16 +142,16 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
         }
         auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i) * 4);
         __m128i stored_low = zero, stored_high = zero;
-        if constexpr (blend != FastBlend::None) {
+        if (blend != FastBlend::None || partial) {
             stored_low = _mm_loadu_si128(target);
             stored_high = _mm_loadu_si128(target + 1);
         }
-        _mm_storeu_si128(target, blend_two<model, blend>(low, stored_low));
-        _mm_storeu_si128(target + 1, blend_two<model, blend>(high, stored_high));
+        _mm_storeu_si128(target, finish(blend_two<model, blend>(low, stored_low), stored_low));
+        _mm_storeu_si128(target + 1, finish(blend_two<model, blend>(high, stored_high), stored_high));
     }
 #endif
     for (; i < span.count; ++i)
-        fused_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first,
+        fused_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first, context,
                                             destination + std::size_t(i) * 4);
 }
 
@@ -156,7 +174,11 @@ std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebu
     const plan::Pass& pass = *shape.pass;
     const auto& units = shape.units;
     const auto& textures = shape.textures;
-    if (framebuffer.format != PixelFormat::Rgba8888) return std::nullopt;
+    // Every 8-bit format: the others store codes of other widths. An absent destination
+    // channel (alpha of rgb888 and l8, colour of a8) feeds only the result of its own
+    // channel, which is not stored; l8's g and b hold L, and only r's result is stored.
+    const FormatLayout& layout = layout_of(framebuffer.format);
+    if (!layout.all_8_bit) return std::nullopt;
     if (shape.tests_active || pass.logic_op) return std::nullopt;
     if (!std::all_of(pass.color_mask.begin(), pass.color_mask.end(), [](bool write) { return write; }))
         return std::nullopt;
@@ -185,6 +207,8 @@ std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebu
     context.framebuffer = &framebuffer;
     context.blend = *blend;
     context.previous_first = previous_first;
+    context.luminance = layout.luminance;
+    for (int channel = 0; channel < 4; ++channel) context.writes[std::size_t(channel)] = layout.bits[std::size_t(channel)] > 0;
     StageFunction function = nullptr;
     switch (shape.model) {
     case RoundingModel::Truncate: function = fused_function<RoundingModel::Truncate>(modulate, *blend); break;

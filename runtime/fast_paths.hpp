@@ -2,8 +2,8 @@
 // Whole-pass fast paths, as pixman's fast_path tables: a few pass shapes that plans use all
 // the time run fused on interleaved pixels instead of through the general stage list.
 //
-// A shape matches only where it computes the same codes as the general path (rgba8888, RGBA
-// textures, no tests, no masks, no dithering effect; every rounding model's product, OVER
+// A shape matches only where it computes the same codes as the general path (formats of 8-bit
+// channels: rgba8888, rgb888, l8, a8; RGBA textures, no tests, no masks, no dithering effect; every rounding model's product, OVER
 // under exact and truncate), so the table is purely a speed-up:
 // tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes.
 //
@@ -15,6 +15,7 @@
 #include "runtime/image.hpp"
 #include "runtime/span.hpp"
 
+#include <array>
 #include <optional>
 #include <span>
 
@@ -28,6 +29,8 @@ struct FastPathContext {
     Framebuffer* framebuffer = nullptr;
     FastBlend blend = FastBlend::None;
     bool previous_first = true; // MODULATE reads PREVIOUS as its first argument
+    std::array<bool, 4> writes{true, true, true, true}; // the channels the format stores
+    bool luminance = false; // l8: the red result goes to r, g and b
 };
 
 // What the executor knows about a compiled pass, for matching.

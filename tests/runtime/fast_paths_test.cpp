@@ -50,6 +50,9 @@ struct Outcome {
 Outcome run(const plan::Plan& plan, const Bindings& bindings, bool fast_paths, PixelFormat format = PixelFormat::Rgba8888,
             RoundingModel model = RoundingModel::Exact) {
     Outcome outcome{make_framebuffer(71, 13, format), {}};
+    // Channels a format does not store hold something other than 0, which both paths keep.
+    for (std::size_t i = 0; i < outcome.framebuffer.color.size(); ++i)
+        outcome.framebuffer.color[i] = std::uint16_t(i * 7 % 256);
     // A non-trivial destination: clear, then an unfused pass of noise.
     plan::Plan prepared = plan;
     plan::Pass noise;
@@ -82,27 +85,29 @@ plan::Pass swapped_arguments(plan::Pass pass) {
     return pass;
 }
 
-TEST_F(FastPaths, EveryShapeMatchesTheGeneralPathUnderEveryModel) {
-    for (RoundingModel model : {RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Swrast,
-                                RoundingModel::Llvmpipe, RoundingModel::Softpipe})
-        for (bool modulate : {false, true})
-            for (bool swapped : {false, true})
-                for (int blend : {0, 1, 2}) {
-                    if (swapped && !modulate) continue;
-                    const plan::Pass pass = swapped ? swapped_arguments(shaped_pass(modulate, blend)) : shaped_pass(modulate, blend);
-                    plan::Plan plan;
-                    plan.steps = {pass, pass};
-                    const Outcome fast = run(plan, bindings, true, PixelFormat::Rgba8888, model);
-                    const Outcome general = run(plan, bindings, false, PixelFormat::Rgba8888, model);
-                    // OVER is fused where the model blends as exact or truncate does.
-                    const bool fused = blend != 2 || model == RoundingModel::Exact || model == RoundingModel::Truncate;
-                    const std::string where = std::string(name_of(model)) + (modulate ? " modulate" : "") +
-                                              (swapped ? " swapped" : "") + " blend " + std::to_string(blend);
-                    EXPECT_EQ(fast.counters.fast_path_passes, fused ? 2 : 0) << where;
-                    EXPECT_EQ(general.counters.fast_path_passes, 0);
-                    EXPECT_EQ(fast.counters.fragments_written, general.counters.fragments_written);
-                    ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color) << where;
-                }
+TEST_F(FastPaths, EveryShapeMatchesTheGeneralPathUnderEveryModelAndEightBitFormat) {
+    for (PixelFormat format : {PixelFormat::Rgba8888, PixelFormat::Rgb888, PixelFormat::L8, PixelFormat::A8})
+        for (RoundingModel model : {RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Swrast,
+                                    RoundingModel::Llvmpipe, RoundingModel::Softpipe})
+            for (bool modulate : {false, true})
+                for (bool swapped : {false, true})
+                    for (int blend : {0, 1, 2}) {
+                        if (swapped && !modulate) continue;
+                        const plan::Pass pass = swapped ? swapped_arguments(shaped_pass(modulate, blend)) : shaped_pass(modulate, blend);
+                        plan::Plan plan;
+                        plan.steps = {pass, pass};
+                        const Outcome fast = run(plan, bindings, true, format, model);
+                        const Outcome general = run(plan, bindings, false, format, model);
+                        // OVER is fused where the model blends as exact or truncate does.
+                        const bool fused = blend != 2 || model == RoundingModel::Exact || model == RoundingModel::Truncate;
+                        const std::string where = std::string(info(format).name) + " " + std::string(name_of(model)) +
+                                                  (modulate ? " modulate" : "") +
+                                                  (swapped ? " swapped" : "") + " blend " + std::to_string(blend);
+                        EXPECT_EQ(fast.counters.fast_path_passes, fused ? 2 : 0) << where;
+                        EXPECT_EQ(general.counters.fast_path_passes, 0);
+                        EXPECT_EQ(fast.counters.fragments_written, general.counters.fragments_written);
+                        ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color) << where;
+                    }
 }
 
 TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
@@ -125,7 +130,10 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
     plan::Pass rgb_texture = shaped_pass(false, 1);
     rgb_texture.stages[0].texture = "RGB";
     EXPECT_EQ(fused_count(rgb_texture), 0);
-    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgb888), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgb888), 1);
+    for (PixelFormat format : {PixelFormat::Rgb565, PixelFormat::Rgba4444, PixelFormat::Rgba5551, PixelFormat::Rgba16,
+                               PixelFormat::Float32})
+        EXPECT_EQ(fused_count(shaped_pass(true, 1), format), 0) << info(format).name;
     // The float-chain models round one product as exact does; their OVER differs.
     for (RoundingModel model : {RoundingModel::Llvmpipe, RoundingModel::Softpipe}) {
         EXPECT_EQ(fused_count(shaped_pass(true, 0), PixelFormat::Rgba8888, model), 1);
