@@ -272,6 +272,20 @@ template <RoundingModel model, bool dithered> void blend_8bit(SpanState& span, c
     blend_lanes_8<model, dithered>(context, span, span.destination, span.output);
 }
 
+// 8-bit values stored as the format's codes (store_from_8 on the SIMD kernels); a channel
+// the format does not store gets 0.
+void store_lanes_from_8(const BlendContext& context, RoundingModel model, const Lanes& values, SpanState& span) {
+    for (int channel = 0; channel < 4; ++channel) {
+        const int bits = context.layout.bits[std::size_t(channel)];
+        std::uint16_t* out = span.output.channel[channel];
+        if (bits == 0)
+            std::fill_n(out, span.count, std::uint16_t(0));
+        else
+            lanes::store_from_8(model, context.dither, bits, values.channel[channel], span.dither_threshold, out,
+                                span.count);
+    }
+}
+
 // llvmpipe and swrast on formats that are not 8 bits: read as 8 bits, blend, store back.
 template <RoundingModel model> void blend_widened(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const BlendContext*>(opaque);
@@ -285,14 +299,7 @@ template <RoundingModel model> void blend_widened(SpanState& span, const void* o
     }
     Lanes& result8 = span.next;
     blend_lanes_8<model, false>(context, span, destination8, result8);
-    for (int channel = 0; channel < 4; ++channel) {
-        const int bits = context.layout.bits[std::size_t(channel)];
-        for (int i = 0; i < span.count; ++i)
-            span.output.channel[channel][i] =
-                bits == 0 ? 0
-                          : std::uint16_t(store_from_8(model, result8.channel[channel][i], bits, context.dither,
-                                                       span.dither_threshold[i]));
-    }
+    store_lanes_from_8(context, model, result8, span);
 }
 
 // The two blends multi-pass plans use most, in integers: ONE + ONE (an accumulation) gives
@@ -312,14 +319,15 @@ bool blend_integer(const BlendContext& context, SpanState& span, Quantization qu
             std::fill_n(out, span.count, std::uint16_t(0));
             continue;
         }
-        const std::uint32_t max = code_max(bits);
         const std::uint16_t* s = span.previous.channel[channel];
         const std::uint16_t* d = span.destination.channel[channel];
-        for (int i = 0; i < span.count; ++i) {
-            const std::uint32_t threshold = span.dither_threshold[i];
-            out[i] = std::uint16_t(accumulate ? std::min(max, d[i] + quantize_over_255(s[i] * max, quantization, threshold))
-                                              : quantize_over_255(std::uint32_t(s[i]) * d[i], quantization, threshold));
+        if (bits <= 8 || accumulate) {
+            lanes::blend_integer(accumulate, quantization, bits, s, d, span.dither_threshold, out, span.count);
+            continue;
         }
+        // s·d does not fit 16-bit lanes for 16-bit codes.
+        for (int i = 0; i < span.count; ++i)
+            out[i] = std::uint16_t(quantize_over_255(std::uint32_t(s[i]) * d[i], quantization, span.dither_threshold[i]));
     }
     return true;
 }
@@ -419,19 +427,9 @@ void convert_8bit(SpanState& span, const void*) {
                     sizeof(std::uint16_t) * std::size_t(span.count));
 }
 
-template <RoundingModel model> void convert_codes(SpanState& span, const void* opaque) {
+void convert_codes(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const BlendContext*>(opaque);
-    for (int channel = 0; channel < 4; ++channel) {
-        const int bits = context.layout.bits[std::size_t(channel)];
-        std::uint16_t* out = span.output.channel[channel];
-        if (bits == 0) {
-            std::fill_n(out, span.count, std::uint16_t(0));
-            continue;
-        }
-        const std::uint16_t* values = span.previous.channel[channel];
-        for (int i = 0; i < span.count; ++i)
-            out[i] = std::uint16_t(store_from_8(model, values[i], bits, context.dither, span.dither_threshold[i]));
-    }
+    store_lanes_from_8(context, context.model, span.previous, span);
 }
 
 void convert_float(SpanState& span, const void*) {
@@ -452,16 +450,7 @@ StageFunction blend_stage(const BlendContext& context) {
             return context.dither ? &blend_8bit<model, true> : &blend_8bit<model, false>;
         });
     }
-    if (!context.blending) {
-        switch (context.model) {
-        case RoundingModel::Llvmpipe: return &convert_codes<RoundingModel::Llvmpipe>;
-        case RoundingModel::Truncate: return &convert_codes<RoundingModel::Truncate>;
-        case RoundingModel::Swrast: return &convert_codes<RoundingModel::Swrast>;
-        case RoundingModel::Softpipe:
-        case RoundingModel::Exact: break;
-        }
-        return &convert_codes<RoundingModel::Exact>;
-    }
+    if (!context.blending) return &convert_codes;
     switch (context.model) {
     case RoundingModel::Llvmpipe: return &blend_widened<RoundingModel::Llvmpipe>;
     case RoundingModel::Swrast: return &blend_widened<RoundingModel::Swrast>;

@@ -12,6 +12,7 @@
 #include <hwy/highway.h>
 
 #include "runtime/lane_kernels.hpp"
+#include "runtime/pixel_convert.hpp"
 #include "runtime/span.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -162,6 +163,18 @@ void Complement(const std::uint16_t* in, std::uint16_t* out, int channels, int c
             hn::StoreU(hn::Sub(hn::Set(d, 255), hn::LoadU(d, in + i)), d, out + i);
 }
 
+// Q(x/255) for x ≤ 255² as quantize_over_255: rounded, floored, or floor plus one where
+// frac·255·32 > 255·(2·threshold + 1).
+template <Quantization quantization> HWY_INLINE V16 quantize_255(D16 d, V16 x, const std::uint16_t* threshold) {
+    if constexpr (quantization == Quantization::Nearest) return divide_255<RoundingModel::Exact>(d, x);
+    const V16 whole = divide_255<RoundingModel::Truncate>(d, x);
+    if constexpr (quantization == Quantization::Floor) return whole;
+    const V16 c255 = hn::Set(d, 255);
+    const V16 remainder = hn::Sub(x, hn::Mul(whole, c255));
+    const V16 limit = hn::Mul(hn::Add(hn::ShiftLeft<1>(hn::LoadU(d, threshold)), hn::Set(d, 1)), c255);
+    return hn::IfThenElse(hn::Gt(hn::ShiftLeft<5>(remainder), limit), hn::Add(whole, hn::Set(d, 1)), whole);
+}
+
 // The blender of BlendArithmetic<model>: exact and truncate keep the products (one = 255²)
 // and round once; llvmpipe and swrast round each product to a code (one = 255) and add.
 template <RoundingModel model, bool dithered, BlendEquation equation>
@@ -170,7 +183,6 @@ void blend_span(const std::uint16_t* s, const std::uint16_t* S, const std::uint1
     constexpr bool rounds_each_product = model == RoundingModel::Llvmpipe || model == RoundingModel::Swrast;
     const D16 d;
     const V16 one = hn::Set(d, rounds_each_product ? 255 : 255 * 255);
-    const V16 c255 = hn::Set(d, 255);
     auto term = [&](V16 value, V16 factor) {
         if constexpr (model == RoundingModel::Llvmpipe) {
             const V16 product = hn::Mul(value, factor); // (p + (p >> 8) + 128) >> 8 ≤ 65407
@@ -202,11 +214,7 @@ void blend_span(const std::uint16_t* s, const std::uint16_t* S, const std::uint1
             if constexpr (rounds_each_product) {
                 result = combined;
             } else if constexpr (dithered) {
-                // floor(c) plus one when frac(c)·255·32 > 255·(2·threshold + 1).
-                const V16 whole = divide_255<RoundingModel::Truncate>(d, combined);
-                const V16 remainder = hn::Sub(combined, hn::Mul(whole, c255));
-                const V16 limit = hn::Mul(hn::Add(hn::ShiftLeft<1>(hn::LoadU(d, threshold + i)), hn::Set(d, 1)), c255);
-                result = hn::IfThenElse(hn::Gt(hn::ShiftLeft<5>(remainder), limit), hn::Add(whole, hn::Set(d, 1)), whole);
+                result = quantize_255<Quantization::Dither>(d, combined, threshold + i);
             } else {
                 result = divide_255<model>(d, combined);
             }
@@ -243,6 +251,72 @@ void BlendChannel(RoundingModel model, bool dithered, BlendEquation equation, co
         return dithered ? blend_model<RoundingModel::Exact, true>(equation, s, S, d, D, threshold, out, lanes)
                         : blend_model<RoundingModel::Exact, false>(equation, s, S, d, D, threshold, out, lanes);
     }
+}
+
+// out = finish(Q(x)) over the lanes, x = product(i): the quantisation chosen once per call.
+template <class Product, class Finish>
+HWY_INLINE void quantize_lanes(Quantization quantization, const std::uint16_t* threshold, std::uint16_t* out,
+                               std::size_t count, Product product, Finish finish) {
+    const D16 d;
+    auto run = [&](auto constant) {
+        for (std::size_t i = 0; i < count; i += hn::Lanes(d))
+            hn::StoreU(finish(i, quantize_255<decltype(constant)::value>(d, product(i), threshold + i)), d, out + i);
+    };
+    switch (quantization) {
+    case Quantization::Floor: return run(std::integral_constant<Quantization, Quantization::Floor>{});
+    case Quantization::Dither: return run(std::integral_constant<Quantization, Quantization::Dither>{});
+    case Quantization::Nearest: break;
+    }
+    run(std::integral_constant<Quantization, Quantization::Nearest>{});
+}
+
+void StoreFrom8(RoundingModel model, bool dither, int bits, const std::uint16_t* values, const std::uint16_t* threshold,
+                std::uint16_t* out, int count) {
+    const D16 d;
+    const std::size_t lanes = std::size_t(count);
+    if (bits == 8) {
+        for (std::size_t i = 0; i < lanes; i += hn::Lanes(d)) hn::StoreU(hn::LoadU(d, values + i), d, out + i);
+        return;
+    }
+    if (bits > 8) { // 16 bits: k·65535/255 = 257k exactly, under every model
+        for (std::size_t i = 0; i < lanes; i += hn::Lanes(d))
+            hn::StoreU(hn::Mul(hn::LoadU(d, values + i), hn::Set(d, 257)), d, out + i);
+        return;
+    }
+    // As store_from_8: llvmpipe rounds to 4 bits and drops bits to the other widths, swrast
+    // drops them unless it dithers.
+    const bool rounds_to_4 = model == RoundingModel::Llvmpipe && bits == 4;
+    if (!rounds_to_4 && (model == RoundingModel::Llvmpipe || (model == RoundingModel::Swrast && !dither))) {
+        for (std::size_t i = 0; i < lanes; i += hn::Lanes(d))
+            hn::StoreU(hn::ShiftRightSame(hn::LoadU(d, values + i), 8 - bits), d, out + i);
+        return;
+    }
+    const V16 max = hn::Set(d, std::uint16_t((1u << bits) - 1));
+    quantize_lanes(
+        rounds_to_4 ? Quantization::Nearest : quantization_of(model, dither), threshold, out, lanes,
+        [&](std::size_t i) { return hn::Mul(hn::LoadU(d, values + i), max); }, [](std::size_t, V16 code) { return code; });
+}
+
+void BlendInteger(bool accumulate, Quantization quantization, int bits, const std::uint16_t* s, const std::uint16_t* d_codes,
+                  const std::uint16_t* threshold, std::uint16_t* out, int count) {
+    const D16 d;
+    const std::size_t lanes = std::size_t(count);
+    if (bits > 8) { // 16 bits, accumulating: d + 257s, saturated
+        for (std::size_t i = 0; i < lanes; i += hn::Lanes(d))
+            hn::StoreU(hn::SaturatedAdd(hn::LoadU(d, d_codes + i), hn::Mul(hn::LoadU(d, s + i), hn::Set(d, 257))), d,
+                       out + i);
+        return;
+    }
+    const V16 max = hn::Set(d, std::uint16_t((1u << bits) - 1));
+    if (accumulate)
+        quantize_lanes(
+            quantization, threshold, out, lanes, [&](std::size_t i) { return hn::Mul(hn::LoadU(d, s + i), max); },
+            [&](std::size_t i, V16 code) { return hn::Min(max, hn::Add(hn::LoadU(d, d_codes + i), code)); });
+    else
+        quantize_lanes(
+            quantization, threshold, out, lanes,
+            [&](std::size_t i) { return hn::Mul(hn::LoadU(d, s + i), hn::LoadU(d, d_codes + i)); },
+            [](std::size_t, V16 code) { return code; });
 }
 
 // Interleaved pixels to channel lanes and back, whole vectors of pixels at a time; the
@@ -326,6 +400,8 @@ HWY_EXPORT(Combine);
 HWY_EXPORT(Dot3);
 HWY_EXPORT(Complement);
 HWY_EXPORT(BlendChannel);
+HWY_EXPORT(StoreFrom8);
+HWY_EXPORT(BlendInteger);
 HWY_EXPORT(WidenRgba8);
 HWY_EXPORT(DeinterleaveRgba16);
 HWY_EXPORT(InterleaveRgba16);
@@ -336,6 +412,7 @@ KernelTable chosen_kernel_table() {
     const auto index = hwy::GetChosenTarget().GetIndex();
     return KernelTable{HWY_DISPATCH_TABLE(Combine)[index],         HWY_DISPATCH_TABLE(Dot3)[index],
                        HWY_DISPATCH_TABLE(Complement)[index],      HWY_DISPATCH_TABLE(BlendChannel)[index],
+                       HWY_DISPATCH_TABLE(StoreFrom8)[index],      HWY_DISPATCH_TABLE(BlendInteger)[index],
                        HWY_DISPATCH_TABLE(WidenRgba8)[index],      HWY_DISPATCH_TABLE(DeinterleaveRgba16)[index],
                        HWY_DISPATCH_TABLE(InterleaveRgba16)[index],  HWY_DISPATCH_TABLE(StoreRgba16Masked)[index]};
 }

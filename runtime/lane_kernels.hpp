@@ -17,6 +17,10 @@
 #include <string>
 #include <vector>
 
+namespace passplan::runtime {
+enum class Quantization : std::uint8_t; // pixel_convert.hpp
+}
+
 namespace passplan::runtime::lanes {
 
 // The models whose combine and blend arithmetic the kernels do (llvmpipe's and softpipe's
@@ -42,6 +46,9 @@ struct KernelTable {
     void (*complement)(const std::uint16_t*, std::uint16_t*, int, int);
     void (*blend_channel)(RoundingModel, bool, BlendEquation, const std::uint16_t*, const std::uint16_t*,
                           const std::uint16_t*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*, int);
+    void (*store_from_8)(RoundingModel, bool, int, const std::uint16_t*, const std::uint16_t*, std::uint16_t*, int);
+    void (*blend_integer)(bool, Quantization, int, const std::uint16_t*, const std::uint16_t*, const std::uint16_t*,
+                          std::uint16_t*, int);
     void (*widen_rgba8)(const std::uint8_t*, std::uint16_t*, int);
     void (*deinterleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
     void (*interleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
@@ -88,6 +95,21 @@ inline void blend_channel(RoundingModel model, bool dithered, BlendEquation equa
                           const std::uint16_t* S, const std::uint16_t* d, const std::uint16_t* D,
                           const std::uint16_t* threshold, std::uint16_t* out, int count) {
     kernel_table().blend_channel(model, dithered, equation, s, S, d, D, threshold, out, count);
+}
+
+// One channel of 8-bit values stored in a channel of `bits` bits (1..8 or 16), as
+// store_from_8(model, value, bits, dither, threshold) (pixel_convert.hpp).
+inline void store_from_8(RoundingModel model, bool dither, int bits, const std::uint16_t* values,
+                         const std::uint16_t* threshold, std::uint16_t* out, int count) {
+    kernel_table().store_from_8(model, dither, bits, values, threshold, out, count);
+}
+
+// The integer blends of a channel of `bits` bits (1..8; 16 only accumulating), with M = 2^b − 1:
+// accumulate (ONE, ONE): min(M, d + Q(s·M/255)); otherwise (DST_COLOR·s): Q(s·d/255), Q as
+// quantize_over_255.
+inline void blend_integer(bool accumulate, Quantization quantization, int bits, const std::uint16_t* s,
+                          const std::uint16_t* d, const std::uint16_t* threshold, std::uint16_t* out, int count) {
+    kernel_table().blend_integer(accumulate, quantization, bits, s, d, threshold, out, count);
 }
 
 // `count` interleaved pixels and the four channel arrays of span lanes (lanes[c·span_capacity

@@ -4,6 +4,7 @@
 // and DOT3 spaces on a dense grid.
 
 #include "runtime/lane_kernels.hpp"
+#include "runtime/pixel_convert.hpp"
 #include "runtime/rounding.hpp"
 #include "runtime/span.hpp"
 
@@ -282,6 +283,71 @@ TEST(LaneKernels, BlendMatchesTheScalarFormulas) {
         check_blend_model<RoundingModel::Truncate, true>();
         check_blend_model<RoundingModel::Llvmpipe, false>();
         check_blend_model<RoundingModel::Swrast, false>();
+    });
+}
+
+TEST(LaneKernels, StoreFrom8MatchesTheScalarConversion) {
+    // Every 8-bit value into every width a format has, under every model, with and without
+    // dithering, each value against all 16 thresholds.
+    on_every_instruction_set([] {
+        int mismatches = 0;
+        for (RoundingModel model : {RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Llvmpipe,
+                                    RoundingModel::Softpipe, RoundingModel::Swrast})
+            for (bool dither : {false, true})
+                for (int bits : {1, 2, 3, 4, 5, 6, 8, 16})
+                    for (int offset = 0; offset < 16; ++offset) {
+                        Block values, thresholds, out;
+                        for (int i = 0; i < codes; ++i) {
+                            values[std::size_t(i)] = std::uint16_t(i);
+                            thresholds[std::size_t(i)] = std::uint16_t((i + offset) % 16);
+                        }
+                        lanes::store_from_8(model, dither, bits, values.data(), thresholds.data(), out.data(), codes);
+                        for (int i = 0; i < codes; ++i) {
+                            const std::uint32_t expected =
+                                store_from_8(model, std::uint32_t(i), bits, dither, thresholds[std::size_t(i)]);
+                            if (out[std::size_t(i)] != expected && ++mismatches <= 5)
+                                ADD_FAILURE() << name_of(model) << " dither " << dither << " bits " << bits
+                                              << " value " << i << ": kernel " << out[std::size_t(i)] << ", scalar "
+                                              << expected;
+                        }
+                    }
+        EXPECT_EQ(mismatches, 0);
+    });
+}
+
+TEST(LaneKernels, IntegerBlendsMatchTheScalarFormulas) {
+    // ONE + ONE and DST_COLOR·s on every (s, d) pair of each narrow width (16 bits: a grid of
+    // d, accumulating only), every quantisation, the thresholds cycling with d.
+    on_every_instruction_set([] {
+        int mismatches = 0;
+        for (Quantization quantization : {Quantization::Nearest, Quantization::Floor, Quantization::Dither})
+            for (bool accumulate : {true, false})
+                for (int bits : {1, 2, 4, 5, 6, 8, 16}) {
+                    if (bits == 16 && !accumulate) continue;
+                    const std::uint32_t max = code_max(bits);
+                    const std::uint32_t step = bits == 16 ? 257 : 1;
+                    for (std::uint32_t d = 0; d <= max; d += step) {
+                        Block s, destination, thresholds, out;
+                        for (int i = 0; i < codes; ++i) {
+                            s[std::size_t(i)] = std::uint16_t(i);
+                            destination[std::size_t(i)] = std::uint16_t(d);
+                            thresholds[std::size_t(i)] = std::uint16_t((std::uint32_t(i) + d) % 16);
+                        }
+                        lanes::blend_integer(accumulate, quantization, bits, s.data(), destination.data(),
+                                             thresholds.data(), out.data(), codes);
+                        for (int i = 0; i < codes; ++i) {
+                            const std::uint32_t threshold = thresholds[std::size_t(i)];
+                            const std::uint32_t expected =
+                                accumulate ? std::min(max, d + quantize_over_255(std::uint32_t(i) * max, quantization, threshold))
+                                           : quantize_over_255(std::uint32_t(i) * d, quantization, threshold);
+                            if (out[std::size_t(i)] != expected && ++mismatches <= 5)
+                                ADD_FAILURE() << (accumulate ? "ONE+ONE" : "DST_COLOR") << " bits " << bits << " s "
+                                              << i << " d " << d << ": kernel " << out[std::size_t(i)] << ", scalar "
+                                              << expected;
+                        }
+                    }
+                }
+        EXPECT_EQ(mismatches, 0);
     });
 }
 
