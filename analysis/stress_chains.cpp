@@ -124,7 +124,7 @@ std::vector<Measured> observe(const StressCase& stress_case, const plan::Plan& p
     for (int k = 0; k < measured_channels; ++k) code_max[std::size_t(k)] = double((1u << format.bits[std::size_t(k)]) - 1);
 
     const std::size_t pixels = std::size_t(stress_case.width) * std::size_t(stress_case.height);
-    std::vector<std::uint16_t> previous;
+    runtime::ColorCodes previous;
     std::vector<int> last_change(pixels * measured_channels, 0); // pass that last changed each sample
     std::vector<Measured> results(observations.size());
     std::size_t next = 0;
@@ -433,7 +433,7 @@ std::vector<std::vector<std::uint16_t>> chain_codes(const StressCase& stress_cas
             const int pass = int(step_index) - stress_case.setup_steps + 1;
             if (auto found = wanted.find(pass); found != wanted.end())
                 for (std::size_t index : found->second)
-                    if (codes[index].empty()) codes[index] = framebuffer.color;
+                    if (codes[index].empty()) codes[index] = framebuffer.color.to_words();
         };
         runtime::Framebuffer framebuffer = runtime::make_framebuffer(stress_case.width, stress_case.height, plan.framebuffer);
         execute(plan, stress_case.bindings, framebuffer, options);

@@ -26,7 +26,7 @@ void render_overdraw(benchmark::State& state, bool skip) {
     RenderCounters counters;
     for (auto _ : state) {
         RenderResult result = render_scene(prepared, options);
-        benchmark::DoNotOptimize(result.framebuffer.color.data());
+        benchmark::ClobberMemory();
         counters = result.counters;
     }
     const double visible = double(counters.visible_pixels);

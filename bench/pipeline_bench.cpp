@@ -75,7 +75,6 @@ void run_plan(benchmark::State& state, const plan::Plan& plan, int threads = 1, 
     runtime::execute(plan, bindings(size), framebuffer, options); // warm the framebuffer
     for (auto _ : state) {
         runtime::execute(plan, bindings(size), framebuffer, options);
-        benchmark::DoNotOptimize(framebuffer.color.data());
         benchmark::ClobberMemory();
     }
     set_rate(state, size);

@@ -587,15 +587,14 @@ private:
         framebuffer.width = width_;
         framebuffer.height = height_;
         framebuffer.format = plan_.framebuffer;
-        framebuffer.color.assign(bytes.size(), 0);
+        framebuffer.color = runtime::ColorCodes(bytes.size(), runtime::has_wide_codes(plan_.framebuffer));
         const auto& bits = info_of_format().bits;
         for (int y = 0; y < height_; ++y) {
             const std::size_t source_row = std::size_t(height_ - 1 - y) * std::size_t(width_) * 4;
             const std::size_t target_row = std::size_t(y) * std::size_t(width_) * 4;
             for (std::size_t i = 0; i < std::size_t(width_) * 4; ++i) {
                 const int channel_bits = bits[i % 4];
-                framebuffer.color[target_row + i] =
-                    channel_bits > 0 ? std::uint16_t(bytes[source_row + i] >> (8 - channel_bits)) : 0;
+                framebuffer.color.set(target_row + i, channel_bits > 0 ? bytes[source_row + i] >> (8 - channel_bits) : 0);
             }
         }
         return framebuffer;

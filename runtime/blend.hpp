@@ -7,7 +7,8 @@
 // The destination is read back as k/(2^b − 1); a format without alpha reads Ad = 1.
 // Which arithmetic runs depends on the format and the rounding model:
 //  - formats whose channels are all 8 bits: BlendArithmetic<model> in 16-bit lanes;
-//  - exact / truncate on other integer formats: exact rational arithmetic (blend_fraction);
+//  - exact / truncate on other integer formats: exact rational arithmetic (blend_fraction),
+//    except ONE + ONE and DST_COLOR·s, which are integer kernels with the same result;
 //  - llvmpipe / swrast on other integer formats: the destination is read as 8 bits, blended
 //    by the model's 8-bit arithmetic, and stored back (store_from_8);
 //  - float32: double arithmetic, stored as float without rounding.

@@ -61,7 +61,7 @@ template <RoundingModel model> constexpr std::uint16_t product(std::uint16_t a0,
 // One pixel, the scalar tail (same formulas as the general path).
 template <RoundingModel model, bool modulate, FastBlend blend>
 inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_first, const FastPathContext& context,
-                        std::uint16_t* stored) {
+                        std::uint8_t* stored) {
     std::uint16_t destination[4] = {stored[0], stored[1], stored[2], stored[3]};
     std::uint16_t source[4];
     for (int channel = 0; channel < 4; ++channel) {
@@ -83,7 +83,7 @@ inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_f
     // The channels the format stores: luminance keeps r in r, g and b.
     for (int channel = 0; channel < 4; ++channel)
         if (context.writes[std::size_t(channel)])
-            stored[channel] = destination[context.luminance && channel < 3 ? 0 : channel];
+            stored[channel] = std::uint8_t(destination[context.luminance && channel < 3 ? 0 : channel]);
 }
 
 #if defined(__SSE2__)
@@ -114,7 +114,7 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
     const auto& context = *static_cast<const FastPathContext*>(opaque);
     const Rgba8* first = &context.first->texels[span.first_pixel];
     const Rgba8* second = modulate ? &context.second->texels[span.first_pixel] : nullptr;
-    std::uint16_t* destination = &context.framebuffer->color[span.first_pixel * 4];
+    std::uint8_t* destination = context.framebuffer->color.bytes() + span.first_pixel * 4;
     const bool previous_first = context.previous_first;
     // A format with fewer channels than rgba8888 (rgb888, l8, a8) keeps what it does not store.
     const bool partial = context.luminance || !std::all_of(context.writes.begin(), context.writes.end(), std::identity());
@@ -130,7 +130,19 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
         if (luminance) value = _mm_shufflehi_epi16(_mm_shufflelo_epi16(value, 0xC0), 0xC0); // (r, r, r, a)
         return _mm_or_si128(_mm_and_si128(written, value), _mm_andnot_si128(written, stored));
     };
-    for (; i + 4 <= span.count; i += 4) {
+    if constexpr (!modulate && blend == FastBlend::Add) {
+        // Whole codes added, saturating at 255: bytes as they are, 16 pixels at a time.
+        if (!partial)
+            for (; i + 16 <= span.count; i += 16)
+                for (int k = 0; k < 4; ++k) {
+                    auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i + 4 * k) * 4);
+                    _mm_storeu_si128(target, _mm_adds_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(first + i + 4 * k)),
+                                                           _mm_loadu_si128(target)));
+                }
+    }
+    const int count = span.count; // a local: the stores below may alias the span
+#pragma GCC unroll 4
+    for (; i + 4 <= count; i += 4) {
         const __m128i texels = _mm_loadu_si128(reinterpret_cast<const __m128i*>(first + i));
         __m128i low = _mm_unpacklo_epi8(texels, zero);
         __m128i high = _mm_unpackhi_epi8(texels, zero);
@@ -143,11 +155,13 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
         auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i) * 4);
         __m128i stored_low = zero, stored_high = zero;
         if (blend != FastBlend::None || partial) {
-            stored_low = _mm_loadu_si128(target);
-            stored_high = _mm_loadu_si128(target + 1);
+            const __m128i stored = _mm_loadu_si128(target);
+            stored_low = _mm_unpacklo_epi8(stored, zero);
+            stored_high = _mm_unpackhi_epi8(stored, zero);
         }
-        _mm_storeu_si128(target, finish(blend_two<model, blend>(low, stored_low), stored_low));
-        _mm_storeu_si128(target + 1, finish(blend_two<model, blend>(high, stored_high), stored_high));
+        // Codes ≤ 255: packing them back to bytes is exact.
+        _mm_storeu_si128(target, _mm_packus_epi16(finish(blend_two<model, blend>(low, stored_low), stored_low),
+                                                  finish(blend_two<model, blend>(high, stored_high), stored_high)));
     }
 #endif
     for (; i < span.count; ++i)

@@ -94,7 +94,10 @@ void load_dither_thresholds(SpanState& span, const void*) {
 
 void load_destination_codes(SpanState& span, const void* context) {
     const auto& framebuffer = *static_cast<const Framebuffer*>(context);
-    deinterleave_rgba16(&framebuffer.color[span.first_pixel * 4], span.destination, span.count);
+    if (framebuffer.color.wide())
+        deinterleave_rgba16(framebuffer.color.words() + span.first_pixel * 4, span.destination, span.count);
+    else
+        lanes::widen_rgba8(framebuffer.color.bytes() + span.first_pixel * 4, &span.destination.channel[0][0], span.count);
 }
 
 void load_destination_8(SpanState& span, const void* context) {
@@ -136,7 +139,8 @@ void apply_logic_op(SpanState& span, const void* context) {
 
 void store_codes(SpanState& span, const void* context) {
     const auto& store = *static_cast<const StoreContext*>(context);
-    std::uint16_t* codes = &store.framebuffer->color[span.first_pixel * 4];
+    ColorCodes& codes = store.framebuffer->color;
+    const std::size_t first = span.first_pixel * 4;
     const Lanes& output = store.from_fragment ? span.previous : span.output;
     const bool every_lane = !store.may_discard || std::memchr(span.alive, 0, std::size_t(span.count)) == nullptr;
     // Luminance keeps L in r, g and b alike.
@@ -147,11 +151,14 @@ void store_codes(SpanState& span, const void* context) {
         if (store.write[std::size_t(store.luminance && channel < 3 ? 0 : channel)]) channels |= 1u << channel;
     if (store.luminance) channels &= 7u;
     if (channels == 0) return;
-    if (channels == 15 && every_lane) {
-        interleave_rgba16(output, codes, span.count);
+    const std::uint8_t* alive = every_lane ? nullptr : span.alive;
+    if (!codes.wide()) {
+        if (channels == 15 && every_lane) narrow_rgba8(output, codes.bytes() + first, span.count);
+        else lanes::store_rgba8_masked(sources, codes.bytes() + first, span.count, channels, alive);
         return;
     }
-    lanes::store_rgba16_masked(sources, codes, span.count, channels, every_lane ? nullptr : span.alive);
+    if (channels == 15 && every_lane) interleave_rgba16(output, codes.words() + first, span.count);
+    else lanes::store_rgba16_masked(sources, codes.words() + first, span.count, channels, alive);
 }
 
 void store_float(SpanState& span, const void* context) {

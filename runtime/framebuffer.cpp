@@ -26,7 +26,7 @@ Framebuffer make_framebuffer(int width, int height, PixelFormat format, int dept
     framebuffer.format = format;
     const std::size_t pixels = std::size_t(width) * std::size_t(height);
     if (info(format).is_float) framebuffer.color_float.assign(pixels * 4, 0.0f);
-    else framebuffer.color.assign(pixels * 4, 0);
+    else framebuffer.color = ColorCodes(pixels * 4, has_wide_codes(format));
     framebuffer.depth_bits = depth_bits;
     if (depth_bits > 0) framebuffer.depth.assign(pixels, code_max(depth_bits));
     framebuffer.stencil_bits = stencil_bits;
@@ -55,8 +55,8 @@ void clear_rectangle(Framebuffer& framebuffer, const plan::Clear& clear, Roundin
                         const int bits = layout.bits[std::size_t(channel)];
                         // Luminance keeps red in r, g and b.
                         const std::uint32_t value = color[layout.luminance && channel < 3 ? 0 : std::size_t(channel)];
-                        framebuffer.color[pixel * 4 + std::size_t(channel)] =
-                            bits == 0 ? 0 : std::uint16_t(clear_from_8(model, value, bits, dither, threshold));
+                        framebuffer.color.set(pixel * 4 + std::size_t(channel),
+                                              bits == 0 ? 0 : clear_from_8(model, value, bits, dither, threshold));
                     }
                 }
             }

@@ -8,6 +8,7 @@
 #include "compiler/gl_enums.hpp"
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
+#include "runtime/color_codes.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -41,20 +42,29 @@ struct Bindings {
 };
 
 // The colour buffer, depth and stencil of one framebuffer. Colour is stored as integer codes
-// in the format's own bits per channel (rgb565 red holds 0..31), one uint16 per channel,
-// four channels per pixel; a channel the format does not store holds 0 and reads back as 1
-// for alpha (§4.1.7). float32 keeps floats in `color_float` instead.
+// in the format's own bits per channel (rgb565 red holds 0..31), four channels per pixel,
+// one byte per code (two for rgba16: color_codes.hpp); a channel the format does not store
+// holds 0 and reads back as 1 for alpha (§4.1.7). float32 keeps floats in `color_float`.
 struct Framebuffer {
     int width = 0;
     int height = 0;
     PixelFormat format = PixelFormat::Rgba8888;
-    std::vector<std::uint16_t> color;   // 4·width·height codes (integer formats)
+    ColorCodes color;                   // 4·width·height codes (integer formats)
     std::vector<float> color_float;     // 4·width·height values (float32 only)
     int depth_bits = 0;                 // 0: no depth buffer
     std::vector<std::uint32_t> depth;   // codes of depth_bits bits, when present
     int stencil_bits = 0;               // 0: no stencil buffer
     std::vector<std::uint8_t> stencil;  // when present
 };
+
+// Whether a format's codes need 16 bits (rgba16); every other integer format's fit a byte.
+constexpr bool has_wide_codes(PixelFormat format) {
+    const PixelFormatInfo& layout = info(format);
+    if (layout.is_float) return false;
+    for (int bits : layout.bits)
+        if (bits > 8) return true;
+    return false;
+}
 
 // An image of real values, such as the exact reference: 4 doubles per pixel, top row first.
 struct ImageF {

@@ -22,6 +22,11 @@ inline void interleave_rgba16(const Lanes& lanes, std::uint16_t* pixels, int cou
     lanes::interleave_rgba16(&lanes.channel[0][0], pixels, count);
 }
 
+// lanes (codes ≤ 255) → count interleaved RGBA8 pixels.
+inline void narrow_rgba8(const Lanes& lanes, std::uint8_t* pixels, int count) {
+    lanes::narrow_rgba8(&lanes.channel[0][0], pixels, count);
+}
+
 // count RGBA8 texels → lanes (zero-extended).
 inline void widen_rgba8(const Rgba8* texels, Lanes& lanes, int count) {
     static_assert(sizeof(Rgba8) == 4);

@@ -366,6 +366,46 @@ void InterleaveRgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int cou
         for (std::size_t channel = 0; channel < 4; ++channel) pixels[4 * i + channel] = lanes[channel * capacity + i];
 }
 
+// Codes ≤ 255 as bytes (Highway 1.0 demotes signed 16-bit lanes to bytes, saturating).
+template <class D8> HWY_INLINE hn::Vec<D8> to_bytes(D8 d8, V16 codes) { return hn::DemoteTo(d8, hn::BitCast(DI16(), codes)); }
+
+// Lanes of codes ≤ 255 to interleaved bytes, and the masked store of StoreRgba16Masked on bytes.
+void NarrowRgba8(const std::uint16_t* lanes, std::uint8_t* pixels, int count) {
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d);
+    std::size_t i = 0;
+    for (; i + step <= std::size_t(count); i += step)
+        hn::StoreInterleaved4(to_bytes(d8, hn::LoadU(d, lanes + i)), to_bytes(d8, hn::LoadU(d, lanes + capacity + i)),
+                              to_bytes(d8, hn::LoadU(d, lanes + 2 * capacity + i)),
+                              to_bytes(d8, hn::LoadU(d, lanes + 3 * capacity + i)), d8, pixels + 4 * i);
+    for (; i < std::size_t(count); ++i)
+        for (std::size_t channel = 0; channel < 4; ++channel)
+            pixels[4 * i + channel] = std::uint8_t(lanes[channel * capacity + i]);
+}
+
+void StoreRgba8Masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pixels, int count, unsigned channels,
+                      const std::uint8_t* alive) {
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d);
+    std::size_t i = 0;
+    for (; i + step <= std::size_t(count); i += step) {
+        hn::Vec<decltype(d8)> stored[4];
+        hn::LoadInterleaved4(d8, pixels + 4 * i, stored[0], stored[1], stored[2], stored[3]);
+        const auto live = alive ? hn::Ne(hn::LoadU(d8, alive + i), hn::Zero(d8)) : hn::Eq(hn::Zero(d8), hn::Zero(d8));
+        for (int channel = 0; channel < 4; ++channel)
+            if (channels & (1u << channel))
+                stored[channel] = hn::IfThenElse(live, to_bytes(d8, hn::LoadU(d, sources[channel] + i)), stored[channel]);
+        hn::StoreInterleaved4(stored[0], stored[1], stored[2], stored[3], d8, pixels + 4 * i);
+    }
+    for (; i < std::size_t(count); ++i) {
+        if (alive && !alive[i]) continue;
+        for (std::size_t channel = 0; channel < 4; ++channel)
+            if (channels & (1u << channel)) pixels[4 * i + channel] = std::uint8_t(sources[channel][i]);
+    }
+}
+
 // Stores channel c of `sources[c]` into the interleaved pixels where bit c of `channels` is
 // set and the lane is alive (alive null: every lane); the other values stay as they were.
 void StoreRgba16Masked(const std::uint16_t* const (&sources)[4], std::uint16_t* pixels, int count,
@@ -406,6 +446,8 @@ HWY_EXPORT(WidenRgba8);
 HWY_EXPORT(DeinterleaveRgba16);
 HWY_EXPORT(InterleaveRgba16);
 HWY_EXPORT(StoreRgba16Masked);
+HWY_EXPORT(NarrowRgba8);
+HWY_EXPORT(StoreRgba8Masked);
 
 KernelTable chosen_kernel_table() {
     hwy::GetChosenTarget().Update(hwy::SupportedTargets());
@@ -414,7 +456,8 @@ KernelTable chosen_kernel_table() {
                        HWY_DISPATCH_TABLE(Complement)[index],      HWY_DISPATCH_TABLE(BlendChannel)[index],
                        HWY_DISPATCH_TABLE(StoreFrom8)[index],      HWY_DISPATCH_TABLE(BlendInteger)[index],
                        HWY_DISPATCH_TABLE(WidenRgba8)[index],      HWY_DISPATCH_TABLE(DeinterleaveRgba16)[index],
-                       HWY_DISPATCH_TABLE(InterleaveRgba16)[index],  HWY_DISPATCH_TABLE(StoreRgba16Masked)[index]};
+                       HWY_DISPATCH_TABLE(InterleaveRgba16)[index],  HWY_DISPATCH_TABLE(StoreRgba16Masked)[index],
+                       HWY_DISPATCH_TABLE(NarrowRgba8)[index],       HWY_DISPATCH_TABLE(StoreRgba8Masked)[index]};
 }
 
 std::string instruction_set() {

@@ -54,6 +54,8 @@ struct KernelTable {
     void (*interleave_rgba16)(const std::uint16_t*, std::uint16_t*, int);
     void (*store_rgba16_masked)(const std::uint16_t* const (&)[4], std::uint16_t*, int, unsigned,
                                 const std::uint8_t*);
+    void (*narrow_rgba8)(const std::uint16_t*, std::uint8_t*, int);
+    void (*store_rgba8_masked)(const std::uint16_t* const (&)[4], std::uint8_t*, int, unsigned, const std::uint8_t*);
 };
 KernelTable chosen_kernel_table();
 inline KernelTable& kernel_table() {
@@ -129,6 +131,16 @@ inline void interleave_rgba16(const std::uint16_t* lanes, std::uint16_t* pixels,
 inline void store_rgba16_masked(const std::uint16_t* const (&sources)[4], std::uint16_t* pixels, int count,
                                 unsigned channels, const std::uint8_t* alive) {
     kernel_table().store_rgba16_masked(sources, pixels, count, channels, alive);
+}
+
+// The same for framebuffers of byte codes (every format but rgba16): lanes of codes ≤ 255 to
+// `count` interleaved RGBA8 pixels, and the masked store.
+inline void narrow_rgba8(const std::uint16_t* lanes, std::uint8_t* pixels, int count) {
+    kernel_table().narrow_rgba8(lanes, pixels, count);
+}
+inline void store_rgba8_masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pixels, int count,
+                               unsigned channels, const std::uint8_t* alive) {
+    kernel_table().store_rgba8_masked(sources, pixels, count, channels, alive);
 }
 
 // The instruction set the kernels run on, e.g. "AVX2".

@@ -28,7 +28,7 @@ public:
         const std::size_t index = pixel * 4 + std::size_t(channel);
         if (!colors_.values.empty()) return double(colors_.values[index]) * 255.0;
         if (colors_.bits[std::size_t(channel)] <= 0) return channel == 3 ? 255.0 : 0.0; // not stored
-        return double(colors_.codes[index]);
+        return double(colors_.byte_codes.empty() ? colors_.codes[index] : colors_.byte_codes[index]);
     }
 
 private:
@@ -52,8 +52,10 @@ std::size_t pixel_count(const MeasuredColors& colors) {
 
 void check_sizes(const MeasuredColors& pipeline, const ImageF& image, const char* what) {
     const std::size_t pixels = pixel_count(pipeline);
-    const bool pipeline_ok = pipeline.values.empty() ? pipeline.codes.size() == pixels * 4
-                                                     : pipeline.values.size() == pixels * 4;
+    const std::size_t stored = !pipeline.values.empty()     ? pipeline.values.size()
+                               : !pipeline.byte_codes.empty() ? pipeline.byte_codes.size()
+                                                              : pipeline.codes.size();
+    const bool pipeline_ok = stored == pixels * 4;
     if (!pipeline_ok) throw std::invalid_argument("measure_error: pipeline colours do not match its size");
     if (image.width != pipeline.width || image.height != pipeline.height || image.rgba.size() != pixels * 4)
         throw std::invalid_argument(std::string("measure_error: ") + what + " image is " +
@@ -88,7 +90,8 @@ MeasuredColors measured_colors(const Framebuffer& framebuffer) {
     colors.bits = format.bits;
     for (int channel = 0; channel < 4; ++channel) colors.stored[std::size_t(channel)] = format.bits[std::size_t(channel)] > 0;
     if (format.is_float) colors.values = framebuffer.color_float;
-    else colors.codes = framebuffer.color;
+    else if (framebuffer.color.wide()) colors.codes = {framebuffer.color.words(), framebuffer.color.size()};
+    else colors.byte_codes = {framebuffer.color.bytes(), framebuffer.color.size()};
     return colors;
 }
 

@@ -37,6 +37,7 @@ struct MeasuredColors {
     int height = 0;
     std::array<int, 4> bits{8, 8, 8, 8};
     std::span<const std::uint16_t> codes; // 4·width·height, integer formats
+    std::span<const std::uint8_t> byte_codes; // the same as a framebuffer's bytes, used instead when not empty
     std::span<const float> values;        // 4·width·height, used instead when not empty
     ChannelMask stored{true, true, true, true}; // the channels the format stores
 };

@@ -200,16 +200,16 @@ bool pass_is_identity(const plan::Pass& pass, PixelFormat format, RoundingModel 
     for (int y = 0; y < size; ++y)
         for (int x = 0; x < size; ++x) {
             const int colour = x / block, alpha = y / block;
-            std::uint16_t* pixel = &framebuffer.color[(std::size_t(y) * std::size_t(size) + std::size_t(x)) * 4];
+            const std::size_t pixel = (std::size_t(y) * std::size_t(size) + std::size_t(x)) * 4;
             for (int channel = 0; channel < 4; ++channel) {
                 const int b = bits[std::size_t(channel)];
                 if (b == 0) continue;
                 const int max = (1 << b) - 1;
                 const int value = channel == 3 ? alpha : colour;
-                pixel[channel] = std::uint16_t((value * max + 127) / 255);
+                framebuffer.color.set(pixel + std::size_t(channel), std::uint32_t((value * max + 127) / 255));
             }
         }
-    const std::vector<std::uint16_t> before = framebuffer.color;
+    const runtime::ColorCodes before = framebuffer.color;
     plan::Pass unconditional = pass;
     unconditional.depth.enabled = false;
     plan::Plan plan;

@@ -184,7 +184,7 @@ TEST(Executor, PrimaryColourBindingAndDefault) {
     plan.steps = {Pass{}};
     Framebuffer framebuffer = make_framebuffer(2, 1, PixelFormat::Rgba8888);
     execute(plan, {}, framebuffer);
-    EXPECT_EQ(framebuffer.color, std::vector<std::uint16_t>(8, 255)); // GL's current colour (1,1,1,1)
+    EXPECT_EQ(framebuffer.color.to_words(), std::vector<std::uint16_t>(8, 255)); // GL's current colour (1,1,1,1)
     Bindings bindings;
     bindings.primary_color = texture_of(2, 1, [](int x, int) { return gray(40 + x); });
     execute(plan, bindings, framebuffer);
@@ -436,7 +436,8 @@ TEST(Executor, SameBytesForEveryTileSizeAndThreadCount) {
             if (tile_size == 4096) {
                 reference = framebuffer;
                 reference_counters = counters;
-                const bool wrote = std::any_of(framebuffer.color.begin(), framebuffer.color.end(), [](auto code) { return code != 0; }) ||
+                const std::vector<std::uint16_t> codes = framebuffer.color.to_words();
+                const bool wrote = std::any_of(codes.begin(), codes.end(), [](auto code) { return code != 0; }) ||
                                    std::any_of(framebuffer.color_float.begin(), framebuffer.color_float.end(), [](float value) { return value != 0; });
                 nonzero_results += wrote;
                 continue;

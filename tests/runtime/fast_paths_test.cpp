@@ -52,7 +52,7 @@ Outcome run(const plan::Plan& plan, const Bindings& bindings, bool fast_paths, P
     Outcome outcome{make_framebuffer(71, 13, format), {}};
     // Channels a format does not store hold something other than 0, which both paths keep.
     for (std::size_t i = 0; i < outcome.framebuffer.color.size(); ++i)
-        outcome.framebuffer.color[i] = std::uint16_t(i * 7 % 256);
+        outcome.framebuffer.color.set(i, std::uint32_t(i * 7 % 256));
     // A non-trivial destination: clear, then an unfused pass of noise.
     plan::Plan prepared = plan;
     plan::Pass noise;

@@ -183,7 +183,7 @@ TEST(FragmentOps, LoadsStoresAndMasks) {
     span->alive[1] = 0;
     StoreContext store{&framebuffer, {true, false, true, false}, false};
     store_codes(*span, &store);
-    EXPECT_EQ(framebuffer.color, (std::vector<std::uint16_t>{0, 0, 2, 0, 0, 0, 0, 0, 20, 0, 22, 0}));
+    EXPECT_EQ(framebuffer.color.to_words(), (std::vector<std::uint16_t>{0, 0, 2, 0, 0, 0, 0, 0, 20, 0, 22, 0}));
     load_destination_8(*span, &framebuffer);
     EXPECT_EQ(span->destination.channel[3][0], 255); // no alpha storage reads 1
     EXPECT_EQ(span->destination.channel[2][2], 22);
@@ -198,7 +198,7 @@ TEST(FragmentOps, LoadsStoresAndMasks) {
     EXPECT_EQ(luminance.color[6], 50);
 
     Framebuffer alpha_only = make_framebuffer(1, 1, PixelFormat::A8);
-    alpha_only.color = {0, 0, 0, 77};
+    alpha_only.color.assign({0, 0, 0, 77});
     auto one = span_of(1);
     load_destination_8(*one, &alpha_only);
     EXPECT_EQ(one->destination.channel[0][0], 0);

@@ -63,12 +63,12 @@ TEST(Framebuffer, ClearRectangleLeavesTheRest) {
     plan::Clear clear;
     clear.color = Rgba8{90, 10, 10, 10};
     clear_rectangle(framebuffer, clear, RoundingModel::Exact, false, 1, 0, 2, 1);
-    EXPECT_EQ(framebuffer.color, (std::vector<std::uint16_t>{0, 0, 0, 0, 90, 90, 90, 0, 0, 0, 0, 0}));
+    EXPECT_EQ(framebuffer.color.to_words(), (std::vector<std::uint16_t>{0, 0, 0, 0, 90, 90, 90, 0, 0, 0, 0, 0}));
 }
 
 TEST(Framebuffer, CopyReadsLikeReadPixels) {
     Framebuffer framebuffer = make_framebuffer(2, 1, PixelFormat::Rgb565);
-    framebuffer.color = {10, 20, 31, 0, 16, 63, 0, 0};
+    framebuffer.color.assign({10, 20, 31, 0, 16, 63, 0, 0});
     const Texture rgb = copy_to_texture(framebuffer, TextureFormat::Rgb, RoundingModel::Exact);
     EXPECT_EQ(rgb.texels[0], (Rgba8{82, 81, 255, 255}));
     EXPECT_EQ(rgb.texels[1], (Rgba8{132, 255, 0, 255}));
@@ -79,7 +79,7 @@ TEST(Framebuffer, CopyReadsLikeReadPixels) {
               "copy to 'T1' as RGBA: a rgb565 framebuffer allows only LUMINANCE, RGB");
 
     Framebuffer rgba = make_framebuffer(1, 1, PixelFormat::Rgba4444);
-    rgba.color = {15, 0, 7, 8};
+    rgba.color.assign({15, 0, 7, 8});
     EXPECT_EQ(copy_to_texture(rgba, TextureFormat::Alpha, RoundingModel::Exact).texels[0], (Rgba8{0, 0, 0, 136}));
     EXPECT_EQ(copy_to_texture(rgba, TextureFormat::LuminanceAlpha, RoundingModel::Exact).texels[0],
               (Rgba8{255, 255, 255, 136}));
@@ -90,19 +90,19 @@ TEST(Framebuffer, CopyReadsLikeReadPixels) {
 
 TEST(Framebuffer, ReadBacks) {
     Framebuffer framebuffer = make_framebuffer(1, 1, PixelFormat::Rgba5551);
-    framebuffer.color = {31, 16, 0, 1};
+    framebuffer.color.assign({31, 16, 0, 1});
     EXPECT_EQ(read_rgba8(framebuffer).texels[0], (Rgba8{255, 132, 0, 255}));
     const ImageF normalized = read_normalized(framebuffer);
     EXPECT_DOUBLE_EQ(normalized.at(0, 0, 1), 16.0 / 31.0);
     EXPECT_DOUBLE_EQ(normalized.at(0, 0, 3), 1.0);
 
     Framebuffer no_alpha = make_framebuffer(1, 1, PixelFormat::Rgb888);
-    no_alpha.color = {1, 2, 3, 0};
+    no_alpha.color.assign({1, 2, 3, 0});
     EXPECT_EQ(read_rgba8(no_alpha).texels[0], (Rgba8{1, 2, 3, 255}));
     EXPECT_DOUBLE_EQ(read_normalized(no_alpha).at(0, 0, 3), 1.0);
 
     Framebuffer alpha_only = make_framebuffer(1, 1, PixelFormat::A8);
-    alpha_only.color = {0, 0, 0, 51};
+    alpha_only.color.assign({0, 0, 0, 51});
     EXPECT_EQ(read_rgba8(alpha_only).texels[0], (Rgba8{0, 0, 0, 51}));
     EXPECT_DOUBLE_EQ(read_normalized(alpha_only).at(0, 0, 3), 0.2);
 

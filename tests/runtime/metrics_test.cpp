@@ -27,7 +27,8 @@ Framebuffer framebuffer_of(PixelFormat format, int width, int height, std::vecto
     framebuffer.width = width;
     framebuffer.height = height;
     framebuffer.format = format;
-    framebuffer.color = std::move(codes);
+    framebuffer.color = ColorCodes(codes.size(), has_wide_codes(format));
+    framebuffer.color.assign(codes);
     return framebuffer;
 }
 
