@@ -1,14 +1,11 @@
 #include "runtime/fast_paths.hpp"
 
 #include "runtime/blend.hpp"
+#include "runtime/lane_kernels.hpp"
 #include "runtime/unorm.hpp"
 
 #include <algorithm>
-#include <functional>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace passplan::runtime {
 
@@ -86,29 +83,6 @@ inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_f
             stored[channel] = std::uint8_t(destination[context.luminance && channel < 3 ? 0 : channel]);
 }
 
-#if defined(__SSE2__)
-// x/255 for x ≤ 255², rounded (exact) or floored (truncate).
-template <RoundingModel model> inline __m128i div255_vector(__m128i x) {
-    const __m128i biased = _mm_add_epi16(x, _mm_set1_epi16(model == RoundingModel::Truncate ? 1 : 128));
-    return _mm_srli_epi16(_mm_add_epi16(biased, _mm_srli_epi16(biased, 8)), 8);
-}
-
-template <RoundingModel model> inline __m128i product_vector(__m128i a0, __m128i a1) {
-    if constexpr (model == RoundingModel::Swrast)
-        return _mm_srli_epi16(_mm_mullo_epi16(a0, _mm_add_epi16(a1, _mm_set1_epi16(1))), 8);
-    else
-        return div255_vector<model>(_mm_mullo_epi16(a0, a1));
-}
-
-// Two pixels in one register: eight 16-bit channels.
-template <RoundingModel model, FastBlend blend> inline __m128i blend_two(__m128i source, __m128i destination) {
-    if constexpr (blend == FastBlend::None) return source;
-    if constexpr (blend == FastBlend::Add) return _mm_min_epi16(_mm_add_epi16(source, destination), _mm_set1_epi16(255));
-    const __m128i alpha = _mm_shufflehi_epi16(_mm_shufflelo_epi16(source, 0xFF), 0xFF);
-    const __m128i inverse = _mm_sub_epi16(_mm_set1_epi16(255), alpha);
-    return div255_vector<model>(_mm_add_epi16(_mm_mullo_epi16(source, alpha), _mm_mullo_epi16(destination, inverse)));
-}
-#endif
 
 template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const FastPathContext*>(opaque);
@@ -116,54 +90,18 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
     const Rgba8* second = modulate ? &context.second->texels[span.first_pixel] : nullptr;
     std::uint8_t* destination = context.framebuffer->color.bytes() + span.first_pixel * 4;
     const bool previous_first = context.previous_first;
+    lanes::FusedPixels pixels;
+    pixels.first = reinterpret_cast<const std::uint8_t*>(first);
+    pixels.second = reinterpret_cast<const std::uint8_t*>(second);
+    pixels.destination = destination;
+    pixels.count = span.count;
+    pixels.previous_first = previous_first;
     // A format with fewer channels than rgba8888 (rgb888, l8, a8) keeps what it does not store.
-    const bool partial = context.luminance || !std::all_of(context.writes.begin(), context.writes.end(), std::identity());
-    int i = 0;
-#if defined(__SSE2__)
-    const __m128i zero = _mm_setzero_si128();
-    const __m128i written = _mm_setr_epi16(
-        context.writes[0] ? -1 : 0, context.writes[1] ? -1 : 0, context.writes[2] ? -1 : 0, context.writes[3] ? -1 : 0,
-        context.writes[0] ? -1 : 0, context.writes[1] ? -1 : 0, context.writes[2] ? -1 : 0, context.writes[3] ? -1 : 0);
-    const bool luminance = context.luminance; // a local: the stores below may alias the context
-    auto finish = [partial, luminance, written](__m128i value, __m128i stored) {
-        if (!partial) return value;
-        if (luminance) value = _mm_shufflehi_epi16(_mm_shufflelo_epi16(value, 0xC0), 0xC0); // (r, r, r, a)
-        return _mm_or_si128(_mm_and_si128(written, value), _mm_andnot_si128(written, stored));
-    };
-    if constexpr (!modulate && blend == FastBlend::Add) {
-        // Whole codes added, saturating at 255: bytes as they are, 16 pixels at a time.
-        if (!partial)
-            for (; i + 16 <= span.count; i += 16)
-                for (int k = 0; k < 4; ++k) {
-                    auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i + 4 * k) * 4);
-                    _mm_storeu_si128(target, _mm_adds_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(first + i + 4 * k)),
-                                                           _mm_loadu_si128(target)));
-                }
-    }
-    const int count = span.count; // a local: the stores below may alias the span
-#pragma GCC unroll 4
-    for (; i + 4 <= count; i += 4) {
-        const __m128i texels = _mm_loadu_si128(reinterpret_cast<const __m128i*>(first + i));
-        __m128i low = _mm_unpacklo_epi8(texels, zero);
-        __m128i high = _mm_unpackhi_epi8(texels, zero);
-        if constexpr (modulate) {
-            const __m128i others = _mm_loadu_si128(reinterpret_cast<const __m128i*>(second + i));
-            const __m128i other_low = _mm_unpacklo_epi8(others, zero), other_high = _mm_unpackhi_epi8(others, zero);
-            low = previous_first ? product_vector<model>(low, other_low) : product_vector<model>(other_low, low);
-            high = previous_first ? product_vector<model>(high, other_high) : product_vector<model>(other_high, high);
-        }
-        auto* target = reinterpret_cast<__m128i*>(destination + std::size_t(i) * 4);
-        __m128i stored_low = zero, stored_high = zero;
-        if (blend != FastBlend::None || partial) {
-            const __m128i stored = _mm_loadu_si128(target);
-            stored_low = _mm_unpacklo_epi8(stored, zero);
-            stored_high = _mm_unpackhi_epi8(stored, zero);
-        }
-        // Codes ≤ 255: packing them back to bytes is exact.
-        _mm_storeu_si128(target, _mm_packus_epi16(finish(blend_two<model, blend>(low, stored_low), stored_low),
-                                                  finish(blend_two<model, blend>(high, stored_high), stored_high)));
-    }
-#endif
+    pixels.writes = 0;
+    for (int channel = 0; channel < 4; ++channel)
+        if (context.writes[std::size_t(channel)]) pixels.writes |= 1u << channel;
+    pixels.luminance = context.luminance;
+    int i = lanes::fused_pass(model, blend, pixels);
     for (; i < span.count; ++i)
         fused_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first, context,
                                             destination + std::size_t(i) * 4);

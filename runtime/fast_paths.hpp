@@ -13,6 +13,7 @@
 #include "compiler/plan.hpp"
 #include "runtime/combine.hpp"
 #include "runtime/image.hpp"
+#include "runtime/lane_kernels.hpp"
 #include "runtime/span.hpp"
 
 #include <array>
@@ -21,7 +22,7 @@
 
 namespace passplan::runtime {
 
-enum class FastBlend : std::uint8_t { None, Add, Over };
+using FastBlend = lanes::FusedBlend;
 
 struct FastPathContext {
     const Texture* first = nullptr;

@@ -406,6 +406,92 @@ void StoreRgba8Masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pi
     }
 }
 
+// A fused pass (lane_kernels.hpp): unit 0's texel, times unit 1's as MODULATE forms it,
+// blended onto the framebuffer's bytes, whole vectors of pixels at a time.
+template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fused_span(const FusedPixels& pixels) {
+    // Locals, not the struct's fields: the byte stores below may alias the struct.
+    const std::uint8_t* const first = pixels.first;
+    const std::uint8_t* const second = pixels.second;
+    std::uint8_t* const destination = pixels.destination;
+    const unsigned writes = pixels.writes;
+    const bool luminance = pixels.luminance, previous_first = pixels.previous_first;
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    using V8 = hn::Vec<decltype(d8)>;
+    const std::size_t step = hn::Lanes(d), count = std::size_t(pixels.count);
+    const bool partial = luminance || writes != 15;
+    std::size_t i = 0;
+    if constexpr (!modulate && blend == FusedBlend::Add) {
+        if (!partial) {
+            // Whole codes added, saturating at 255: the bytes as they are.
+            const hn::ScalableTag<std::uint8_t> bytes;
+            const std::size_t byte_step = hn::Lanes(bytes); // a multiple of 4, or 1 (scalar)
+            std::size_t at = 0;
+            for (; at + byte_step <= 4 * count; at += byte_step)
+                hn::StoreU(hn::SaturatedAdd(hn::LoadU(bytes, first + at), hn::LoadU(bytes, destination + at)),
+                           bytes, destination + at);
+            return at / 4;
+        }
+    }
+    const V16 c255 = hn::Set(d, 255);
+    for (; i + step <= count; i += step) {
+        V8 t[4];
+        hn::LoadInterleaved4(d8, first + 4 * i, t[0], t[1], t[2], t[3]);
+        V16 source[4];
+        for (int c = 0; c < 4; ++c) source[c] = hn::PromoteTo(d, t[c]);
+        if constexpr (modulate) {
+            V8 o[4];
+            hn::LoadInterleaved4(d8, second + 4 * i, o[0], o[1], o[2], o[3]);
+            for (int c = 0; c < 4; ++c) {
+                const V16 other = hn::PromoteTo(d, o[c]);
+                source[c] = previous_first
+                                ? combine_vector<model, CombineFunction::Modulate>(d, source[c], other, other, 0)
+                                : combine_vector<model, CombineFunction::Modulate>(d, other, source[c], other, 0);
+            }
+        }
+        V8 stored[4];
+        if (blend != FusedBlend::None || partial)
+            hn::LoadInterleaved4(d8, destination + 4 * i, stored[0], stored[1], stored[2], stored[3]);
+        V16 result[4];
+        for (int c = 0; c < 4; ++c) {
+            if constexpr (blend == FusedBlend::None) {
+                result[c] = source[c];
+            } else if constexpr (blend == FusedBlend::Add) {
+                result[c] = hn::Min(hn::Add(source[c], hn::PromoteTo(d, stored[c])), c255);
+            } else {
+                const V16 x = hn::Add(hn::Mul(source[c], source[3]), hn::Mul(hn::PromoteTo(d, stored[c]), hn::Sub(c255, source[3])));
+                result[c] = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(d, x);
+            }
+        }
+        if (luminance) result[1] = result[2] = result[0];
+        V8 out[4];
+        for (int c = 0; c < 4; ++c) out[c] = (writes & (1u << c)) ? to_bytes(d8, result[c]) : stored[c];
+        hn::StoreInterleaved4(out[0], out[1], out[2], out[3], d8, destination + 4 * i);
+    }
+    return i;
+}
+
+template <RoundingModel model, bool modulate> std::size_t fused_blend(FusedBlend blend, const FusedPixels& pixels) {
+    switch (blend) {
+    case FusedBlend::Add: return fused_span<model, modulate, FusedBlend::Add>(pixels);
+    case FusedBlend::Over: return fused_span<model, modulate, FusedBlend::Over>(pixels);
+    case FusedBlend::None: break;
+    }
+    return fused_span<model, modulate, FusedBlend::None>(pixels);
+}
+
+template <RoundingModel model> std::size_t fused_model(FusedBlend blend, const FusedPixels& pixels) {
+    return pixels.second ? fused_blend<model, true>(blend, pixels) : fused_blend<model, false>(blend, pixels);
+}
+
+int FusedPass(RoundingModel model, FusedBlend blend, const FusedPixels& pixels) {
+    switch (model) {
+    case RoundingModel::Truncate: return int(fused_model<RoundingModel::Truncate>(blend, pixels));
+    case RoundingModel::Swrast: return int(fused_model<RoundingModel::Swrast>(blend, pixels));
+    default: return int(fused_model<RoundingModel::Exact>(blend, pixels));
+    }
+}
+
 // Stores channel c of `sources[c]` into the interleaved pixels where bit c of `channels` is
 // set and the lane is alive (alive null: every lane); the other values stay as they were.
 void StoreRgba16Masked(const std::uint16_t* const (&sources)[4], std::uint16_t* pixels, int count,
@@ -448,6 +534,7 @@ HWY_EXPORT(InterleaveRgba16);
 HWY_EXPORT(StoreRgba16Masked);
 HWY_EXPORT(NarrowRgba8);
 HWY_EXPORT(StoreRgba8Masked);
+HWY_EXPORT(FusedPass);
 
 KernelTable chosen_kernel_table() {
     hwy::GetChosenTarget().Update(hwy::SupportedTargets());
@@ -457,7 +544,8 @@ KernelTable chosen_kernel_table() {
                        HWY_DISPATCH_TABLE(StoreFrom8)[index],      HWY_DISPATCH_TABLE(BlendInteger)[index],
                        HWY_DISPATCH_TABLE(WidenRgba8)[index],      HWY_DISPATCH_TABLE(DeinterleaveRgba16)[index],
                        HWY_DISPATCH_TABLE(InterleaveRgba16)[index],  HWY_DISPATCH_TABLE(StoreRgba16Masked)[index],
-                       HWY_DISPATCH_TABLE(NarrowRgba8)[index],       HWY_DISPATCH_TABLE(StoreRgba8Masked)[index]};
+                       HWY_DISPATCH_TABLE(NarrowRgba8)[index],       HWY_DISPATCH_TABLE(FusedPass)[index],
+                       HWY_DISPATCH_TABLE(StoreRgba8Masked)[index]};
 }
 
 std::string instruction_set() {

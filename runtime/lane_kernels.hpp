@@ -38,6 +38,21 @@ struct Operands {
     std::size_t stride[3] = {0, 0, 0};
 };
 
+// The blend of a fused pass (fast_paths.hpp): none, ONE + ONE, or OVER.
+enum class FusedBlend : std::uint8_t { None, Add, Over };
+
+// What a fused pass reads and writes: `count` interleaved RGBA8 pixels of `first` (unit 0's
+// texture), of `second` when unit 1 MODULATEs by it, and of the framebuffer's bytes.
+struct FusedPixels {
+    const std::uint8_t* first = nullptr;
+    const std::uint8_t* second = nullptr; // null: no MODULATE
+    std::uint8_t* destination = nullptr;
+    int count = 0;
+    bool previous_first = true; // MODULATE reads PREVIOUS as its first argument (swrast's order)
+    unsigned writes = 15;       // bit c: the format stores channel c
+    bool luminance = false;     // the red result goes to r, g and b
+};
+
 // The kernels for the instruction set in use, resolved once (not per call).
 struct KernelTable {
     void (*combine)(RoundingModel, CombineFunction, int, const Operands&, std::uint16_t*, int, int);
@@ -55,6 +70,7 @@ struct KernelTable {
     void (*store_rgba16_masked)(const std::uint16_t* const (&)[4], std::uint16_t*, int, unsigned,
                                 const std::uint8_t*);
     void (*narrow_rgba8)(const std::uint16_t*, std::uint8_t*, int);
+    int (*fused_pass)(RoundingModel, FusedBlend, const FusedPixels&);
     void (*store_rgba8_masked)(const std::uint16_t* const (&)[4], std::uint8_t*, int, unsigned, const std::uint8_t*);
 };
 KernelTable chosen_kernel_table();
@@ -141,6 +157,13 @@ inline void narrow_rgba8(const std::uint16_t* lanes, std::uint8_t* pixels, int c
 inline void store_rgba8_masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pixels, int count,
                                unsigned channels, const std::uint8_t* alive) {
     kernel_table().store_rgba8_masked(sources, pixels, count, channels, alive);
+}
+
+// A fused pass over whole vectors of its pixels, with the products of `model` (exact,
+// truncate or swrast; OVER as exact or truncate round it); returns how many pixels it did,
+// the rest (fewer than one vector) being the caller's.
+inline int fused_pass(RoundingModel model, FusedBlend blend, const FusedPixels& pixels) {
+    return kernel_table().fused_pass(model, blend, pixels);
 }
 
 // The instruction set the kernels run on, e.g. "AVX2".
