@@ -3,9 +3,10 @@
 // the time run fused on interleaved pixels instead of through the general stage list.
 //
 // A shape matches only where it computes the same codes as the general path (formats of 8-bit
-// channels: rgba8888, rgb888, l8, a8; RGBA textures, no tests, no masks, no dithering effect; every rounding model's product, OVER
-// under exact and truncate), so the table is purely a speed-up:
-// tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes.
+// channels: rgba8888, rgb888, l8, a8; RGBA textures, no tests, no masks, no dithering effect;
+// every rounding model's product, OVER under exact and truncate), so the table is purely a
+// speed-up: tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes. The
+// pixels go through lanes::fused_pass (lane_kernels.hpp), the tail one by one here.
 //
 // Shapes: unit 0 REPLACE(T0), optionally unit 1 MODULATE(T1, PREVIOUS) on both halves, then
 // no blending, ADD (ONE, ONE) or OVER (SRC_ALPHA, ONE_MINUS_SRC_ALPHA).
