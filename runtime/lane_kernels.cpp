@@ -434,6 +434,25 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
         }
     }
     const V16 c255 = hn::Set(d, 255);
+    if constexpr (blend != FusedBlend::Over) {
+        if (!partial) {
+            // Every channel alike (no alpha read across the pixel): the bytes in order, no
+            // transpose; `step` bytes a vector, a multiple of 4 or 1 (scalar).
+            std::size_t at = 0;
+            for (; at + step <= 4 * count; at += step) {
+                V16 value = hn::PromoteTo(d, hn::LoadU(d8, first + at));
+                if constexpr (modulate) {
+                    const V16 other = hn::PromoteTo(d, hn::LoadU(d8, second + at));
+                    value = previous_first ? combine_vector<model, CombineFunction::Modulate>(d, value, other, other, 0)
+                                           : combine_vector<model, CombineFunction::Modulate>(d, other, value, other, 0);
+                }
+                if constexpr (blend == FusedBlend::Add) // to_bytes saturates the sum at 255
+                    value = hn::Add(value, hn::PromoteTo(d, hn::LoadU(d8, destination + at)));
+                hn::StoreU(to_bytes(d8, value), d8, destination + at);
+            }
+            return at / 4;
+        }
+    }
     for (; i + step <= count; i += step) {
         V8 t[4];
         hn::LoadInterleaved4(d8, first + 4 * i, t[0], t[1], t[2], t[3]);
