@@ -1,5 +1,5 @@
 #pragma once
-// A span: up to span_capacity (512) horizontally adjacent pixels of one row, the unit of
+// A span: up to span_capacity (256) horizontally adjacent pixels of one row, the unit of
 // work of the executor, and the stage list that runs over it (the SkRasterPipeline pattern).
 //
 // Every stage is a plain function that loops over the span's lanes; a compiled pass is a
@@ -15,7 +15,7 @@
 
 namespace passplan::runtime {
 
-inline constexpr int span_capacity = 512;
+inline constexpr int span_capacity = 256;
 inline constexpr int max_texture_units = 8;
 
 // The lanes a stage may read or write for a span of `count`: whole blocks of 64, a multiple

@@ -508,21 +508,23 @@ TEST(RasterDepth, OffsetDepthIsClampedToTheUnitRange) {
 }
 
 TEST(RasterSpans, RowsSplitAtSpanCapacity) {
-    static_assert(runtime::span_capacity == 512, "the expected spans below are in blocks of 512");
     // A wide flat triangle: top edge y = 2 (centres at y = 2.5 are in), left edge x = 5, and
     // the hypotenuse x = 6405 − 6400·(y − 2)/6 (a right edge).
     std::vector<std::tuple<int, int, int>> spans;
     auto record = [&](const FragmentSpan& span) { spans.push_back({span.row, span.x, span.count}); };
     const RasterOptions options = options_for(RasterRegion{0, 0, 2400, 10});
     EXPECT_GT(rasterize_triangle(at(5, 2), at(6405, 2), at(5, 8), options, record), 0u);
-    // Row 2: x < 5871.67, so columns 5..2399 of the region: 2395 pixels = 512·4 + 347.
-    const std::vector<std::tuple<int, int, int>> row2 = {
-        {2, 5, 512}, {2, 517, 512}, {2, 1029, 512}, {2, 1541, 512}, {2, 2053, 347}};
-    ASSERT_GE(spans.size(), 7u);
-    EXPECT_EQ(std::vector(spans.begin(), spans.begin() + 5), row2);
-    // Row 7 (y = 7.5): x < 538.33, columns 5..537: 533 pixels = 512 + 21.
-    const std::vector<std::tuple<int, int, int>> row7 = {{7, 5, 512}, {7, 517, 21}};
-    EXPECT_EQ(std::vector(spans.end() - 2, spans.end()), row7);
+    // Row 2: x < 5871.67, so columns 5..2399 of the region (2395 pixels); row 7 (y = 7.5):
+    // x < 538.33, columns 5..537 (533 pixels). Each is cut into spans of span_capacity, the
+    // last one shorter.
+    constexpr int capacity = runtime::span_capacity;
+    static_assert(capacity < 533 && 2395 % capacity != 0 && 533 % capacity != 0);
+    std::vector<std::tuple<int, int, int>> row2, row7;
+    for (int x = 5; x < 2400; x += capacity) row2.push_back({2, x, std::min(capacity, 2400 - x)});
+    for (int x = 5; x < 538; x += capacity) row7.push_back({7, x, std::min(capacity, 538 - x)});
+    ASSERT_GE(spans.size(), row2.size() + row7.size());
+    EXPECT_EQ(std::vector(spans.begin(), spans.begin() + std::ptrdiff_t(row2.size())), row2);
+    EXPECT_EQ(std::vector(spans.end() - std::ptrdiff_t(row7.size()), spans.end()), row7);
 }
 
 TEST(RasterRegion, TilesGiveExactlyTheFullRasterizationBitForBit) {
