@@ -435,9 +435,12 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     }
     const V16 c255 = hn::Set(d, 255);
     if constexpr (blend != FusedBlend::Over) {
-        if (!partial) {
+        if (!luminance) {
             // Every channel alike (no alpha read across the pixel): the bytes in order, no
-            // transpose; `step` bytes a vector, a multiple of 4 or 1 (scalar).
+            // transpose; `step` bytes a vector, a multiple of 4 or 1 (scalar). A channel the
+            // format does not store keeps its byte: kept[k] is 0xFF where byte k is written.
+            std::uint8_t kept[HWY_MAX_BYTES + 4];
+            for (std::size_t k = 0; k < sizeof kept; ++k) kept[k] = (writes >> (k % 4)) & 1u ? 0xFF : 0;
             std::size_t at = 0;
             for (; at + step <= 4 * count; at += step) {
                 V16 value = hn::PromoteTo(d, hn::LoadU(d8, first + at));
@@ -448,7 +451,10 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
                 }
                 if constexpr (blend == FusedBlend::Add) // to_bytes saturates the sum at 255
                     value = hn::Add(value, hn::PromoteTo(d, hn::LoadU(d8, destination + at)));
-                hn::StoreU(to_bytes(d8, value), d8, destination + at);
+                V8 bytes = to_bytes(d8, value);
+                if (partial)
+                    bytes = hn::IfThenElse(hn::MaskFromVec(hn::LoadU(d8, kept + at % 4)), bytes, hn::LoadU(d8, destination + at));
+                hn::StoreU(bytes, d8, destination + at);
             }
             return at / 4;
         }
