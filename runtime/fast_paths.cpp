@@ -6,7 +6,6 @@
 
 #include <algorithm>
 
-
 namespace passplan::runtime {
 
 namespace {
@@ -79,10 +78,9 @@ inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_f
     }
     // The channels the format stores: luminance keeps r in r, g and b.
     for (int channel = 0; channel < 4; ++channel)
-        if (context.writes[std::size_t(channel)])
+        if ((context.writes >> channel) & 1u)
             stored[channel] = std::uint8_t(destination[context.luminance && channel < 3 ? 0 : channel]);
 }
-
 
 template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const FastPathContext*>(opaque);
@@ -96,10 +94,7 @@ template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(S
     pixels.destination = destination;
     pixels.count = span.count;
     pixels.previous_first = previous_first;
-    // A format with fewer channels than rgba8888 (rgb888, l8, a8) keeps what it does not store.
-    pixels.writes = 0;
-    for (int channel = 0; channel < 4; ++channel)
-        if (context.writes[std::size_t(channel)]) pixels.writes |= 1u << channel;
+    pixels.writes = context.writes;
     pixels.luminance = context.luminance;
     int i = lanes::fused_pass(model, blend, pixels);
     for (; i < span.count; ++i)
@@ -160,7 +155,10 @@ std::optional<Stage> find_fast_path(const PassShape& shape, Framebuffer& framebu
     context.blend = *blend;
     context.previous_first = previous_first;
     context.luminance = layout.luminance;
-    for (int channel = 0; channel < 4; ++channel) context.writes[std::size_t(channel)] = layout.bits[std::size_t(channel)] > 0;
+    // A format with fewer channels than rgba8888 (rgb888, l8, a8) keeps what it does not store.
+    context.writes = 0;
+    for (int channel = 0; channel < 4; ++channel)
+        if (layout.bits[std::size_t(channel)] > 0) context.writes |= 1u << channel;
     StageFunction function = nullptr;
     switch (shape.model) {
     case RoundingModel::Truncate: function = fused_function<RoundingModel::Truncate>(modulate, *blend); break;

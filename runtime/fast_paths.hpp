@@ -17,7 +17,6 @@
 #include "runtime/lane_kernels.hpp"
 #include "runtime/span.hpp"
 
-#include <array>
 #include <optional>
 #include <span>
 
@@ -31,7 +30,7 @@ struct FastPathContext {
     Framebuffer* framebuffer = nullptr;
     FastBlend blend = FastBlend::None;
     bool previous_first = true; // MODULATE reads PREVIOUS as its first argument
-    std::array<bool, 4> writes{true, true, true, true}; // the channels the format stores
+    unsigned writes = 15; // bit c: the format stores channel c
     bool luminance = false; // l8: the red result goes to r, g and b
 };
 
