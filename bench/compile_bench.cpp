@@ -1,8 +1,10 @@
-// Compile time of the pass planner: hand-sized expressions (exhaustive search) and
-// 1,000-operation ones (the greedy list scheduler), for the built-in targets.
+// Compile time of the pass planner: hand-sized expressions (exhaustive search),
+// 1,000-operation ones (the greedy list scheduler) and let-chains 1…64 deep, whose values
+// are shared (a tree would double with every line), for the built-in targets.
 
 #include "compiler/compile.hpp"
 #include "compiler/ir.hpp"
+#include "tests/common/let_chains.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -72,7 +74,22 @@ void compile_text(benchmark::State& state, const char* expression, const char* t
     }
 }
 
+void compile_program(benchmark::State& state, const std::string& program, const char* target_name) {
+    auto target = builtin_target(target_name);
+    std::size_t passes = 0;
+    for (auto _ : state) {
+        auto compiled = passplan::compiler::compile(program, "<bench>", target);
+        passes = passplan::plan::summarize(compiled.plan).passes;
+        benchmark::DoNotOptimize(compiled.plan.steps.data());
+    }
+    state.counters["passes"] = double(passes);
+}
+
 void BM_AbPlusCd(benchmark::State& state) { compile_text(state, "AB + CD", "gles11"); }
+void BM_SquaringChain(benchmark::State& state) { compile_program(state, passplan::test_support::squaring_chain("A + B", int(state.range(0))), "gles11"); }
+void BM_ProductSumChain(benchmark::State& state) {
+    compile_program(state, passplan::test_support::product_sum_chain(int(state.range(0))), "gles11");
+}
 void BM_HandSized(benchmark::State& state) { compile_text(state, "(AB + CD)(EF + GH)", "gles11"); }
 void BM_LongSum1000(benchmark::State& state) { compile_graph(state, long_sum(500), "gles11"); }
 // A random tree needs about log2(size) temporaries at once (its Strahler number), more than
@@ -83,6 +100,8 @@ BENCHMARK(BM_AbPlusCd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HandSized)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LongSum1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RandomTree1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SquaringChain)->RangeMultiplier(2)->Range(1, 64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProductSumChain)->RangeMultiplier(2)->Range(1, 64)->Unit(benchmark::kMillisecond);
 
 } // namespace
 

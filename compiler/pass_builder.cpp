@@ -30,10 +30,11 @@ plan::Combiner pass_through(ChannelGroup group) {
 PassBuilder::PassBuilder(const ir::Graph& graph, const Target& target, const TextureNames& rgb_names,
                          const TextureNames& alpha_names, bool describe)
     : graph_(graph), target_(target), rgb_names_(rgb_names), alpha_names_(alpha_names),
-      stores_alpha_(has_alpha(target.framebuffer.format)), describe_(describe) {}
+      stores_alpha_(has_alpha(target.framebuffer.format)), describe_(describe), printer_(graph) {}
 
 std::string PassBuilder::describe_value(NodeId value, ChannelGroup group) const {
-    return ir::print_node(graph_, value, [&](const std::string& name) { return final_name(name, group); });
+    const ir::TextureNamer namer = [&](const std::string& name) { return final_name(name, group); };
+    return printer_.print(value, &namer);
 }
 
 std::string PassBuilder::final_name(const std::string& name, ChannelGroup group) const {

@@ -9,6 +9,7 @@
 #include "compiler/channel_group.hpp"
 #include "compiler/ir.hpp"
 #include "compiler/plan.hpp"
+#include "compiler/print_ir.hpp"
 #include "compiler/schedule_step.hpp"
 #include "compiler/target.hpp"
 
@@ -44,6 +45,7 @@ private:
     const TextureNames& alpha_names_;
     bool stores_alpha_;
     bool describe_;
+    mutable ir::NodePrinter printer_; // one for every pass built: texts of shared values once
 
     std::string final_name(const std::string& name, ChannelGroup group) const;
     std::string texture_name(ir::NodeId texture, ChannelGroup group) const;

@@ -34,43 +34,82 @@ std::string swizzle_letters(const std::array<std::uint8_t, 4>& pattern) {
     return text;
 }
 
-// `text` holds the operands' texts as shown, `canonical` the same under the graph's own names,
-// which decide the order of commutative operands.
-std::string node_text(const Graph& graph, const Node& node, const std::vector<std::string>& canonical,
-                      const std::vector<std::string>& text, const TextureNamer* namer) {
-    // Commutative operands print in text order, so the text does not depend on node ids
-    // (that is, on the order in which the graph was built).
-    bool swap = is_commutative(node.op) && canonical[node.operands[1]] < canonical[node.operands[0]];
-    auto operand = [&](int i) -> const std::string& {
-        if (swap && i < 2) i = 1 - i;
-        return text[node.operands[std::size_t(i)]];
+// Appends a node's text to `out`, each operand by `operand(i, out)`; `swap` puts the first
+// two operands of a commutative op the other way round.
+template <class WriteOperand>
+void write_node(const Graph& graph, const Node& node, bool swap, const TextureNamer* namer, WriteOperand&& operand,
+                std::string& out) {
+    auto write = [&](int i) { operand(swap && i < 2 ? 1 - i : i, out); };
+    auto call = [&](const char* name, int count) {
+        out += name;
+        out += '(';
+        for (int i = 0; i < count; ++i) {
+            if (i) out += ", ";
+            write(i);
+        }
+        out += ')';
+    };
+    auto infix = [&](const char* op) {
+        out += '(';
+        write(0);
+        out += op;
+        write(1);
+        out += ')';
     };
     switch (node.op) {
-    case Op::Texture: return namer ? (*namer)(node.name) : node.name;
-    case Op::PrimaryColor: return "color";
-    case Op::Constant: return print_constant(node.value);
-    case Op::Add: return "(" + operand(0) + " + " + operand(1) + ")";
+    case Op::Texture: out += namer ? (*namer)(node.name) : node.name; return;
+    case Op::PrimaryColor: out += "color"; return;
+    case Op::Constant: out += print_constant(node.value); return;
+    case Op::Add: infix(" + "); return;
     case Op::Subtract: {
         const Node& left = graph[node.operands[0]];
-        if (left.op == Op::Constant && left.value == Vec4{0, 0, 0, 0}) return "(-" + operand(1) + ")";
-        return "(" + operand(0) + " - " + operand(1) + ")";
+        if (left.op == Op::Constant && left.value == Vec4{0, 0, 0, 0}) {
+            out += "(-";
+            write(1);
+            out += ')';
+            return;
+        }
+        infix(" - ");
+        return;
     }
-    case Op::Multiply: return "(" + operand(0) + " * " + operand(1) + ")";
-    case Op::Lerp: return "lerp(" + operand(0) + ", " + operand(1) + ", " + operand(2) + ")";
-    case Op::Dot3: return "dot3(" + operand(0) + ", " + operand(1) + ")";
-    case Op::Min: return "min(" + operand(0) + ", " + operand(1) + ")";
-    case Op::Max: return "max(" + operand(0) + ", " + operand(1) + ")";
+    case Op::Multiply: infix(" * "); return;
+    case Op::Lerp: call("lerp", 3); return;
+    case Op::Dot3: call("dot3", 2); return;
+    case Op::Min: call("min", 2); return;
+    case Op::Max: call("max", 2); return;
     case Op::Swizzle: {
         Op inner = graph[node.operands[0]].op;
         bool bare = inner == Op::Texture || inner == Op::PrimaryColor || inner == Op::Lerp || inner == Op::Dot3 ||
                     inner == Op::Min || inner == Op::Max;
-        const std::string& base = operand(0);
+        const std::size_t start = out.size();
+        operand(0, out);
         // Binary operations already carry their parentheses; a negation too.
-        bool parenthesised = !base.empty() && base.front() == '(';
-        return (bare || parenthesised ? base : "(" + base + ")") + "." + swizzle_letters(node.pattern);
+        bool parenthesised = out.size() > start && out[start] == '(';
+        if (!bare && !parenthesised) {
+            out.insert(start, 1, '(');
+            out += ')';
+        }
+        out += '.';
+        out += swizzle_letters(node.pattern);
+        return;
     }
     }
-    return "?";
+    out += '?';
+}
+
+// Commutative operands print in the order of their canonical texts (under the graph's own
+// names), so the text does not depend on node ids (that is, on the order the graph was built).
+bool swapped(const Node& node, const std::vector<std::string>& canonical) {
+    return is_commutative(node.op) && canonical[node.operands[1]] < canonical[node.operands[0]];
+}
+
+// `text` holds the operands' texts as shown, `canonical` the same under the graph's own names.
+std::string node_text(const Graph& graph, const Node& node, const std::vector<std::string>& canonical,
+                      const std::vector<std::string>& text, const TextureNamer* namer) {
+    std::string out;
+    write_node(graph, node, swapped(node, canonical), namer,
+               [&](int i, std::string& to) { to += text[node.operands[std::size_t(i)]]; }, out);
+    return out;
 }
 
 } // namespace
@@ -113,12 +152,8 @@ void cut(std::string& text) {
     text += cut_mark;
 }
 
-// Texts of every node `roots` need; with `limit`, a text longer than max_node_text is cut.
-struct NodeTexts {
-    std::vector<std::string> canonical, shown;
-};
-
-NodeTexts node_texts(const Graph& graph, const std::vector<NodeId>& roots, const TextureNamer* namer, bool limit) {
+// The uncut texts of every node `roots` need.
+std::vector<std::string> node_texts(const Graph& graph, const std::vector<NodeId>& roots) {
     NodeId top = 0;
     for (NodeId root : roots) top = std::max(top, root);
     std::vector<bool> needed(top + 1, false);
@@ -127,25 +162,11 @@ NodeTexts node_texts(const Graph& graph, const std::vector<NodeId>& roots, const
         if (!needed[id]) continue;
         for (int k = 0; k < arity(graph[id].op); ++k) needed[graph[id].operands[std::size_t(k)]] = true;
     }
-    NodeTexts texts;
-    texts.canonical.resize(top + 1);
-    if (namer) texts.shown.resize(top + 1);
+    std::vector<std::string> texts(top + 1);
     // Ids are topological, so every operand's text exists before its user's.
-    for (NodeId id = 0; id <= top; ++id) {
-        if (!needed[id]) continue;
-        texts.canonical[id] = node_text(graph, graph[id], texts.canonical, texts.canonical, nullptr);
-        if (namer) texts.shown[id] = node_text(graph, graph[id], texts.canonical, texts.shown, namer);
-        if (limit) {
-            cut(texts.canonical[id]);
-            if (namer) cut(texts.shown[id]);
-        }
-    }
-    if (!namer) texts.shown = std::move(texts.canonical);
+    for (NodeId id = 0; id <= top; ++id)
+        if (needed[id]) texts[id] = node_text(graph, graph[id], texts, texts, nullptr);
     return texts;
-}
-
-std::string print_node_with(const Graph& graph, NodeId node, const TextureNamer* namer) {
-    return node_texts(graph, {node}, namer, true).shown[node];
 }
 
 // The length of a node's text printed as a tree, saturating at `cap`.
@@ -163,10 +184,51 @@ std::vector<std::size_t> tree_lengths(const Graph& graph, NodeId top, std::size_
 
 } // namespace
 
-std::string print_node(const Graph& graph, NodeId node) { return print_node_with(graph, node, nullptr); }
+NodePrinter::NodePrinter(const Graph& graph) : graph_(graph) {}
+
+std::string NodePrinter::print(NodeId node, const TextureNamer* namer) {
+    take_in(node);
+    if (!namer) return canonical_[node];
+    // The shown text, written from the top and stopped once it is longer than the cut: a
+    // text costs its first 2,000 bytes however large the tree below it is.
+    std::string out;
+    auto write = [&](auto& self, NodeId id, std::string& to) -> void {
+        if (to.size() > max_node_text) return;
+        const Node& n = graph_[id];
+        write_node(graph_, n, swapped(n, canonical_), namer,
+                   [&](int i, std::string& same) { self(self, n.operands[std::size_t(i)], same); }, to);
+    };
+    write(write, node, out);
+    cut(out);
+    return out;
+}
+
+void NodePrinter::take_in(NodeId node) {
+    if (known_.size() < graph_.size()) {
+        known_.resize(graph_.size(), false);
+        canonical_.resize(graph_.size());
+    }
+    // The nodes below `node` not yet known, then their texts in id order: operands first.
+    std::vector<NodeId> pending{node}, unknown;
+    while (!pending.empty()) {
+        NodeId id = pending.back();
+        pending.pop_back();
+        if (known_[id]) continue;
+        known_[id] = true;
+        unknown.push_back(id);
+        for (int k = 0; k < arity(graph_[id].op); ++k) pending.push_back(graph_[id].operands[std::size_t(k)]);
+    }
+    std::sort(unknown.begin(), unknown.end());
+    for (NodeId id : unknown) {
+        canonical_[id] = node_text(graph_, graph_[id], canonical_, canonical_, nullptr);
+        cut(canonical_[id]);
+    }
+}
+
+std::string print_node(const Graph& graph, NodeId node) { return NodePrinter(graph).print(node); }
 
 std::string print_node(const Graph& graph, NodeId node, const TextureNamer& namer) {
-    return print_node_with(graph, node, &namer);
+    return NodePrinter(graph).print(node, &namer);
 }
 
 std::string print_graph(const Graph& graph) {
@@ -195,7 +257,7 @@ std::string print_output(const Graph& graph) {
     constexpr std::size_t max_tree_text = std::size_t(1) << 16;
     const std::vector<std::size_t> length = tree_lengths(graph, top, max_tree_text);
     if (length[rgb] < max_tree_text && length[alpha] < max_tree_text)
-        return outputs(node_texts(graph, {rgb, alpha}, nullptr, false).shown);
+        return outputs(node_texts(graph, {rgb, alpha}));
 
     // A text too long to print as a tree: every operation used more than once is written
     // once, as a let named v0, v1, … (skipping the names of textures).

@@ -20,6 +20,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace passplan::ir {
 
@@ -31,6 +32,25 @@ using TextureNamer = std::function<std::string(const std::string& name)>;
 // print_node with every texture spelt by `namer`. Operands keep the order of their texts
 // under the graph's own names, so renaming changes the names and nothing else.
 std::string print_node(const Graph& graph, NodeId node, const TextureNamer& namer);
+
+// Prints nodes of one graph again and again (a plan's every pass): the canonical texts that
+// order commutative operands are worked out once for the nodes the graph has, and each
+// text costs at most its 2,000 bytes, however large the tree below it.
+class NodePrinter {
+public:
+    explicit NodePrinter(const Graph& graph);
+
+    // print_node(graph, node), or print_node(graph, node, *namer). Nodes added to the graph
+    // since the last call are taken in.
+    std::string print(NodeId node, const TextureNamer* namer = nullptr);
+
+private:
+    const Graph& graph_;
+    std::vector<bool> known_;           // whose canonical text is worked out
+    std::vector<std::string> canonical_; // cut, as print_node(graph, id) gives them
+
+    void take_in(NodeId node);
+};
 
 // The program the graph computes: `out = X;` when colour and alpha are one node, else
 // `out.rgb = X; out.a = Y;`. It is never cut: where the outputs' texts would reach 64 KiB,

@@ -52,14 +52,15 @@ NodeId Scheduler::complement(NodeId node) {
     return graph_.binary(Op::Subtract, graph_.constant(1.0), node);
 }
 
-NodeId Scheduler::substitute(NodeId node, NodeId from, NodeId to, std::map<NodeId, NodeId>& done) {
-    if (node == from) return to;
+NodeId Scheduler::substitute_all(NodeId node, const std::map<NodeId, NodeId>& replacements,
+                                 std::map<NodeId, NodeId>& done) {
+    if (auto found = replacements.find(node); found != replacements.end()) return found->second;
     if (auto found = done.find(node); found != done.end()) return found->second;
     ir::Node copy = graph_[node];
     bool changed = false;
     for (int k = 0; k < ir::arity(copy.op); ++k) {
         NodeId operand = copy.operands[std::size_t(k)];
-        NodeId replaced = substitute(operand, from, to, done);
+        NodeId replaced = substitute_all(operand, replacements, done);
         changed |= replaced != operand;
         copy.operands[std::size_t(k)] = replaced;
     }
@@ -271,22 +272,50 @@ std::vector<NodeId> Scheduler::alternatives(NodeId node, ChannelGroup) {
     return result;
 }
 
+// The operations below `node` (itself excluded) that more than one node below it reads: the
+// values a plan computes once into a temporary rather than once per use. Largest first, so
+// that spilling the outermost shared value leaves the rest to its own schedule.
+static std::vector<NodeId> shared_operations(const ir::Graph& graph, NodeId node) {
+    const std::vector<NodeId> below = ir::nodes_below(graph, node);
+    std::map<NodeId, int> readers;
+    for (NodeId id : below) {
+        const ir::Node& n = graph[id];
+        for (int k = 0; k < ir::arity(n.op); ++k) {
+            // An operand read twice by one node (x·x) counts as shared too: it is one value used twice.
+            readers[n.operands[std::size_t(k)]] += 1;
+        }
+    }
+    std::vector<NodeId> shared;
+    for (auto [id, count] : readers)
+        if (count > 1 && id != node && ir::arity(graph[id].op) > 0) shared.push_back(id);
+    std::stable_sort(shared.begin(), shared.end(), [](NodeId a, NodeId b) { return a > b; }); // ids are topological
+    return shared;
+}
+
 std::vector<NodeId> Scheduler::spill_candidates(NodeId node, ChannelGroup) {
-    std::vector<NodeId> result;
+    // Shared values first: a plan that spills one computes it once for all its readers, where
+    // any other choice computes it once per reader, which doubles with every level of sharing.
+    std::vector<NodeId> result = shared_operations(graph_, node);
+    auto add = [&](NodeId id) {
+        if (std::find(result.begin(), result.end(), id) == result.end()) result.push_back(id);
+    };
     if (exhaustive_) {
         for (NodeId id : ir::nodes_below(graph_, node))
-            if (id != node && ir::arity(graph_[id].op) > 0) result.push_back(id);
-    } else {
-        const ir::Node& n = graph_[node];
-        for (int k = 0; k < ir::arity(n.op); ++k) {
-            NodeId operand = n.operands[std::size_t(k)];
-            if (ir::arity(graph_[operand].op) > 0 && std::find(result.begin(), result.end(), operand) == result.end())
-                result.push_back(operand);
-        }
-        std::stable_sort(result.begin(), result.end(), [&](NodeId a, NodeId b) {
-            return operation_count(graph_, a) > operation_count(graph_, b);
-        });
+            if (id != node && ir::arity(graph_[id].op) > 0) add(id);
+        return result;
     }
+    // Greedy: the operands only (shared values are computed once by schedule_shared_once).
+    result.clear();
+    const ir::Node& n = graph_[node];
+    std::vector<NodeId> operands;
+    for (int k = 0; k < ir::arity(n.op); ++k) {
+        NodeId operand = n.operands[std::size_t(k)];
+        if (ir::arity(graph_[operand].op) > 0) operands.push_back(operand);
+    }
+    std::stable_sort(operands.begin(), operands.end(), [&](NodeId a, NodeId b) {
+        return operation_count(graph_, a) > operation_count(graph_, b);
+    });
+    for (NodeId operand : operands) add(operand);
     return result;
 }
 
@@ -298,8 +327,8 @@ bool cheaper(const ScheduleCost& a, const ScheduleCost& b, ScheduleObjective obj
            std::tie(b.saturation_risks, b.rounding_steps, b.passes, b.copies, b.temporaries);
 }
 
-static void append(Schedule& schedule, const Schedule& more) {
-    schedule.steps.insert(schedule.steps.end(), more.steps.begin(), more.steps.end());
+void Scheduler::append(Partial& schedule, const Partial& more) {
+    schedule.steps = StepSequence::concat(schedule.steps, more.steps);
     schedule.cost.passes += more.cost.passes;
     schedule.cost.copies += more.cost.copies;
     schedule.cost.rounding_steps += more.cost.rounding_steps;
@@ -325,8 +354,8 @@ int Scheduler::passes_lower_bound(NodeId node) {
     return std::max(1, (found->second + units - 1) / units);
 }
 
-std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition, ChannelGroup group,
-                                              const std::optional<Schedule>& to_beat) {
+std::optional<Scheduler::Partial> Scheduler::with_blend(const Decomposition& decomposition, NodeId node,
+                                                       ChannelGroup group, const std::optional<Partial>& to_beat) {
     count_search_step();
     auto chain = selector_.chain(decomposition.source, group);
     if (!chain) return std::nullopt;
@@ -336,21 +365,21 @@ std::optional<Schedule> Scheduler::with_blend(const Decomposition& decomposition
         if (!alpha_chain) return std::nullopt;
         if (int(std::max(chain->stages.size(), alpha_chain->stages.size())) > target_.texture_units) return std::nullopt;
     }
-    PassHalf pass{*chain, decomposition.form, alpha_chain, decomposition.destination};
+    PassHalf pass{*chain, decomposition.form, alpha_chain, node};
     if (!fits_alone(pass, group)) return std::nullopt;
     if (to_beat && options_.objective == ScheduleObjective::Time &&
         passes_lower_bound(decomposition.destination) + 1 > to_beat->cost.passes)
         return std::nullopt;
     auto before = best(decomposition.destination, group);
     if (!before) return std::nullopt;
-    Schedule schedule = *before;
+    Partial schedule = *before;
     schedule.cost.passes += 1;
     schedule.cost.rounding_steps += int(chain->stages.size()) + 1;
     // The framebuffer held the destination value and the stages output the source value: a
     // clamp of either is error the exact value lacks.
     if (selector_.may_saturate_in(decomposition.destination, group)) schedule.cost.saturation_risks += 1;
     if (selector_.may_saturate_in(decomposition.source, group)) schedule.cost.saturation_risks += 1;
-    schedule.steps.emplace_back(std::move(pass));
+    schedule.steps.push_back(std::move(pass));
     return schedule;
 }
 
@@ -359,13 +388,13 @@ bool Scheduler::fits_alone(const PassHalf& pass, ChannelGroup group) const {
                                       : pass_fits(graph_, target_, nullptr, &pass);
 }
 
-std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, ChannelGroup group,
-                                              const std::optional<Schedule>& to_beat) {
+std::optional<Scheduler::Partial> Scheduler::with_spill(NodeId node, NodeId spilled, ChannelGroup group,
+                                              const std::optional<Partial>& to_beat) {
     if (!target_.temporaries.copy_to_texture || target_.temporaries.max_temporaries < 1) return std::nullopt;
     count_search_step();
     NodeId temporary = graph_.texture(temporary_name(spilled));
     std::map<NodeId, NodeId> done;
-    NodeId rest = substitute(node, spilled, temporary, done);
+    NodeId rest = substitute_all(node, {{spilled, temporary}}, done);
     if (rest == node) return std::nullopt;
     auto first = best(spilled, group);
     if (!first) return std::nullopt;
@@ -376,38 +405,38 @@ std::optional<Schedule> Scheduler::with_spill(NodeId node, NodeId spilled, Chann
         return std::nullopt;
     auto second = best(rest, group);
     if (!second) return std::nullopt;
-    Schedule schedule = *first;
-    schedule.steps.emplace_back(CopyHalf{spilled, temporary});
+    Partial schedule = *first;
+    schedule.steps.push_back(CopyHalf{spilled, temporary});
     schedule.cost.copies += 1;
     schedule.cost.rounding_steps += 1;
     if (selector_.may_saturate_in(spilled, group)) schedule.cost.saturation_risks += 1;
-    Schedule after = *second;
+    Partial after = *second;
     after.cost.temporaries += 1; // the temporary stays alive while the rest runs
     append(schedule, after);
     if (schedule.cost.temporaries > target_.temporaries.max_temporaries) return std::nullopt;
     return schedule;
 }
 
-std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
+std::optional<Scheduler::Partial> Scheduler::best(NodeId node, ChannelGroup group) {
     auto key = std::make_pair(node, group);
     if (auto found = memo_.find(key); found != memo_.end()) return found->second;
     if (in_progress_.count(key)) return std::nullopt;
     in_progress_.insert(key);
 
-    std::optional<Schedule> best_schedule;
-    auto consider = [&](std::optional<Schedule> candidate) {
+    std::optional<Partial> best_schedule;
+    auto consider = [&](std::optional<Partial> candidate) {
         if (candidate && (!best_schedule || cheaper(candidate->cost, best_schedule->cost, options_.objective)))
             best_schedule = std::move(candidate);
     };
     if (auto chain = selector_.chain(node, group); chain && fits_alone(PassHalf{*chain, BlendForm::Replace, std::nullopt, node}, group)) {
-        Schedule schedule;
+        Partial schedule;
         schedule.cost = ScheduleCost{1, 0, 0, int(chain->stages.size())};
-        schedule.steps.emplace_back(PassHalf{*chain, BlendForm::Replace, std::nullopt, node});
+        schedule.steps.push_back(PassHalf{*chain, BlendForm::Replace, std::nullopt, node});
         consider(std::move(schedule));
     }
     if (!best_schedule) {
         for (const Decomposition& decomposition : decompositions(node, group)) {
-            consider(with_blend(decomposition, group, best_schedule));
+            consider(with_blend(decomposition, node, group, best_schedule));
             if (best_schedule && !exhaustive_) break;
         }
         for (NodeId alternative : alternatives(node, group)) {
@@ -423,10 +452,14 @@ std::optional<Schedule> Scheduler::best(NodeId node, ChannelGroup group) {
         }
     }
     if (best_schedule) {
-        // Whatever the last pass computed, the framebuffer now holds this node's value.
-        std::visit([&](auto& step) {
-            if constexpr (std::is_same_v<std::decay_t<decltype(step)>, PassHalf>) step.result = node;
-        }, best_schedule->steps.back());
+        // Whatever the last pass computed (a rewritten form, the rest after a spill), the
+        // framebuffer now holds this node's value.
+        const auto* last = std::get_if<PassHalf>(&best_schedule->steps.back());
+        if (last && last->result != node) {
+            PassHalf renamed = *last;
+            renamed.result = node;
+            best_schedule->steps = best_schedule->steps.with_back(std::move(renamed));
+        }
     }
     in_progress_.erase(key);
     memo_.emplace(key, best_schedule);
@@ -437,7 +470,80 @@ std::optional<Schedule> Scheduler::schedule(NodeId node, ChannelGroup group) {
     exhaustive_ = operation_count(graph_, node) <= options_.exhaustive_operations;
     search_cut_ = false;
     search_steps_ = 0;
-    return best(node, group);
+    auto flattened = [](const std::optional<Partial>& partial) -> std::optional<Schedule> {
+        if (!partial) return std::nullopt;
+        return Schedule{partial->steps.flatten(), partial->cost};
+    };
+    if (exhaustive_) return flattened(best(node, group));
+    // Greedy: the tree's own plan, and the plan that computes every shared value once; the
+    // cheaper. The second keeps a let-chain linear in its length where the first recomputes
+    // a value once per reader; the first keeps fewer temporaries alive where sharing is
+    // incidental (a random tree over a few textures shares many small products).
+    // The shared pieces are scheduled first: a small one is searched exhaustively, where the
+    // tree's greedy run would have memoised its greedy plan.
+    std::optional<Partial> shared = schedule_shared_once(node, group);
+    std::optional<Partial> tree = best(node, group);
+    if (shared && (!tree || cheaper(shared->cost, tree->cost, options_.objective))) return flattened(shared);
+    return flattened(tree);
+}
+
+std::optional<Scheduler::Partial> Scheduler::schedule_shared_once(NodeId node, ChannelGroup group) {
+    if (!target_.temporaries.copy_to_texture || target_.temporaries.max_temporaries < 1) return std::nullopt;
+    std::vector<NodeId> shared = shared_operations(graph_, node);
+    if (shared.empty()) return std::nullopt;
+    std::reverse(shared.begin(), shared.end()); // operands before their readers
+    // In that order each shared value, its shared operands replaced by their temporaries, is
+    // either one chain (left in place: a reader's pass computes it) or scheduled and copied.
+    struct Piece {
+        NodeId value;           // the value with earlier temporaries in place
+        NodeId temporary;       // its temporary; the root has none
+        Partial schedule;
+    };
+    std::vector<Piece> pieces;
+    std::map<NodeId, NodeId> replacements, done;
+    auto schedule_piece = [&](NodeId value) {
+        exhaustive_ = operation_count(graph_, value) <= options_.exhaustive_operations;
+        return best(value, group);
+    };
+    for (NodeId id : shared) {
+        NodeId value = substitute_all(id, replacements, done);
+        if (selector_.chain(value, group)) {
+            replacements[id] = value;
+            continue;
+        }
+        auto schedule = schedule_piece(value);
+        if (!schedule) return std::nullopt;
+        NodeId temporary = graph_.texture(temporary_name(value));
+        replacements[id] = temporary;
+        pieces.push_back(Piece{value, temporary, std::move(*schedule)});
+    }
+    if (pieces.empty()) return std::nullopt;
+    NodeId root = substitute_all(node, replacements, done);
+    auto last = schedule_piece(root);
+    exhaustive_ = false;
+    if (!last) return std::nullopt;
+    pieces.push_back(Piece{root, 0, std::move(*last)});
+
+    // A temporary is alive from its copy until the last piece that reads it has run.
+    std::map<NodeId, std::size_t> last_reader;
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+        for (NodeId id : ir::nodes_below(graph_, pieces[i].value)) last_reader[id] = i;
+    Partial result;
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+        int alive = 0;
+        for (std::size_t j = 0; j < i; ++j)
+            if (last_reader.count(pieces[j].temporary) && last_reader[pieces[j].temporary] >= i) ++alive;
+        Partial piece = pieces[i].schedule;
+        piece.cost.temporaries += alive;
+        append(result, piece);
+        if (pieces[i].temporary == 0) continue;
+        result.steps.push_back(CopyHalf{pieces[i].value, pieces[i].temporary});
+        result.cost.copies += 1;
+        result.cost.rounding_steps += 1;
+        if (selector_.may_saturate_in(pieces[i].value, group)) result.cost.saturation_risks += 1;
+    }
+    if (result.cost.temporaries > target_.temporaries.max_temporaries) return std::nullopt;
+    return result;
 }
 
 std::pair<NodeId, std::string> Scheduler::explain_failure(NodeId node, ChannelGroup group) {

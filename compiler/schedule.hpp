@@ -21,9 +21,16 @@
 // alternative is tried (memoised on the hash-consed node), so the result is the minimum
 // over all these plans, unless the search takes more than `search_budget` steps (blends and
 // spills tried); larger expressions, and the rest of a search past its budget, are scheduled
-// greedily in the order above (first feasible split, the last term as the pass), which is
-// linear in their size. Sums and products flatten into at most 16 terms, so a shared
-// subexpression never expands into its tree.
+// greedily in the order above (first feasible split, the last term as the pass, spilling an
+// operand), which is linear in their size. Sums and products flatten into at most 16 terms,
+// so a shared subexpression never expands into its tree.
+//
+// Shared values (a node two nodes read, as `let` gives): the exhaustive search tries spilling
+// them first. A greedy schedule is also planned a second way — every shared value that no
+// single chain computes is scheduled once, in topological order with the shared values below
+// it already in temporaries, and copied; the root last — and the cheaper of the two plans is
+// kept. A temporary is alive from its copy to the last piece that reads it, so a let-chain
+// needs one temporary at any depth.
 //
 // RGB and alpha are scheduled apart; assemble (compiler/assemble.hpp) then lets them share passes.
 
@@ -32,6 +39,7 @@
 #include "compiler/ir.hpp"
 #include "compiler/ranges.hpp"
 #include "compiler/schedule_step.hpp"
+#include "compiler/step_sequence.hpp"
 #include "compiler/select.hpp"
 #include "compiler/target.hpp"
 
@@ -109,29 +117,41 @@ private:
     bool exhaustive_ = true;
     bool search_cut_ = false;
     int search_steps_ = 0;
-    std::map<std::pair<ir::NodeId, ChannelGroup>, std::optional<Schedule>> memo_;
+    // A schedule under search: its steps are shared with the memo's.
+    struct Partial {
+        StepSequence steps;
+        ScheduleCost cost;
+    };
+
+    std::map<std::pair<ir::NodeId, ChannelGroup>, std::optional<Partial>> memo_;
+    static void append(Partial& schedule, const Partial& more);
     std::set<std::pair<ir::NodeId, ChannelGroup>> in_progress_;
     std::map<ir::NodeId, int> textures_read_;
 
-    std::optional<Schedule> best(ir::NodeId node, ChannelGroup group);
+    std::optional<Partial> best(ir::NodeId node, ChannelGroup group);
     void count_search_step();
     std::vector<Decomposition> decompositions(ir::NodeId node, ChannelGroup group);
     std::vector<ir::NodeId> alternatives(ir::NodeId node, ChannelGroup group);
     std::vector<ir::NodeId> spill_candidates(ir::NodeId node, ChannelGroup group);
     bool fits_alone(const PassHalf& pass, ChannelGroup group) const;
-    std::optional<Schedule> with_blend(const Decomposition& decomposition, ChannelGroup group,
-                                       const std::optional<Schedule>& to_beat);
+    std::optional<Partial> with_blend(const Decomposition& decomposition, ir::NodeId node, ChannelGroup group,
+                                      const std::optional<Partial>& to_beat);
     // Every pass reads at most texture_units textures, and every texture the value depends on
     // is read by some pass: a bound the search prunes with.
     int passes_lower_bound(ir::NodeId node);
-    std::optional<Schedule> with_spill(ir::NodeId node, ir::NodeId spilled, ChannelGroup group,
-                                       const std::optional<Schedule>& to_beat);
+    std::optional<Partial> with_spill(ir::NodeId node, ir::NodeId spilled, ChannelGroup group,
+                                      const std::optional<Partial>& to_beat);
 
     // Node builders that fold the trivial cases (x + 0, 1·x, one-term sums) as they build.
     ir::NodeId sum(const std::vector<std::pair<ir::NodeId, bool>>& signed_terms);
     ir::NodeId product(const std::vector<ir::NodeId>& factors);
     ir::NodeId complement(ir::NodeId node);
-    ir::NodeId substitute(ir::NodeId node, ir::NodeId from, ir::NodeId to, std::map<ir::NodeId, ir::NodeId>& done);
+    // `node` with every key of `replacements` below it replaced by its value.
+    ir::NodeId substitute_all(ir::NodeId node, const std::map<ir::NodeId, ir::NodeId>& replacements,
+                              std::map<ir::NodeId, ir::NodeId>& done);
+    // Every value below `node` that two nodes read, unless one chain computes it, scheduled
+    // once and copied into a temporary, in topological order, then `node` over them.
+    std::optional<Partial> schedule_shared_once(ir::NodeId node, ChannelGroup group);
 };
 
 // The name of the temporary texture that holds `value` once it is spilled.

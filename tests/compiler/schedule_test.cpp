@@ -5,12 +5,19 @@
 
 #include "compiler/emit_text.hpp"
 #include "compiler/schedule.hpp"
+#include "tests/common/let_chains.hpp"
 #include "tests/common/pass_count_table.hpp"
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
 namespace passplan::compiler {
 namespace {
+
+using test_support::product_sum_chain;
+using test_support::squaring_chain;
 
 using Row = test_support::PassCountRow;
 
@@ -130,14 +137,6 @@ TEST(Schedule, ValueRangesPickTheSumOrderThatDoesNotSaturate) {
     EXPECT_EQ(std::get<plan::Pass>(unknown.plan.steps[0]).result, "(A + B)");
 }
 
-// `let a0 = A + B; let a1 = a0·a0; …; out = aN;`
-std::string squaring_chain(const std::string& first, int squarings) {
-    std::string program = "let a0 = " + first + ";";
-    for (int i = 1; i <= squarings; ++i)
-        program += " let a" + std::to_string(i) + " = a" + std::to_string(i - 1) + " * a" + std::to_string(i - 1) + ";";
-    return program + " out = a" + std::to_string(squarings) + ";";
-}
-
 std::string texture_sum(int terms) {
     std::string sum = "T0";
     for (int i = 1; i < terms; ++i) sum += " + T" + std::to_string(i);
@@ -166,13 +165,37 @@ TEST(Schedule, SquaringChainsSpillTheirSharedValues) {
 }
 
 // Forty squarings are 2^40 factors as a tree: the scheduler never expands it. Past twelve
-// operations the chain is planned greedily, one squaring per pass after its copy.
+// operations each shared value is planned once: (A + B)² in two passes (the second
+// multiplies by DST_COLOR), then thirteen times a copy, T⁴ in the two units of one pass and
+// T⁴ again multiplied in by (DST_COLOR, ZERO) — three squarings for each copy.
 TEST(Schedule, FortySquaringsCompileWithoutExpandingTheTree) {
     Compiled compiled = compile(squaring_chain("A + B", 40), "<expr>", builtin_target("gles11"));
-    EXPECT_EQ(plan::summarize(compiled.plan).passes, 41);
-    EXPECT_EQ(plan::summarize(compiled.plan).copies, 39);
+    EXPECT_EQ(plan::summarize(compiled.plan).passes, 2 + 13 * 2);
+    EXPECT_EQ(plan::summarize(compiled.plan).copies, 13);
     EXPECT_EQ(compiled.plan.expression.rfind("let v0 = (A + B); let v1 = (v0 * v0); ", 0), 0u)
         << compiled.plan.expression;
+}
+
+// The names of the temporaries a plan's copies fill.
+std::set<std::string> temporaries_of(const plan::Plan& plan) {
+    std::set<std::string> names;
+    for (const auto& step : plan.steps)
+        if (const auto* copy = std::get_if<plan::Copy>(&step)) names.insert(copy->temporary);
+    return names;
+}
+
+// Each level reads its predecessor twice: it is spilled once and read by both products, so
+// one temporary serves every level (the one before is dead by then), at any depth — past
+// twelve operations as well, where the plan is found greedily.
+TEST(Schedule, SharedValuesOfAChainAreSpilledOncePerLevel) {
+    for (int depth : {1, 2, 3, 4, 5, 8, 16, 40}) {
+        SCOPED_TRACE(depth);
+        Compiled compiled = compile(product_sum_chain(depth), "<expr>", builtin_target("gles11"));
+        const plan::PlanSummary summary = plan::summarize(compiled.plan);
+        EXPECT_EQ(summary.passes, 2 * depth + 1);
+        EXPECT_EQ(summary.copies, depth);
+        EXPECT_EQ(temporaries_of(compiled.plan), std::set<std::string>{"t0"});
+    }
 }
 
 // A search past its budget finishes greedily, and says so.
