@@ -65,6 +65,12 @@ void check_vertex(const RasterVertex& vertex) {
         throw InputError("rasterizer: a vertex lies beyond ±1048576 pixels");
 }
 
+// Twice the signed area of the snapped triangle (x[k], y[k]), exact: |A| < 2^59 within the
+// coordinate limit.
+std::int64_t signed_doubled_area(const std::int64_t (&x)[3], const std::int64_t (&y)[3]) {
+    return (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+}
+
 // What coverage needs: the snapped triangle, oriented so that its area is positive, its
 // three edges (edge k is opposite vertex k) and the pixel-centre bounding box.
 struct TriangleSetup {
@@ -87,11 +93,7 @@ TriangleSetup set_up(const RasterVertex& a, const RasterVertex& b, const RasterV
         setup.x[k] = snap_to_subpixel(setup.vertex[k]->x);
         setup.y[k] = snap_to_subpixel(setup.vertex[k]->y);
     }
-    auto doubled_area = [&] {
-        return (setup.x[1] - setup.x[0]) * (setup.y[2] - setup.y[0]) -
-               (setup.y[1] - setup.y[0]) * (setup.x[2] - setup.x[0]);
-    };
-    std::int64_t area = doubled_area();
+    std::int64_t area = signed_doubled_area(setup.x, setup.y);
     if (area == 0) return setup;
     if (area < 0) { // the other winding: swap b and c so that the interior is where E > 0
         std::swap(setup.vertex[1], setup.vertex[2]);
@@ -253,6 +255,15 @@ void shade_span(const TriangleSetup& setup, const Interpolants& in, const Raster
 
 std::int64_t snap_to_subpixel(double coordinate) {
     return std::int64_t(std::floor(coordinate * double(subpixel_one) + 0.5));
+}
+
+std::int64_t snapped_doubled_area(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c) {
+    check_vertex(a);
+    check_vertex(b);
+    check_vertex(c);
+    const std::int64_t x[3] = {snap_to_subpixel(a.x), snap_to_subpixel(b.x), snap_to_subpixel(c.x)};
+    const std::int64_t y[3] = {snap_to_subpixel(a.y), snap_to_subpixel(b.y), snap_to_subpixel(c.y)};
+    return signed_doubled_area(x, y);
 }
 
 std::uint64_t rasterize_triangle(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c,

@@ -79,4 +79,10 @@ RasterRegion triangle_bounds(const RasterVertex& a, const RasterVertex& b, const
 // The snapped fixed-point coordinate of a window coordinate: round(v·256), half up.
 std::int64_t snap_to_subpixel(double coordinate);
 
+// The doubled area A = (Xb − Xa)(Yc − Ya) − (Yb − Ya)(Xc − Xa) of the snapped triangle, in the
+// given winding and image coordinates (y down): positive when a, b, c run clockwise as the image
+// is seen, 0 when the triangle covers nothing. What face culling decides by (raster/cull.hpp).
+// Throws InputError for a vertex rasterize_triangle would refuse.
+std::int64_t snapped_doubled_area(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c);
+
 } // namespace passplan::raster
