@@ -35,6 +35,13 @@ struct RenderCommandOptions {
     bool quiet = false;
 };
 
+nlohmann::ordered_json triangles_json(const scene::TriangleCounters& triangles) {
+    nlohmann::ordered_json out;
+    out["drawn"] = triangles.drawn;
+    out["culled"] = triangles.culled;
+    return out;
+}
+
 nlohmann::ordered_json fragments_json(const scene::FragmentCounters& fragments) {
     nlohmann::ordered_json out;
     out["rasterized"] = fragments.rasterized;
@@ -153,6 +160,7 @@ void run_render(const RenderCommandOptions& options) {
     const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, exact);
     nlohmann::ordered_json report = report_header(options, scene, prepared);
     report["skip"] = render_options.skip;
+    report["triangles"] = triangles_json(counters.triangles);
     report["fragments"] = fragments_json(counters.fragments);
     report["passes"] = passes_json(counters.passes);
     // Objects draw their passes into the framebuffer (a scene's plans copy nothing): the one
@@ -171,6 +179,7 @@ void run_render(const RenderCommandOptions& options) {
     for (const scene::ObjectCounters& object : counters.objects) {
         nlohmann::ordered_json entry;
         entry["name"] = object.name;
+        entry["triangles"] = triangles_json(object.triangles);
         entry["fragments"] = fragments_json(object.fragments);
         entry["passes"] = passes_json(object.passes);
         objects.push_back(entry);

@@ -44,19 +44,31 @@ raster::ClipVertex clip_vertex(const SceneVertex& vertex) {
     return out;
 }
 
-std::vector<WindowTriangle> window_triangles(const Scene& scene, const SceneObject& object) {
-    std::vector<WindowTriangle> triangles;
+// The object's triangles in window space, into `drawn` or, when its cull state discards them,
+// `culled`. A clip-space triangle is culled as the polygon clipping leaves of it (§3.5.1
+// decides after clipping), by the snapped area of that polygon, the sum of its fan's areas:
+// clipping keeps the winding, but a sliver of the fan could snap to the other sign, and the
+// fan is kept or culled whole.
+void window_triangles(const Scene& scene, const SceneObject& object, std::vector<WindowTriangle>& drawn,
+                      std::vector<WindowTriangle>& culled) {
     for (const auto& triangle : object.triangles) {
         const SceneVertex& a = object.vertices[std::size_t(triangle[0])];
         const SceneVertex& b = object.vertices[std::size_t(triangle[1])];
         const SceneVertex& c = object.vertices[std::size_t(triangle[2])];
+        const std::size_t first = drawn.size();
         if (object.space == CoordinateSpace::Pixels) {
-            triangles.push_back({raster_vertex(a), raster_vertex(b), raster_vertex(c)});
+            drawn.push_back({raster_vertex(a), raster_vertex(b), raster_vertex(c)});
         } else {
-            raster::clip_to_window(clip_vertex(a), clip_vertex(b), clip_vertex(c), scene.width, scene.height, triangles);
+            raster::clip_to_window(clip_vertex(a), clip_vertex(b), clip_vertex(c), scene.width, scene.height, drawn);
         }
+        if (object.cull.mode == raster::CullMode::None || first == drawn.size()) continue;
+        std::int64_t area = 0;
+        for (std::size_t index = first; index < drawn.size(); ++index)
+            area += raster::snapped_doubled_area(drawn[index][0], drawn[index][1], drawn[index][2]);
+        if (!raster::culled(area, object.cull)) continue;
+        culled.insert(culled.end(), drawn.begin() + std::ptrdiff_t(first), drawn.end());
+        drawn.resize(first);
     }
-    return triangles;
 }
 
 // The passes of a compiled material with the object's state: the first pass tests and lays
@@ -124,7 +136,7 @@ PreparedScene prepare_scene(const Scene& scene) {
                                                         texture->coordinate_set, constant_texels.at(scene_name)};
             out.coordinate_sets = std::max(out.coordinate_sets, texture->coordinate_set + 1);
         }
-        out.triangles = window_triangles(scene, object);
+        window_triangles(scene, object, out.triangles, out.culled_triangles);
         if (out.compiled.plan.uses_primary_color) {
             std::vector<std::array<double, 4>> colors;
             for (const WindowTriangle& triangle : out.triangles)

@@ -1,7 +1,8 @@
 #pragma once
 // A scene made ready to draw: every material compiled into a plan for the scene's target,
 // every object's passes given the depth, stencil and blend state of multi-pass rendering,
-// its vertices taken to window space, and the objects put in draw order.
+// its vertices taken to window space, the triangles its face culling discards set apart, and
+// the objects put in draw order.
 //
 // Multi-pass over geometry, as fixed-function hardware does it: an object's first pass
 // tests and lays depth with the object's own state; every later pass tests depth EQUAL
@@ -46,7 +47,10 @@ struct PreparedObject {
     int scene_index = 0;                    // position in the scene file
     compiler::Compiled compiled;            // the material's graph and plan
     std::vector<plan::Pass> passes;         // the plan's passes with the object's per-pass state
-    std::vector<WindowTriangle> triangles;  // window space (clipped for clip-space objects)
+    std::vector<WindowTriangle> triangles;  // window space (clipped for clip-space objects), the ones drawn
+    // The ones the object's cull state discards: never rasterized, kept so that a real GL can be
+    // handed the whole object with GL_CULL_FACE on and decide for itself.
+    std::vector<WindowTriangle> culled_triangles;
     std::map<std::string, ObjectTexture> textures; // by material texture name
     int coordinate_sets = 0;                // sets the rasterizer interpolates
     // The 8-bit colour every fragment interpolates to, when the material reads `color` and

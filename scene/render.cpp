@@ -25,6 +25,12 @@ FragmentCounters& FragmentCounters::operator+=(const FragmentCounters& other) {
     return *this;
 }
 
+TriangleCounters& TriangleCounters::operator+=(const TriangleCounters& other) {
+    drawn += other.drawn;
+    culled += other.culled;
+    return *this;
+}
+
 namespace {
 
 using raster::FragmentSpan;
@@ -210,6 +216,8 @@ public:
             const PreparedObject& object = prepared_.objects[index];
             ObjectCounters object_counters;
             object_counters.name = object.object->name;
+            object_counters.triangles = {object.triangles.size(), object.culled_triangles.size()};
+            counters.triangles += object_counters.triangles;
             const ConstantInputs constants = constant_inputs(object);
             const std::map<std::string, TextureFormat> formats = base_formats(object);
             for (std::size_t pass_index = 0; pass_index < object.passes.size(); ++pass_index) {

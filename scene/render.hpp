@@ -43,6 +43,15 @@ struct FragmentCounters {
     FragmentCounters& operator+=(const FragmentCounters& other);
 };
 
+// Window triangles (after clipping): face culling discards triangles before setup, so a
+// culled one costs nothing in any pass.
+struct TriangleCounters {
+    std::uint64_t drawn = 0;  // what the object's passes draw
+    std::uint64_t culled = 0; // discarded by the object's cull state
+
+    TriangleCounters& operator+=(const TriangleCounters& other);
+};
+
 struct PassCounters {
     int planned = 0; // passes of the compiled plans
     int run = 0;
@@ -54,11 +63,13 @@ struct PassCounters {
 
 struct ObjectCounters {
     std::string name;
+    TriangleCounters triangles;
     FragmentCounters fragments;
     PassCounters passes;
 };
 
 struct RenderCounters {
+    TriangleCounters triangles;
     FragmentCounters fragments;
     PassCounters passes;
     std::vector<std::string> buffers_allocated; // "color", "depth", "stencil"

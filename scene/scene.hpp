@@ -11,6 +11,7 @@
 #include "compiler/gl_enums.hpp"
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
+#include "raster/cull.hpp"
 #include "raster/raster.hpp"
 #include "raster/sampler.hpp"
 #include "runtime/binding_spec.hpp"
@@ -69,6 +70,7 @@ struct SceneObject {
     CoordinateSpace space = CoordinateSpace::Pixels;
     std::vector<SceneVertex> vertices;
     std::vector<std::array<int, 3>> triangles; // indices into vertices
+    raster::CullState cull;     // off unless given: both windings are drawn
     bool transparent = false;
     plan::BlendState blend;     // transparent: enabled, SRC_ALPHA, ONE_MINUS_SRC_ALPHA; opaque: disabled
     plan::DepthState depth;     // enabled when the framebuffer has depth, LESS, write = !transparent;

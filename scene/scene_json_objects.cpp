@@ -41,7 +41,8 @@ public:
           pointer_(json_pointer_child(json_pointer_child("", "objects"), index)),
           fields_(scene_object(document, document.root().at("objects").at(index), pointer_, "an object",
                                {"name", "material", "textures", "space", "color", "vertices", "triangles", "rect",
-                                "z", "uv_rects", "transparent", "blend", "depth", "stencil", "alpha_test"})) {}
+                                "z", "uv_rects", "cull", "front_face", "transparent", "blend", "depth", "stencil",
+                                "alpha_test"})) {}
 
     SceneObject read() {
         SceneObject object;
@@ -52,6 +53,7 @@ public:
         if (fields_.has("rect")) read_rect(object);
         else read_vertices(object);
         check_coordinate_sets(object);
+        read_cull(object);
         object.transparent = fields_.boolean("transparent", false);
         read_blend(object);
         read_depth(object);
@@ -266,6 +268,12 @@ private:
                         "vertex " + std::to_string(i) + " has " + sets_phrase(sets) + ", but " + reads);
             }
         }
+    }
+
+    void read_cull(SceneObject& object) const {
+        object.cull.mode = fields_.name("cull", raster::CullMode::None, raster::cull_mode_names(), "cull mode");
+        object.cull.front_face =
+            fields_.name("front_face", raster::FrontFace::Ccw, raster::front_face_names(), "winding");
     }
 
     void read_blend(SceneObject& object) const {

@@ -37,7 +37,7 @@ TEST(RenderCommand, WritesTheImageAndAReportWithTheCounters) {
 
 TEST(RenderCommand, NoSkipGivesTheSameBytes) {
     const std::string dir = scratch_directory("render_no_skip");
-    for (const char* scene : {"glass.json", "lightmap_room.json"}) {
+    for (const char* scene : {"glass.json", "lightmap_room.json", "culled_mesh.json"}) {
         const std::string skipped = dir + "/skip.png", full = dir + "/full.png";
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q -o " + shell_quote(skipped)).exit_status, 0);
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q --no-skip -o " + shell_quote(full)).exit_status, 0);
@@ -72,6 +72,44 @@ TEST(RenderCommand, GlassReportStatesTheErrorOfTheBooksValue) {
     const auto report = nlohmann::json::parse(read_file(dir + "/g.json"));
     // (0.75, 0.25, 0.5) comes out as (191, 63, 127): 0.25, 0.75 and 0.5 LSB away.
     EXPECT_DOUBLE_EQ(report["error"]["max_lsb"].get<double>(), 0.75);
+}
+
+TEST(RenderCommand, TheReportCountsTheCulledTriangles) {
+    const std::string dir = scratch_directory("render_culled");
+    const auto result = run_passplan("render " + shell_quote(examples + "culled_mesh.json") + " -q -o " +
+                                     shell_quote(dir + "/cube.png") + " --report " + shell_quote(dir + "/r.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const auto report = nlohmann::json::parse(read_file(dir + "/r.json"));
+    EXPECT_EQ(report["triangles"], nlohmann::json::parse(R"({"drawn": 6, "culled": 6})"));
+    ASSERT_EQ(report["objects"].size(), 1u);
+    EXPECT_EQ(report["objects"][0]["triangles"], report["triangles"]);
+    EXPECT_EQ(report["fragments"]["shaded"], report["visible_pixels"]);
+    EXPECT_EQ(report["error"]["max_lsb"], 0.0);
+}
+
+TEST(RenderCommand, AnUnknownCullModeIsALocatedErrorAndWritesNothing) {
+    const std::string dir = scratch_directory("render_bad_cull");
+    write_file_atomically(dir + "/bad.json", R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"},
+  "objects": [{"material": "color", "rect": [0, 0, 8, 8], "cull": "backface"}]})");
+    const std::string output = " -o " + shell_quote(dir + "/out.png");
+    const auto result = run_passplan("render " + shell_quote(dir + "/bad.json") + output);
+    EXPECT_EQ(result.exit_status, 2);
+    EXPECT_EQ(result.err,
+              dir + "/bad.json:2:67: error: /objects/0/cull: unknown cull mode 'backface'; expected none, back, front or "
+                    "front_and_back\n"
+                    "  \"objects\": [{\"material\": \"color\", \"rect\": [0, 0, 8, 8], \"cull\": \"backface\"}]}\n"
+                    "                                                                  ^\n");
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+
+    write_file_atomically(dir + "/winding.json", R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"},
+  "objects": [{"material": "color", "rect": [0, 0, 8, 8], "front_face": "CCW"}]})");
+    const auto winding = run_passplan("render " + shell_quote(dir + "/winding.json") + output);
+    EXPECT_EQ(winding.exit_status, 2);
+    EXPECT_NE(winding.err.find("winding.json:2:73: error: /objects/0/front_face: unknown winding 'CCW'; expected ccw "
+                               "or cw"),
+              std::string::npos)
+        << winding.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
 }
 
 TEST(RenderCommand, ABadSceneIsALocatedErrorAndWritesNothing) {

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <set>
 
 namespace passplan::scene {
@@ -89,7 +90,7 @@ std::array<double, 3> composite(const std::vector<const SceneObject*>& order, do
 }
 
 TEST(ExampleScenes, EveryExampleIsTestedHere) {
-    EXPECT_EQ(example_names(), (std::set<std::string>{"ab_plus_cd.json", "decal.json", "glass.json",
+    EXPECT_EQ(example_names(), (std::set<std::string>{"ab_plus_cd.json", "culled_mesh.json", "decal.json", "glass.json",
                                                       "lightmap_room.json", "overdraw.json", "perspective.json",
                                                       "transparent_over_opaque.json"}));
     for (const std::string& name : example_names()) {
@@ -241,6 +242,33 @@ TEST(ExampleScenes, ThePerspectiveFloorIsInsideTheClipVolumeWithVaryingW) {
         ws.insert(w);
     }
     EXPECT_EQ(ws, (std::set<double>{1.25, 8}));
+}
+
+TEST(ExampleScenes, TheCulledMeshIsAClosedCubeCulledBack) {
+    const Scene scene = load_example("culled_mesh.json");
+    ASSERT_EQ(scene.objects.size(), 1u);
+    const SceneObject& cube = scene.objects[0];
+    EXPECT_EQ(cube.space, CoordinateSpace::Clip);
+    EXPECT_EQ(cube.cull, (raster::CullState{raster::CullMode::Back, raster::FrontFace::Ccw}));
+    EXPECT_FALSE(cube.transparent);
+    EXPECT_EQ(cube.triangles.size(), 12u);
+    for (const SceneVertex& vertex : cube.vertices) {
+        const auto& [x, y, z, w] = vertex.position;
+        EXPECT_TRUE(std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w); // nothing is clipped
+    }
+    // Closed and consistently wound: every edge, by position, is walked once each way.
+    std::map<std::pair<std::array<double, 4>, std::array<double, 4>>, int> edges;
+    for (const auto& triangle : cube.triangles)
+        for (std::size_t k = 0; k < 3; ++k) {
+            const auto& from = cube.vertices[std::size_t(triangle[k])].position;
+            const auto& to = cube.vertices[std::size_t(triangle[(k + 1) % 3])].position;
+            ++edges[{from, to}];
+        }
+    for (const auto& [edge, count] : edges) {
+        EXPECT_EQ(count, 1);
+        EXPECT_EQ(edges.count({edge.second, edge.first}), 1u);
+    }
+    EXPECT_EQ(edges.size(), 36u); // 18 edges (12 of the cube, 6 diagonals), both ways
 }
 
 } // namespace

@@ -232,6 +232,68 @@ TEST(SceneRender, LeadingConstantUnitsBecomeThePassColour) {
     }
 }
 
+// The scene with culling off and every back face taken out of the file by hand: each
+// triangle's §3.5.1 area a = ½ Σ (x_i y_{i+1} − x_{i+1} y_i) in GL's window coordinates (y
+// up), in doubles, kept when a > 0. For clip-space objects that need no clipping.
+Scene without_back_faces(Scene scene) {
+    for (SceneObject& object : scene.objects) {
+        EXPECT_EQ(object.space, CoordinateSpace::Clip);
+        std::vector<std::array<int, 3>> front;
+        for (const auto& triangle : object.triangles) {
+            double area = 0;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const auto& p = object.vertices[std::size_t(triangle[k])].position;
+                const auto& q = object.vertices[std::size_t(triangle[(k + 1) % 3])].position;
+                const double px = (p[0] / p[3] + 1) * scene.width / 2, py = (p[1] / p[3] + 1) * scene.height / 2;
+                const double qx = (q[0] / q[3] + 1) * scene.width / 2, qy = (q[1] / q[3] + 1) * scene.height / 2;
+                area += (px * qy - qx * py) / 2;
+            }
+            if (area > 0) front.push_back(triangle);
+        }
+        object.triangles = front;
+        object.cull = raster::CullState{};
+    }
+    return scene;
+}
+
+TEST(SceneRender, TheCulledMeshIsItsFrontFacesAloneWithLessWork) {
+    const Scene scene = load_scene_file(examples_dir + "/culled_mesh.json");
+    const Scene front_faces = without_back_faces(scene);
+    ASSERT_EQ(front_faces.objects[0].triangles.size(), 6u); // three faces of the cube
+    Scene unculled = scene;
+    unculled.objects[0].cull = raster::CullState{};
+    for (const bool skip : {true, false}) {
+        const RenderResult culled = render(scene, skip);
+        const RenderResult reference = render(front_faces, skip);
+        EXPECT_EQ(culled.framebuffer.color, reference.framebuffer.color) << skip;
+        EXPECT_EQ(culled.framebuffer.depth, reference.framebuffer.depth) << skip;
+        EXPECT_TRUE(same_fragments(culled.counters.fragments, reference.counters.fragments)) << skip;
+        EXPECT_EQ(culled.counters.triangles.drawn, 6u);
+        EXPECT_EQ(culled.counters.triangles.culled, 6u);
+        // Without culling the depth test hides the back faces: the same image, for more work
+        // (the file lists a back face first, so even early depth shades some of it).
+        const RenderResult full = render(unculled, skip);
+        EXPECT_EQ(full.framebuffer.color, culled.framebuffer.color) << skip;
+        EXPECT_EQ(full.counters.triangles.drawn, 12u);
+        EXPECT_EQ(full.counters.triangles.culled, 0u);
+        EXPECT_LT(culled.counters.fragments.rasterized, full.counters.fragments.rasterized) << skip;
+        EXPECT_LT(culled.counters.fragments.shaded, full.counters.fragments.shaded) << skip;
+        EXPECT_EQ(culled.counters.visible_pixels, full.counters.visible_pixels) << skip;
+    }
+    // Every pixel is one flat face colour: the 8-bit image is the exact render's.
+    const PreparedScene prepared = prepare_scene(scene);
+    const RenderResult culled = render_scene(prepared);
+    EXPECT_EQ(runtime::measure_error(culled.framebuffer, render_exact(prepared)).max_lsb, 0.0);
+    // The front faces tile the silhouette: each visible pixel is shaded once. Without culling
+    // twice as many are rasterized; early depth rejects the back faces drawn after the front.
+    EXPECT_EQ(culled.counters.fragments.shaded, culled.counters.visible_pixels);
+    EXPECT_EQ(culled.counters.visible_pixels, 3850u);
+    const RenderResult full = render(unculled, true);
+    EXPECT_EQ(full.counters.fragments.rasterized, 2 * 3850u);
+    EXPECT_EQ(full.counters.fragments.shaded, 6396u);
+    EXPECT_EQ(render(unculled, false).counters.fragments.shaded, 2 * 3850u);
+}
+
 std::vector<std::string> example_files() {
     std::vector<std::string> names;
     for (const auto& entry : std::filesystem::directory_iterator(examples_dir))

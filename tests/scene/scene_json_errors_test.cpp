@@ -20,7 +20,11 @@ TEST(SceneJsonErrors, AnUnknownFieldIsShownAtItsNameWithTheClosestName) {
     EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "transparant": true})")),
               "s.json:5:55: error: /objects/0/transparant: unknown field 'transparant' in an object; did you mean "
               "'transparent'? (accepted: name, material, textures, space, color, vertices, triangles, rect, z, uv_rects, "
-              "transparent, blend, depth, stencil or alpha_test)");
+              "cull, front_face, transparent, blend, depth, stencil or alpha_test)");
+    EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "frontface": "cw"})")),
+              "s.json:5:55: error: /objects/0/frontface: unknown field 'frontface' in an object; did you mean "
+              "'front_face'? (accepted: name, material, textures, space, color, vertices, triangles, rect, z, "
+              "uv_rects, cull, front_face, transparent, blend, depth, stencil or alpha_test)");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "wrap_s": "repeat")")),
               "s.json:4:60: error: /textures/A/wrap_s: unknown field 'wrap_s' in texture 'A'; did you mean 'wrap'? "
               "(accepted: source, size, format, filter, wrap or set)");
@@ -122,6 +126,20 @@ TEST(SceneJsonErrors, UnknownNames) {
     EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "depth": {"function": "LESSER"}})")),
               "s.json:5:77: error: /objects/0/depth/function: unknown comparison function 'LESSER'; expected NEVER, "
               "LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL or ALWAYS");
+    EXPECT_EQ(error_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "cull": "backs"})")),
+              "s.json:5:63: error: /objects/0/cull: unknown cull mode 'backs'; expected none, back, front or "
+              "front_and_back\n"
+              "  \"objects\": [{\"material\": \"A\", \"rect\": [0, 0, 1, 1], \"cull\": \"backs\"}]\n"
+              "                                                              ^\n");
+    EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "cull": "BACK"})")),
+              "s.json:5:63: error: /objects/0/cull: unknown cull mode 'BACK'; expected none, back, front or "
+              "front_and_back");
+    EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "cull": true})")),
+              "s.json:5:63: error: /objects/0/cull: 'cull' must be the name of a cull mode, not a boolean");
+    EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "front_face": "clockwise"})")),
+              "s.json:5:69: error: /objects/0/front_face: unknown winding 'clockwise'; expected ccw or cw");
+    EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "front_face": 1})")),
+              "s.json:5:69: error: /objects/0/front_face: 'front_face' must be the name of a winding, not an integer");
     EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "space": "screen"})")),
               "s.json:5:64: error: /objects/0/space: unknown coordinate space 'screen'; expected pixels or clip");
     EXPECT_EQ(header_of(with_object(

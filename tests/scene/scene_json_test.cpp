@@ -54,7 +54,24 @@ TEST(SceneJson, TheMinimalSceneHasEveryDefault) {
     EXPECT_EQ(object.depth, depth);
     EXPECT_EQ(object.stencil, plan::StencilState{});
     EXPECT_EQ(object.alpha_test, plan::AlphaTest{});
+    EXPECT_EQ(object.cull, (raster::CullState{raster::CullMode::None, raster::FrontFace::Ccw}));
     EXPECT_EQ(object.json_pointer, "/objects/0");
+}
+
+TEST(SceneJson, CullAndFrontFaceTakeEveryName) {
+    for (const auto& [mode, mode_name] : raster::cull_mode_names()) {
+        for (const auto& [face, face_name] : raster::front_face_names()) {
+            const Scene scene = parse(with_object(R"({"material": "A", "rect": [0, 0, 32, 16], "cull": ")" +
+                                                  std::string(mode_name) + R"(", "front_face": ")" +
+                                                  std::string(face_name) + R"("})"));
+            EXPECT_EQ(scene.objects[0].cull, (raster::CullState{mode, face})) << mode_name << " " << face_name;
+        }
+    }
+    // Either alone; the other keeps GL's default.
+    EXPECT_EQ(parse(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "cull": "back"})")).objects[0].cull,
+              (raster::CullState{raster::CullMode::Back, raster::FrontFace::Ccw}));
+    EXPECT_EQ(parse(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "front_face": "cw"})")).objects[0].cull,
+              (raster::CullState{raster::CullMode::None, raster::FrontFace::Cw}));
 }
 
 TEST(SceneJson, ARectIsTwoTrianglesWithTexcoordsFromTheTopLeft) {
