@@ -166,7 +166,7 @@ target_sources(passplan_analysis PRIVATE ${bench_suites_cpp})
 
 # The gl backend: plans executed on a real GL ES 1.1 device through EGL (gl/device.hpp).
 passplan_library(gl gl)
-target_link_libraries(passplan_gl PUBLIC passplan_runtime PRIVATE PkgConfig::PassplanEGL)
+target_link_libraries(passplan_gl PUBLIC passplan_raster passplan_runtime PRIVATE PkgConfig::PassplanEGL)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
 add_executable(passplan ${cli_sources})

@@ -93,12 +93,16 @@ DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
     gl::SceneGeometry geometry;
     for (std::size_t index = 0; index < prepared.objects.size(); ++index) {
         const scene::PreparedObject& object = prepared.objects[index];
+        // The culled triangles too, with GL_CULL_FACE on: the device decides their facing itself.
         std::vector<gl::GlVertex> vertices;
-        for (const scene::WindowTriangle& triangle : object.triangles)
-            for (const raster::RasterVertex& vertex : triangle) vertices.push_back(clip_vertex(vertex, scene.width, scene.height));
+        for (const auto* triangles : {&object.triangles, &object.culled_triangles})
+            for (const scene::WindowTriangle& triangle : *triangles)
+                for (const raster::RasterVertex& vertex : triangle)
+                    vertices.push_back(clip_vertex(vertex, scene.width, scene.height));
         for (plan::Pass pass : object.passes) {
             gl::PassGeometry pass_geometry;
             pass_geometry.vertices = vertices;
+            pass_geometry.cull = object.object->cull;
             for (plan::TextureStage& stage : pass.stages) {
                 if (stage.texture.empty()) {
                     pass_geometry.unit_coordinate_set.push_back(0);

@@ -460,7 +460,21 @@ private:
         draw_quad(GLfloat(pass.depth.quad_depth), units, per_pixel);
     }
 
+    // GL_CULL_FACE for a scene's triangles; off again after them (a quad is never culled).
+    static void set_culling(const raster::CullState& cull) {
+        if (cull.mode == raster::CullMode::None) {
+            glDisable(GL_CULL_FACE);
+            return;
+        }
+        glEnable(GL_CULL_FACE);
+        glCullFace(cull.mode == raster::CullMode::Back    ? GL_BACK
+                   : cull.mode == raster::CullMode::Front ? GL_FRONT
+                                                          : GL_FRONT_AND_BACK);
+        glFrontFace(cull.front_face == raster::FrontFace::Cw ? GL_CW : GL_CCW);
+    }
+
     void draw_triangles(const PassGeometry& geometry, int units, bool vertex_color) {
+        set_culling(geometry.cull);
         const GLsizei stride = sizeof(GlVertex);
         const GlVertex* first = geometry.vertices.data();
         glEnableClientState(GL_VERTEX_ARRAY);
@@ -483,6 +497,7 @@ private:
         }
         glDrawArrays(GL_TRIANGLES, 0, GLsizei(geometry.vertices.size()));
         if (vertex_color) glDisableClientState(GL_COLOR_ARRAY);
+        glDisable(GL_CULL_FACE);
     }
 
     // The quad over the viewport at window depth window_z, texture coordinates 0..1 on units

@@ -12,6 +12,7 @@
 
 #include "compiler/plan.hpp"
 #include "gl/device.hpp"
+#include "raster/cull.hpp"
 #include "runtime/image.hpp"
 
 #include <functional>
@@ -53,8 +54,9 @@ GlRun execute_hosted(Device& device, const plan::Plan& plan, const runtime::Bind
                      const HostedBody& body);
 
 // Geometry that a pass draws instead of the full-screen quad (a scene's triangles): clip-space
-// vertices, three a triangle, with a colour and up to four texture-coordinate sets each, and
-// the set each texture unit reads.
+// vertices, three a triangle, with a colour and up to four texture-coordinate sets each, the
+// set each texture unit reads, and the face culling they are drawn with (GL_CULL_FACE,
+// glCullFace, glFrontFace).
 struct GlVertex {
     float position[4]; // clip coordinates
     float colour[4];
@@ -63,6 +65,7 @@ struct GlVertex {
 struct PassGeometry {
     std::vector<GlVertex> vertices;
     std::vector<int> unit_coordinate_set; // by unit; missing units read set 0
+    raster::CullState cull;               // None: GL_CULL_FACE off
 };
 // How a texture is sampled; plans sample NEAREST and clamp to the edge.
 struct TextureSampling {

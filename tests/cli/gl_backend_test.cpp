@@ -1,5 +1,6 @@
 // `--backend gl`: the same image and report as the emulator, from the real GL ES 1.1 device.
 
+#include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -146,7 +147,7 @@ TEST(GlBackend, AnalyzeMeasuresTheDevicesResultAndCountsWhereTheModelDiffers) {
 // AB + CD, a decal and a perspective floor the device stores the emulator's bytes.
 TEST(GlBackend, RenderDrawsTheScenesTrianglesOnTheDevice) {
     const std::string folder = scratch_directory("gl-render");
-    for (const char* name : {"ab_plus_cd", "decal", "perspective"}) {
+    for (const char* name : {"ab_plus_cd", "decal", "perspective", "culled_mesh"}) {
         const std::string scene = shell_quote(std::string(PASSPLAN_SOURCE_DIR) + "/examples/scenes/" + name + ".json");
         const std::string device_image = shell_quote(folder + "/" + name + "-gl.png");
         const std::string emulator_image = shell_quote(folder + "/" + name + ".png");
@@ -161,6 +162,62 @@ TEST(GlBackend, RenderDrawsTheScenesTrianglesOnTheDevice) {
         EXPECT_NE(report["device"]["renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
         EXPECT_TRUE(report["error"].contains("max_lsb"));
         EXPECT_FALSE(report.contains("fragments")); // the device counts nothing
+    }
+}
+
+// Face culling on the device: GL_CULL_FACE, glCullFace and glFrontFace with every object's
+// triangles, the culled ones included, so that the device decides their facing itself. One
+// 16×16 cell per cull mode (columns) and front face (rows), each with a counter-clockwise and
+// a clockwise half of a square, in pixel and in clip space: the device draws the halves the
+// emulator draws, byte for byte.
+TEST(GlBackend, RenderCullsAsTheDeviceDoes) {
+    const std::string folder = scratch_directory("gl-cull");
+    const char* modes[] = {"none", "back", "front", "front_and_back"};
+    const char* faces[] = {"ccw", "cw"};
+    for (const std::string space : {"pixels", "clip"}) {
+        std::string objects;
+        for (int column = 0; column < 4; ++column) {
+            for (int row = 0; row < 2; ++row) {
+                // The square (2, 2)–(14, 14) of the cell: top-left, top-right, bottom-right, bottom-left.
+                std::string vertices;
+                const double corners[4][2] = {{2, 2}, {14, 2}, {14, 14}, {2, 14}};
+                const int ccw_half[3] = {0, 3, 2}, cw_half[3] = {0, 1, 2};
+                for (const auto* half : {ccw_half, cw_half}) {
+                    for (int k = 0; k < 3; ++k) {
+                        double x = 16 * column + corners[half[k]][0], y = 16 * row + corners[half[k]][1];
+                        if (space == "clip") {
+                            x = x / 32 - 1;
+                            y = 1 - y / 16;
+                        }
+                        vertices += std::string(vertices.empty() ? "" : ", ") + "{\"position\": [" + std::to_string(x) +
+                                    ", " + std::to_string(y) + "], \"color\": \"" +
+                                    (half == ccw_half ? "#ff4000" : "#00c0ff") + "\"}";
+                    }
+                }
+                objects += std::string(objects.empty() ? "" : ",\n") + "{\"material\": \"color\", \"space\": \"" +
+                           space + "\", \"cull\": \"" + modes[column] + "\", \"front_face\": \"" + faces[row] +
+                           "\", \"vertices\": [" + vertices + "], \"triangles\": [[0, 1, 2], [3, 4, 5]]}";
+            }
+        }
+        const std::string scene_file = folder + "/cull-" + space + ".json";
+        write_file_atomically(scene_file, "{\"passplan_scene\": 1, \"framebuffer\": {\"size\": \"64x32\"},\n"
+                                          "\"objects\": [\n" + objects + "]}\n");
+        const std::string device_image = shell_quote(folder + "/cull-" + space + "-gl.png");
+        const std::string emulator_image = shell_quote(folder + "/cull-" + space + ".png");
+        const CommandResult device = run_shell(llvmpipe + "\"$PASSPLAN\" render " + shell_quote(scene_file) +
+                                               " --backend gl -q -o " + device_image + " </dev/null");
+        ASSERT_EQ(device.exit_status, 0) << device.err;
+        const CommandResult emulator =
+            run_shell("\"$PASSPLAN\" render " + shell_quote(scene_file) + " -q -o " + emulator_image + " --report " +
+                      shell_quote(folder + "/cull-" + space + "-report.json"));
+        ASSERT_EQ(emulator.exit_status, 0) << emulator.err;
+        EXPECT_EQ(run_shell("cmp " + device_image + " " + emulator_image).exit_status, 0) << space;
+        // Eight cells of two halves: none draws both twice, back and front one each twice,
+        // front_and_back none.
+        const nlohmann::json report =
+            nlohmann::json::parse(run_shell("cat " + shell_quote(folder + "/cull-" + space + "-report.json")).out);
+        EXPECT_EQ(report["triangles"]["drawn"], 8) << space;
+        EXPECT_EQ(report["triangles"]["culled"], 8) << space;
     }
 }
 
