@@ -175,6 +175,7 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
     const ir::Node n = graph_[node];
     auto add = [&](BlendForm form, NodeId source, NodeId destination, std::optional<NodeId> source_alpha = {}) {
         if (source == node || destination == node) return;
+        if (uses_source_alpha(form) && !options_.source_alpha_forms) return;
         if (realizations(form, group, target_).empty()) return;
         result.push_back(Decomposition{form, source, destination, source_alpha});
     };

@@ -80,6 +80,9 @@ struct ScheduleOptions {
     int search_budget = 20000; // steps of the exhaustive search before it turns greedy
     RangeFacts facts; // what is known of the inputs' values (default: every input in [0,1])
     ScheduleObjective objective = ScheduleObjective::Time;
+    // Whether RGB may blend by the pass's own alpha (SRC_ALPHA factors). Such a pass leaves
+    // no alpha for the alpha group to blend its own way, so compile() also plans without them.
+    bool source_alpha_forms = true;
 };
 
 // Counts the operations (non-leaf nodes) reachable from `node`.

@@ -17,6 +17,8 @@ namespace passplan::test_support {
 //  A − BC       BC takes both units, and ADD-only blending cannot subtract the framebuffer:
 //               spill BC, then A − T in one pass (3 passes without the copy lose on passes).
 //  (AB+CD)(EF+GH)  two 2-pass sums, one kept in a temporary, then one multiplying pass.
+//  lerp(A, B, C.a)  three textures: 2 passes at least. (1 − C.a)·A by MODULATE with
+//               1-TEXTURE.a on unit 1, then C.a·B added by (ONE, ONE), in RGB and alpha alike.
 const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "A", 1, 0},
     {"gles11", "AB", 1, 0},
@@ -39,6 +41,8 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "A - BC", 2, 1},
     {"gles11", "(AB + CD)(EF + GH)", 5, 1},
     {"gles11", "AB + CD + EF", 3, 0},
+    {"gles11", "lerp(A, B, C.a)", 2, 0},
+    {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
     {"gles11-ext", "ABCD", 1, 0},
     {"gles11-ext", "AB + CD", 2, 0},
     {"gles11-ext", "A - BC", 1, 0},
@@ -46,6 +50,7 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gl13", "ABCD", 1, 0},
     {"gl13", "dot3(A, B)", 1, 0},
     {"gl13", "AB + CD", 2, 0},
+    {"gl13", "lerp(A, B, C.a)", 2, 0},
     {"gl14", "min(A, B)", 2, 0},
     {"gl14", "max(AB, C)", 1 + 1, 0},
     {"gl11", "A", 1, 0},
