@@ -1,6 +1,9 @@
 #include "compiler/compile.hpp"
 
 #include "compiler/assemble.hpp"
+#include "compiler/bound.hpp"
+#include "compiler/egraph.hpp"
+#include "compiler/equality_rules.hpp"
 #include "compiler/lower.hpp"
 #include "compiler/print_ir.hpp"
 #include "compiler/simplify.hpp"
@@ -9,6 +12,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <exception>
+#include <map>
 #include <tuple>
 
 namespace passplan::compiler {
@@ -33,13 +39,15 @@ std::string describe_schedule(const std::optional<Schedule>& schedule) {
            " copies, " + std::to_string(schedule->cost.rounding_steps) + " rounding steps";
 }
 
-} // namespace
+// What plans are compared by: passes, then copies, then texture stages.
+std::tuple<int, int, int> plan_cost(const plan::Plan& plan) {
+    const auto summary = plan::summarize(plan);
+    return std::tuple(summary.passes, summary.copies, summary.stages);
+}
 
-Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptions& options) {
-    ir::Graph simplified = logged(options, "simplify", [&] { return simplify(graph); },
-                                  [](const ir::Graph& g) { return ir::print_output(g); });
-    Compiled compiled{std::move(simplified), {}};
-    ir::Graph& g = compiled.graph;
+// The plan of a simplified graph: RGB and alpha scheduled, then assembled. InputError when
+// the target cannot compute it.
+plan::Plan plan_graph(ir::Graph& g, const Target& target, const CompileOptions& options) {
     const ir::Output output = g.output;
 
     Scheduler scheduler(g, target, options.schedule);
@@ -67,17 +75,13 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
     std::optional<Schedule> alpha;
     if (has_alpha(target.framebuffer.format))
         alpha = schedule_group(scheduler, output.alpha, ChannelGroup::Alpha, "schedule alpha");
-    compiled.plan = assembled(rgb, alpha);
+    plan::Plan chosen = assembled(rgb, alpha);
 
     // An RGB pass that blends by its own alpha shares no pass with an alpha pass that blends
     // otherwise: lerp(A, B, C.a) is 2 passes in RGB by (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) and 2
     // in alpha by (ONE, ONE), but 3 merged. Where the merge lost passes, RGB is planned again
     // as the alpha group is — as sums of products — and the plan with fewer passes is kept.
-    auto cost = [](const plan::Plan& plan) {
-        auto summary = plan::summarize(plan);
-        return std::tuple(summary.passes, summary.copies, summary.stages);
-    };
-    const int merged_passes = plan::summarize(compiled.plan).passes;
+    const int merged_passes = plan::summarize(chosen).passes;
     const bool merge_lost = alpha && merged_passes > std::max(rgb.cost.passes, alpha->cost.passes);
     const bool read_source_alpha = std::any_of(rgb.steps.begin(), rgb.steps.end(), [](const HalfStep& step) {
         const auto* pass = std::get_if<PassHalf>(&step);
@@ -89,9 +93,139 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
         Scheduler plain(g, target, without);
         if (auto other = plain.schedule(output.rgb, ChannelGroup::Rgb)) {
             plan::Plan replanned = assembled(*other, alpha);
-            if (cost(replanned) < cost(compiled.plan)) compiled.plan = std::move(replanned);
+            if (plan_cost(replanned) < plan_cost(chosen)) chosen = std::move(replanned);
         }
     }
+    return chosen;
+}
+
+// Expressions with more operations than this are planned as written: an e-graph of a large
+// expression, and a plan for each of its forms, would cost more than the forms save.
+constexpr int max_equality_operations = 64;
+// The forms planned: the output class's nodes, smallest first.
+constexpr std::size_t max_equal_forms = 8;
+// The exhaustive search of each form stops (and finishes greedily) after this many steps.
+constexpr int equal_form_search_budget = 2000;
+
+// Grows the e-graph of the compiled graph's outputs by the equality rules, extracts its
+// forms — each node of the output's class, its operands in their smallest forms — plans
+// each, and keeps the cheapest plan (the one given wins ties). `compiled.plan` is absent
+// when the graph as written could not be planned: then any form planned wins. True when a
+// form replaced the graph.
+bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, const CompileOptions& options) {
+    const ir::Graph& g = compiled.graph;
+    const ir::Output output = g.output;
+    const int operations =
+        operation_count(g, output.rgb) + (output.alpha != output.rgb ? operation_count(g, output.alpha) : 0);
+    if (operations > max_equality_operations) {
+        if (options.log)
+            *options.log << "passplan: equality saturation: skipped (" << operations << " operations, more than "
+                         << max_equality_operations << ")\n";
+        return false;
+    }
+    // A plan with no copy and as many passes as the textures need (each pass reads at most
+    // texture_units of them) has nothing left to gain.
+    if (planned) {
+        const std::vector<ir::NodeId> live = ir::live_nodes(g);
+        const int textures = int(std::count_if(live.begin(), live.end(), [&](ir::NodeId id) { return g[id].op == ir::Op::Texture; }));
+        const int units = std::max(1, target.texture_units);
+        const auto summary = plan::summarize(compiled.plan);
+        if (summary.copies == 0 && summary.passes <= std::max(1, (textures + units - 1) / units)) {
+            if (options.log) *options.log << "passplan: equality saturation: skipped (the plan meets the lower bound)\n";
+            return false;
+        }
+    }
+    const auto start = std::chrono::steady_clock::now();
+    EGraph egraph;
+    std::map<ir::NodeId, ClassId> done;
+    const ClassId rgb_class = egraph.add_graph(g, output.rgb, done);
+    const ClassId alpha_class = egraph.add_graph(g, output.alpha, done);
+    const SaturationLog saturation = saturate(egraph);
+    const ClassId rgb = egraph.find(rgb_class), alpha = egraph.find(alpha_class);
+    const SmallestTerms terms(egraph);
+    std::vector<ir::Node> tops = egraph.nodes(rgb);
+    std::stable_sort(tops.begin(), tops.end(),
+                     [&](const ir::Node& a, const ir::Node& b) { return terms.size_of(a) < terms.size_of(b); });
+    if (tops.size() > max_equal_forms) tops.erase(tops.begin() + std::ptrdiff_t(max_equal_forms), tops.end());
+
+    // Forms compare by passes, copies, then bound. A form whose bound is more than one LSB
+    // above the written form's is not taken however few its passes: an equal real value is
+    // not an equal 8-bit one where a form leaves [0, 1] on the way ((1 − B·C) − (1 − A)
+    // equals A − B·C, but its pass computes A − 1 < 0, which the combiner clamps). Where the
+    // written form has no plan, a form is taken only if nothing it computes is clamped.
+    auto bound_of = [](const plan::Plan& plan, const ir::Graph& graph) {
+        return bound_plan(plan, bound_facts_for(graph));
+    };
+    const std::optional<double> written_bound =
+        planned ? std::optional(bound_of(compiled.plan, g).max_lsb) : std::nullopt;
+    auto key = [](const plan::Plan& plan, double bound) {
+        const auto [passes, copies, stages] = plan_cost(plan);
+        return std::tuple(passes, copies, std::llround(bound * 1e6), stages);
+    };
+    std::optional<decltype(key(compiled.plan, 0.0))> best_key;
+    if (planned) best_key = key(compiled.plan, *written_bound);
+    constexpr double bound_slack_lsb = 1.0;
+
+    const std::string written = ir::print_output(g);
+    std::size_t tried = 0;
+    std::optional<std::string> kept;
+    CompileOptions quiet = options;
+    quiet.log = nullptr;
+    quiet.schedule.search_budget = std::min(quiet.schedule.search_budget, equal_form_search_budget);
+    for (const ir::Node& top : tops) {
+        ir::Graph form;
+        form.source_name = g.source_name;
+        form.source_text = g.source_text;
+        const std::vector<std::pair<ClassId, ir::Node>> roots{{rgb, top}, {alpha, alpha == rgb ? top : terms.node(alpha)}};
+        const std::vector<ir::NodeId> ids = extract(egraph, terms, roots, form);
+        form.output = {ids[0], ids[1]};
+        const std::string text = ir::print_output(form);
+        if (text == written) continue;
+        ++tried;
+        plan::Plan plan;
+        try {
+            plan = plan_graph(form, target, quiet);
+        } catch (const InputError&) {
+            continue; // a form the target cannot compute
+        }
+        const ErrorBound form_bound = bound_of(plan, form);
+        const double bound = form_bound.max_lsb;
+        if (written_bound ? bound > *written_bound + bound_slack_lsb : form_bound.saturation_lsb > 0) continue;
+        if (best_key && key(plan, bound) >= *best_key) continue;
+        best_key = key(plan, bound);
+        compiled = Compiled{std::move(form), std::move(plan)};
+        kept = text;
+    }
+    if (options.log) {
+        const double elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        *options.log << "passplan: equality saturation (" << elapsed_ms << " ms): " << saturation.nodes << " e-nodes in "
+                     << saturation.classes << " classes after " << saturation.rounds << " rounds"
+                     << (saturation.saturated ? " (saturated)" : " (limit reached)") << "; " << tried
+                     << " other forms planned; " << (kept ? "kept " + *kept : std::string("kept the form as written"))
+                     << "\n";
+    }
+    return kept.has_value();
+}
+
+} // namespace
+
+Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptions& options) {
+    ir::Graph simplified = logged(options, "simplify", [&] { return simplify(graph); },
+                                  [](const ir::Graph& g) { return ir::print_output(g); });
+    Compiled compiled{std::move(simplified), {}};
+    // The expression as written is planned first; its failure is the one reported when no
+    // equal form can be planned either, as it points at what the user wrote.
+    std::exception_ptr failure;
+    try {
+        compiled.plan = plan_graph(compiled.graph, target, options);
+    } catch (const InputError&) {
+        failure = std::current_exception();
+    }
+    bool replaced = false;
+    if (options.schedule.objective == ScheduleObjective::Time)
+        replaced = try_equal_forms(compiled, !failure, target, options);
+    if (failure && !replaced) std::rethrow_exception(failure);
+    ir::Graph& g = compiled.graph;
     if (compiled.plan.steps.size() > plan::max_plan_steps)
         throw InputError(Diagnostic{g.source_name, std::nullopt,
                                     "the plan would take " + std::to_string(compiled.plan.steps.size()) +

@@ -1,7 +1,11 @@
 #pragma once
 // The compiler's table of contents: source text to plan, one pass after another.
 //
-//   parse → lower → simplify → schedule (RGB, alpha) → assemble
+//   parse → lower → simplify → schedule (RGB, alpha) → assemble → equal forms
+//
+// Equal forms: the e-graph of the simplified expression (compiler/egraph.hpp,
+// compiler/equality_rules.hpp) is saturated, its forms extracted, scheduled and assembled
+// in turn, and the cheapest plan kept (docs/planning.md).
 //
 // With `verbose`, each pass is logged with its result and the time it took (the CLI's
 // --verbose, or PASSPLAN_DEBUG=1 in the environment).

@@ -119,18 +119,23 @@ NodeId Graph::swizzle(NodeId a, std::array<std::uint8_t, 4> pattern, std::option
 
 namespace {
 
-// Ids are topological, so one backward sweep from the roots marks everything reachable.
+// A walk from the roots, then the ids in order (ids are topological): its cost is what is
+// reachable, not the graph's size — the scheduler asks this of small nodes of a large graph.
 std::vector<NodeId> reachable_from(const Graph& graph, std::initializer_list<NodeId> roots) {
-    std::vector<bool> live(graph.size(), false);
-    for (NodeId root : roots) live[root] = true;
-    for (std::size_t i = graph.size(); i-- > 0;) {
-        if (!live[i]) continue;
-        const Node& node = graph[NodeId(i)];
-        for (int k = 0; k < arity(node.op); ++k) live[node.operands[std::size_t(k)]] = true;
+    NodeId top = 0;
+    for (NodeId root : roots) top = std::max(top, root);
+    std::vector<bool> seen(std::size_t(top) + 1, false);
+    std::vector<NodeId> order, pending(roots);
+    while (!pending.empty()) {
+        NodeId id = pending.back();
+        pending.pop_back();
+        if (seen[id]) continue;
+        seen[id] = true;
+        order.push_back(id);
+        const Node& node = graph[id];
+        for (int k = 0; k < arity(node.op); ++k) pending.push_back(node.operands[std::size_t(k)]);
     }
-    std::vector<NodeId> order;
-    for (std::size_t i = 0; i < graph.size(); ++i)
-        if (live[i]) order.push_back(NodeId(i));
+    std::sort(order.begin(), order.end());
     return order;
 }
 

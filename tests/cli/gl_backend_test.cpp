@@ -92,9 +92,10 @@ TEST(GlBackend, CheckOnSoftpipeUsesTheSoftpipeModel) {
     EXPECT_NE(softpipe.out.find("the GL device softpipe against the emulator's softpipe model: 0 of 4096 values differ\n"),
               std::string::npos)
         << softpipe.out;
-    // A lerp through the units: softpipe's interpreter lerps as a2·(a0 − a1) + a1, llvmpipe's
-    // model expands it, and the two differ.
-    const std::string lerp = on_softpipe + "\"$PASSPLAN\" check 'A*B.a + C*(1 - B.a)' -s 32x32";
+    // A lerp by blending (SRC_ALPHA, ONE_MINUS_SRC_ALPHA): softpipe lerps as a2·(a0 − a1) + a1,
+    // llvmpipe's model expands it, and the two differ. (With alpha the same lerp, the plan
+    // would be sums of products in both groups, and no pass would lerp.)
+    const std::string lerp = on_softpipe + "\"$PASSPLAN\" check 'out.rgb = A*B.a + C*(1 - B.a); out.a = 1;' -s 32x32";
     const CommandResult other = run_shell(lerp + " --rounding llvmpipe </dev/null");
     EXPECT_EQ(other.exit_status, 1) << other.err;
     EXPECT_NE(other.out.find("against the emulator's llvmpipe model: 716 of 4096 values differ"), std::string::npos) << other.out;

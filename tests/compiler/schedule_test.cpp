@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include <set>
 #include <string>
 
 namespace passplan::compiler {
@@ -176,25 +175,21 @@ TEST(Schedule, FortySquaringsCompileWithoutExpandingTheTree) {
         << compiled.plan.expression;
 }
 
-// The names of the temporaries a plan's copies fill.
-std::set<std::string> temporaries_of(const plan::Plan& plan) {
-    std::set<std::string> names;
-    for (const auto& step : plan.steps)
-        if (const auto* copy = std::get_if<plan::Copy>(&step)) names.insert(copy->temporary);
-    return names;
-}
-
-// Each level reads its predecessor twice: it is spilled once and read by both products, so
-// one temporary serves every level (the one before is dead by then), at any depth — past
-// twelve operations as well, where the plan is found greedily.
+// Each level reads its predecessor twice: the scheduler spills it once and both products
+// read it, so one temporary serves every level (the one before is dead by then), at any
+// depth — past twelve operations as well, where the plan is found greedily. (compile()
+// does better still: the equal form (A + B)·(C + D)ⁿ, tests/compiler/equal_forms_test.cpp.)
 TEST(Schedule, SharedValuesOfAChainAreSpilledOncePerLevel) {
     for (int depth : {1, 2, 3, 4, 5, 8, 16, 40}) {
         SCOPED_TRACE(depth);
-        Compiled compiled = compile(product_sum_chain(depth), "<expr>", builtin_target("gles11"));
-        const plan::PlanSummary summary = plan::summarize(compiled.plan);
-        EXPECT_EQ(summary.passes, 2 * depth + 1);
-        EXPECT_EQ(summary.copies, depth);
-        EXPECT_EQ(temporaries_of(compiled.plan), std::set<std::string>{"t0"});
+        ir::Graph graph = lower_source(product_sum_chain(depth), "<expr>");
+        const Target target = builtin_target("gles11");
+        Scheduler scheduler(graph, target);
+        auto schedule = scheduler.schedule(graph.output.rgb, ChannelGroup::Rgb);
+        ASSERT_TRUE(schedule);
+        EXPECT_EQ(schedule->cost.passes, 2 * depth + 1);
+        EXPECT_EQ(schedule->cost.copies, depth);
+        EXPECT_EQ(schedule->cost.temporaries, 1);
     }
 }
 

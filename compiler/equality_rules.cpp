@@ -1,0 +1,188 @@
+#include "compiler/equality_rules.hpp"
+
+#include "compiler/rewrite_rules.hpp"
+
+#include <array>
+#include <tuple>
+#include <utility>
+
+namespace passplan::compiler {
+
+using ir::Node;
+using ir::Op;
+
+namespace {
+
+using Found = std::vector<ClassId>;
+
+// The nodes of a class with op `op` (a copy: adding to the e-graph moves its lists).
+std::vector<Node> nodes_of(const EGraph& egraph, ClassId id, Op op) {
+    std::vector<Node> found;
+    for (const Node& node : egraph.nodes(id))
+        if (node.op == op) found.push_back(node);
+    return found;
+}
+
+bool is_constant(const EGraph& egraph, ClassId id, double value) {
+    auto constant = egraph.constant_value(id);
+    return constant && *constant == ir::Vec4{value, value, value, value};
+}
+
+bool same(const EGraph& egraph, ClassId a, ClassId b) { return egraph.find(a) == egraph.find(b); }
+
+ClassId complement(EGraph& egraph, ClassId x) { return egraph.binary(Op::Subtract, egraph.constant(1.0), x); }
+
+// a·(b ± c) = a·b ± a·c
+void distribute(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Multiply) return;
+    for (int k = 0; k < 2; ++k) {
+        const ClassId other = node.operands[std::size_t(1 - k)];
+        for (Op op : {Op::Add, Op::Subtract})
+            for (const Node& sum : nodes_of(egraph, node.operands[std::size_t(k)], op))
+                equal.push_back(egraph.binary(op, egraph.binary(Op::Multiply, other, sum.operands[0]),
+                                              egraph.binary(Op::Multiply, other, sum.operands[1])));
+    }
+}
+
+// a·b ± a·c = a·(b ± c)
+void factor(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add && node.op != Op::Subtract) return;
+    for (const Node& left : nodes_of(egraph, node.operands[0], Op::Multiply))
+        for (const Node& right : nodes_of(egraph, node.operands[1], Op::Multiply))
+            for (int i = 0; i < 2; ++i)
+                for (int j = 0; j < 2; ++j) {
+                    if (!same(egraph, left.operands[std::size_t(i)], right.operands[std::size_t(j)])) continue;
+                    const ClassId rest = egraph.binary(node.op, left.operands[std::size_t(1 - i)], right.operands[std::size_t(1 - j)]);
+                    equal.push_back(egraph.binary(Op::Multiply, left.operands[std::size_t(i)], rest));
+                }
+}
+
+// lerp(a, b, t) = a·(1 − t) + b·t
+void expand_lerp(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Lerp) return;
+    const auto [a, b, t] = node.operands;
+    equal.push_back(egraph.binary(Op::Add, egraph.binary(Op::Multiply, a, complement(egraph, t)),
+                                  egraph.binary(Op::Multiply, b, t)));
+}
+
+// a·(1 − t) + b·t = lerp(a, b, t)
+void contract_lerp(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add) return;
+    for (int side = 0; side < 2; ++side)
+        for (const Node& weighted : nodes_of(egraph, node.operands[std::size_t(side)], Op::Multiply))
+            for (const Node& other : nodes_of(egraph, node.operands[std::size_t(1 - side)], Op::Multiply))
+                for (int i = 0; i < 2; ++i)
+                    for (const Node& one_minus : nodes_of(egraph, weighted.operands[std::size_t(i)], Op::Subtract)) {
+                        if (!is_constant(egraph, one_minus.operands[0], 1.0)) continue;
+                        const ClassId t = one_minus.operands[1];
+                        for (int j = 0; j < 2; ++j)
+                            if (same(egraph, other.operands[std::size_t(j)], t))
+                                equal.push_back(egraph.lerp(weighted.operands[std::size_t(1 - i)],
+                                                            other.operands[std::size_t(1 - j)], t));
+                    }
+}
+
+// 1 − (1 − x) = x
+void double_complement(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Subtract || !is_constant(egraph, node.operands[0], 1.0)) return;
+    for (const Node& inner : nodes_of(egraph, node.operands[1], Op::Subtract))
+        if (is_constant(egraph, inner.operands[0], 1.0)) equal.push_back(inner.operands[1]);
+}
+
+// a − b = (1 − b) − (1 − a): a subtraction the framebuffer can run the other way round.
+void reverse_subtraction(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Subtract || egraph.constant_value(node.operands[0])) return;
+    equal.push_back(egraph.binary(Op::Subtract, complement(egraph, node.operands[1]), complement(egraph, node.operands[0])));
+}
+
+// x·1 = x, x·0 = 0, x + 0 = x, x − 0 = x, x − x = 0, lerp(a, a, t) = a, and constants folded.
+void identities(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    const int count = ir::arity(node.op);
+    if (count == 0) return;
+    std::array<ir::Vec4, 3> values{};
+    bool all_constant = true;
+    for (int k = 0; k < count; ++k) {
+        auto value = egraph.constant_value(node.operands[std::size_t(k)]);
+        all_constant &= value.has_value();
+        if (value) values[std::size_t(k)] = *value;
+    }
+    if (all_constant) {
+        equal.push_back(egraph.constant(fold_constant(node, values)));
+        return;
+    }
+    const ClassId a = node.operands[0], b = node.operands[1];
+    switch (node.op) {
+    case Op::Multiply:
+        for (auto [x, y] : {std::pair(a, b), std::pair(b, a)}) {
+            if (is_constant(egraph, y, 1.0)) equal.push_back(x);
+            if (is_constant(egraph, y, 0.0)) equal.push_back(y);
+        }
+        break;
+    case Op::Add:
+        if (is_constant(egraph, b, 0.0)) equal.push_back(a);
+        if (is_constant(egraph, a, 0.0)) equal.push_back(b);
+        break;
+    case Op::Subtract:
+        if (is_constant(egraph, b, 0.0)) equal.push_back(a);
+        if (same(egraph, a, b)) equal.push_back(egraph.constant(0.0));
+        break;
+    case Op::Lerp:
+        if (same(egraph, a, b)) equal.push_back(a);
+        break;
+    default: break;
+    }
+}
+
+constexpr EqualityRule rules[] = {
+    {"distribute", "a·(b ± c) = a·b ± a·c", distribute},
+    {"factor", "a·b ± a·c = a·(b ± c)", factor},
+    {"expand-lerp", "lerp(a, b, t) = a·(1 − t) + b·t", expand_lerp},
+    {"contract-lerp", "a·(1 − t) + b·t = lerp(a, b, t)", contract_lerp},
+    {"double-complement", "1 − (1 − x) = x", double_complement},
+    {"reverse-subtraction", "a − b = (1 − b) − (1 − a)", reverse_subtraction},
+    {"identities", "x·1 = x, x·0 = 0, x ± 0 = x, x − x = 0, lerp(a, a, t) = a, constants folded", identities},
+};
+
+} // namespace
+
+std::span<const EqualityRule> equality_rules() { return rules; }
+
+SaturationLog saturate(EGraph& egraph, const SaturationLimits& limits) {
+    SaturationLog log;
+    log.fired.assign(std::size(rules), 0);
+    std::vector<ClassId> equal;
+    while (log.rounds < limits.max_rounds) {
+        ++log.rounds;
+        const std::size_t nodes_before = egraph.node_count();
+        // Matches are collected over the round's e-graph, then merged: a round sees the
+        // classes as they were when it began.
+        std::vector<std::tuple<ClassId, ClassId, std::size_t>> found;
+        for (ClassId id : egraph.classes()) {
+            const std::vector<Node> nodes = egraph.nodes(id);
+            for (const Node& node : nodes)
+                for (std::size_t r = 0; r < std::size(rules); ++r) {
+                    equal.clear();
+                    rules[r].apply(egraph, id, node, equal);
+                    for (ClassId other : equal) found.emplace_back(id, other, r);
+                }
+            if (egraph.node_count() > limits.max_nodes) break;
+        }
+        bool changed = false;
+        for (auto [id, other, r] : found)
+            if (egraph.merge(id, other)) {
+                ++log.fired[r];
+                changed = true;
+            }
+        egraph.rebuild();
+        if (!changed && egraph.node_count() == nodes_before) {
+            log.saturated = true;
+            break;
+        }
+        if (egraph.node_count() > limits.max_nodes) break;
+    }
+    log.nodes = egraph.node_count();
+    log.classes = egraph.class_count();
+    return log;
+}
+
+} // namespace passplan::compiler
