@@ -5,6 +5,7 @@
 #include "compiler/egraph.hpp"
 #include "compiler/equality_rules.hpp"
 #include "compiler/lower.hpp"
+#include "compiler/lower_bound.hpp"
 #include "compiler/print_ir.hpp"
 #include "compiler/simplify.hpp"
 #include "grammar/parse.hpp"
@@ -123,17 +124,10 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
                          << max_equality_operations << ")\n";
         return false;
     }
-    // A plan with no copy and as many passes as the textures need (each pass reads at most
-    // texture_units of them) has nothing left to gain.
-    if (planned) {
-        const std::vector<ir::NodeId> live = ir::live_nodes(g);
-        const int textures = int(std::count_if(live.begin(), live.end(), [&](ir::NodeId id) { return g[id].op == ir::Op::Texture; }));
-        const int units = std::max(1, target.texture_units);
-        const auto summary = plan::summarize(compiled.plan);
-        if (summary.copies == 0 && summary.passes <= std::max(1, (textures + units - 1) / units)) {
-            if (options.log) *options.log << "passplan: equality saturation: skipped (the plan meets the lower bound)\n";
-            return false;
-        }
+    // A plan at the lower bound has nothing left to gain.
+    if (planned && meets(compiled.plan, pass_lower_bound(g, target))) {
+        if (options.log) *options.log << "passplan: equality saturation: skipped (the plan meets the lower bound)\n";
+        return false;
     }
     const auto start = std::chrono::steady_clock::now();
     EGraph egraph;
@@ -226,6 +220,7 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
         replaced = try_equal_forms(compiled, !failure, target, options);
     if (failure && !replaced) std::rethrow_exception(failure);
     ir::Graph& g = compiled.graph;
+    if (options.log) *options.log << "passplan: " << describe_against(compiled.plan, pass_lower_bound(g, target)) << "\n";
     if (compiled.plan.steps.size() > plan::max_plan_steps)
         throw InputError(Diagnostic{g.source_name, std::nullopt,
                                     "the plan would take " + std::to_string(compiled.plan.steps.size()) +

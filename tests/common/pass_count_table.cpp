@@ -17,6 +17,13 @@ namespace passplan::test_support {
 //  A − BC       BC takes both units, and ADD-only blending cannot subtract the framebuffer:
 //               spill BC, then A − T in one pass (3 passes without the copy lose on passes).
 //  (AB+CD)(EF+GH)  two 2-pass sums, one kept in a temporary, then one multiplying pass.
+//  t·C + t·D, t = A + B  four textures: 2 at least; factored, (A + B)·(C + D) is A + B,
+//               then ×(C + D) by (DST_COLOR, ZERO). t is clamped in either form (a copy
+//               stores it), so the factored form loses nothing.
+//  AC − BC      three textures; factored, (A − B)·C: SUBTRACT on units 0 and 1, then ×C.
+//  the product-sum chain t2 = t1·C + t1·D, t1 = t0·C + t0·D, t0 = A + B: (A + B)(C + D)²
+//               in 3 passes, one per factor. Two cannot: the last pass would have to
+//               multiply in (C + D)², which needs C and D twice.
 //  lerp(A, B, C.a)  three textures: 2 passes at least. (1 − C.a)·A by MODULATE with
 //               1-TEXTURE.a on unit 1, then C.a·B added by (ONE, ONE), in RGB and alpha alike.
 const std::vector<PassCountRow> pass_count_rows = {
@@ -42,6 +49,9 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "(AB + CD)(EF + GH)", 5, 1},
     {"gles11", "AB + CD + EF", 3, 0},
     {"gles11", "lerp(A, B, C.a)", 2, 0},
+    {"gles11", "let t = A + B; out = t*C + t*D;", 2, 0},
+    {"gles11", "A*C - B*C", 2, 0},
+    {"gles11", "let t0 = A + B; let t1 = t0*C + t0*D; let t2 = t1*C + t1*D; out = t2;", 3, 0},
     {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
     {"gles11-ext", "ABCD", 1, 0},
     {"gles11-ext", "AB + CD", 2, 0},

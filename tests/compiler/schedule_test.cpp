@@ -4,12 +4,14 @@
 #include "compiler/compile.hpp"
 
 #include "compiler/emit_text.hpp"
+#include "compiler/lower_bound.hpp"
 #include "compiler/schedule.hpp"
 #include "tests/common/let_chains.hpp"
 #include "tests/common/pass_count_table.hpp"
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 
 namespace passplan::compiler {
@@ -36,7 +38,52 @@ TEST_P(PassCountTable, FindsTheHandSolvedMinimum) {
     EXPECT_EQ(summary.copies, row.copies) << row.expression << " on " << row.target << "\n" << listing;
 }
 
+// The independent lower bound (textures ÷ units) never exceeds a hand-solved row; where a
+// row meets it with no copy, the row is proven minimal, and --verbose says so; elsewhere it
+// names the gap, which the table's notes explain.
+TEST_P(PassCountTable, IsAtLeastTheLowerBound) {
+    const Row& row = GetParam();
+    const Target target = builtin_target(row.target);
+    std::ostringstream log;
+    CompileOptions options;
+    options.log = &log;
+    Compiled compiled = compile(row.expression, "<expr>", target, options);
+    const PassLowerBound bound = pass_lower_bound(compiled.graph, target);
+    EXPECT_LE(bound.passes, row.passes) << row.expression << " on " << row.target;
+    const bool minimal = row.copies == 0 && row.passes == bound.passes;
+    EXPECT_EQ(log.str().find("passplan: minimal (meets the lower bound: ") != std::string::npos, minimal)
+        << row.expression << " on " << row.target << "\n" << log.str();
+    if (!minimal) {
+        EXPECT_NE(log.str().find(" above the lower bound ("), std::string::npos) << log.str();
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(BuiltinTargets, PassCountTable, ::testing::ValuesIn(test_support::pass_count_rows));
+
+TEST(LowerBound, CountsDistinctTexturesOverUnits) {
+    auto bound = [](const char* target, const char* expression) {
+        return pass_lower_bound(lower_source(expression, "<expr>"), builtin_target(target));
+    };
+    EXPECT_EQ(bound("gles11", "A").passes, 1);
+    EXPECT_EQ(bound("gles11", "color * 0.5").passes, 1); // no texture: still one pass
+    EXPECT_EQ(bound("gles11", "AB + CD").passes, 2);
+    EXPECT_EQ(bound("gles11", "AB + AC").textures, 3); // A counts once
+    EXPECT_EQ(bound("gles11", "AB + AC").passes, 2);
+    EXPECT_EQ(bound("gles11", "(AB + CD)(EF + GH)").passes, 4);
+    EXPECT_EQ(bound("gles11-ext", "ABCD").passes, 1);
+    EXPECT_EQ(bound("gl11", "AB").passes, 2);
+    EXPECT_EQ(bound("gles11", "A*0 + B").textures, 1); // simplified away before counting
+}
+
+TEST(LowerBound, DescribesTheGap) {
+    const Target target = builtin_target("gles11");
+    Compiled five = compile("(AB + CD)(EF + GH)", "<expr>", target);
+    EXPECT_EQ(describe_against(five.plan, pass_lower_bound(five.graph, target)),
+              "5 passes, 1 copy: 1 pass and 1 copy above the lower bound (4 passes for 8 textures on 2 units)");
+    Compiled two = compile("AB + CD", "<expr>", target);
+    EXPECT_EQ(describe_against(two.plan, pass_lower_bound(two.graph, target)),
+              "minimal (meets the lower bound: 2 passes for 4 textures on 2 units)");
+}
 
 TEST(Schedule, TheClassicAbPlusCdAddsTheSecondPassWithOneOne) {
     Compiled compiled = compile("AB + CD", "<expr>", builtin_target("gles11"));
