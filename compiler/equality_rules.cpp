@@ -57,6 +57,31 @@ void factor(EGraph& egraph, ClassId, const Node& node, Found& equal) {
                 }
 }
 
+// (p + a·b) + a·c = p + a·(b + c): terms that share a factor are factored wherever they
+// stand in a sum (association in general is the scheduler's, which flattens sums).
+void factor_across(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add) return;
+    for (int side = 0; side < 2; ++side) {
+        const ClassId y = node.operands[std::size_t(1 - side)];
+        const std::vector<Node> y_products = nodes_of(egraph, y, Op::Multiply);
+        if (y_products.empty()) continue;
+        for (const Node& inner : nodes_of(egraph, node.operands[std::size_t(side)], Op::Add))
+            for (int k = 0; k < 2; ++k) {
+                const ClassId p = inner.operands[std::size_t(1 - k)];
+                for (const Node& left : nodes_of(egraph, inner.operands[std::size_t(k)], Op::Multiply))
+                    for (const Node& right : y_products)
+                        for (int i = 0; i < 2; ++i)
+                            for (int j = 0; j < 2; ++j) {
+                                if (!same(egraph, left.operands[std::size_t(i)], right.operands[std::size_t(j)])) continue;
+                                const ClassId rest = egraph.binary(Op::Add, left.operands[std::size_t(1 - i)],
+                                                                   right.operands[std::size_t(1 - j)]);
+                                equal.push_back(egraph.binary(
+                                    Op::Add, p, egraph.binary(Op::Multiply, left.operands[std::size_t(i)], rest)));
+                            }
+            }
+    }
+}
+
 // lerp(a, b, t) = a·(1 − t) + b·t
 void expand_lerp(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     if (node.op != Op::Lerp) return;
@@ -136,6 +161,7 @@ void identities(EGraph& egraph, ClassId, const Node& node, Found& equal) {
 constexpr EqualityRule rules[] = {
     {"distribute", "a·(b ± c) = a·b ± a·c", distribute},
     {"factor", "a·b ± a·c = a·(b ± c)", factor},
+    {"factor-across", "(p + a·b) + a·c = p + a·(b + c)", factor_across},
     {"expand-lerp", "lerp(a, b, t) = a·(1 − t) + b·t", expand_lerp},
     {"contract-lerp", "a·(1 − t) + b·t = lerp(a, b, t)", contract_lerp},
     {"double-complement", "1 − (1 − x) = x", double_complement},

@@ -8,7 +8,8 @@
 // flattens sums and products and tries every split of their terms, and lerp as a sum of
 // products, so the rules add what it cannot see: distribution and factoring, lerp from
 // its sum of products, complements, subtraction reversed through complements and the
-// identities that those leave (x·1, x + 0, …, constants folded).
+// identities that those leave (x·1, x + 0, …, constants folded). Factoring also reaches
+// across one level of a sum, (p + a·b) + a·c, the only association made here.
 
 #include "compiler/egraph.hpp"
 

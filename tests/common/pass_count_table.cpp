@@ -20,6 +20,8 @@ namespace passplan::test_support {
 //  t·C + t·D, t = A + B  four textures: 2 at least; factored, (A + B)·(C + D) is A + B,
 //               then ×(C + D) by (DST_COLOR, ZERO). t is clamped in either form (a copy
 //               stores it), so the factored form loses nothing.
+//  t·C + E + t·D  five textures: 3 at least; (A + B)·(C + D) + E, its terms factored
+//               across the sum, is A + B, ×(C + D), then +E.
 //  AC − BC      three textures; factored, (A − B)·C: SUBTRACT on units 0 and 1, then ×C.
 //  the product-sum chain t2 = t1·C + t1·D, t1 = t0·C + t0·D, t0 = A + B: (A + B)(C + D)²
 //               in 3 passes, one per factor. Two cannot: the last pass would have to
@@ -51,6 +53,7 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "lerp(A, B, C.a)", 2, 0},
     {"gles11", "let t = A + B; out = t*C + t*D;", 2, 0},
     {"gles11", "A*C - B*C", 2, 0},
+    {"gles11", "let t = A + B; out = t*C + E + t*D;", 3, 0},
     {"gles11", "let t0 = A + B; let t1 = t0*C + t0*D; let t2 = t1*C + t1*D; out = t2;", 3, 0},
     {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
     {"gles11-ext", "ABCD", 1, 0},
