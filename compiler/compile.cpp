@@ -124,8 +124,9 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
                          << max_equality_operations << ")\n";
         return false;
     }
-    // A plan at the lower bound has nothing left to gain.
-    if (planned && meets(compiled.plan, pass_lower_bound(g, target))) {
+    const bool for_error = options.schedule.objective == ScheduleObjective::Error;
+    // A plan at the lower bound has nothing left to gain in time.
+    if (!for_error && planned && meets(compiled.plan, pass_lower_bound(g, target))) {
         if (options.log) *options.log << "passplan: equality saturation: skipped (the plan meets the lower bound)\n";
         return false;
     }
@@ -152,9 +153,12 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
     };
     const std::optional<double> written_bound =
         planned ? std::optional(bound_of(compiled.plan, g).max_lsb) : std::nullopt;
-    auto key = [](const plan::Plan& plan, double bound) {
+    // Time: passes, copies, bound, stages. Error (--optimize error): the bound first.
+    auto key = [for_error](const plan::Plan& plan, double bound) {
         const auto [passes, copies, stages] = plan_cost(plan);
-        return std::tuple(passes, copies, std::llround(bound * 1e6), stages);
+        const long long lsb = std::llround(bound * 1e6);
+        using Key = std::tuple<long long, long long, long long, long long>;
+        return for_error ? Key(lsb, passes, copies, stages) : Key(passes, copies, lsb, stages);
     };
     std::optional<decltype(key(compiled.plan, 0.0))> best_key;
     if (planned) best_key = key(compiled.plan, *written_bound);
@@ -216,8 +220,7 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
         failure = std::current_exception();
     }
     bool replaced = false;
-    if (options.schedule.objective == ScheduleObjective::Time)
-        replaced = try_equal_forms(compiled, !failure, target, options);
+    replaced = try_equal_forms(compiled, !failure, target, options);
     if (failure && !replaced) std::rethrow_exception(failure);
     ir::Graph& g = compiled.graph;
     if (options.log) *options.log << "passplan: " << describe_against(compiled.plan, pass_lower_bound(g, target)) << "\n";

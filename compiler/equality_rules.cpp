@@ -15,11 +15,19 @@ namespace {
 
 using Found = std::vector<ClassId>;
 
-// The nodes of a class with op `op` (a copy: adding to the e-graph moves its lists).
+// A rule looks at this many nodes of one op in an operand's class: the pairs it matches
+// grow as the product of two classes' sizes, and classes grow as they merge.
+constexpr std::size_t max_matched_nodes = 6;
+
+// The nodes of a class with op `op`, the first max_matched_nodes in the class's order (a
+// copy: adding to the e-graph moves its lists).
 std::vector<Node> nodes_of(const EGraph& egraph, ClassId id, Op op) {
     std::vector<Node> found;
-    for (const Node& node : egraph.nodes(id))
-        if (node.op == op) found.push_back(node);
+    for (const Node& node : egraph.nodes(id)) {
+        if (node.op != op) continue;
+        found.push_back(node);
+        if (found.size() == max_matched_nodes) break;
+    }
     return found;
 }
 
@@ -55,6 +63,36 @@ void factor(EGraph& egraph, ClassId, const Node& node, Found& equal) {
                     const ClassId rest = egraph.binary(node.op, left.operands[std::size_t(1 - i)], right.operands[std::size_t(1 - j)]);
                     equal.push_back(egraph.binary(Op::Multiply, left.operands[std::size_t(i)], rest));
                 }
+}
+
+// a ± a·c = a·(1 ± c) and a·c ± a = a·(c ± 1): a factor that stands alone is a product by 1.
+void factor_alone(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add && node.op != Op::Subtract) return;
+    for (int side = 0; side < 2; ++side) {
+        const ClassId alone = node.operands[std::size_t(side)];
+        for (const Node& product : nodes_of(egraph, node.operands[std::size_t(1 - side)], Op::Multiply))
+            for (int i = 0; i < 2; ++i) {
+                if (!same(egraph, product.operands[std::size_t(i)], alone)) continue;
+                const ClassId one = egraph.constant(1.0), other = product.operands[std::size_t(1 - i)];
+                const ClassId rest = side == 0 ? egraph.binary(node.op, one, other) : egraph.binary(node.op, other, one);
+                equal.push_back(egraph.binary(Op::Multiply, alone, rest));
+            }
+    }
+}
+
+// (a + b) − a = b, (a − b) + b = a.
+void cancel(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op == Op::Subtract) {
+        for (const Node& sum : nodes_of(egraph, node.operands[0], Op::Add))
+            for (int k = 0; k < 2; ++k)
+                if (same(egraph, sum.operands[std::size_t(k)], node.operands[1])) equal.push_back(sum.operands[std::size_t(1 - k)]);
+    }
+    if (node.op == Op::Add) {
+        for (int side = 0; side < 2; ++side)
+            for (const Node& difference : nodes_of(egraph, node.operands[std::size_t(side)], Op::Subtract))
+                if (same(egraph, difference.operands[1], node.operands[std::size_t(1 - side)]))
+                    equal.push_back(difference.operands[0]);
+    }
 }
 
 // (p + a·b) + a·c = p + a·(b + c): terms that share a factor are factored wherever they
@@ -162,6 +200,8 @@ constexpr EqualityRule rules[] = {
     {"distribute", "a·(b ± c) = a·b ± a·c", distribute},
     {"factor", "a·b ± a·c = a·(b ± c)", factor},
     {"factor-across", "(p + a·b) + a·c = p + a·(b + c)", factor_across},
+    {"factor-alone", "a ± a·c = a·(1 ± c), a·c ± a = a·(c ± 1)", factor_alone},
+    {"cancel", "(a + b) − a = b, (a − b) + b = a", cancel},
     {"expand-lerp", "lerp(a, b, t) = a·(1 − t) + b·t", expand_lerp},
     {"contract-lerp", "a·(1 − t) + b·t = lerp(a, b, t)", contract_lerp},
     {"double-complement", "1 − (1 − x) = x", double_complement},
@@ -183,15 +223,19 @@ SaturationLog saturate(EGraph& egraph, const SaturationLimits& limits) {
         // Matches are collected over the round's e-graph, then merged: a round sees the
         // classes as they were when it began.
         std::vector<std::tuple<ClassId, ClassId, std::size_t>> found;
+        bool full = false;
         for (ClassId id : egraph.classes()) {
             const std::vector<Node> nodes = egraph.nodes(id);
-            for (const Node& node : nodes)
+            for (const Node& node : nodes) {
                 for (std::size_t r = 0; r < std::size(rules); ++r) {
                     equal.clear();
                     rules[r].apply(egraph, id, node, equal);
                     for (ClassId other : equal) found.emplace_back(id, other, r);
                 }
-            if (egraph.node_count() > limits.max_nodes) break;
+                full = egraph.node_count() > limits.max_nodes;
+                if (full) break;
+            }
+            if (full) break;
         }
         bool changed = false;
         for (auto [id, other, r] : found)

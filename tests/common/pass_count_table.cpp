@@ -22,6 +22,8 @@ namespace passplan::test_support {
 //               stores it), so the factored form loses nothing.
 //  t·C + E + t·D  five textures: 3 at least; (A + B)·(C + D) + E, its terms factored
 //               across the sum, is A + B, ×(C + D), then +E.
+//  A − AB       A·(1 − B), a factor alone being a product by 1: MODULATE(A, 1-B), one pass.
+//  (A+B)C − AC  ((A + B) − A)·C = B·C: one pass.
 //  AC − BC      three textures; factored, (A − B)·C: SUBTRACT on units 0 and 1, then ×C.
 //  the product-sum chain t2 = t1·C + t1·D, t1 = t0·C + t0·D, t0 = A + B: (A + B)(C + D)²
 //               in 3 passes, one per factor. Two cannot: the last pass would have to
@@ -53,6 +55,8 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "lerp(A, B, C.a)", 2, 0},
     {"gles11", "let t = A + B; out = t*C + t*D;", 2, 0},
     {"gles11", "A*C - B*C", 2, 0},
+    {"gles11", "A - A*B", 1, 0},
+    {"gles11", "(A + B)*C - A*C", 1, 0},
     {"gles11", "let t = A + B; out = t*C + E + t*D;", 3, 0},
     {"gles11", "let t0 = A + B; let t1 = t0*C + t0*D; let t2 = t1*C + t1*D; out = t2;", 3, 0},
     {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
