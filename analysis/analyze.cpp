@@ -37,7 +37,8 @@ Found found_of(const WorstCase& worst, const runtime::ErrorMetrics& error, const
 
 } // namespace
 
-std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan) {
+std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan,
+                                                        const std::vector<std::string>& also) {
     std::vector<runtime::BindingArgument> bindings;
     std::set<std::string> bound;
     for (const auto& text : given) {
@@ -45,6 +46,8 @@ std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::s
         bound.insert(bindings.back().name);
     }
     std::vector<std::string> inputs = plan.textures;
+    for (const auto& name : also)
+        if (std::find(inputs.begin(), inputs.end(), name) == inputs.end()) inputs.push_back(name);
     if (plan.uses_primary_color) inputs.emplace_back(runtime::primary_color_name);
     std::size_t defaults = 0;
     for (const auto& input : inputs)
@@ -78,7 +81,12 @@ AnalysisResult analyze_plan(const AnalyzeRequest& request) {
     memory.add("the error image and heat map", pixels * (4 * sizeof(double) + 2 * sizeof(plan::Rgba8)));
     check_memory(memory, "analyze at " + std::to_string(request.size.width) + "x" + std::to_string(request.size.height));
 
-    result.bindings = complete_bindings(request.bindings, plan);
+    // The exact value is the program's as written, which may read a texture its plan does not
+    // (an equal form cancelled it: (A + B)·C − A·C is B·C): every one is bound.
+    std::vector<std::string> written_textures;
+    for (ir::NodeId id : ir::live_nodes(result.graph))
+        if (result.graph[id].op == ir::Op::Texture) written_textures.push_back(result.graph[id].name);
+    result.bindings = complete_bindings(request.bindings, plan, written_textures);
     result.inputs = runtime::build_bindings(result.bindings, request.size);
     runtime::check_bindings_cover(result.inputs, plan.textures, plan.uses_primary_color);
 

@@ -74,8 +74,10 @@ struct AnalysisResult {
 // 256×256 run enumerates every pair of their codes.
 std::string default_binding(std::size_t index);
 
-// The NAME=SPEC bindings `given`, then a default_binding for every input of `plan` not among them.
-std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan);
+// The NAME=SPEC bindings `given`, then a default_binding for every input of `plan`, and every
+// texture of `also`, not among them.
+std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::string>& given, const plan::Plan& plan,
+                                                        const std::vector<std::string>& also = {});
 
 // Bad input (the program, the target, a binding, no plan within max_error) is an InputError.
 AnalysisResult analyze_plan(const AnalyzeRequest& request);

@@ -45,6 +45,17 @@ TEST(Analyze, OneProductIsSearchedExhaustively) {
     ASSERT_EQ(result.replay.passes.size(), 1u);
 }
 
+// (A + B)·C − A·C is planned as B·C, which reads no A; the exact value is the program's as
+// written, so A is bound too (after the plan's own textures), and the error is the product's.
+TEST(Analyze, ATextureAnEqualFormCancelsIsStillBound) {
+    const AnalysisResult result = analyze_plan(request_for("(A + B)*C - A*C"));
+    EXPECT_EQ(result.chosen_candidate().passes, 1);
+    EXPECT_EQ(result.plan().textures, (std::vector<std::string>{"B", "C"}));
+    ASSERT_EQ(result.bindings.size(), 3u);
+    EXPECT_EQ(result.bindings[2].name, "A");
+    EXPECT_NEAR(result.chosen_candidate().bound.max_lsb, 127.0 / 255, 1e-9);
+}
+
 TEST(Analyze, TheBookSumReachesItsBound) {
     AnalyzeRequest request = request_for("AB + CD");
     request.bindings = {"C=checker:2"};
