@@ -152,6 +152,15 @@ void double_complement(EGraph& egraph, ClassId, const Node& node, Found& equal) 
         if (is_constant(egraph, inner.operands[0], 1.0)) equal.push_back(inner.operands[1]);
 }
 
+// 1 − (x + y) = (1 − x) − y: a complement taken through a sum, term by term.
+void complement_sum(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Subtract || !is_constant(egraph, node.operands[0], 1.0)) return;
+    for (const Node& sum : nodes_of(egraph, node.operands[1], Op::Add))
+        for (int k = 0; k < 2; ++k)
+            equal.push_back(egraph.binary(Op::Subtract, complement(egraph, sum.operands[std::size_t(k)]),
+                                          sum.operands[std::size_t(1 - k)]));
+}
+
 // a − b = (1 − b) − (1 − a): a subtraction the framebuffer can run the other way round.
 void reverse_subtraction(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     if (node.op != Op::Subtract || egraph.constant_value(node.operands[0])) return;
@@ -205,6 +214,7 @@ constexpr EqualityRule rules[] = {
     {"expand-lerp", "lerp(a, b, t) = a·(1 − t) + b·t", expand_lerp},
     {"contract-lerp", "a·(1 − t) + b·t = lerp(a, b, t)", contract_lerp},
     {"double-complement", "1 − (1 − x) = x", double_complement},
+    {"complement-sum", "1 − (x + y) = (1 − x) − y", complement_sum},
     {"reverse-subtraction", "a − b = (1 − b) − (1 − a)", reverse_subtraction},
     {"identities", "x·1 = x, x·0 = 0, x ± 0 = x, x − x = 0, lerp(a, a, t) = a, constants folded", identities},
 };
