@@ -116,7 +116,7 @@ DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
                 if (bindings.textures.count(name)) continue;
                 bindings.textures[name] = *texture.texture;
                 plan.textures.push_back(name);
-                geometry.sampling[name] = {texture.sampler.filter == raster::SampleFilter::Linear,
+                geometry.sampling[name] = {texture.sampler.mag_filter == raster::SampleFilter::Linear,
                                            texture.sampler.wrap_s == raster::WrapMode::Repeat,
                                            texture.sampler.wrap_t == raster::WrapMode::Repeat};
             }

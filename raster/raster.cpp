@@ -159,6 +159,10 @@ struct Interpolants {
     double color_base[4] = {}, color_delta_b[4] = {}, color_delta_c[4] = {};
     double coord_base[max_coordinate_sets][2] = {}, coord_delta_b[max_coordinate_sets][2] = {},
            coord_delta_c[max_coordinate_sets][2] = {};
+    // p_k = E_k / w_k changes by dp_dx[k] per pixel to the right and dp_dy[k] per pixel down
+    // (E_k by −256·d_y and 256·d_x of its edge); the sums are those of p_a + p_b + p_c.
+    double dp_dx[3] = {}, dp_dy[3] = {};
+    double sum_dp_dx = 0, sum_dp_dy = 0;
 };
 
 // §3.5.2: o = m·factor + r·units, m = max(|∂z/∂x|, |∂z/∂y|) over the snapped triangle (the
@@ -193,6 +197,12 @@ Interpolants make_interpolants(const TriangleSetup& setup, const RasterOptions& 
         result.color_delta_b[channel] = b.color[std::size_t(channel)] - a.color[std::size_t(channel)];
         result.color_delta_c[channel] = c.color[std::size_t(channel)] - a.color[std::size_t(channel)];
     }
+    for (int k = 0; k < 3; ++k) {
+        result.dp_dx[k] = double(setup.edge[k].column_step()) * result.inverse_w[k];
+        result.dp_dy[k] = double(setup.edge[k].dx * subpixel_one) * result.inverse_w[k];
+    }
+    result.sum_dp_dx = result.dp_dx[0] + result.dp_dx[1] + result.dp_dx[2];
+    result.sum_dp_dy = result.dp_dy[0] + result.dp_dy[1] + result.dp_dy[2];
     for (std::size_t set = 0; set < std::size_t(options.coordinate_sets); ++set)
         for (std::size_t axis = 0; axis < 2; ++axis) {
             result.coord_base[set][axis] = a.texcoord[set][axis];
@@ -245,6 +255,18 @@ void shade_span(const TriangleSetup& setup, const Interpolants& in, const Raster
         for (int set = 0; set < options.coordinate_sets; ++set) {
             span.s[set][lane] = in.coord_base[set][0] + mu_b * in.coord_delta_b[set][0] + mu_c * in.coord_delta_c[set][0];
             span.t[set][lane] = in.coord_base[set][1] + mu_b * in.coord_delta_b[set][1] + mu_c * in.coord_delta_c[set][1];
+        }
+        if (!options.derivatives) continue;
+        // ∂μ_k = (∂p_k − μ_k·∂Σp) / Σp, so that a constant attribute has derivative 0 exactly.
+        const double dmu_b_dx = (in.dp_dx[1] - mu_b * in.sum_dp_dx) * inverse_sum;
+        const double dmu_c_dx = (in.dp_dx[2] - mu_c * in.sum_dp_dx) * inverse_sum;
+        const double dmu_b_dy = (in.dp_dy[1] - mu_b * in.sum_dp_dy) * inverse_sum;
+        const double dmu_c_dy = (in.dp_dy[2] - mu_c * in.sum_dp_dy) * inverse_sum;
+        for (int set = 0; set < options.coordinate_sets; ++set) {
+            span.ds_dx[set][lane] = dmu_b_dx * in.coord_delta_b[set][0] + dmu_c_dx * in.coord_delta_c[set][0];
+            span.ds_dy[set][lane] = dmu_b_dy * in.coord_delta_b[set][0] + dmu_c_dy * in.coord_delta_c[set][0];
+            span.dt_dx[set][lane] = dmu_b_dx * in.coord_delta_b[set][1] + dmu_c_dx * in.coord_delta_c[set][1];
+            span.dt_dy[set][lane] = dmu_b_dy * in.coord_delta_b[set][1] + dmu_c_dy * in.coord_delta_c[set][1];
         }
     }
     for (int set = options.coordinate_sets; set < max_coordinate_sets; ++set) // sets not interpolated read 0

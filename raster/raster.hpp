@@ -52,6 +52,7 @@ struct RasterOptions {
     int depth_bits = 24;        // 0: depth codes not computed (all 0); otherwise 1..32
     PolygonOffset offset;
     int coordinate_sets = 1;    // sets to interpolate (0..max_coordinate_sets); the others hold 0
+    bool derivatives = false;   // also the partial derivatives of each interpolated set (mipmapping's λ)
 };
 
 // Up to span_capacity horizontally adjacent fragments of one triangle on one row. Lane i is
@@ -63,6 +64,13 @@ struct FragmentSpan {
     alignas(64) double color[4][runtime::span_capacity];       // perspective-correct, clamped to [0,1]
     alignas(64) double s[max_coordinate_sets][runtime::span_capacity];
     alignas(64) double t[max_coordinate_sets][runtime::span_capacity];
+    // With RasterOptions::derivatives: ∂s/∂x, ∂s/∂y, ∂t/∂x, ∂t/∂y of each interpolated set at
+    // the pixel centre, exact for the perspective-correct formula, per pixel (x right, y down).
+    // Unset otherwise.
+    alignas(64) double ds_dx[max_coordinate_sets][runtime::span_capacity];
+    alignas(64) double ds_dy[max_coordinate_sets][runtime::span_capacity];
+    alignas(64) double dt_dx[max_coordinate_sets][runtime::span_capacity];
+    alignas(64) double dt_dy[max_coordinate_sets][runtime::span_capacity];
 };
 
 // Rasterizes one triangle (either winding; zero-area: nothing), calling `emit` for each span,

@@ -206,7 +206,7 @@ private:
             const std::string& name = filter->get_ref<const std::string&>();
             const auto found = raster::sample_filter_from_name(name);
             if (!found) fields.fail("filter", "unknown filter '" + name + "'; expected nearest or linear");
-            sampler.filter = *found;
+            sampler.mag_filter = sampler.min_filter = *found;
         }
         if (const Json* wrap = fields.find("wrap")) {
             const std::string shape = "'wrap' must be \"repeat\", \"clamp_to_edge\" or [s, t] with one of those each";

@@ -378,6 +378,82 @@ TEST(RasterAttributes, PerspectiveCorrectEverywhereInClosedForm) {
     }
 }
 
+// The partial derivatives of every lane's (s, t), with RasterOptions::derivatives.
+struct Derivatives {
+    int x = 0, y = 0;
+    double s = 0, t = 0, ds_dx = 0, ds_dy = 0, dt_dx = 0, dt_dy = 0;
+};
+
+std::vector<Derivatives> derivatives_of(const RasterVertex& a, const RasterVertex& b, const RasterVertex& c, int set,
+                                        int coordinate_sets) {
+    RasterOptions options = options_for(large_region, coordinate_sets);
+    options.derivatives = true;
+    std::vector<Derivatives> out;
+    rasterize_triangle(a, b, c, options, [&](const FragmentSpan& span) {
+        for (int lane = 0; lane < span.count; ++lane)
+            out.push_back(Derivatives{span.x + lane, span.row, span.s[set][lane], span.t[set][lane], span.ds_dx[set][lane],
+                                      span.ds_dy[set][lane], span.dt_dx[set][lane], span.dt_dy[set][lane]});
+    });
+    return out;
+}
+
+TEST(RasterAttributes, TexcoordDerivativesAreExactOnAnAffineRectangle) {
+    // A 32×32 square with (s, t) from (0, 0) to (1, 2): 1/32 and 2/32 a pixel, exactly, at
+    // every pixel of both triangles; a set that is the same at every vertex changes by 0.
+    RasterVertex corners[4] = {at(0, 0), at(32, 0), at(32, 32), at(0, 32)};
+    const double uv[4][2] = {{0, 0}, {1, 0}, {1, 2}, {0, 2}};
+    for (int k = 0; k < 4; ++k) {
+        corners[k].texcoord[0] = {uv[k][0], uv[k][1]};
+        corners[k].texcoord[1] = {0.3, -7};
+    }
+    std::size_t count = 0;
+    for (const auto& [p, q, r] : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+        for (const Derivatives& d : derivatives_of(corners[p], corners[q], corners[r], 0, 2)) {
+            EXPECT_EQ(d.ds_dx, 1.0 / 32);
+            EXPECT_EQ(d.ds_dy, 0.0);
+            EXPECT_EQ(d.dt_dx, 0.0);
+            EXPECT_EQ(d.dt_dy, 2.0 / 32);
+            ++count;
+        }
+        for (const Derivatives& d : derivatives_of(corners[p], corners[q], corners[r], 1, 2)) {
+            EXPECT_EQ(d.ds_dx, 0.0);
+            EXPECT_EQ(d.ds_dy, 0.0);
+            EXPECT_EQ(d.dt_dx, 0.0);
+            EXPECT_EQ(d.dt_dy, 0.0);
+        }
+    }
+    EXPECT_EQ(count, 32u * 32u);
+}
+
+TEST(RasterAttributes, TexcoordDerivativesArePerspectiveCorrectInClosedForm) {
+    // The triangle of PerspectiveCorrectEverywhereInClosedForm: f = Σ λk·f_k/w_k / q with
+    // q = Σ λk/w_k, ∂λb/∂x = 1/8, ∂λc/∂y = 1/8, ∂λa = −∂λb − ∂λc, so
+    // ∂f/∂x = (Σ ∂λk/∂x·f_k/w_k − f·Σ ∂λk/∂x/w_k) / q. Also in the other winding.
+    const double w[3] = {1.0, 4.0, 2.0};
+    RasterVertex a = at(0.5, 0.5, 0.2, w[0]), b = at(8.5, 0.5, 0.6, w[1]), c = at(0.5, 8.5, 1.0, w[2]);
+    a.texcoord[0] = {-2, 3};
+    b.texcoord[0] = {6, 3};
+    c.texcoord[0] = {-2, -5};
+    for (bool swapped : {false, true}) {
+        const auto lanes = swapped ? derivatives_of(a, c, b, 0, 1) : derivatives_of(a, b, c, 0, 1);
+        ASSERT_EQ(lanes.size(), 36u);
+        for (const Derivatives& d : lanes) {
+            const double lb = d.x / 8.0, lc = d.y / 8.0, la = 1 - lb - lc;
+            const double q = la / w[0] + lb / w[1] + lc / w[2];
+            const auto value = [&](double fa, double fb, double fc) { return (la * fa / w[0] + lb * fb / w[1] + lc * fc / w[2]) / q; };
+            const auto derivative = [&](double fa, double fb, double fc, double dla, double dlb, double dlc) {
+                const double f = value(fa, fb, fc);
+                const double dq = dla / w[0] + dlb / w[1] + dlc / w[2];
+                return (dla * fa / w[0] + dlb * fb / w[1] + dlc * fc / w[2] - f * dq) / q;
+            };
+            EXPECT_NEAR(d.ds_dx, derivative(-2, 6, -2, -0.125, 0.125, 0), 1e-14);
+            EXPECT_NEAR(d.ds_dy, derivative(-2, 6, -2, -0.125, 0, 0.125), 1e-14);
+            EXPECT_NEAR(d.dt_dx, derivative(3, 3, -5, -0.125, 0.125, 0), 1e-14);
+            EXPECT_NEAR(d.dt_dy, derivative(3, 3, -5, -0.125, 0, 0.125), 1e-14);
+        }
+    }
+}
+
 TEST(RasterAttributes, ColourIsClampedAndTexcoordsAreNot) {
     RasterVertex a = at(0, 0, 0.3), b = at(16, 0, 0.3), c = at(0, 16, 0.3);
     a.color = {-1, 2, 0.5, 0.5};

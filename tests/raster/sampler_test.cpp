@@ -1,11 +1,14 @@
 #include "raster/sampler.hpp"
 
+#include "raster/mipmap.hpp"
 #include "runtime/prng.hpp"
 #include "support/diagnostic.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace passplan::raster {
 namespace {
@@ -43,9 +46,24 @@ const SamplerState nearest_clamp{SampleFilter::Nearest, WrapMode::ClampToEdge, W
 const SamplerState linear_repeat{SampleFilter::Linear, WrapMode::Repeat, WrapMode::Repeat};
 const SamplerState linear_clamp{SampleFilter::Linear, WrapMode::ClampToEdge, WrapMode::ClampToEdge};
 
+const SampleFilter every_filter[] = {SampleFilter::Nearest,
+                                     SampleFilter::Linear,
+                                     SampleFilter::NearestMipmapNearest,
+                                     SampleFilter::LinearMipmapNearest,
+                                     SampleFilter::NearestMipmapLinear,
+                                     SampleFilter::LinearMipmapLinear};
+
 TEST(SamplerNames, RoundTripAndUnknownNames) {
-    for (SampleFilter filter : {SampleFilter::Nearest, SampleFilter::Linear})
-        EXPECT_EQ(sample_filter_from_name(name_of(filter)), filter);
+    for (SampleFilter filter : every_filter) EXPECT_EQ(sample_filter_from_name(name_of(filter)), filter);
+    EXPECT_EQ(name_of(SampleFilter::NearestMipmapNearest), "nearest_mipmap_nearest");
+    EXPECT_EQ(name_of(SampleFilter::LinearMipmapNearest), "linear_mipmap_nearest");
+    EXPECT_EQ(name_of(SampleFilter::NearestMipmapLinear), "nearest_mipmap_linear");
+    EXPECT_EQ(name_of(SampleFilter::LinearMipmapLinear), "linear_mipmap_linear");
+    EXPECT_EQ(sample_filter_from_name("LINEAR_MIPMAP_LINEAR"), std::nullopt);
+    EXPECT_EQ(sample_filter_from_name("trilinear"), std::nullopt);
+    // The minification filter follows the magnification filter unless it is given.
+    EXPECT_EQ(linear_clamp.min_filter, SampleFilter::Linear);
+    EXPECT_EQ((SamplerState{}).min_filter, SampleFilter::Nearest);
     for (WrapMode wrap : {WrapMode::Repeat, WrapMode::ClampToEdge}) EXPECT_EQ(wrap_mode_from_name(name_of(wrap)), wrap);
     EXPECT_EQ(name_of(SampleFilter::Nearest), "nearest");
     EXPECT_EQ(name_of(SampleFilter::Linear), "linear");
@@ -279,5 +297,258 @@ TEST(SamplerErrors, TextureWithoutMatchingTexelsIsAnInputError) {
     EXPECT_THROW(sample_exact(runtime::Texture{}, linear_clamp, 0, 0), InputError);
 }
 
+// --- mipmapping ----------------------------------------------------------------------------
+
+// A 4×4 chain given level by level: level 0 red 10·x + 40·y, level 1 red 200, 210 / 220, 230,
+// level 2 red 100 (blue is the level, alpha 255).
+std::vector<runtime::Texture> three_levels() {
+    std::vector<runtime::Texture> levels(3);
+    for (int level = 0; level < 3; ++level) {
+        runtime::Texture& texture = levels[std::size_t(level)];
+        texture.width = texture.height = 4 >> level;
+        for (int y = 0; y < texture.height; ++y)
+            for (int x = 0; x < texture.width; ++x) {
+                const int red = level == 0 ? 10 * x + 40 * y : level == 1 ? 200 + 10 * (x + 2 * y) : 100;
+                texture.texels.push_back(runtime::Rgba8{std::uint8_t(red), 0, std::uint8_t(level), 255});
+            }
+    }
+    return levels;
+}
+
+SamplerState clamped(SampleFilter mag, SampleFilter min) {
+    return SamplerState{mag, WrapMode::ClampToEdge, WrapMode::ClampToEdge, min};
+}
+
+TEST(SamplerMipmap, LevelOfDetailAtKnownTexelToPixelRatios) {
+    // A 64×64 base: s changes by k/64 per pixel for k texels a pixel.
+    EXPECT_EQ(level_of_detail(64, 64, 1.0 / 64, 0, 0, 1.0 / 64), 0.0);  // 1:1
+    EXPECT_EQ(level_of_detail(64, 64, 2.0 / 64, 0, 0, 2.0 / 64), 1.0);  // 2:1
+    EXPECT_EQ(level_of_detail(64, 64, 4.0 / 64, 0, 0, 4.0 / 64), 2.0);  // 4:1
+    EXPECT_EQ(level_of_detail(64, 64, 0.5 / 64, 0, 0, 0.5 / 64), -1.0); // 1:2, magnified
+    // ρ is the longer of the two screen axes' footprints, each the length of (∂u, ∂v).
+    EXPECT_EQ(level_of_detail(64, 64, 4.0 / 64, 0, 0, 1.0 / 64), 2.0);
+    EXPECT_EQ(level_of_detail(64, 64, 0, 1.0 / 64, 8.0 / 64, 0), 3.0);
+    EXPECT_EQ(level_of_detail(64, 64, 1.0 / 64, -1.0 / 64, 1.0 / 64, 1.0 / 64), 0.5); // ρ² = 2: 45° rotated
+    EXPECT_EQ(level_of_detail(64, 32, 1.0 / 32, 0, 0, 1.0 / 32), 1.0); // u: 2 a pixel, v: 1 a pixel
+    EXPECT_DOUBLE_EQ(level_of_detail(64, 64, 3.0 / 64, 0, 0, 3.0 / 64), std::log2(3.0));
+    EXPECT_EQ(level_of_detail(64, 64, 0, 0, 0, 0), -INFINITY);
+    EXPECT_TRUE(std::isnan(level_of_detail(64, 64, NAN, 0, 0, 0)));
+}
+
+TEST(SamplerMipmap, LevelSelectionFollowsTheSpec) {
+    const SamplerState trilinear = clamped(SampleFilter::Linear, SampleFilter::LinearMipmapLinear);
+    using L = LevelSelection;
+    EXPECT_EQ(select_levels(trilinear, 4, -1), (L{true, SampleFilter::Linear, 0, 0, 0}));
+    EXPECT_EQ(select_levels(trilinear, 4, 0), (L{true, SampleFilter::Linear, 0, 0, 0})); // λ ≤ c = 0
+    EXPECT_EQ(select_levels(trilinear, 4, NAN), (L{true, SampleFilter::Linear, 0, 0, 0}));
+    EXPECT_EQ(select_levels(trilinear, 4, 0.25), (L{false, SampleFilter::Linear, 0, 1, 0.25}));
+    EXPECT_EQ(select_levels(trilinear, 4, 1), (L{false, SampleFilter::Linear, 1, 2, 0}));
+    EXPECT_EQ(select_levels(trilinear, 4, 2.75), (L{false, SampleFilter::Linear, 2, 3, 0.75}));
+    EXPECT_EQ(select_levels(trilinear, 4, 3), (L{false, SampleFilter::Linear, 3, 3, 0}));    // λ ≥ q
+    EXPECT_EQ(select_levels(trilinear, 4, 40), (L{false, SampleFilter::Linear, 3, 3, 0}));
+    EXPECT_EQ(select_levels(trilinear, 4, INFINITY), (L{false, SampleFilter::Linear, 3, 3, 0}));
+    EXPECT_EQ(select_levels(trilinear, 1, 5), (L{false, SampleFilter::Linear, 0, 0, 0}));    // one level
+    // *_MIPMAP_NEAREST: d = ⌈λ + ½⌉ − 1, so λ = k + ½ still picks level k.
+    const SamplerState nearest = clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapNearest);
+    const std::pair<double, int> levels[] = {{0.25, 0}, {0.5, 0}, {0.5000001, 1}, {1, 1}, {1.5, 1}, {1.5000001, 2},
+                                             {2.5, 2}, {3.4, 3}, {3.5, 3}, {3.6, 3}, {1e9, 3}};
+    for (const auto& [lambda, level] : levels)
+        EXPECT_EQ(select_levels(nearest, 4, lambda), (L{false, SampleFilter::Nearest, level, level, 0})) << lambda;
+    // Within a level: NEAREST or LINEAR by the first word of the name; NEAREST and LINEAR
+    // minify on level 0.
+    EXPECT_EQ(select_levels(clamped(SampleFilter::Nearest, SampleFilter::LinearMipmapNearest), 4, 1.2),
+              (L{false, SampleFilter::Linear, 1, 1, 0}));
+    EXPECT_EQ(select_levels(clamped(SampleFilter::Linear, SampleFilter::NearestMipmapLinear), 4, 1.75),
+              (L{false, SampleFilter::Nearest, 1, 2, 0.75}));
+    EXPECT_EQ(select_levels(clamped(SampleFilter::Linear, SampleFilter::Nearest), 4, 3), (L{false, SampleFilter::Nearest, 0, 0, 0}));
+    EXPECT_EQ(select_levels(clamped(SampleFilter::Nearest, SampleFilter::Linear), 4, 3), (L{false, SampleFilter::Linear, 0, 0, 0}));
+}
+
+TEST(SamplerMipmap, MagnificationSwitchesOverAtCHalfOnlyForLinearOverNearestMipmaps) {
+    for (SampleFilter min : every_filter) {
+        const bool half = min == SampleFilter::NearestMipmapNearest || min == SampleFilter::NearestMipmapLinear;
+        EXPECT_EQ(switch_over_point(clamped(SampleFilter::Linear, min)), half ? 0.5 : 0.0) << name_of(min);
+        EXPECT_EQ(switch_over_point(clamped(SampleFilter::Nearest, min)), 0.0) << name_of(min);
+    }
+    using L = LevelSelection;
+    const SamplerState half = clamped(SampleFilter::Linear, SampleFilter::NearestMipmapNearest);
+    EXPECT_EQ(select_levels(half, 3, 0.5), (L{true, SampleFilter::Linear, 0, 0, 0}));
+    EXPECT_EQ(select_levels(half, 3, 0.51), (L{false, SampleFilter::Nearest, 1, 1, 0}));
+    const SamplerState zero = clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapNearest);
+    EXPECT_EQ(select_levels(zero, 3, 0.5), (L{false, SampleFilter::Nearest, 0, 0, 0}));
+    EXPECT_EQ(select_levels(zero, 3, 0.0), (L{true, SampleFilter::Nearest, 0, 0, 0}));
+    // Where it shows: LINEAR magnification between the texel centres of level 0 against
+    // NEAREST_MIPMAP_LINEAR's minification at λ = 0.4, which c = ½ keeps magnified.
+    const std::vector<runtime::Texture> levels = three_levels();
+    const SamplerState nml = clamped(SampleFilter::Linear, SampleFilter::NearestMipmapLinear);
+    EXPECT_EQ(sample(levels, nml, 0.25, 0.125, 0.4)[0], 5);  // LINEAR on level 0: red 0 and 10 half and half
+    EXPECT_EQ(sample(levels, clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapLinear), 0.25, 0.125, 0.4)[0],
+              ((154 * 10 + 102 * 200 + 128) >> 8)); // NEAREST on levels 0 and 1, c = round(0.4·256) = 102
+}
+
+TEST(SamplerMipmap, EachFilterOnAFourByFourChainByHand) {
+    // (s, t) = (3/8, 5/8) at λ = 1.25: on level 0 u = 1.5, v = 2.5, the centre of texel
+    // (1, 2), red 90, for both NEAREST and LINEAR. On level 1 (2×2) u = 0.75, v = 1.25:
+    // NEAREST reads (0, 1), 220; LINEAR mixes 200, 210, 220, 230 with a = 64, b = 192:
+    // (12288·200 + 4096·210 + 36864·220 + 12288·230 + 32768) >> 16 = 218 (217.5 exactly).
+    // Level 2 is 100. *_MIPMAP_NEAREST read level ⌈1.25 − ½⌉ = 1; *_MIPMAP_LINEAR levels 1
+    // and 2 with frac(λ) = ¼, c = 64: (192·220 + 64·100 + 128) >> 8 = 190 and
+    // (192·218 + 64·100 + 128) >> 8 = 189.
+    const std::vector<runtime::Texture> levels = three_levels();
+    struct Case {
+        SampleFilter min;
+        int eight_bit;
+        double exact; // ×255
+        int level;
+    };
+    const Case cases[] = {{SampleFilter::Nearest, 90, 90, 0},
+                          {SampleFilter::Linear, 90, 90, 0},
+                          {SampleFilter::NearestMipmapNearest, 220, 220, 1},
+                          {SampleFilter::LinearMipmapNearest, 218, 217.5, 1},
+                          {SampleFilter::NearestMipmapLinear, 190, 0.75 * 220 + 0.25 * 100, 1},
+                          {SampleFilter::LinearMipmapLinear, 189, 0.75 * 217.5 + 0.25 * 100, 1}};
+    for (const Case& c : cases) {
+        const SamplerState sampler = clamped(SampleFilter::Nearest, c.min);
+        const runtime::Rgba8 texel = sample(levels, sampler, 0.375, 0.625, 1.25);
+        EXPECT_EQ(texel[0], c.eight_bit) << name_of(c.min);
+        EXPECT_EQ(texel[2], c.level) << name_of(c.min); // blue: the level read (1 and 2 blend to round(1.25))
+        EXPECT_DOUBLE_EQ(255 * sample_exact(levels, sampler, 0.375, 0.625, 1.25)[0], c.exact) << name_of(c.min);
+        // Magnified (λ ≤ 0) every one reads level 0 with the magnification filter.
+        EXPECT_EQ(sample(levels, sampler, 0.375, 0.625, -1)[0], 90) << name_of(c.min);
+    }
+    // λ past the last level: level 2 for every mipmap filter, level 0 for the others.
+    for (const Case& c : cases)
+        EXPECT_EQ(sample(levels, clamped(SampleFilter::Nearest, c.min), 0.375, 0.625, 9)[0],
+                  uses_mipmaps(c.min) ? 100 : 90) << name_of(c.min);
+}
+
+TEST(SamplerMipmap, TheLevelBlendIsTheDocumentedIntegerRuleForEveryWeight) {
+    // Level 0 (2×1) holds `first`, level 1 (1×1) `second`: NEAREST_MIPMAP_LINEAR at
+    // λ = (c + δ)/256 blends them with c = round(frac(λ)·256): ((256 − c)·first + c·second + 128) >> 8.
+    std::vector<runtime::Texture> levels(2);
+    levels[0].width = 2;
+    levels[0].height = 1;
+    levels[0].texels.resize(2);
+    levels[1].width = levels[1].height = 1;
+    levels[1].texels.resize(1);
+    const SamplerState sampler = clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapLinear);
+    long mismatches = 0;
+    for (int c = 1; c <= 256; ++c)
+        for (double delta : {-0.49, 0.0, 0.49}) {
+            const double lambda = (c + delta) / 256;
+            if (lambda >= 1) continue;
+            for (int first = 0; first < 256; first += 3)
+                for (int second = 0; second < 256; second += 5) {
+                    const std::uint8_t a = std::uint8_t(first), b = std::uint8_t(second);
+                    levels[0].texels = {runtime::Rgba8{a, b, std::uint8_t(255 - a), 0}, runtime::Rgba8{a, b, std::uint8_t(255 - a), 0}};
+                    levels[1].texels = {runtime::Rgba8{b, a, std::uint8_t(255 - b), 255}};
+                    const runtime::Rgba8 texel = sample(levels, sampler, 0.25, 0.5, lambda);
+                    const auto blend = [c](int x, int y) { return ((256 - c) * x + c * y + 128) >> 8; };
+                    const runtime::Rgba8 expected{std::uint8_t(blend(first, second)), std::uint8_t(blend(second, first)),
+                                                  std::uint8_t(blend(255 - first, 255 - second)), std::uint8_t(blend(0, 255))};
+                    if (texel != expected && mismatches++ == 0)
+                        ADD_FAILURE() << "first mismatch: c " << c << " texels " << first << ", " << second;
+                }
+        }
+    EXPECT_EQ(mismatches, 0);
+    // Halves go up: 10 and 11 at c = 128 give 10.5 → 11.
+    levels[0].texels = {runtime::Rgba8{10, 0, 0, 0}, runtime::Rgba8{10, 0, 0, 0}};
+    levels[1].texels = {runtime::Rgba8{11, 0, 0, 0}};
+    EXPECT_EQ(sample(levels, sampler, 0.25, 0.5, 0.5)[0], 11);
+}
+
+TEST(SamplerMipmap, EightBitResultIsWithinTheDocumentedBound) {
+    // |sample − 255·sample_exact| ≤ [blended]·½ + (1 − c/256)·e1 + (c/256)·e2 + 255·|c/256 − f|,
+    // e the level filter's bound (0 for NEAREST, ½ + 255·(|Δa| + |Δb|) for LINEAR), and at
+    // most sampling_error_bound: ½ + 255/256 for LINEAR, ½ + e + 255/512 for *_MIPMAP_LINEAR.
+    EXPECT_EQ(sampling_error_bound(nearest_repeat), 0.0);
+    EXPECT_EQ(sampling_error_bound(linear_repeat), 0.5 + 255.0 / 256);
+    EXPECT_EQ(sampling_error_bound(clamped(SampleFilter::Nearest, SampleFilter::LinearMipmapNearest)), 0.5 + 255.0 / 256);
+    EXPECT_EQ(sampling_error_bound(clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapLinear)), 0.5 + 255.0 / 512);
+    EXPECT_EQ(sampling_error_bound(clamped(SampleFilter::Linear, SampleFilter::NearestMipmapNearest)), 0.5 + 255.0 / 256);
+    EXPECT_EQ(sampling_error_bound(clamped(SampleFilter::Nearest, SampleFilter::LinearMipmapLinear)), 1 + 765.0 / 512);
+    runtime::SplitMix64 random(47);
+    double largest = 0;
+    for (int trial = 0; trial < 200000; ++trial) {
+        const int width = 1 + int(random.next() % 16), height = 1 + int(random.next() % 16);
+        const std::vector<runtime::Texture> levels = generate_mipmaps(random_texture(width, height, trial));
+        const SamplerState sampler{random.next() % 2 ? SampleFilter::Linear : SampleFilter::Nearest,
+                                   random.next() % 2 ? WrapMode::Repeat : WrapMode::ClampToEdge,
+                                   random.next() % 2 ? WrapMode::Repeat : WrapMode::ClampToEdge,
+                                   every_filter[random.next() % 6]};
+        const double s = uniform(random, -1.5, 2.5), t = uniform(random, -1.5, 2.5), lambda = uniform(random, -1, 6);
+        const LevelSelection selection = select_levels(sampler, int(levels.size()), lambda);
+        const auto level_bound = [&](int level) {
+            if (selection.filter == SampleFilter::Nearest) return 0.0;
+            const runtime::Texture& texture = levels[std::size_t(level)];
+            const double alpha = s * texture.width - 0.5 - std::floor(s * texture.width - 0.5);
+            const double beta = t * texture.height - 0.5 - std::floor(t * texture.height - 0.5);
+            return 0.5 + 255 * (std::abs(std::floor(alpha * 256 + 0.5) / 256 - alpha) +
+                                std::abs(std::floor(beta * 256 + 0.5) / 256 - beta));
+        };
+        const double f = selection.second_weight, c = std::floor(f * 256 + 0.5) / 256;
+        const double bound = (c > 0 && c < 1 ? 0.5 : 0.0) + (1 - c) * level_bound(selection.level) +
+                             c * level_bound(selection.second_level) + 255 * std::abs(c - f);
+        const runtime::Rgba8 eight_bit = sample(levels, sampler, s, t, lambda);
+        const auto exact = sample_exact(levels, sampler, s, t, lambda);
+        for (std::size_t channel = 0; channel < 4; ++channel) {
+            const double error = std::abs(eight_bit[channel] - 255 * exact[channel]);
+            ASSERT_LE(error, bound + 1e-9) << "trial " << trial;
+            ASSERT_LE(error, sampling_error_bound(sampler) + 1e-9) << "trial " << trial;
+            largest = std::max(largest, error);
+        }
+    }
+    EXPECT_GT(largest, 1.0); // the level blend's rounding shows beyond one level's
+}
+
+TEST(SamplerMipmap, SpanLanesEqualSampleWithTheirOwnLevelOfDetail) {
+    const std::vector<runtime::Texture> levels = generate_mipmaps(random_texture(16, 8, 3));
+    runtime::SplitMix64 random(12);
+    double s[runtime::span_capacity], t[runtime::span_capacity], lambda[runtime::span_capacity];
+    for (int lane = 0; lane < runtime::span_capacity; ++lane) {
+        s[lane] = uniform(random, -2, 3);
+        t[lane] = uniform(random, -2, 3);
+        lambda[lane] = uniform(random, -1, 5);
+    }
+    for (SampleFilter min : every_filter)
+        for (SampleFilter mag : {SampleFilter::Nearest, SampleFilter::Linear}) {
+            const SamplerState sampler{mag, WrapMode::Repeat, WrapMode::ClampToEdge, min};
+            runtime::Lanes lanes;
+            sample_span(levels, sampler, s, t, lambda, 100, lanes);
+            for (int lane = 0; lane < 100; ++lane) {
+                const runtime::Rgba8 expected = sample(levels, sampler, s[lane], t[lane], lambda[lane]);
+                for (std::size_t channel = 0; channel < 4; ++channel)
+                    ASSERT_EQ(lanes.channel[channel][lane], expected[channel]) << name_of(min) << " lane " << lane;
+            }
+            if (needs_level_of_detail(sampler)) EXPECT_THROW(sample_span(levels, sampler, s, t, nullptr, 1, lanes), std::invalid_argument);
+            else EXPECT_NO_THROW(sample_span(levels, sampler, s, t, nullptr, 1, lanes));
+        }
+    EXPECT_FALSE(needs_level_of_detail(linear_clamp));
+    EXPECT_TRUE(needs_level_of_detail(clamped(SampleFilter::Linear, SampleFilter::Nearest)));
+    EXPECT_TRUE(needs_level_of_detail(clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapNearest)));
+}
+
+TEST(SamplerMipmap, ALevelOfTheWrongSizeIsAnInputError) {
+    std::vector<runtime::Texture> levels = three_levels();
+    levels[1].width = 1;
+    levels[1].height = 4;
+    const SamplerState sampler = clamped(SampleFilter::Nearest, SampleFilter::NearestMipmapNearest);
+    try {
+        sample(levels, sampler, 0, 0, 1);
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message, "sampler: mipmap level 1 is 1x4, not 2x2");
+    }
+    try {
+        sample(three_levels(), clamped(SampleFilter::LinearMipmapLinear, SampleFilter::Linear), 0, 0, 1);
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message,
+                  "sampler: the magnification filter must be nearest or linear, not linear_mipmap_linear");
+    }
+    EXPECT_THROW(sample(std::span<const runtime::Texture>(), sampler, 0, 0, 1), InputError);
+}
+
 } // namespace
 } // namespace passplan::raster
+

@@ -172,7 +172,7 @@ TEST(ExampleScenes, AbPlusCdSamplesEveryTexelOnce) {
     ASSERT_EQ(scene.textures.size(), 4u);
     for (const SceneTexture& texture : scene.textures) {
         EXPECT_EQ(texture.size, (runtime::ImageSize{scene.width, scene.height})) << texture.name;
-        EXPECT_EQ(texture.sampler.filter, raster::SampleFilter::Nearest) << texture.name;
+        EXPECT_EQ(texture.sampler.mag_filter, raster::SampleFilter::Nearest) << texture.name;
     }
     EXPECT_EQ(screen.vertices[2].texcoords, (std::vector<std::array<double, 2>>{{1, 1}}));
 }
@@ -183,7 +183,7 @@ TEST(ExampleScenes, TheLightmappedRoomUsesThreeCoordinateSets) {
     EXPECT_EQ(scene.find_texture("A")->coordinate_set, 0);
     EXPECT_EQ(scene.find_texture("tiles")->coordinate_set, 0);
     EXPECT_EQ(scene.find_texture("B")->coordinate_set, 1);
-    EXPECT_EQ(scene.find_texture("B")->sampler.filter, raster::SampleFilter::Linear);
+    EXPECT_EQ(scene.find_texture("B")->sampler.mag_filter, raster::SampleFilter::Linear);
     EXPECT_EQ(scene.find_texture("C")->coordinate_set, 2);
     for (const SceneObject& object : scene.objects) {
         EXPECT_EQ(object.material, "AB(0.5 + 0.5C)") << object.name;
