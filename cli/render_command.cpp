@@ -7,6 +7,7 @@
 #include "cli/gl_backend.hpp"
 #include "cli/metrics_json.hpp"
 #include "cli/report.hpp"
+#include "raster/mipmap.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/image_io.hpp"
 #include "runtime/measured_run.hpp"
@@ -64,13 +65,19 @@ nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
 }
 
 // What a render holds at once, worked out from the scene file before any texture is made:
-// the textures whose size the scene gives, the framebuffer with depth and stencil, the image
-// read back and encoded, and with a report the exact render.
+// the textures whose size the scene gives (every mipmap level), the framebuffer with depth
+// and stencil, the image read back and encoded, and with a report the exact render.
 MemoryEstimate render_memory(const scene::Scene& scene, bool with_report) {
     const std::uint64_t pixels = std::uint64_t(scene.width) * std::uint64_t(scene.height);
     std::uint64_t texels = 0;
-    for (const scene::SceneTexture& texture : scene.textures)
-        if (texture.size) texels += std::uint64_t(texture.size->width) * std::uint64_t(texture.size->height);
+    for (const scene::SceneTexture& texture : scene.textures) {
+        if (!texture.size) continue;
+        const int levels = texture.has_mipmaps() ? raster::mipmap_level_count(texture.size->width, texture.size->height) : 1;
+        for (int level = 0; level < levels; ++level) {
+            const raster::LevelSize size = raster::mipmap_level_size(texture.size->width, texture.size->height, level);
+            texels += std::uint64_t(size.width) * std::uint64_t(size.height);
+        }
+    }
     MemoryEstimate memory;
     memory.add(std::to_string(scene.textures.size()) + (scene.textures.size() == 1 ? " texture" : " textures"),
                texels * sizeof(plan::Rgba8));

@@ -8,6 +8,7 @@
 #include "runtime/fragment_ops.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace passplan::scene {
 
@@ -90,6 +91,7 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
         options.depth_bits = scene.depth_bits;
         options.offset = raster::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
         options.coordinate_sets = object.coordinate_sets;
+        options.derivatives = object.needs_derivatives;
         auto shade = [&](const raster::FragmentSpan& fragments) {
             for (int i = 0; i < fragments.count; ++i) {
                 const std::size_t pixel =
@@ -97,9 +99,15 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
                 for (std::size_t leaf = 0; leaf < leaf_textures.size(); ++leaf) {
                     if (const ObjectTexture* texture = leaf_textures[leaf]) {
                         const int set = texture->coordinate_set;
-                        leaf_values[leaf] = as_base_format(
-                            raster::sample_exact(*texture->texture, texture->sampler, fragments.s[set][i], fragments.t[set][i]),
-                            texture->texture->base_format);
+                        const double lambda =
+                            raster::needs_level_of_detail(texture->sampler)
+                                ? raster::level_of_detail(texture->texture->width, texture->texture->height,
+                                                          fragments.ds_dx[set][i], fragments.ds_dy[set][i],
+                                                          fragments.dt_dx[set][i], fragments.dt_dy[set][i])
+                                : -HUGE_VAL;
+                        leaf_values[leaf] = as_base_format(raster::sample_exact(texture->levels, texture->sampler,
+                                                                                fragments.s[set][i], fragments.t[set][i], lambda),
+                                                           texture->texture->base_format);
                     } else {
                         leaf_values[leaf] = {fragments.color[0][i], fragments.color[1][i], fragments.color[2][i],
                                              fragments.color[3][i]};

@@ -110,6 +110,17 @@ std::vector<plan::Pass> object_passes(const Scene& scene, const SceneObject& obj
     return passes;
 }
 
+// The one value of every texel `sampler` can read from `levels`: level 0's, or with a mipmap
+// filter every level's.
+std::optional<plan::Rgba8> constant_texels_read(const std::vector<runtime::Texture>& levels,
+                                                const raster::SamplerState& sampler) {
+    const std::optional<plan::Rgba8> first = constant_texel(levels.front());
+    if (!first || !raster::uses_mipmaps(sampler.min_filter)) return first;
+    for (const runtime::Texture& level : levels)
+        if (constant_texel(level) != first) return std::nullopt;
+    return first;
+}
+
 } // namespace
 
 PreparedScene prepare_scene(const Scene& scene) {
@@ -117,9 +128,10 @@ PreparedScene prepare_scene(const Scene& scene) {
     prepared.scene = &scene;
     prepared.target = scene_target(scene);
     prepared.rounding = scene.rounding.value_or(prepared.target.rounding);
-    prepared.textures = load_scene_textures(scene);
+    prepared.textures = load_scene_texture_chains(scene);
     std::map<std::string, std::optional<plan::Rgba8>> constant_texels; // each scene texture scanned once
-    for (const auto& [name, texture] : prepared.textures) constant_texels[name] = constant_texel(texture);
+    for (const SceneTexture& texture : scene.textures)
+        constant_texels[texture.name] = constant_texels_read(prepared.textures.at(texture.name), texture.sampler);
 
     for (std::size_t index = 0; index < scene.objects.size(); ++index) {
         const SceneObject& object = scene.objects[index];
@@ -132,9 +144,11 @@ PreparedScene prepare_scene(const Scene& scene) {
         for (const auto& [material_name, scene_name] : object.material_textures) {
             const SceneTexture* texture = scene.find_texture(scene_name);
             if (!texture) throw InputError(object.material_where + ": no scene texture '" + scene_name + "'");
-            out.textures[material_name] = ObjectTexture{&prepared.textures.at(scene_name), texture->sampler,
+            const std::vector<runtime::Texture>& levels = prepared.textures.at(scene_name);
+            out.textures[material_name] = ObjectTexture{&levels.front(), levels, texture->sampler,
                                                         texture->coordinate_set, constant_texels.at(scene_name)};
             out.coordinate_sets = std::max(out.coordinate_sets, texture->coordinate_set + 1);
+            out.needs_derivatives = out.needs_derivatives || raster::needs_level_of_detail(texture->sampler);
         }
         window_triangles(scene, object, out.triangles, out.culled_triangles);
         if (out.compiled.plan.uses_primary_color) {

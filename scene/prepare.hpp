@@ -27,6 +27,7 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,13 @@ using WindowTriangle = std::array<raster::RasterVertex, 3>;
 
 // What one material texture name reads.
 struct ObjectTexture {
-    const runtime::Texture* texture = nullptr;
+    const runtime::Texture* texture = nullptr; // level 0
+    std::span<const runtime::Texture> levels;  // the mipmap chain, level 0 first (one level without mipmaps)
     raster::SamplerState sampler;
     int coordinate_set = 0;
-    std::optional<plan::Rgba8> constant; // the value of every texel, when they are all equal
+    // The value of every texel the sampler can read (every level's with mipmap filters), when
+    // they are all equal.
+    std::optional<plan::Rgba8> constant;
 };
 
 struct PreparedObject {
@@ -53,6 +57,7 @@ struct PreparedObject {
     std::vector<WindowTriangle> culled_triangles;
     std::map<std::string, ObjectTexture> textures; // by material texture name
     int coordinate_sets = 0;                // sets the rasterizer interpolates
+    bool needs_derivatives = false;         // some texture's sampler needs λ: the rasterizer gives ∂(s, t)
     // The 8-bit colour every fragment interpolates to, when the material reads `color` and
     // the vertices give it one value (scene/specialize.hpp, constant_vertex_color).
     std::optional<plan::Rgba8> constant_color;
@@ -61,7 +66,7 @@ struct PreparedObject {
 
 struct PreparedScene {
     const Scene* scene = nullptr;
-    std::map<std::string, runtime::Texture> textures; // by scene texture name
+    std::map<std::string, std::vector<runtime::Texture>> textures; // by scene texture name: level 0 first
     compiler::Target target;                // the scene's target with its framebuffer
     RoundingModel rounding = RoundingModel::Exact;
     std::vector<PreparedObject> objects;    // in draw order

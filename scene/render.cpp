@@ -57,6 +57,7 @@ raster::RasterOptions raster_options(const PreparedObject& object, const plan::P
     options.depth_bits = framebuffer.depth_bits;
     options.offset = raster::PolygonOffset{pass.depth.offset_factor, pass.depth.offset_units};
     options.coordinate_sets = object.coordinate_sets;
+    options.derivatives = object.needs_derivatives;
     return options;
 }
 
@@ -102,6 +103,14 @@ void fill_lanes(runtime::Lanes& lanes, plan::Rgba8 value, int count) {
         std::fill_n(lanes.channel[channel], count, std::uint16_t(value[std::size_t(channel)]));
 }
 
+// λ of each fragment for `texture`, from the derivatives of its coordinate set.
+void level_of_detail_lanes(const ObjectTexture& texture, const FragmentSpan& fragments, int count, double* out) {
+    const int set = texture.coordinate_set;
+    for (int i = 0; i < count; ++i)
+        out[i] = raster::level_of_detail(texture.texture->width, texture.texture->height, fragments.ds_dx[set][i],
+                                         fragments.ds_dy[set][i], fragments.dt_dx[set][i], fragments.dt_dy[set][i]);
+}
+
 void load_inputs(const PassInputs& inputs, const FragmentSpan& fragments, runtime::SpanState& span, bool all_alive) {
     for (std::size_t unit = 0; unit < inputs.units.size(); ++unit) {
         const PassInputs::Unit& input = inputs.units[unit];
@@ -112,15 +121,23 @@ void load_inputs(const PassInputs& inputs, const FragmentSpan& fragments, runtim
             continue;
         }
         const ObjectTexture& texture = *input.texture;
-        const double* s = fragments.s[texture.coordinate_set];
-        const double* t = fragments.t[texture.coordinate_set];
+        const int set = texture.coordinate_set;
+        const double* s = fragments.s[set];
+        const double* t = fragments.t[set];
+        const double* lambda = nullptr;
+        double lambdas[runtime::span_capacity];
+        if (raster::needs_level_of_detail(texture.sampler)) {
+            level_of_detail_lanes(texture, fragments, span.count, lambdas);
+            lambda = lambdas;
+        }
         if (all_alive) {
-            raster::sample_span(*texture.texture, texture.sampler, s, t, span.count, lanes);
+            raster::sample_span(texture.levels, texture.sampler, s, t, lambda, span.count, lanes);
             continue;
         }
         for (int i = 0; i < span.count; ++i) {
             if (!span.alive[i]) continue;
-            const plan::Rgba8 texel = raster::sample(*texture.texture, texture.sampler, s[i], t[i]);
+            const plan::Rgba8 texel =
+                raster::sample(texture.levels, texture.sampler, s[i], t[i], lambda ? lambda[i] : -HUGE_VAL);
             for (int channel = 0; channel < 4; ++channel) lanes.channel[channel][i] = texel[std::size_t(channel)];
         }
     }

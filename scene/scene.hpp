@@ -42,14 +42,23 @@ enum class CoordinateSpace : unsigned char {
 
 struct SceneTexture {
     std::string name;                       // the name materials use: "A", "T0", "brick"
-    runtime::TextureSource source;          // procedural, or an image file (path resolved against the scene's directory)
-    std::optional<runtime::ImageSize> size; // always set for procedural sources; for files, the size the file must have
+    runtime::TextureSource source;          // level 0: procedural, or an image file (path resolved against the scene's directory)
+    std::optional<runtime::ImageSize> size; // level 0's; always set for procedural sources; for files, the size the file must have
+    // Mipmap levels 1..q as "levels" gives them after level 0 (`source`), each made at or read
+    // with the size the chain gives it (raster/mipmap.hpp), and where each is written. Empty
+    // without explicit levels.
+    std::vector<runtime::TextureSource> level_sources;
+    std::vector<Diagnostic> level_source_at;
+    Diagnostic levels_at;                   // where "levels" is written: a chain of the wrong length points there
+    bool generate_mipmaps = false;          // levels 1..q made from level 0 by the box filter
     TextureFormat base_format = TextureFormat::Rgba; // what the texture units read (ES 1.1 Table 3.14)
     bool base_format_from_file = false;     // an image file without "format": its channel count decides
-    raster::SamplerState sampler;
+    raster::SamplerState sampler;           // min_filter defaults to the (magnification) filter
     int coordinate_set = 0;                 // which of the vertices' texcoord sets it reads (0..3)
     std::string json_pointer;               // "/textures/A", for messages
-    Diagnostic source_at;                   // where its "source" is written: errors reading the file point there
+    Diagnostic source_at;                   // where its "source" (or level 0) is written: errors reading the file point there
+
+    bool has_mipmaps() const { return generate_mipmaps || !level_sources.empty(); }
 };
 
 struct SceneVertex {

@@ -162,51 +162,107 @@ private:
                     "'" + name + "' is not a texture name a material can use: texture letters (A, T0) or a long "
                     "name (brick, light_map) that is not a reserved word");
         const std::string what = "texture '" + name + "'";
-        const JsonObjectReader fields = scene_object(document_, value, texture.json_pointer, what,
-                                                     {"source", "size", "format", "filter", "wrap", "set"});
-        if (!fields.has("source")) fields.fail("missing field 'source' in " + what);
-        const std::string spec = fields.string("source", "");
-        if (spec.empty()) fields.fail("source", "'source' must not be empty");
-        texture.source_at = make_diagnostic(document_.where(), document_.text(),
-                                            document_.location_of(fields.child("source")), fields.child("source") + ": ");
-        try {
-            texture.source = runtime::parse_texture_source(name, spec);
-        } catch (const InputError& error) {
-            std::string message = error.diagnostic().message;
-            const std::string prefix = "binding '" + name + "': ";
-            if (message.starts_with(prefix)) message.erase(0, prefix.size());
-            fields.fail("source", message);
+        const JsonObjectReader fields =
+            scene_object(document_, value, texture.json_pointer, what,
+                         {"source", "levels", "generate_mipmaps", "size", "format", "filter", "min_filter", "wrap", "set"});
+        if (fields.has("source") && fields.has("levels"))
+            fields.fail("levels", "give 'source' or 'levels' (level 0 first), not both");
+        if (const Json* levels = fields.find("levels")) {
+            const std::string pointer = fields.child("levels");
+            const std::string shape = "'levels' must be an array of texture sources, level 0 first";
+            if (!levels->is_array()) values_.fail_at(pointer, shape + ", not " + json_type_phrase(*levels));
+            if (levels->empty()) values_.fail_at(pointer, shape + ", not an empty array");
+            texture.levels_at = diagnostic_at(pointer);
+            for (std::size_t level = 0; level < levels->size(); ++level) {
+                const std::string at = json_pointer_child(pointer, level);
+                runtime::TextureSource source = read_source(name, (*levels)[level], at, "level " + std::to_string(level));
+                if (level == 0) {
+                    texture.source = std::move(source);
+                    texture.source_at = diagnostic_at(at);
+                } else {
+                    texture.level_sources.push_back(std::move(source));
+                    texture.level_source_at.push_back(diagnostic_at(at));
+                }
+            }
+        } else {
+            if (!fields.has("source")) fields.fail("missing field 'source' in " + what);
+            texture.source = read_source(name, fields.required("source"), fields.child("source"), "'source'");
+            texture.source_at = diagnostic_at(fields.child("source"));
         }
-        if (auto* file = std::get_if<runtime::ImageFile>(&texture.source)) {
-            file->path = resolve_path(spec);
-            std::error_code error;
-            if (!std::filesystem::is_regular_file(file->path, error))
-                fields.fail("source", "no such image file '" + spec + "'" +
-                                          (file->path != spec ? " (" + file->path + ")" : ""));
-        }
+        texture.generate_mipmaps = fields.boolean("generate_mipmaps", false);
+        if (texture.generate_mipmaps && fields.has("levels"))
+            fields.fail("generate_mipmaps", "\"generate_mipmaps\": true makes levels 1 and on from level 0; it cannot go "
+                                            "with 'levels', which gives them");
         if (const Json* size = fields.find("size")) {
             const auto dimensions = size_at(values_, *size, fields.child("size"), "'size'");
             texture.size = runtime::ImageSize{dimensions[0], dimensions[1]};
         } else if (std::holds_alternative<runtime::ProceduralTexture>(texture.source)) {
+            const Json* levels = fields.find("levels");
+            const std::string spec = (levels ? (*levels)[0] : fields.required("source")).get<std::string>();
             fields.fail("procedural texture '" + spec + "' needs a 'size', such as \"64x64\"");
         }
         texture.base_format_from_file =
             std::holds_alternative<runtime::ImageFile>(texture.source) && !fields.has("format");
         texture.base_format = enumerator<TextureFormat>(fields, "format", TextureFormat::Rgba);
-        texture.sampler = read_sampler(fields);
+        texture.sampler = read_sampler(fields, texture.has_mipmaps());
         texture.coordinate_set = int(fields.integer("set", 0, 0, max_coordinate_sets - 1));
         return texture;
     }
 
-    raster::SamplerState read_sampler(const JsonObjectReader& fields) const {
+    Diagnostic diagnostic_at(const std::string& pointer) const {
+        return make_diagnostic(document_.where(), document_.text(), document_.location_of(pointer), pointer + ": ");
+    }
+
+    // One texture source, a procedural spec or an image file that must exist; `what` names
+    // the value in messages ("'source'", "level 2").
+    runtime::TextureSource read_source(const std::string& name, const Json& value, const std::string& pointer,
+                                       const std::string& what) const {
+        const std::string& spec = values_.string_at(value, pointer, what + " must be a string");
+        if (spec.empty()) values_.fail_at(pointer, what + " must not be empty");
+        runtime::TextureSource source;
+        try {
+            source = runtime::parse_texture_source(name, spec);
+        } catch (const InputError& error) {
+            std::string message = error.diagnostic().message;
+            const std::string prefix = "binding '" + name + "': ";
+            if (message.starts_with(prefix)) message.erase(0, prefix.size());
+            values_.fail_at(pointer, message);
+        }
+        if (auto* file = std::get_if<runtime::ImageFile>(&source)) {
+            file->path = resolve_path(spec);
+            std::error_code error;
+            if (!std::filesystem::is_regular_file(file->path, error))
+                values_.fail_at(pointer, "no such image file '" + spec + "'" +
+                                             (file->path != spec ? " (" + file->path + ")" : ""));
+        }
+        return source;
+    }
+
+    raster::SamplerState read_sampler(const JsonObjectReader& fields, bool has_mipmaps) const {
         raster::SamplerState sampler;
         if (const Json* filter = fields.find("filter")) {
             if (!filter->is_string())
                 fields.fail("filter", "'filter' must be \"nearest\" or \"linear\", not " + json_type_phrase(*filter));
             const std::string& name = filter->get_ref<const std::string&>();
             const auto found = raster::sample_filter_from_name(name);
+            if (found && raster::uses_mipmaps(*found))
+                fields.fail("filter", "'" + name + "' is a minification filter: give it as 'min_filter' ('filter' "
+                                      "magnifies, with nearest or linear)");
             if (!found) fields.fail("filter", "unknown filter '" + name + "'; expected nearest or linear");
             sampler.mag_filter = sampler.min_filter = *found;
+        }
+        if (const Json* filter = fields.find("min_filter")) {
+            const std::string expected = "nearest, linear, nearest_mipmap_nearest, linear_mipmap_nearest, "
+                                         "nearest_mipmap_linear or linear_mipmap_linear";
+            if (!filter->is_string())
+                fields.fail("min_filter", "'min_filter' must be one of " + expected + ", not " + json_type_phrase(*filter));
+            const std::string& name = filter->get_ref<const std::string&>();
+            const auto found = raster::sample_filter_from_name(name);
+            if (!found) fields.fail("min_filter", "unknown minification filter '" + name + "'; expected " + expected);
+            if (raster::uses_mipmaps(*found) && !has_mipmaps)
+                fields.fail("min_filter", "'" + name + "' reads mipmap levels: give the texture 'levels' or "
+                                          "\"generate_mipmaps\": true");
+            sampler.min_filter = *found;
         }
         if (const Json* wrap = fields.find("wrap")) {
             const std::string shape = "'wrap' must be \"repeat\", \"clamp_to_edge\" or [s, t] with one of those each";

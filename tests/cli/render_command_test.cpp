@@ -37,7 +37,7 @@ TEST(RenderCommand, WritesTheImageAndAReportWithTheCounters) {
 
 TEST(RenderCommand, NoSkipGivesTheSameBytes) {
     const std::string dir = scratch_directory("render_no_skip");
-    for (const char* scene : {"glass.json", "lightmap_room.json", "culled_mesh.json"}) {
+    for (const char* scene : {"glass.json", "lightmap_room.json", "culled_mesh.json", "mipmapped_floor.json"}) {
         const std::string skipped = dir + "/skip.png", full = dir + "/full.png";
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q -o " + shell_quote(skipped)).exit_status, 0);
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q --no-skip -o " + shell_quote(full)).exit_status, 0);
@@ -110,6 +110,58 @@ TEST(RenderCommand, AnUnknownCullModeIsALocatedErrorAndWritesNothing) {
               std::string::npos)
         << winding.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+}
+
+TEST(RenderCommand, TheMipmappedFloorReportStatesItsError) {
+    const std::string dir = scratch_directory("render_mipmapped_floor");
+    const auto result = run_passplan("render " + shell_quote(examples + "mipmapped_floor.json") + " -q -o " +
+                                     shell_quote(dir + "/floor.png") + " --report " + shell_quote(dir + "/r.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const auto report = nlohmann::json::parse(read_file(dir + "/r.json"));
+    // The material is the texel: the error is LINEAR_MIPMAP_LINEAR's, within its bound
+    // ½ + (½ + 255/256) + 255/512 = 2.494 LSB (docs/rasterizer.md).
+    const double max_lsb = report["error"]["max_lsb"].get<double>();
+    EXPECT_GT(max_lsb, 1.0);
+    EXPECT_LE(max_lsb, 1 + 765.0 / 512);
+    EXPECT_EQ(report["fragments"]["shaded"], report["visible_pixels"]);
+}
+
+// Mipmap mistakes: a located error, exit status 2, nothing written; those of the level files
+// are found when the textures are read.
+TEST(RenderCommand, MipmapMistakesAreLocatedErrors) {
+    const std::string dir = scratch_directory("render_bad_mipmaps");
+    const std::string image = std::string(PASSPLAN_SOURCE_DIR) + "/tests/scene/rgb_2x1.ppm";
+    struct Case {
+        std::string texture;
+        std::string error;
+    };
+    const Case cases[] = {
+        {R"({"levels": ["checker:2", "#ff0000"], "size": "4x4", "min_filter": "nearest_mipmap_linear"})",
+         "bad.json:2:32: error: /textures/A/levels: 2 levels end at 2x2; the mipmap chain of a 4x4 level 0 has 3 levels, "
+         "down to 1x1\n"},
+        {R"({"levels": ["checker:2", ")" + image + R"(", "#000000", "#000000"], "size": "8x2"})",
+         "bad.json:2:46: error: /textures/A/levels/1: image " + image + " is 2x1, but level 1 of a 8x2 texture must be 4x1\n"},
+        {R"({"source": "checker:2", "size": "4x4", "generate_mipmaps": true, "min_filter": "mipmap"})",
+         "bad.json:2:100: error: /textures/A/min_filter: unknown minification filter 'mipmap'; expected nearest, linear, "
+         "nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear or linear_mipmap_linear\n"},
+        {R"({"source": "checker:2", "size": "4x4", "min_filter": "linear_mipmap_nearest"})",
+         "bad.json:2:74: error: /textures/A/min_filter: 'linear_mipmap_nearest' reads mipmap levels: give the texture "
+         "'levels' or \"generate_mipmaps\": true\n"},
+    };
+    int number = 0;
+    for (const Case& c : cases) {
+        // A file of its own each: one written over could take the inode of a file this
+        // process read (run_passplan's output), which the writer refuses as an input.
+        const std::string folder = dir + "/" + std::to_string(number++);
+        std::filesystem::create_directories(folder);
+        write_file_atomically(folder + "/bad.json", R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"},
+  "textures": {"A": )" + c.texture + R"(},
+  "objects": [{"material": "A", "rect": [0, 0, 8, 8]}]})");
+        const auto result = run_passplan("render " + shell_quote(folder + "/bad.json") + " -o " + shell_quote(folder + "/out.png"));
+        EXPECT_EQ(result.exit_status, 2) << c.texture;
+        EXPECT_EQ(result.err.substr(0, result.err.find('\n') + 1), folder + "/" + c.error) << c.texture;
+        EXPECT_FALSE(std::filesystem::exists(folder + "/out.png"));
+    }
 }
 
 TEST(RenderCommand, ABadSceneIsALocatedErrorAndWritesNothing) {

@@ -10,6 +10,7 @@
 #include "grammar/ast_json.hpp"
 #include "grammar/parse.hpp"
 #include "grammar/printer.hpp"
+#include "raster/sampler.hpp"
 #include "scene/scene_json.hpp"
 #include "support/diagnostic.hpp"
 #include "support/json_document.hpp"
@@ -172,6 +173,14 @@ Finding check_scene(std::string_view input) {
     }
     for (std::size_t i = 1; i < scene.textures.size(); ++i)
         if (!(scene.textures[i - 1].name < scene.textures[i].name)) return "the scene's textures are not sorted by name";
+    for (const scene::SceneTexture& texture : scene.textures) {
+        const std::string what = "texture " + texture.json_pointer;
+        if (raster::uses_mipmaps(texture.sampler.mag_filter)) return what + ": a mipmap magnification filter";
+        if (raster::uses_mipmaps(texture.sampler.min_filter) && !texture.has_mipmaps())
+            return what + ": a mipmap filter without levels";
+        if (texture.generate_mipmaps && !texture.level_sources.empty()) return what + ": levels both given and generated";
+        if (texture.level_source_at.size() != texture.level_sources.size()) return what + ": levels without their places";
+    }
     for (const scene::SceneObject& object : scene.objects) {
         const std::string what = "object " + object.json_pointer;
         if (object.vertices.size() < 3) return what + ": fewer than 3 vertices";

@@ -91,8 +91,8 @@ std::array<double, 3> composite(const std::vector<const SceneObject*>& order, do
 
 TEST(ExampleScenes, EveryExampleIsTestedHere) {
     EXPECT_EQ(example_names(), (std::set<std::string>{"ab_plus_cd.json", "culled_mesh.json", "decal.json", "glass.json",
-                                                      "lightmap_room.json", "overdraw.json", "perspective.json",
-                                                      "transparent_over_opaque.json"}));
+                                                      "lightmap_room.json", "mipmapped_floor.json", "overdraw.json",
+                                                      "perspective.json", "transparent_over_opaque.json"}));
     for (const std::string& name : example_names()) {
         const Scene scene = load_example(name);
         EXPECT_FALSE(scene.description.empty()) << name;
@@ -242,6 +242,25 @@ TEST(ExampleScenes, ThePerspectiveFloorIsInsideTheClipVolumeWithVaryingW) {
         ws.insert(w);
     }
     EXPECT_EQ(ws, (std::set<double>{1.25, 8}));
+}
+
+TEST(ExampleScenes, TheMipmappedFloorIsAGrazingCheckerboardWithGeneratedLevels) {
+    const Scene scene = load_example("mipmapped_floor.json");
+    ASSERT_EQ(scene.objects.size(), 1u);
+    ASSERT_EQ(scene.textures.size(), 1u);
+    const SceneTexture& checker = scene.textures[0];
+    EXPECT_TRUE(checker.generate_mipmaps);
+    EXPECT_EQ(checker.sampler, (raster::SamplerState{raster::SampleFilter::Linear, raster::WrapMode::Repeat,
+                                                     raster::WrapMode::Repeat, raster::SampleFilter::LinearMipmapLinear}));
+    EXPECT_EQ(load_scene_texture_levels(scene, checker).size(), 7u); // 64x64 down to 1x1
+    const SceneObject& floor = scene.objects[0];
+    EXPECT_EQ(floor.space, CoordinateSpace::Clip);
+    std::set<double> ws;
+    for (const SceneVertex& vertex : floor.vertices) {
+        EXPECT_EQ(vertex.position[1], -1.0); // the plane y = −1 seen from y = 0: a grazing view far off
+        ws.insert(vertex.position[3]);
+    }
+    EXPECT_EQ(ws, (std::set<double>{1, 16}));
 }
 
 TEST(ExampleScenes, TheCulledMeshIsAClosedCubeCulledBack) {

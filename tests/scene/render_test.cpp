@@ -3,10 +3,13 @@
 // scene equals the full-screen executor running the same plan.
 
 #include "compiler/compile.hpp"
+#include "raster/mipmap.hpp"
+#include "raster/sampler.hpp"
 #include "runtime/binding_spec.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/metrics.hpp"
+#include "runtime/procedural.hpp"
 #include "scene/exact_render.hpp"
 #include "scene/prepare.hpp"
 #include "scene/render.hpp"
@@ -230,6 +233,97 @@ TEST(SceneRender, LeadingConstantUnitsBecomeThePassColour) {
         EXPECT_EQ(skipped.counters.passes.stages_planned, 2) << rounding;
         EXPECT_EQ(skipped.counters.passes.stages_run, 1) << rounding;
     }
+}
+
+// A 16×16 pixel-space square over the whole framebuffer with (s, t) from 0 to 1, sampling an
+// N×N noise texture with generated levels: N/16 texels a pixel along each axis, λ = log2(N/16).
+std::string ratio_scene(int texels, const std::string& min_filter) {
+    const std::string size = std::to_string(texels) + "x" + std::to_string(texels);
+    return R"({"passplan_scene": 1, "framebuffer": {"size": "16x16"},
+        "textures": {"A": {"source": "noise:11", "size": ")" + size + R"(", "generate_mipmaps": true,
+                           "min_filter": ")" + min_filter + R"("}},
+        "objects": [{"material": "A", "rect": [0, 0, 16, 16]}]})";
+}
+
+TEST(SceneRender, MipmapLevelsAreChosenByTheTexelToPixelRatio) {
+    // At λ = log2(ratio), an integer, every pixel centre lies on a texel centre of the level
+    // the mipmap filters pick: they all read that level's texel, NEAREST reads level 0 at
+    // the centre's texel and LINEAR averages level 0's 2×2 texels round it. λ ≤ 0 magnifies
+    // (NEAREST, the default magnification filter, on level 0).
+    const char* filters[] = {"nearest", "linear", "nearest_mipmap_nearest", "linear_mipmap_nearest",
+                             "nearest_mipmap_linear", "linear_mipmap_linear"};
+    for (int texels : {8, 16, 32, 64}) {
+        const std::vector<runtime::Texture> levels = raster::generate_mipmaps(runtime::noise_texture(11, texels, texels));
+        const int ratio_times_2 = texels / 8; // 1, 2, 4, 8
+        for (const std::string filter : filters) {
+            const Scene scene = parse(ratio_scene(texels, filter));
+            const PreparedScene prepared = prepare_scene(scene);
+            const RenderResult result = render_scene(prepared);
+            const runtime::Texture image = runtime::read_rgba8(result.framebuffer);
+            for (int y = 0; y < 16; ++y)
+                for (int x = 0; x < 16; ++x) {
+                    plan::Rgba8 expected{};
+                    if (ratio_times_2 <= 2) {
+                        expected = levels[0].at(x * ratio_times_2 / 2, y * ratio_times_2 / 2); // magnified
+                    } else if (filter == "nearest") {
+                        const int ratio = ratio_times_2 / 2;
+                        expected = levels[0].at(ratio * x + ratio / 2, ratio * y + ratio / 2);
+                    } else if (filter == "linear") {
+                        const int ratio = ratio_times_2 / 2, x0 = ratio * x + ratio / 2 - 1, y0 = ratio * y + ratio / 2 - 1;
+                        for (std::size_t c = 0; c < 4; ++c)
+                            expected[c] = std::uint8_t((levels[0].at(x0, y0)[c] + levels[0].at(x0 + 1, y0)[c] +
+                                                        levels[0].at(x0, y0 + 1)[c] + levels[0].at(x0 + 1, y0 + 1)[c] + 2) >> 2);
+                    } else {
+                        expected = levels[std::size_t(std::log2(ratio_times_2 / 2))].at(x, y);
+                    }
+                    ASSERT_EQ(image.at(x, y), expected) << texels << " texels, " << filter << " at " << x << ", " << y;
+                }
+            // On texel centres the exact render agrees: no error at all but LINEAR's rounding.
+            const double error = runtime::measure_error(result.framebuffer, render_exact(prepared)).max_lsb;
+            if (filter == "linear" && ratio_times_2 > 2) EXPECT_LE(error, 0.5) << texels;
+            else EXPECT_EQ(error, 0.0) << texels << " " << filter;
+        }
+    }
+}
+
+TEST(SceneRender, ATextureIsConstantOnlyWhenEveryLevelItReadsIs) {
+    // Level 0 is white and level 1 black: minified 2:1 the mipmap filter reads black, NEAREST
+    // reads white; skipping folds only the latter and changes no byte.
+    for (const char* filter : {"nearest", "nearest_mipmap_nearest"}) {
+        const Scene scene = parse(R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"},
+            "textures": {"A": {"levels": ["#ffffff", "#000000", "#000000", "#000000", "#000000"], "size": "16x16",
+                               "min_filter": ")" + std::string(filter) + R"("}},
+            "objects": [{"material": "A", "rect": [0, 0, 8, 8]}]})");
+        const RenderResult skipped = render(scene, true);
+        EXPECT_EQ(skipped.framebuffer.color, render(scene, false).framebuffer.color) << filter;
+        const plan::Rgba8 expected = std::string(filter) == "nearest" ? plan::Rgba8{255, 255, 255, 255} : plan::Rgba8{0, 0, 0, 255};
+        EXPECT_EQ(pixel(skipped.framebuffer, 3, 5), expected) << filter;
+        EXPECT_EQ(skipped.counters.passes.folded, std::string(filter) == "nearest" ? 1 : 0) << filter;
+    }
+}
+
+TEST(SceneRender, TheMipmappedFloorIsWithinTheSamplersBound) {
+    const Scene scene = load_scene_file(examples_dir + "/mipmapped_floor.json");
+    const PreparedScene prepared = prepare_scene(scene);
+    ASSERT_TRUE(prepared.objects[0].needs_derivatives);
+    const RenderResult result = render_scene(prepared);
+    const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, render_exact(prepared));
+    // The material is the texel (REPLACE): the image's error is the sampler's alone.
+    const double bound = raster::sampling_error_bound(scene.textures[0].sampler);
+    EXPECT_EQ(bound, 1 + 765.0 / 512);
+    EXPECT_GT(metrics.max_lsb, 0.5);
+    EXPECT_LE(metrics.max_lsb, bound);
+    // Towards the horizon the squares shrink to the average grey, (0 + 255 + 255 + 0 + 2)/4 = 128,
+    // from level 4 on; near the viewer the checker shows in black and white.
+    EXPECT_EQ(pixel(result.framebuffer, 64, 69), (plan::Rgba8{128, 128, 128, 255}));
+    const runtime::Texture image = runtime::read_rgba8(result.framebuffer);
+    int black = 0, white = 0;
+    for (int x = 0; x < 128; ++x) {
+        black += image.at(x, 124)[0] < 8;
+        white += image.at(x, 124)[0] > 247;
+    }
+    EXPECT_GT(black, 20);
+    EXPECT_GT(white, 20);
 }
 
 // The scene with culling off and every back face taken out of the file by hand: each

@@ -27,7 +27,38 @@ TEST(SceneJsonErrors, AnUnknownFieldIsShownAtItsNameWithTheClosestName) {
               "uv_rects, cull, front_face, transparent, blend, depth, stencil or alpha_test)");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "wrap_s": "repeat")")),
               "s.json:4:60: error: /textures/A/wrap_s: unknown field 'wrap_s' in texture 'A'; did you mean 'wrap'? "
-              "(accepted: source, size, format, filter, wrap or set)");
+              "(accepted: source, levels, generate_mipmaps, size, format, filter, min_filter, wrap or set)");
+}
+
+// Mipmap levels: given in 'levels' (level 0 first) or generated, never both, and a mipmap
+// filter needs them (GL would call the texture incomplete and disable it).
+TEST(SceneJsonErrors, MipmapFieldsAreCheckedWhereTheyAreWritten) {
+    EXPECT_EQ(error_of(with(R"("size": "8x8")", R"("size": "8x8", "min_filter": "linear_mipmap_linear")")),
+              "s.json:4:74: error: /textures/A/min_filter: 'linear_mipmap_linear' reads mipmap levels: give the texture "
+              "'levels' or \"generate_mipmaps\": true\n"
+              "  \"textures\": {\"A\": {\"source\": \"checker:4\", \"size\": \"8x8\", \"min_filter\": "
+              "\"linear_mipmap_linear\"}},\n"
+              "                                                                         ^\n");
+    EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "levels": ["checker:2"])")),
+              "s.json:4:70: error: /textures/A/levels: give 'source' or 'levels' (level 0 first), not both");
+    EXPECT_EQ(header_of(with(R"("source": "checker:4", "size": "8x8")", R"("levels": [], "size": "8x8")")),
+              "s.json:4:32: error: /textures/A/levels: 'levels' must be an array of texture sources, level 0 first, "
+              "not an empty array");
+    EXPECT_EQ(header_of(with(R"("source": "checker:4", "size": "8x8")", R"("levels": "checker:4", "size": "8x8")")),
+              "s.json:4:32: error: /textures/A/levels: 'levels' must be an array of texture sources, level 0 first, "
+              "not a string");
+    EXPECT_EQ(header_of(with(R"("source": "checker:4", "size": "8x8")", R"("levels": ["checker:4", 7], "size": "8x8")")),
+              "s.json:4:46: error: /textures/A/levels/1: level 1 must be a string, not an integer");
+    EXPECT_EQ(header_of(with(R"("source": "checker:4", "size": "8x8")", R"("levels": ["checker:4", "nope.png"], "size": "8x8")")),
+              "s.json:4:46: error: /textures/A/levels/1: no such image file 'nope.png' (" + source_dir + "/nope.png)");
+    EXPECT_EQ(header_of(with(R"("source": "checker:4", "size": "8x8")", R"("levels": ["checker:4"])")),
+              "s.json:4:21: error: /textures/A: procedural texture 'checker:4' needs a 'size', such as \"64x64\"");
+    EXPECT_EQ(header_of(with(R"("source": "checker:4", "size": "8x8")",
+                             R"("levels": ["checker:4", "#000000"], "size": "8x8", "generate_mipmaps": true)")),
+              "s.json:4:93: error: /textures/A/generate_mipmaps: \"generate_mipmaps\": true makes levels 1 and on from "
+              "level 0; it cannot go with 'levels', which gives them");
+    EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "generate_mipmaps": "yes")")),
+              "s.json:4:80: error: /textures/A/generate_mipmaps: 'generate_mipmaps' must be true or false, not a string");
 }
 
 TEST(SceneJsonErrors, TheVersionComesFirst) {
@@ -112,6 +143,18 @@ TEST(SceneJsonErrors, UnknownNames) {
               "swrast or softpipe");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "filter": "bilinear")")),
               "s.json:4:70: error: /textures/A/filter: unknown filter 'bilinear'; expected nearest or linear");
+    EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "filter": "linear_mipmap_linear")")),
+              "s.json:4:70: error: /textures/A/filter: 'linear_mipmap_linear' is a minification filter: give it as "
+              "'min_filter' ('filter' magnifies, with nearest or linear)");
+    EXPECT_EQ(error_of(with(R"("size": "8x8")", R"("size": "8x8", "generate_mipmaps": true, "min_filter": "trilinear")")),
+              "s.json:4:100: error: /textures/A/min_filter: unknown minification filter 'trilinear'; expected nearest, "
+              "linear, nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear or linear_mipmap_linear\n"
+              "  \"textures\": {\"A\": {\"source\": \"checker:4\", \"size\": \"8x8\", \"generate_mipmaps\": true, "
+              "\"min_filter\": \"trilinear\"}},\n"
+              "                                                                                                   ^\n");
+    EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "min_filter": 3)")),
+              "s.json:4:74: error: /textures/A/min_filter: 'min_filter' must be one of nearest, linear, "
+              "nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear or linear_mipmap_linear, not an integer");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "wrap": ["repeat", "clamp"])")),
               "s.json:4:79: error: /textures/A/wrap/1: unknown wrap mode 'clamp'; expected repeat or clamp_to_edge");
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "format": "rgba")")),

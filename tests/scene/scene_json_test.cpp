@@ -213,6 +213,35 @@ TEST(SceneJson, TexturesReadEveryField) {
     EXPECT_EQ(grey.base_format, TextureFormat::Luminance);
 }
 
+TEST(SceneJson, MipmapLevelsAreGivenOrGeneratedAndMinFilterDefaultsToFilter) {
+    const Scene scene = parse(with(R"("textures": {"A": {"source": "checker:4", "size": "8x8"}})",
+                                   R"("textures": {
+      "A": {"source": "checker:4", "size": "8x8"},
+      "G": {"source": "noise:3", "size": "8x4", "generate_mipmaps": true, "filter": "linear", "min_filter": "linear_mipmap_linear"},
+      "L": {"levels": ["checker:2", "#ff0000", "tests/scene/rgb_2x1.ppm", "#00ff00"], "size": "8x8", "min_filter": "nearest_mipmap_nearest"},
+      "M": {"source": "checker:4", "size": "8x8", "filter": "linear", "min_filter": "nearest"}})"));
+    ASSERT_EQ(scene.textures.size(), 4u);
+    const SceneTexture& a = scene.textures[0];
+    EXPECT_FALSE(a.has_mipmaps());
+    EXPECT_EQ(a.sampler.min_filter, raster::SampleFilter::Nearest);
+    const SceneTexture& g = scene.textures[1];
+    EXPECT_TRUE(g.generate_mipmaps);
+    EXPECT_TRUE(g.level_sources.empty());
+    EXPECT_EQ(g.sampler, (raster::SamplerState{raster::SampleFilter::Linear, raster::WrapMode::Repeat, raster::WrapMode::Repeat,
+                                               raster::SampleFilter::LinearMipmapLinear}));
+    const SceneTexture& l = scene.textures[2];
+    EXPECT_FALSE(l.generate_mipmaps);
+    EXPECT_EQ(l.source, runtime::TextureSource(runtime::ProceduralTexture(runtime::Checker{2})));
+    ASSERT_EQ(l.level_sources.size(), 3u);
+    EXPECT_EQ(l.level_sources[1], runtime::TextureSource(runtime::ImageFile{source_dir + "/tests/scene/rgb_2x1.ppm"}));
+    EXPECT_EQ(l.level_source_at.size(), 3u);
+    EXPECT_EQ(l.sampler.mag_filter, raster::SampleFilter::Nearest);
+    EXPECT_EQ(l.sampler.min_filter, raster::SampleFilter::NearestMipmapNearest);
+    const SceneTexture& m = scene.textures[3];
+    EXPECT_EQ(m.sampler.mag_filter, raster::SampleFilter::Linear);
+    EXPECT_EQ(m.sampler.min_filter, raster::SampleFilter::Nearest);
+}
+
 TEST(SceneJson, MaterialsMapTheirTextureNames) {
     const Scene scene = parse(with(R"("textures": {"A": {"source": "checker:4", "size": "8x8"}})",
                                    R"("textures": {"A": {"source": "checker:4", "size": "8x8"}, "wood": {"source": "noise:3", "size": "4x4", "set": 1}})",

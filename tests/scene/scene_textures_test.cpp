@@ -1,5 +1,6 @@
 #include "scene/scene_textures.hpp"
 
+#include "raster/mipmap.hpp"
 #include "runtime/procedural.hpp"
 #include "tests/common/run_command.hpp"
 #include "tests/scene/scene_text.hpp"
@@ -80,6 +81,78 @@ TEST(SceneTextures, AFileThatIsNoImageIsAnError) {
         EXPECT_EQ(error.diagnostic().location->line, 4);
         EXPECT_EQ(error.diagnostic().location->column, 32);
     }
+}
+
+// The levels of one texture, and the diagnostic of loading them.
+std::vector<runtime::Texture> levels_of(const std::string& texture) {
+    const Scene scene = parse(scene_with_textures(R"("A": )" + texture));
+    return load_scene_texture_levels(scene, scene.textures.front());
+}
+
+std::string levels_error(const std::string& texture) {
+    const Scene scene = parse(scene_with_textures(R"("A": )" + texture));
+    try {
+        load_scene_texture_levels(scene, scene.textures.front());
+    } catch (const InputError& error) {
+        return error.diagnostic().render();
+    }
+    return "";
+}
+
+TEST(SceneTextures, GivenLevelsAreMadeAtTheirChainSizes) {
+    const auto levels = levels_of(R"({"levels": ["checker:2", "noise:4", "tests/scene/rgb_2x1.ppm", "#102030"], "size": "8x4",
+                                      "format": "RGB", "min_filter": "nearest_mipmap_nearest"})");
+    ASSERT_EQ(levels.size(), 4u); // 8x4, 4x2, 2x1, 1x1
+    EXPECT_EQ(levels[0].texels, runtime::checker_texture(2, 8, 4).texels);
+    EXPECT_EQ(levels[1].texels, runtime::noise_texture(4, 4, 2).texels);
+    EXPECT_EQ(levels[2].texels, (std::vector<Rgba8>{{255, 128, 0, 255}, {16, 32, 48, 255}}));
+    EXPECT_EQ(levels[3].texels, (std::vector<Rgba8>{{16, 32, 48, 255}}));
+    for (const runtime::Texture& level : levels) EXPECT_EQ(level.base_format, TextureFormat::Rgb);
+    // Without mipmaps a texture is its one level.
+    EXPECT_EQ(levels_of(R"({"source": "checker:4", "size": "8x8"})").size(), 1u);
+}
+
+TEST(SceneTextures, GeneratedLevelsAreTheBoxFilteredChain) {
+    const auto levels = levels_of(R"({"source": "noise:7", "size": "8x2", "generate_mipmaps": true})");
+    const auto expected = raster::generate_mipmaps(runtime::noise_texture(7, 8, 2));
+    ASSERT_EQ(levels.size(), 4u);
+    ASSERT_EQ(expected.size(), 4u);
+    for (std::size_t level = 0; level < 4; ++level) {
+        EXPECT_EQ(levels[level].width, expected[level].width);
+        EXPECT_EQ(levels[level].texels, expected[level].texels) << level;
+    }
+    // A file's levels are generated from the image read.
+    const auto from_file = levels_of(R"({"source": "tests/scene/rgb_2x1.ppm", "generate_mipmaps": true})");
+    ASSERT_EQ(from_file.size(), 2u);
+    EXPECT_EQ(from_file[1].texels, (std::vector<Rgba8>{{136, 80, 24, 255}})); // (255+16)/2 = 135.5 → 136, 80, 24
+    EXPECT_EQ(from_file[1].base_format, TextureFormat::Rgb);
+}
+
+TEST(SceneTextures, AnIncompleteOrOverlongChainIsAnErrorAtLevels) {
+    EXPECT_EQ(levels_error(R"({"levels": ["checker:2", "#ff0000"], "size": "4x4", "min_filter": "linear_mipmap_linear"})"),
+              "s.json:4:32: error: /textures/A/levels: 2 levels end at 2x2; the mipmap chain of a 4x4 level 0 has 3 "
+              "levels, down to 1x1\n"
+              "  \"textures\": {\"A\": {\"levels\": [\"checker:2\", \"#ff0000\"], \"size\": \"4x4\", \"min_filter\": "
+              "\"linear_mipmap_linear\"}},\n"
+              "                               ^\n");
+    const std::string overlong = levels_error(R"({"levels": ["checker:2", "#ff0000", "#00ff00", "#0000ff"], "size": "4x2"})");
+    EXPECT_EQ(overlong.substr(0, overlong.find('\n')),
+              "s.json:4:32: error: /textures/A/levels: 4 levels are too many: the mipmap chain of a 4x2 level 0 has 3 "
+              "levels, down to 1x1");
+}
+
+TEST(SceneTextures, ALevelOfTheWrongSizeIsAnErrorAtThatLevel) {
+    // Level 1 of an 8x2 chain is 4x1; the file is 2x1.
+    EXPECT_EQ(levels_error(R"({"levels": ["checker:2", "tests/scene/rgb_2x1.ppm", "#000000", "#000000"], "size": "8x2"})"),
+              "s.json:4:46: error: /textures/A/levels/1: image " + image_path + " is 2x1, but level 1 of a 8x2 texture "
+              "must be 4x1\n"
+              "  \"textures\": {\"A\": {\"levels\": [\"checker:2\", \"tests/scene/rgb_2x1.ppm\", \"#000000\", \"#000000\"], "
+              "\"size\": \"8x2\"}},\n"
+              "                                             ^\n");
+    // Level 0 keeps its own 'size' message.
+    const std::string base = levels_error(R"({"levels": ["tests/scene/rgb_2x1.ppm", "#000000", "#000000"], "size": "4x1"})");
+    EXPECT_EQ(base.substr(0, base.find('\n')),
+              "s.json:4:33: error: /textures/A/levels/0: image " + image_path + " is 2x1, but 'size' is 4x1");
 }
 
 TEST(SceneTextures, ASceneWithoutTexturesHasNone) {
