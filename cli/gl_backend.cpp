@@ -116,9 +116,10 @@ DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
                 if (bindings.textures.count(name)) continue;
                 bindings.textures[name] = *texture.texture;
                 plan.textures.push_back(name);
-                geometry.sampling[name] = {texture.sampler.mag_filter == raster::SampleFilter::Linear,
-                                           texture.sampler.wrap_s == raster::WrapMode::Repeat,
-                                           texture.sampler.wrap_t == raster::WrapMode::Repeat};
+                gl::TextureSampling& sampling = geometry.sampling[name];
+                sampling.sampler = texture.sampler;
+                if (raster::uses_mipmaps(texture.sampler.min_filter))
+                    sampling.mipmaps.assign(texture.levels.begin() + 1, texture.levels.end());
             }
             geometry.passes[plan.steps.size()] = std::move(pass_geometry);
             plan.steps.push_back(std::move(pass));

@@ -81,6 +81,20 @@ std::vector<std::uint8_t> upload_bytes(const runtime::Texture& texture, int& com
     return bytes;
 }
 
+GLint filter_enum(raster::SampleFilter filter) {
+    switch (filter) {
+    case raster::SampleFilter::Nearest: return GL_NEAREST;
+    case raster::SampleFilter::Linear: return GL_LINEAR;
+    case raster::SampleFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+    case raster::SampleFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+    case raster::SampleFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+    case raster::SampleFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
+    }
+    return GL_NEAREST;
+}
+
+GLint wrap_enum(raster::WrapMode wrap) { return wrap == raster::WrapMode::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE; }
+
 bool is_uniform(const runtime::Texture& texture) {
     return std::all_of(texture.texels.begin(), texture.texels.end(),
                        [&](const Rgba8& texel) { return texel == texture.texels.front(); });
@@ -318,19 +332,29 @@ private:
             // t = 0 at the texture's first, top row.
             const std::vector<std::uint8_t> bytes = upload_bytes(texture, components, geometry_ != nullptr);
             textures_[name] = new_texture();
-            if (geometry_) {
-                if (const auto found = geometry_->sampling.find(name); found != geometry_->sampling.end()) {
-                    const TextureSampling& sampling = found->second;
-                    const GLint filter = sampling.linear ? GL_LINEAR : GL_NEAREST;
-                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
-                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, sampling.repeat_s ? GL_REPEAT : GL_CLAMP_TO_EDGE);
-                    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, sampling.repeat_t ? GL_REPEAT : GL_CLAMP_TO_EDGE);
-                }
+            const TextureSampling* sampling = nullptr;
+            if (geometry_)
+                if (const auto found = geometry_->sampling.find(name); found != geometry_->sampling.end())
+                    sampling = &found->second;
+            if (sampling) {
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter_enum(sampling->sampler.min_filter));
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter_enum(sampling->sampler.mag_filter));
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_enum(sampling->sampler.wrap_s));
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap_enum(sampling->sampler.wrap_t));
             }
             const GLenum format = GLenum(texture.base_format);
             glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), texture.width, texture.height, 0, format, GL_UNSIGNED_BYTE,
                          bytes.data());
+            // The levels the scene gives or passplan generated, not GL_GENERATE_MIPMAP's: the
+            // device samples the emulator's own levels.
+            if (!sampling) continue;
+            GLint level = 0;
+            for (const runtime::Texture& mipmap : sampling->mipmaps) {
+                int level_components = 0;
+                const std::vector<std::uint8_t> level_bytes = upload_bytes(mipmap, level_components, true);
+                glTexImage2D(GL_TEXTURE_2D, ++level, GLint(format), mipmap.width, mipmap.height, 0, format,
+                             GL_UNSIGNED_BYTE, level_bytes.data());
+            }
         }
         white_ = new_texture();
         const std::uint8_t white[4] = {255, 255, 255, 255};

@@ -13,6 +13,7 @@
 #include "compiler/plan.hpp"
 #include "gl/device.hpp"
 #include "raster/cull.hpp"
+#include "raster/sampler.hpp"
 #include "runtime/image.hpp"
 
 #include <functional>
@@ -67,10 +68,11 @@ struct PassGeometry {
     std::vector<int> unit_coordinate_set; // by unit; missing units read set 0
     raster::CullState cull;               // None: GL_CULL_FACE off
 };
-// How a texture is sampled; plans sample NEAREST and clamp to the edge.
+// How a texture is sampled (plans sample NEAREST and clamp to the edge): its filters and wrap
+// modes, and the mipmap levels 1..q uploaded after the base level (glTexImage2D per level).
 struct TextureSampling {
-    bool linear = false;
-    bool repeat_s = false, repeat_t = false;
+    raster::SamplerState sampler;
+    std::vector<runtime::Texture> mipmaps;
 };
 struct SceneGeometry {
     std::map<std::size_t, PassGeometry> passes;      // by step index

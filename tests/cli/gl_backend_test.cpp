@@ -221,6 +221,62 @@ TEST(GlBackend, RenderCullsAsTheDeviceDoes) {
     }
 }
 
+// Mipmapping on the device: the levels passplan generates or is given, uploaded with
+// glTexImage2D per level, and GL_TEXTURE_MIN_FILTER. One 16×16 square per filter (columns)
+// and texel-to-pixel ratio (rows: textures of 8, 16, 32, 64 texels, and 24, 40, 48 for the
+// nearest filters), s and t from 0 to 1, NEAREST magnification. Where λ is an integer
+// llvmpipe's λ (per 2×2 quad, log2 piecewise linear, exact at powers of two) is passplan's
+// and every pixel centre lies on a texel centre of the level read: the device stores the
+// emulator's bytes. So it does for NEAREST_MIPMAP_NEAREST at the ratios 1.5, 2.5 and 3,
+// whose levels llvmpipe chooses by the exponent of ρ², as passplan does but at λ = k + ½.
+// LINEAR minifying at 2:1 and 4:1 is left out: it mixes texels at α = ½, where passplan's
+// bilinear rule and llvmpipe's round apart (docs/rasterizer.md).
+TEST(GlBackend, RenderSamplesMipmapsAsTheDeviceDoes) {
+    const std::string folder = scratch_directory("gl-mipmap");
+    const char* filters[] = {"nearest", "linear", "nearest_mipmap_nearest", "linear_mipmap_nearest",
+                             "nearest_mipmap_linear", "linear_mipmap_linear"};
+    const int sizes[] = {8, 16, 32, 64, 24, 40, 48};
+    std::string textures, objects;
+    int cells = 0;
+    for (int column = 0; column < 6; ++column)
+        for (int row = 0; row < 7; ++row) {
+            const std::string filter = filters[column];
+            const bool power_of_two = row < 4;
+            if (!power_of_two && filter != "nearest" && filter != "nearest_mipmap_nearest") continue;
+            if (filter == "linear" && sizes[row] > 16) continue;
+            const std::string name = "t" + std::to_string(column) + "_" + std::to_string(row);
+            const std::string size = std::to_string(sizes[row]) + "x" + std::to_string(sizes[row]);
+            textures += std::string(textures.empty() ? "" : ",\n") + "\"" + name + "\": {\"source\": \"noise:" +
+                        std::to_string(1 + cells) + "\", \"size\": \"" + size +
+                        "\", \"generate_mipmaps\": true, \"min_filter\": \"" + filter + "\"}";
+            objects += std::string(objects.empty() ? "" : ",\n") + "{\"material\": \"A\", \"textures\": {\"A\": \"" + name +
+                       "\"}, \"rect\": [" + std::to_string(16 * column) + ", " + std::to_string(16 * row) + ", " +
+                       std::to_string(16 * column + 16) + ", " + std::to_string(16 * row + 16) + "]}";
+            ++cells;
+        }
+    // Levels given one by one, each a colour: at 4:1 the filters read level 2, blue.
+    textures += ",\n\"given\": {\"levels\": [\"noise:99\", \"#ff0000\", \"#0000ff\", \"#00ff00\", \"#ffffff\", \"#000000\", "
+                "\"#808080\"], \"size\": \"64x64\", \"min_filter\": \"linear_mipmap_linear\"}";
+    objects += ",\n{\"material\": \"A\", \"textures\": {\"A\": \"given\"}, \"rect\": [96, 0, 112, 16]}";
+    const std::string scene_file = folder + "/mipmaps.json";
+    write_file_atomically(scene_file, "{\"passplan_scene\": 1, \"framebuffer\": {\"size\": \"112x112\", \"depth_bits\": 0},\n"
+                                      "\"textures\": {\n" + textures + "},\n\"objects\": [\n" + objects + "]}\n");
+    EXPECT_EQ(cells, 6 * 4 + 2 * 3 - 2);
+    const std::string device_image = shell_quote(folder + "/mipmaps-gl.png");
+    const std::string emulator_image = shell_quote(folder + "/mipmaps.png");
+    const CommandResult device =
+        run_shell(llvmpipe + "\"$PASSPLAN\" render " + shell_quote(scene_file) + " --backend gl -q -o " + device_image + " </dev/null");
+    ASSERT_EQ(device.exit_status, 0) << device.err;
+    const CommandResult emulator = run_shell("\"$PASSPLAN\" render " + shell_quote(scene_file) + " -q -o " + emulator_image +
+                                             " --report " + shell_quote(folder + "/mipmaps.json.report.json"));
+    ASSERT_EQ(emulator.exit_status, 0) << emulator.err;
+    EXPECT_EQ(run_shell("cmp " + device_image + " " + emulator_image).exit_status, 0);
+    // The emulator's sampling is exact here: every sample is a texel of the level read.
+    const nlohmann::json report =
+        nlohmann::json::parse(run_shell("cat " + shell_quote(folder + "/mipmaps.json.report.json")).out);
+    EXPECT_EQ(report["error"]["max_lsb"], 0.0);
+}
+
 // The device's own target: written by `target --from-gl`, read back by every command, and on
 // llvmpipe the same capabilities as the built-in mesa-gles11.
 TEST(GlBackend, TargetFromGlDescribesTheDeviceAndCompilesAsMesaGles11) {
