@@ -161,6 +161,27 @@ void complement_sum(EGraph& egraph, ClassId, const Node& node, Found& equal) {
                                           sum.operands[std::size_t(1 - k)]));
 }
 
+// 1 − (x − y) = (1 − x) + y
+void complement_difference(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Subtract || !is_constant(egraph, node.operands[0], 1.0)) return;
+    for (const Node& difference : nodes_of(egraph, node.operands[1], Op::Subtract))
+        if (!is_constant(egraph, difference.operands[0], 1.0))
+            equal.push_back(egraph.binary(Op::Add, complement(egraph, difference.operands[0]), difference.operands[1]));
+}
+
+// x + (1 − x)·y = lerp(y, 1, x): the screen blend 1 − (1 − A)(1 − B) is one INTERPOLATE.
+void lerp_to_one(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add) return;
+    for (int side = 0; side < 2; ++side) {
+        const ClassId x = node.operands[std::size_t(side)];
+        for (const Node& product : nodes_of(egraph, node.operands[std::size_t(1 - side)], Op::Multiply))
+            for (int i = 0; i < 2; ++i)
+                for (const Node& one_minus : nodes_of(egraph, product.operands[std::size_t(i)], Op::Subtract))
+                    if (is_constant(egraph, one_minus.operands[0], 1.0) && same(egraph, one_minus.operands[1], x))
+                        equal.push_back(egraph.lerp(product.operands[std::size_t(1 - i)], egraph.constant(1.0), x));
+    }
+}
+
 // a − b = (1 − b) − (1 − a): a subtraction the framebuffer can run the other way round.
 void reverse_subtraction(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     if (node.op != Op::Subtract || egraph.constant_value(node.operands[0])) return;
@@ -215,6 +236,8 @@ constexpr EqualityRule rules[] = {
     {"contract-lerp", "a·(1 − t) + b·t = lerp(a, b, t)", contract_lerp},
     {"double-complement", "1 − (1 − x) = x", double_complement},
     {"complement-sum", "1 − (x + y) = (1 − x) − y", complement_sum},
+    {"complement-difference", "1 − (x − y) = (1 − x) + y", complement_difference},
+    {"lerp-to-one", "x + (1 − x)·y = lerp(y, 1, x)", lerp_to_one},
     {"reverse-subtraction", "a − b = (1 − b) − (1 − a)", reverse_subtraction},
     {"identities", "x·1 = x, x·0 = 0, x ± 0 = x, x − x = 0, lerp(a, a, t) = a, constants folded", identities},
 };

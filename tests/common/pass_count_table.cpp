@@ -24,6 +24,7 @@ namespace passplan::test_support {
 //               across the sum, is A + B, ×(C + D), then +E.
 //  A − AB       A·(1 − B), a factor alone being a product by 1: MODULATE(A, 1-B), one pass.
 //  (A+B)C − AC  ((A + B) − A)·C = B·C: one pass.
+//  1 − (1 − A)(1 − B)  the screen blend: A + (1 − A)·B = lerp(B, 1, A), one INTERPOLATE.
 //  1 − (B + (1 − A))  the complement through the sum, (1 − (1 − A)) − B = A − B: SUBTRACT, one pass.
 //  AC − BC      three textures; factored, (A − B)·C: SUBTRACT on units 0 and 1, then ×C.
 //  the product-sum chain t2 = t1·C + t1·D, t1 = t0·C + t0·D, t0 = A + B: (A + B)(C + D)²
@@ -59,6 +60,7 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "A - A*B", 1, 0},
     {"gles11", "(A + B)*C - A*C", 1, 0},
     {"gles11", "1 - (B + (1 - A))", 1, 0},
+    {"gles11", "1 - (1 - A)*(1 - B)", 1, 0},
     {"gles11", "let t = A + B; out = t*C + E + t*D;", 3, 0},
     {"gles11", "let t0 = A + B; let t1 = t0*C + t0*D; let t2 = t1*C + t1*D; out = t2;", 3, 0},
     {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
