@@ -102,9 +102,9 @@ plan::Plan plan_graph(ir::Graph& g, const Target& target, const CompileOptions& 
 
 // Expressions with more operations than this are planned as written: an e-graph of a large
 // expression, and a plan for each of its forms, would cost more than the forms save.
-constexpr int max_equality_operations = 64;
+constexpr int max_equality_operations = 32;
 // The forms planned: the output class's nodes, smallest first.
-constexpr std::size_t max_equal_forms = 8;
+constexpr std::size_t max_equal_forms = 6;
 // The exhaustive search of each form stops (and finishes greedily) after this many steps.
 constexpr int equal_form_search_budget = 2000;
 

@@ -30,7 +30,7 @@ struct EqualityRule {
 std::span<const EqualityRule> equality_rules();
 
 struct SaturationLimits {
-    std::size_t max_nodes = 2000; // stop growing past this many e-nodes
+    std::size_t max_nodes = 1000; // stop growing past this many e-nodes
     int max_rounds = 8;           // applications of every rule to every node
 };
 
