@@ -16,6 +16,7 @@
 #include <cmath>
 #include <exception>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace passplan::compiler {
@@ -106,7 +107,7 @@ constexpr int max_equality_operations = 32;
 // The forms planned: the output class's nodes, smallest first.
 constexpr std::size_t max_equal_forms = 6;
 // The exhaustive search of each form stops (and finishes greedily) after this many steps.
-constexpr int equal_form_search_budget = 2000;
+constexpr int equal_form_search_budget = 500;
 
 // Grows the e-graph of the compiled graph's outputs by the equality rules, extracts its
 // forms — each node of the output's class, its operands in their smallest forms — plans
@@ -164,7 +165,7 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
     if (planned) best_key = key(compiled.plan, *written_bound);
     constexpr double bound_slack_lsb = 1.0;
 
-    const std::string written = ir::print_output(g);
+    std::set<std::string> seen{ir::print_output(g)};
     std::size_t tried = 0;
     std::optional<std::string> kept;
     CompileOptions quiet = options;
@@ -178,13 +179,19 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         const std::vector<ir::NodeId> ids = extract(egraph, terms, roots, form);
         form.output = {ids[0], ids[1]};
         const std::string text = ir::print_output(form);
-        if (text == written) continue;
+        if (!seen.insert(text).second) continue; // the written form, or one already planned
         ++tried;
         plan::Plan plan;
         try {
             plan = plan_graph(form, target, quiet);
         } catch (const InputError&) {
             continue; // a form the target cannot compute
+        }
+        // In time, a plan with more passes or copies than the best loses whatever its bound.
+        if (!for_error && best_key) {
+            const auto [passes, copies, stages] = plan_cost(plan);
+            if (std::pair<long long, long long>(passes, copies) > std::pair(std::get<0>(*best_key), std::get<1>(*best_key)))
+                continue;
         }
         const ErrorBound form_bound = bound_of(plan, form);
         const double bound = form_bound.max_lsb;
@@ -193,6 +200,8 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         best_key = key(plan, bound);
         compiled = Compiled{std::move(form), std::move(plan)};
         kept = text;
+        // In time, a plan at the lower bound is beaten by none: the rest could only round less.
+        if (!for_error && meets(compiled.plan, pass_lower_bound(compiled.graph, target))) break;
     }
     if (options.log) {
         const double elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
