@@ -216,6 +216,7 @@ Inputs& Inputs::bind(std::string_view name, std::span<const std::uint8_t> rgba8,
                     rgba8.data() + std::size_t(y) * row_stride_bytes, row_bytes);
     normalize_to_base_format(texture);
     if (binding == runtime::primary_color_name) bindings_->primary_color = std::move(texture);
+    else if (binding == runtime::fog_coordinate_name) bindings_->fog_coordinate = std::move(texture);
     else bindings_->textures.insert_or_assign(binding, std::move(texture));
     return *this;
 }
@@ -233,12 +234,14 @@ Inputs& Inputs::bind(std::string_view name, std::string_view spec) {
             path, runtime::RequiredSize{width_, height_, "the inputs are", "binding '" + binding.name + "': "});
     }
     if (binding.name == runtime::primary_color_name) bindings_->primary_color = std::move(texture);
+    else if (binding.name == runtime::fog_coordinate_name) bindings_->fog_coordinate = std::move(texture);
     else bindings_->textures.insert_or_assign(binding.name, std::move(texture));
     return *this;
 }
 
 bool Inputs::is_bound(std::string_view name) const {
     if (name == runtime::primary_color_name) return bindings_->primary_color.has_value();
+    if (name == runtime::fog_coordinate_name) return bindings_->fog_coordinate.has_value();
     return bindings_->textures.contains(std::string(name));
 }
 
@@ -253,7 +256,8 @@ RunResult execute(const Program& program, const Inputs& inputs, std::span<std::u
         throw InputError("output buffer holds " + std::to_string(rgba8_out.size()) + " bytes, but a " +
                          size_text(inputs.width(), inputs.height()) + " RGBA8 image needs " +
                          std::to_string(output_bytes(inputs)));
-    if (const auto name = runtime::first_unbound_input(inputs.bindings(), plan.textures, plan.uses_primary_color))
+    if (const auto name = runtime::first_unbound_input(inputs.bindings(), plan.textures, plan.uses_primary_color,
+                                                       plan::uses_fog(plan)))
         throw InputError(runtime::unbound_input_message(*name) +
                          (*name == runtime::primary_color_name ? " (bind 'color' in the Inputs)" : " (bind it in the Inputs)"));
     if (options.tile_size < 1)

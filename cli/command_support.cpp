@@ -56,7 +56,8 @@ compiler::Compiled plan_from_arguments(const std::string& expression, const std:
 }
 
 void require_bindings(const runtime::Bindings& bindings, const plan::Plan& plan) {
-    if (const auto name = runtime::first_unbound_input(bindings, plan.textures, plan.uses_primary_color))
+    if (const auto name =
+            runtime::first_unbound_input(bindings, plan.textures, plan.uses_primary_color, plan::uses_fog(plan)))
         throw InputError(runtime::unbound_input_message(*name) + " (use --bind " + *name + "=SPEC)");
 }
 

@@ -19,6 +19,7 @@ std::string_view name_of(ErrorSourceKind kind) {
     case ErrorSourceKind::Saturation: return "saturation";
     case ErrorSourceKind::Decision: return "decision";
     case ErrorSourceKind::LogicOp: return "logic op";
+    case ErrorSourceKind::Fog: return "fog";
     }
     return "?";
 }

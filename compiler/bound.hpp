@@ -47,6 +47,9 @@ struct BoundFacts {
     double constant_error_lsb = 0.5;
     // Set: every pass dithers (or not) whatever the plan says, as runtime::ExecuteOptions.
     std::optional<bool> dither;
+    // The fog coordinates c the fragments of passes with fog may have; default [0, 1], what
+    // an 8-bit fog_coordinate binding gives.
+    std::pair<double, double> fog_coordinate{0.0, 1.0};
 };
 
 enum class ErrorSourceKind : std::uint8_t {
@@ -59,6 +62,7 @@ enum class ErrorSourceKind : std::uint8_t {
     Saturation, // a unit or blend whose exact value may leave [0,1] and is clamped
     Decision,   // an alpha test that rounding may decide the other way
     LogicOp,    // a logic op on codes: bounded by the whole range
+    Fog,        // the fog blend's rounding, and a fog factor computed in float
 };
 
 std::string_view name_of(ErrorSourceKind kind);

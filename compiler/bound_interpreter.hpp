@@ -37,6 +37,13 @@ inline double lsb_per_value(const PixelFormatInfo& format, int channel) {
 // What a stage samples from a texel of `format`.
 Pixel sampled(const Pixel& texel, TextureFormat format);
 
+// The fog factors f of fog coordinates in [c.lo, c.hi], in real arithmetic.
+Interval fog_factor_range(const plan::FogState& fog, Interval coordinate);
+
+// How far the fog factor a float model computes (Mesa's shader) may be from the real one over
+// fog coordinates in `coordinate`; 0 for the models that compute it in double.
+double fog_factor_error(RoundingModel model, const plan::FogState& fog, Interval coordinate);
+
 // Runs a plan abstractly, one step after the other, and collects its ErrorBound.
 class Interpreter {
 public:
@@ -100,6 +107,9 @@ private:
                      double q, const std::string& what);
     Pixel run_combine_unit(const plan::TextureStage& stage, int unit, const UnitInputs& inputs);
     Pixel run_unit(const plan::TextureStage& stage, int unit, const UnitInputs& inputs);
+
+    // Fog after the last unit (bound_fog.cpp).
+    Pixel fog_fragment(const plan::FogState& fog, const Pixel& fragment);
 
     // Blending and storing (bound_blend.cpp).
     Value blend_factor(BlendFactor factor, int channel, const Pixel& source, const Pixel& destination,

@@ -95,6 +95,7 @@ void Interpreter::run_pass(const plan::Pass& pass) {
         inputs.constant = constant_pixel(pass.stages[unit].constant, int(unit), "TEXTURE_ENV_COLOR");
         fragment = run_unit(pass.stages[unit], int(unit), inputs);
     }
+    if (pass.fog) fragment = fog_fragment(*pass.fog, fragment);
 
     // What the framebuffer would hold if the fragment is written.
     Pixel written = framebuffer_;

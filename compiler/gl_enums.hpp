@@ -89,6 +89,13 @@ enum class LogicOp : std::uint16_t {
     CopyInverted = 0x150C, OrInverted = 0x150D, Nand = 0x150E, Set = 0x150F,
 };
 
+// GL_FOG_MODE (ES 1.1 §3.8): the fog factor f of the fog coordinate c.
+enum class FogMode : std::uint16_t {
+    Linear = 0x2601, // (end − c)/(end − start)
+    Exp = 0x0800,    // exp(−density·c)
+    Exp2 = 0x0801,   // exp(−(density·c)²)
+};
+
 // Internal formats a copy to a temporary texture may use (Table 3.9).
 enum class TextureFormat : std::uint16_t {
     Alpha = 0x1906, Rgb = 0x1907, Rgba = 0x1908, Luminance = 0x1909, LuminanceAlpha = 0x190A,
@@ -157,6 +164,7 @@ PASSPLAN_ENUM_NAMES(LogicOp, {LogicOp::Clear, "CLEAR"}, {LogicOp::And, "AND"},
                     {LogicOp::OrReverse, "OR_REVERSE"}, {LogicOp::CopyInverted, "COPY_INVERTED"},
                     {LogicOp::OrInverted, "OR_INVERTED"}, {LogicOp::Nand, "NAND"},
                     {LogicOp::Set, "SET"})
+PASSPLAN_ENUM_NAMES(FogMode, {FogMode::Linear, "LINEAR"}, {FogMode::Exp, "EXP"}, {FogMode::Exp2, "EXP2"})
 PASSPLAN_ENUM_NAMES(TextureFormat, {TextureFormat::Alpha, "ALPHA"}, {TextureFormat::Rgb, "RGB"},
                     {TextureFormat::Rgba, "RGBA"}, {TextureFormat::Luminance, "LUMINANCE"},
                     {TextureFormat::LuminanceAlpha, "LUMINANCE_ALPHA"})
@@ -199,6 +207,7 @@ template <> inline constexpr const char* enum_noun<BlendEquation> = "blend equat
 template <> inline constexpr const char* enum_noun<CompareFunction> = "comparison function";
 template <> inline constexpr const char* enum_noun<StencilOp> = "stencil operation";
 template <> inline constexpr const char* enum_noun<LogicOp> = "logic op";
+template <> inline constexpr const char* enum_noun<FogMode> = "fog mode";
 template <> inline constexpr const char* enum_noun<TextureFormat> = "texture format";
 template <> inline constexpr const char* enum_noun<RoundingModel> = "rounding model";
 

@@ -116,6 +116,19 @@ struct Scissor {
     friend bool operator==(const Scissor&, const Scissor&) = default;
 };
 
+// GL_FOG (ES 1.1 §3.8), applied to the fragment colour after the last texture unit and before
+// the alpha test: C' = f·C + (1 − f)·Cf for r, g, b with f = the mode's factor of the
+// fragment's fog coordinate, clamped to [0,1]; alpha is unchanged. Defaults are GL's.
+struct FogState {
+    FogMode mode = FogMode::Exp;
+    double start = 0.0;   // LINEAR: where f = 1
+    double end = 1.0;     // LINEAR: where f = 0
+    double density = 1.0; // EXP, EXP2; ≥ 0
+    Rgba8 color{0, 0, 0, 0}; // Cf
+
+    friend bool operator==(const FogState&, const FogState&) = default;
+};
+
 // One full-screen multitextured pass through the per-fragment pipeline.
 struct Pass {
     std::vector<TextureStage> stages;         // unit 0 first
@@ -125,6 +138,7 @@ struct Pass {
     StencilState stencil;
     DepthState depth;
     std::optional<Scissor> scissor;
+    std::optional<FogState> fog;              // empty: GL_FOG off
     bool dither = false;
     std::optional<LogicOp> logic_op;          // replaces blending when set
     std::array<bool, 4> color_mask{true, true, true, true};
@@ -171,6 +185,13 @@ struct Plan {
 
     friend bool operator==(const Plan&, const Plan&) = default;
 };
+
+// Whether some pass has fog, and so reads the fog coordinate.
+inline bool uses_fog(const Plan& plan) {
+    for (const auto& step : plan.steps)
+        if (const auto* pass = std::get_if<Pass>(&step); pass && pass->fog) return true;
+    return false;
+}
 
 struct PlanSummary {
     int passes = 0;

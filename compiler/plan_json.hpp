@@ -67,6 +67,8 @@ template <class S> struct Fields; // specialised below: static constexpr `table`
 
 inline constexpr double max_int32 = 0x7FFFFFFF;
 inline constexpr double max_uint32 = 0xFFFFFFFFu;
+// Fog distances and densities are kept within float range with room for their products.
+inline constexpr double max_fog_distance = 1e9;
 
 template <> struct Fields<CombineArgument> {
     static constexpr auto table = std::tuple{
@@ -128,6 +130,13 @@ template <> struct Fields<Scissor> {
         field("width", &Scissor::width, 0, max_int32), field("height", &Scissor::height, 0, max_int32)};
 };
 
+template <> struct Fields<FogState> {
+    static constexpr auto table = std::tuple{
+        field("mode", &FogState::mode), field("start", &FogState::start, -max_fog_distance, max_fog_distance),
+        field("end", &FogState::end, -max_fog_distance, max_fog_distance),
+        field("density", &FogState::density, 0, max_fog_distance), field("color", &FogState::color)};
+};
+
 template <> struct Fields<Pass> {
     static constexpr std::string_view kind = "pass";
     static constexpr auto table = std::tuple{
@@ -136,7 +145,11 @@ template <> struct Fields<Pass> {
         object_field("alpha_test", &Pass::alpha_test, "the alpha test"),
         object_field("stencil", &Pass::stencil, "the stencil state"),
         object_field("depth", &Pass::depth, "the depth state"),
-        object_field("scissor", &Pass::scissor, "the scissor rectangle"), field("dither", &Pass::dither),
+        object_field("scissor", &Pass::scissor, "the scissor rectangle"),
+        // Written only when on, so that plans without fog read as they always have.
+        Field<Pass, std::optional<FogState>>{"fog", &Pass::fog, -unbounded, unbounded, "the fog state",
+                                             [](const Pass& pass) { return pass.fog.has_value(); }},
+        field("dither", &Pass::dither),
         field("logic_op", &Pass::logic_op), field("color_mask", &Pass::color_mask)};
 };
 

@@ -309,6 +309,16 @@ private:
         if (stage.texture.empty()) check_reads_no_texture(stage, node);
     }
 
+    // GL divides by end − start for LINEAR fog; the other modes never read them.
+    void read_object(const JsonObjectReader& node, const std::string&, FogState& fog) {
+        fog = FogState{};
+        read_fields(node, fog);
+        if (fog.mode == FogMode::Linear && fog.end == fog.start)
+            node.fail(node.has("end") ? "end" : "start",
+                      "LINEAR fog needs 'end' different from 'start' (f = (end - c)/(end - start)); both are " +
+                          nlohmann::json(fog.end).dump());
+    }
+
     void check_texture_is_readable(const std::string& texture, const std::string& pointer) const {
         if (inputs_.count(texture) || written_.count(texture)) return;
         const JsonValueReader values(document_, plan_wording);

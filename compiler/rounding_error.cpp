@@ -80,6 +80,18 @@ double blend_finish_error_lsb(RoundingModel model, bool dither) {
     return dither ? dither_error(255) : nearest_error(255);
 }
 
+double fog_error_lsb(RoundingModel model) {
+    constexpr double double_slack = 1e-9;
+    switch (model) {
+    case RoundingModel::Truncate:
+    case RoundingModel::Swrast: return 1.0 + double_slack;
+    case RoundingModel::Llvmpipe:
+    case RoundingModel::Softpipe: return 0.5 + softpipe_float_error * 255;
+    case RoundingModel::Exact: break;
+    }
+    return 0.5 + double_slack;
+}
+
 double rational_store_error_lsb(RoundingModel model, bool dither) {
     if (model == RoundingModel::Softpipe) return 0.5 + softpipe_float_error * 65535; // up to 16 bits
     if (dither) return 31.0 / 32.0;

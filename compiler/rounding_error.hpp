@@ -49,6 +49,12 @@ double store_error_lsb(RoundingModel model, int bits, bool dither);
 // blenders on narrow formats), in 8-bit LSB: round(k·255/(2^b − 1)), floored by truncate.
 double read_error_lsb(RoundingModel model, int bits);
 
+// The fog blend f·C + (1 − f)·Cf rounded to an 8-bit code, against its real value (f is not a
+// rational of small denominator, so the value may lie as close to a tie as it likes): exact
+// 0.5, truncate and swrast 1 (suprema), each with 10⁻⁹ for the double arithmetic before;
+// llvmpipe and softpipe 0.5 plus the float arithmetic before the pack (as softpipe's blend).
+double fog_error_lsb(RoundingModel model);
+
 // A value in [0,1] stored as float32 (half an ulp at 1), in value units, with room for
 // the double arithmetic before it.
 inline constexpr double float32_store_error = 0x1p-25 + 1e-12;

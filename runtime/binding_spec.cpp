@@ -199,6 +199,7 @@ Bindings build_bindings(const std::vector<BindingArgument>& arguments, ImageSize
     for (const BindingArgument& binding : arguments) {
         Texture texture = load_texture(binding, size);
         if (binding.name == primary_color_name) bindings.primary_color = std::move(texture);
+        else if (binding.name == fog_coordinate_name) bindings.fog_coordinate = std::move(texture);
         else bindings.textures.emplace(binding.name, std::move(texture));
     }
     return bindings;

@@ -35,10 +35,13 @@ struct Texture {
 };
 
 // What a plan reads: textures by name and the primary (vertex) colour, which may vary per
-// pixel (a full-screen pass interpolates it like any varying) and so is an image too.
+// pixel (a full-screen pass interpolates it like any varying) and so is an image too; and
+// for passes with fog the fog coordinate c, whose red channel k gives c = k/255 (the eye
+// distance of a full-screen pass's fragments, in the units of the fog's start and end).
 struct Bindings {
     std::map<std::string, Texture> textures;
     std::optional<Texture> primary_color;
+    std::optional<Texture> fog_coordinate;
 };
 
 // The colour buffer, depth and stencil of one framebuffer. Colour is stored as integer codes

@@ -54,7 +54,8 @@ std::optional<ErrorMetrics> measure_against_references(const plan::Plan& plan, c
     const int rows = reference_band_rows(width);
     for (int row = 0; row < height; row += rows) {
         const int end = std::min(height, row + rows);
-        const ImageF exact = reference_exact_rows(graph, bindings, width, height, row, end);
+        ImageF exact = reference_exact_rows(graph, bindings, width, height, row, end);
+        if (const plan::FogState* fog = output_fog(plan)) fog_exact_rows(exact, *fog, bindings, width, height, row);
         const ImageF clamped = reference_clamped_rows(plan, bindings, width, height, row, end);
         accumulator.add_rows(row, exact, &clamped);
     }

@@ -39,6 +39,17 @@ PrimaryContext resolve_primary(const plan::Plan& plan, const plan::Pass& pass, c
     return primary;
 }
 
+// The fog coordinate of a full-screen pass: an image of the framebuffer's size, or 1×1.
+const Texture& resolve_fog_coordinate(const Bindings& bindings, const Framebuffer& framebuffer) {
+    if (!bindings.fog_coordinate) throw InputError(unbound_input_message(fog_coordinate_name));
+    const Texture& image = *bindings.fog_coordinate;
+    if ((image.width == 1 && image.height == 1) ||
+        (image.width == framebuffer.width && image.height == framebuffer.height))
+        return image;
+    throw InputError("the fog coordinate 'fog_coordinate' is " + size_text(image.width, image.height) +
+                     " but the framebuffer is " + size_text(framebuffer.width, framebuffer.height));
+}
+
 } // namespace
 
 PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pass_number,
@@ -73,7 +84,8 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         reads_primary_ = reads_primary_ || unit_reads(units_[unit], ArgumentSourceKind::Primary) ||
                          (unit == 0 && unit_reads(units_[unit], ArgumentSourceKind::Previous));
     }
-    const bool float_chain = uses_float_chain(options.model) && !pass.stages.empty();
+    // Mesa fogs in the fragment shader: a pass without units but with fog is a float chain too.
+    const bool float_chain = uses_float_chain(options.model) && (!pass.stages.empty() || pass.fog);
     // Unit 0 REPLACE of its own texel is the sampling itself, when no later unit reads that
     // texel: it samples into `previous`, and the unit's stage is gone.
     bool sampled_into_previous = !external && !float_chain && base_formats.size() > 0 && base_formats[0] &&
@@ -93,6 +105,12 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     const StageFunction unit_function = float_chain ? float_unit_stage(options.model) : unit_stage(options.model);
     for (std::size_t unit = sampled_into_previous ? 1 : 0; unit < pass.stages.size(); ++unit)
         stages_.push_back({unit_function, &units_[unit]});
+    // Fog after the last unit, before the tests that read the colour (the alpha test).
+    if (pass.fog) {
+        fog_ = make_fog_context(*pass.fog, options.model, external ? nullptr : &resolve_fog_coordinate(bindings, framebuffer));
+        if (!external) stages_.push_back({&load_fog_coordinate, &fog_});
+        stages_.push_back({float_chain ? &apply_fog_float : &apply_fog, &fog_});
+    }
     if (float_chain) stages_.push_back({&round_float_fragment, nullptr});
 
     // Tests run before texturing for geometry unless an alpha test may discard afterwards.
@@ -159,7 +177,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         store_.write[std::size_t(channel)] = pass.color_mask[std::size_t(channel)] && layout.bits[std::size_t(channel)] > 0;
     stages_.push_back({layout.is_float ? &store_float : &store_codes, &store_});
 
-    if (options.fast_paths && !external) {
+    if (options.fast_paths && !external && !pass.fog) {
         std::array<const Texture*, max_texture_units> unit_textures{};
         for (std::size_t unit = 0; unit < pass.stages.size(); ++unit)
             if (base_formats[unit]) unit_textures[unit] = samples_[unit].texture;

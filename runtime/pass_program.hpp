@@ -17,6 +17,7 @@
 #include "runtime/blend.hpp"
 #include "runtime/combine.hpp"
 #include "runtime/fast_paths.hpp"
+#include "runtime/fog.hpp"
 #include "runtime/fragment_ops.hpp"
 #include "runtime/image.hpp"
 #include "runtime/span.hpp"
@@ -31,7 +32,7 @@ namespace passplan::runtime {
 
 enum class FragmentInputs : unsigned char {
     FullScreen, // every pixel, texel (x, y) for pixel (x, y), the pass's quad depth
-    External,   // the caller fills alive, fragment_depth, texel[unit] and primary
+    External,   // the caller fills alive, fragment_depth, texel[unit], primary and fog_coordinate
 };
 
 // Finds the texture a stage names (a binding or a temporary); throws InputError if none.
@@ -79,6 +80,7 @@ private:
     int unit_count_ = 0;
     bool reads_primary_ = false;
     ScissorContext scissor_;
+    FogContext fog_;
     AlphaTestContext alpha_test_;
     StencilDepthContext stencil_depth_;
     BlendContext blend_;

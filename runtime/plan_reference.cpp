@@ -4,6 +4,7 @@
 
 #include "compiler/base_format.hpp"
 #include "runtime/exact_fragment_ops.hpp"
+#include "runtime/fog.hpp"
 #include "support/diagnostic.hpp"
 
 #include <algorithm>
@@ -210,6 +211,10 @@ ImageF reference_clamped_rows(const plan::Plan& plan, const Bindings& bindings, 
                                               stage.constant[2] / 255.0, stage.constant[3] / 255.0}};
                     value = stage.mode == TexEnvMode::Combine ? run_combine(stage, int(u), sources)
                                                               : run_classic(stage, unit_formats[u], at_pixel[u], sources);
+                }
+                if (pass.fog) {
+                    const double f = fog_factor(*pass.fog, fog_coordinate_at(bindings, width, height, x, y));
+                    for (int k = 0; k < 3; ++k) value[k] = fog_blend(f, value[k], pass.fog->color[std::size_t(k)] / 255.0);
                 }
                 if (pass.alpha_test.enabled &&
                     !alpha_test_passes(pass.alpha_test.function, value[3], pass.alpha_test.reference / 255.0))

@@ -3,6 +3,7 @@
 #include "compiler/base_format.hpp"
 #include "compiler/evaluate.hpp"
 #include "runtime/binding_check.hpp"
+#include "runtime/fog.hpp"
 #include "support/diagnostic.hpp"
 
 #include <algorithm>
@@ -35,6 +36,32 @@ static const Texture& primary_for(const Bindings& bindings, int width, int heigh
     if (bindings.primary_color->width != width || bindings.primary_color->height != height)
         throw InputError("the vertex colour binding does not have the framebuffer's size");
     return *bindings.primary_color;
+}
+
+const plan::FogState* output_fog(const plan::Plan& plan) {
+    for (const plan::Step& step : plan.steps)
+        if (const auto* pass = std::get_if<plan::Pass>(&step); pass && pass->fog) return &*pass->fog;
+    return nullptr;
+}
+
+double fog_coordinate_at(const Bindings& bindings, int width, int height, int x, int y) {
+    if (!bindings.fog_coordinate) throw InputError(unbound_input_message(fog_coordinate_name));
+    const Texture& image = *bindings.fog_coordinate;
+    if (image.width == 1 && image.height == 1) return image.texels.front()[0] / 255.0;
+    if (image.width != width || image.height != height)
+        throw InputError("the fog coordinate binding does not have the framebuffer's size");
+    return image.at(x, y)[0] / 255.0;
+}
+
+void fog_exact_rows(ImageF& image, const plan::FogState& fog, const Bindings& bindings, int width, int height,
+                    int row_begin) {
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const double f = fog_factor(fog, fog_coordinate_at(bindings, width, height, x, row_begin + y));
+            double* pixel = &image.rgba[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4];
+            for (int channel = 0; channel < 3; ++channel)
+                pixel[channel] = fog_blend(f, pixel[channel], fog.color[std::size_t(channel)] / 255.0);
+        }
 }
 
 ImageF reference_exact(const ir::Graph& graph, const Bindings& bindings, int width, int height) {

@@ -34,6 +34,19 @@ ImageF reference_exact_rows(const ir::Graph& graph, const Bindings& bindings, in
 ImageF reference_clamped_rows(const plan::Plan& plan, const Bindings& bindings, int width, int height, int row_begin,
                               int row_end);
 
+// The fog a plan's result stands for: the fog of its first pass with fog (later passes fog
+// with the same factor, with the fog colour or black as their blend needs), or null. The
+// meaning of a plan with fog is its expression's value fogged once, at the output.
+const plan::FogState* output_fog(const plan::Plan& plan);
+
+// Fogs rows row_begin.. of an image of exact values in real arithmetic, as the output fog of
+// a plan: rgb = f·v + (1 − f)·Cf with f of the `fog_coordinate` binding at each pixel.
+void fog_exact_rows(ImageF& image, const plan::FogState& fog, const Bindings& bindings, int width, int height,
+                    int row_begin);
+
+// The fog coordinate c = k/255 of pixel (x, y), from the binding (1×1: every pixel's).
+double fog_coordinate_at(const Bindings& bindings, int width, int height, int x, int y);
+
 // The real value a texel contributes as a texture source, after its base format's mapping
 // (ES 1.1 Table 3.14): RGB and LUMINANCE read alpha 1, ALPHA reads colour 0.
 ir::Vec4 texel_value(const Texture& texture, int x, int y);

@@ -60,6 +60,7 @@ struct SpanState {
     alignas(64) float output_float[4][span_capacity];
     alignas(64) std::uint16_t dither_threshold[span_capacity];
     alignas(64) std::uint32_t fragment_depth[span_capacity]; // geometry: per-lane depth codes
+    alignas(64) double fog_coordinate[span_capacity];        // c of passes with fog (runtime/fog.hpp)
     alignas(64) std::uint8_t alive[span_capacity]; // 0 once a test discards the fragment
 };
 

@@ -49,6 +49,21 @@ void add_depth_stencil(Random& random, plan::Pass& pass) {
 } // namespace
 
 // A random plan over textures A, B, C (and the temporaries its copies make).
+// Fog of every mode: LINEAR over a random part of [−0.25, 1.25] (either direction, sometimes
+// narrow), EXP and EXP2 of densities up to 6, a random fog colour.
+plan::FogState random_fog(Random& random) {
+    static constexpr FogMode modes[] = {FogMode::Linear, FogMode::Exp, FogMode::Exp2};
+    plan::FogState fog;
+    fog.mode = random.pick(modes);
+    auto coordinate = [&] { return -0.25 + 1.5 * random.below(1025) / 1024.0; };
+    fog.start = coordinate();
+    fog.end = random.chance(0.2) ? fog.start + (random.chance(0.5) ? 1 : -1) / 512.0 : coordinate();
+    if (fog.end == fog.start) fog.end = fog.start + 0.5;
+    fog.density = random.chance(0.1) ? 0.0 : 6.0 * random.below(1025) / 1024.0;
+    fog.color = {random.code(), random.code(), random.code(), random.code()};
+    return fog;
+}
+
 plan::Plan random_plan(Random& random, PixelFormat format, const RandomPlanOptions& options) {
     static constexpr CombineFunction rgb_functions[] = {
         CombineFunction::Replace,  CombineFunction::Modulate,    CombineFunction::Add,     CombineFunction::AddSigned,
@@ -158,6 +173,7 @@ plan::Plan random_plan(Random& random, PixelFormat format, const RandomPlanOptio
         if (random.chance(0.1)) pass.scissor = plan::Scissor{int(random.below(8)), int(random.below(8)), 4, 6};
         if (random.chance(0.04) && format != PixelFormat::Float32) pass.logic_op = random.pick(logic_ops);
         if (options.depth_stencil) add_depth_stencil(random, pass);
+        if (options.fog && random.chance(0.3)) pass.fog = random_fog(random);
         plan.steps.push_back(std::move(pass));
     }
     return plan;

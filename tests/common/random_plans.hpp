@@ -4,7 +4,7 @@
 //
 // A plan reads textures A, B, C and the temporaries its copies make, with up to 3 units a
 // pass (any function, operand, source and scale), blending, dithering, colour masks, alpha
-// tests, scissors, logic ops and, where asked, stencil and depth tests.
+// tests, scissors, logic ops and, where asked, stencil and depth tests and fog.
 
 #include "compiler/plan.hpp"
 #include "runtime/image.hpp"
@@ -38,7 +38,11 @@ struct RandomPlanOptions {
     // GL ES 1.1 has no CONSTANT_COLOR and its kin, and SRC_ALPHA_SATURATE only as a source.
     bool es_blend_factors = false;
     bool depth_stencil = false; // a 24-bit depth and 8-bit stencil buffer, random tests on them
+    bool fog = false;           // passes with fog of every mode (they read the fog_coordinate binding)
 };
+
+// Fog state of a random mode, range, density and colour.
+plan::FogState random_fog(Random& random);
 
 plan::Plan random_plan(Random& random, PixelFormat format, const RandomPlanOptions& options = {});
 

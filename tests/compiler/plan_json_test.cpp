@@ -322,6 +322,35 @@ TEST(PlanJson, EveryGLNameOfEveryEnumIsAccepted) {
     }
 }
 
+// Fog is written only when a pass has it, every field then, and reads back the same.
+TEST(PlanJson, FogRoundTripsAndIsWrittenOnlyWhenOn) {
+    Plan plan;
+    Pass plain;
+    Pass fogged;
+    FogState fog;
+    fog.mode = FogMode::Linear;
+    fog.start = 0.25;
+    fog.end = 3;
+    fog.density = 0.5;
+    fog.color = {10, 20, 30, 40};
+    fogged.fog = fog;
+    plan.steps = {plain, fogged};
+    const std::string json = plan_to_json(plan);
+    for (const char* member : {"\"mode\": \"LINEAR\"", "\"start\": 0.25", "\"end\": 3.0", "\"density\": 0.5",
+                               "\"color\": [10, 20, 30, 40]"})
+        EXPECT_NE(json.find(member), std::string::npos) << member << "\n" << json;
+    EXPECT_EQ(json.find("\"fog\""), json.rfind("\"fog\"")); // the first pass writes none
+    EXPECT_EQ(load_plan(json, "p.json"), plan);
+    // Omitted fields take GL's defaults; null is off.
+    const Plan loaded = load_plan(R"({"version": 1, "steps": [{"kind": "pass", "fog": {}}, {"kind": "pass", "fog": null}]})",
+                                  "p.json");
+    EXPECT_EQ(std::get<Pass>(loaded.steps[0]).fog, FogState{});
+    EXPECT_EQ(std::get<Pass>(loaded.steps[0]).fog->mode, FogMode::Exp);
+    EXPECT_FALSE(std::get<Pass>(loaded.steps[1]).fog.has_value());
+    // end = start is fine for the modes that do not read them.
+    EXPECT_EQ(load_error(R"({"version": 1, "steps": [{"kind": "pass", "fog": {"mode": "EXP", "start": 1, "end": 1}}]})"), "");
+}
+
 // --- bad plans ---------------------------------------------------------------------------
 
 // Every file in tests/golden/plans/bad/ gives exactly the diagnostic in its .expected file.
@@ -336,7 +365,7 @@ TEST(PlanJson, EveryBadPlanGivesItsGoldenDiagnostic) {
         expect_golden(expected_path, actual);
         ++cases;
     }
-    EXPECT_EQ(cases, 42);
+    EXPECT_EQ(cases, 47);
 }
 
 TEST(PlanJson, UnknownFieldsPointAtTheirName) {

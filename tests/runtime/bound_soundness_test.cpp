@@ -3,8 +3,8 @@
 // 1. Every per-unit constant of compiler/rounding_error.hpp is the exact worst case of the
 //    runtime's own formulas over all 8-bit inputs (pairs, triples, every DOT3 sum).
 // 2. Soundness: random plans (stages, functions, operands, scales, blends, masks, copies,
-//    clears, dithering, every framebuffer format) and plans compiled from random expressions
-//    on the built-in targets, run on random 8-bit textures under every rounding model: the
+//    clears, dithering, fog of every mode, every framebuffer format) and plans compiled from
+//    random expressions on the built-in targets, run on random 8-bit textures under every rounding model: the
 //    measured |pipeline − exact| of every pixel and channel never exceeds the bound.
 //    The normal run checks 100,000 random plans (each on 4×4 random inputs, under every
 //    model) and the compiled ones; PASSPLAN_LONG_TESTS=1 runs 10^6 random plans.
@@ -16,6 +16,7 @@
 #include "compiler/target.hpp"
 #include "runtime/combine.hpp"
 #include "runtime/executor.hpp"
+#include "runtime/fog.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/pixel_convert.hpp"
 #include "runtime/prng.hpp"
@@ -373,6 +374,12 @@ private:
                                                                 args(stage.alpha, 3, 1), args(stage.alpha, 3, 2));
                 previous = out;
             }
+            if (pass.fog) {
+                // Fog blends the fragment colour, which is in [0,1], towards the fog colour.
+                const double f = fog_factor(*pass.fog, bindings_.fog_coordinate->texels[index][0] / 255.0);
+                for (std::size_t c = 0; c < 3; ++c)
+                    previous[c] = fog_blend(f, std::clamp(previous[c], 0.0, 1.0), pass.fog->color[c] / 255.0);
+            }
             if (pass.scissor && (x < pass.scissor->x || x >= pass.scissor->x + pass.scissor->width ||
                                  window_y < pass.scissor->y || window_y >= pass.scissor->y + pass.scissor->height))
                 continue;
@@ -473,7 +480,9 @@ TEST(BoundSoundness, RandomPlansNeverExceedTheBound) {
     Check check;
     for (int index = 0; index < plans; ++index) {
         const PixelFormat format = random.pick(formats);
-        const plan::Plan plan = random_plan(random, format);
+        test_support::RandomPlanOptions plan_options;
+        plan_options.fog = true;
+        const plan::Plan plan = random_plan(random, format, plan_options);
         Bindings bindings;
         BoundFacts facts;
         facts.constant_error_lsb = 0; // the codes are the meaning here
@@ -483,6 +492,7 @@ TEST(BoundSoundness, RandomPlansNeverExceedTheBound) {
             if (random.chance(0.5)) facts.texture_formats[name] = base;
         }
         bindings.primary_color = random_texture(random, size, TextureFormat::Rgba);
+        bindings.fog_coordinate = random_texture(random, size, TextureFormat::Rgba);
         const std::vector<Vec4> exact = ExactPlan(plan, bindings, format, size).run();
         for (RoundingModel model : all_models) {
             Framebuffer framebuffer = make_framebuffer(size, size, format);
