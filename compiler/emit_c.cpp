@@ -143,6 +143,11 @@ public:
         return true;
     }
     bool set(const std::string& key, const std::string& call) { return set(key, call, call); }
+    bool set(const std::string& key, const std::string& value, const std::vector<std::string>& calls) {
+        if (!changes(key, value)) return false;
+        for (const auto& call : calls) line(call);
+        return true;
+    }
 
     void enable(const std::string& capability, bool on) {
         set(capability, (on ? "glEnable(" : "glDisable(") + capability + ");");
@@ -279,8 +284,11 @@ private:
                 " * the quad) on units 0 .. texture_units-1. When vertex_color is GL_TRUE the quad carries the\n"
                 " * bound colour input as its vertex colour; when GL_FALSE it must use the current colour\n"
                 " * (the pass has just set it with glColor4ub), so no colour array may be enabled.\n"
-                " * draw_quad may change the active texture unit but no other GL state.\n"
-                " * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,\n"
+                " * draw_quad may change the active texture unit but no other GL state.\n";
+        if (uses_fog(plan_))
+            text += " * With GL_FOG on, the quad's vertices lie at the caller's fog coordinate c as their eye\n"
+                    " * distance (eye z = -c), at window depth window_z all the same.\n";
+        text += " * Entry state: GL's defaults for what the plan does not set (blend equation FUNC_ADD,\n"
                 " * texturing off on units the plan does not use). The function leaves the state of its last step.\n"
                 " */\n";
         if (!entry_points_.empty()) text += "#include <EGL/egl.h>\n";
@@ -430,6 +438,25 @@ private:
         }
     }
 
+    // Only plans with fog touch it, so that the C of every other plan stays as it was.
+    void write_fog(GlCalls& calls, const Pass& pass) {
+        calls.enable("GL_FOG", pass.fog.has_value());
+        if (!pass.fog) return;
+        const FogState& fog = *pass.fog;
+        calls.set("fog mode", "glFogf(GL_FOG_MODE, (GLfloat)" + gl(name_of(fog.mode)) + ");");
+        if (fog.mode == FogMode::Linear) {
+            calls.set("fog start", "glFogf(GL_FOG_START, " + float_literal(fog.start) + ");");
+            calls.set("fog end", "glFogf(GL_FOG_END, " + float_literal(fog.end) + ");");
+        } else {
+            calls.set("fog density", "glFogf(GL_FOG_DENSITY, " + float_literal(fog.density) + ");");
+        }
+        std::string values;
+        for (std::size_t i = 0; i < 4; ++i) values += (i ? ", " : "") + unorm_literal(fog.color[i]);
+        calls.set("fog colour", values,
+                  {"{", "    static const GLfloat fog_color[4] = {" + values + "};", "    glFogfv(GL_FOG_COLOR, fog_color);",
+                   "}"});
+    }
+
     void set_color_mask(GlCalls& calls, const std::array<bool, 4>& mask) {
         calls.set("color mask", "glColorMask(" + gl_boolean(mask[0]) + ", " + gl_boolean(mask[1]) + ", " +
                                     gl_boolean(mask[2]) + ", " + gl_boolean(mask[3]) + ");");
@@ -446,6 +473,7 @@ private:
                        std::to_string(colour[2]) + ", " + std::to_string(colour[3]) + ");");
         }
         write_tests(calls, pass);
+        if (uses_fog(plan_)) write_fog(calls, pass);
         calls.enable("GL_COLOR_LOGIC_OP", pass.logic_op.has_value());
         if (pass.logic_op) calls.set("logic op", "glLogicOp(" + gl(name_of(*pass.logic_op)) + ");");
         write_blend(calls, pass.blend);

@@ -9,8 +9,9 @@
 //
 // (the names follow `function_name`). The function runs the steps in order: per pass it sets
 // the texture units (glActiveTexture, glBindTexture, glTexEnvi/f/fv), glColor4ub, the tests,
-// blending (glBlendFunc, or glBlendFuncSeparateOES / glBlendEquation[Separate]OES from
-// <GLES/glext.h> where the plan needs them), dither, logic op and colour mask, then calls
+// fog (glFogf, glFogfv) in plans that have it, blending (glBlendFunc, or
+// glBlendFuncSeparateOES / glBlendEquation[Separate]OES from <GLES/glext.h> where the plan
+// needs them), dither, logic op and colour mask, then calls
 // `draw_quad` once; copies are glCopyTexSubImage2D of the width×height framebuffer, clears
 // glClear. GL state is tracked across the function, so a call is issued only where the state
 // changes. The generated file's own comment spells out what the caller provides.

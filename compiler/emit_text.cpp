@@ -175,6 +175,13 @@ std::string depth_text(const DepthState& depth) {
     return text;
 }
 
+std::string fog_text(const FogState& fog) {
+    const std::string mode(name_of(fog.mode));
+    const std::string colour = ", colour " + colour_text(fog.color);
+    if (fog.mode == FogMode::Linear) return mode + " from " + number_text(fog.start) + " to " + number_text(fog.end) + colour;
+    return mode + " density " + number_text(fog.density) + colour;
+}
+
 std::string mask_text(const std::array<bool, 4>& mask) {
     std::string text;
     for (std::size_t i = 0; i < 4; ++i) text += mask[i] ? "rgba"[i] : '-';
@@ -187,6 +194,7 @@ std::string pass_text(const Pass& pass, int number, std::size_t texture_width) {
         text += stage_text(pass.stages[unit], int(unit), texture_width);
     if (pass.stages.empty()) text += row("units", "none (primary colour only)");
     if (pass.primary_color) text += row("primary", colour_text(*pass.primary_color));
+    if (pass.fog) text += row("fog", fog_text(*pass.fog));
     if (pass.scissor)
         text += row("scissor", std::to_string(pass.scissor->width) + "×" + std::to_string(pass.scissor->height) +
                                    " at (" + std::to_string(pass.scissor->x) + ", " +

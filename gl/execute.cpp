@@ -133,6 +133,7 @@ public:
             }
             glActiveTexture(GL_TEXTURE0);
             if (blend_equation_) blend_equation_(GL_FUNC_ADD_OES);
+            glDisable(GL_FOG);
             check_error("the set-up of the hosted plan");
             body(context);
             check_error("the hosted plan");
@@ -387,6 +388,23 @@ private:
             blend_equation_(GLenum(blend.equation_rgb));
     }
 
+    // GL_FOG and its state, as glFog takes it: the mode as a float enum, the colour k/255.
+    static void set_fog(const Pass& pass) {
+        if (!pass.fog) {
+            glDisable(GL_FOG);
+            return;
+        }
+        const plan::FogState& fog = *pass.fog;
+        glEnable(GL_FOG);
+        glFogf(GL_FOG_MODE, GLfloat(GLenum(fog.mode)));
+        glFogf(GL_FOG_START, GLfloat(fog.start));
+        glFogf(GL_FOG_END, GLfloat(fog.end));
+        glFogf(GL_FOG_DENSITY, GLfloat(fog.density));
+        const GLfloat colour[4] = {fog.color[0] / 255.0f, fog.color[1] / 255.0f, fog.color[2] / 255.0f,
+                                   fog.color[3] / 255.0f};
+        glFogfv(GL_FOG_COLOR, colour);
+    }
+
     void set_tests(const Pass& pass) {
         if (pass.scissor) {
             glEnable(GL_SCISSOR_TEST);
@@ -448,6 +466,7 @@ private:
         else if (bindings_.primary_color) colour = bindings_.primary_color->texels.front();
         glColor4ub(colour[0], colour[1], colour[2], colour[3]);
         set_tests(pass);
+        set_fog(pass);
         set_blend(pass.blend);
         if (geometry_) {
             if (const auto found = geometry_->passes.find(step); found != geometry_->passes.end()) {
@@ -504,10 +523,23 @@ private:
     // 0 .. units − 1; with vertex_color, the bound colour as its vertex colour, else the
     // current colour. A colour that varies per pixel is drawn as one small quad a pixel,
     // each carrying its pixel's colour: a constant over a triangle interpolates to itself.
+    //
+    // With a fog coordinate bound, a vertex lies at eye z = −c (fog reads |z_e|), and the
+    // projection puts every vertex at clip z = 2·window_z − 1 whatever its eye z; a coordinate
+    // that varies per pixel is drawn one quad a pixel too.
     void draw_quad(GLfloat window_z, int units, bool vertex_color) {
-        const bool per_pixel = vertex_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color);
+        const runtime::Texture* fog = bindings_.fog_coordinate ? &*bindings_.fog_coordinate : nullptr;
+        const bool per_pixel_colour = vertex_color && bindings_.primary_color && !is_uniform(*bindings_.primary_color);
+        const bool per_pixel_fog = fog && !is_uniform(*fog);
+        const bool per_pixel = per_pixel_colour || per_pixel_fog;
         const int columns = per_pixel ? width_ : 1, rows = per_pixel ? height_ : 1;
         const GLfloat z = 2.0f * window_z - 1.0f;
+        if (fog) {
+            const GLfloat projection[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, z, 1}; // column-major
+            glMatrixMode(GL_PROJECTION);
+            glLoadMatrixf(projection);
+            glMatrixMode(GL_MODELVIEW);
+        }
         // Colours as floats k/255, as Mesa stores a glColor4ub (an unsigned-byte array would
         // be converted as k·(1/255), one rounding apart).
         std::vector<GLfloat> positions, coordinates, colours;
@@ -519,12 +551,15 @@ private:
             for (int column = 0; column < columns; ++column) {
                 // Window row `row` from the bottom is image row rows − 1 − row.
                 const Rgba8 colour = !bindings_.primary_color ? Rgba8{255, 255, 255, 255}
-                                     : per_pixel ? bindings_.primary_color->at(column, rows - 1 - row)
-                                                 : bindings_.primary_color->texels.front();
+                                     : per_pixel_colour ? bindings_.primary_color->at(column, rows - 1 - row)
+                                                        : bindings_.primary_color->texels.front();
+                const GLfloat eye_z = !fog ? z
+                                      : -GLfloat((per_pixel_fog ? fog->at(column, rows - 1 - row) : fog->texels.front())[0] /
+                                                 255.0);
                 const GLfloat s0 = GLfloat(column) / GLfloat(columns), s1 = GLfloat(column + 1) / GLfloat(columns);
                 const GLfloat t0 = GLfloat(row) / GLfloat(rows), t1 = GLfloat(row + 1) / GLfloat(rows);
                 for (const auto& [s, t] : {std::pair{s0, t0}, {s1, t0}, {s0, t1}, {s0, t1}, {s1, t0}, {s1, t1}}) {
-                    positions.insert(positions.end(), {2 * s - 1, 2 * t - 1, z});
+                    positions.insert(positions.end(), {2 * s - 1, 2 * t - 1, eye_z});
                     coordinates.insert(coordinates.end(), {s, t});
                     for (const std::uint8_t code : colour) colours.push_back(GLfloat(code) / 255.0f);
                 }
@@ -547,6 +582,11 @@ private:
         }
         glDrawArrays(GL_TRIANGLES, 0, GLsizei(vertices));
         if (vertex_color) glDisableClientState(GL_COLOR_ARRAY);
+        if (fog) {
+            glMatrixMode(GL_PROJECTION);
+            glLoadIdentity();
+            glMatrixMode(GL_MODELVIEW);
+        }
     }
 
     static void hosted_draw_quad(float window_z, int texture_units, unsigned char vertex_color, void* user_data) {

@@ -36,8 +36,9 @@ MesaFogParameters mesa_fog_parameters(const plan::FogState& fog) {
 
 float llvmpipe_exp2(float x) {
     // lp_build_exp2: x clamped to [−126.99999, 128], split at floor(x); 2^ipart built in the
-    // exponent bits, 2^fpart by the minimax polynomial of lp_build_exp2_polynomial,
-    // evaluated as its even and odd halves in x², each step a multiply then an add.
+    // exponent bits, 2^fpart by the minimax polynomial of lp_build_exp2_polynomial, evaluated
+    // as its even and odd halves in x², each step a multiply-add (lp_build_mad), which LLVM
+    // fuses on a host with FMA, as the measurements were made (docs/precision.md).
     constexpr float coefficients[6] = {1.0f, float(0.693153073200168932794), float(0.240153617044375388211),
                                        float(0.0558263180532956664775), float(0.00898934009049466391101),
                                        float(0.00187757667519147912699)};
@@ -47,11 +48,11 @@ float llvmpipe_exp2(float x) {
     const float fpart = x - ipart;
     const float x2 = fpart * fpart;
     float even = coefficients[4], odd = coefficients[5];
-    odd = x2 * odd + coefficients[3];
-    even = x2 * even + coefficients[2];
-    odd = x2 * odd + coefficients[1];
-    even = x2 * even + coefficients[0];
-    const float polynomial = odd * fpart + even;
+    odd = std::fma(x2, odd, coefficients[3]);
+    even = std::fma(x2, even, coefficients[2]);
+    odd = std::fma(x2, odd, coefficients[1]);
+    even = std::fma(x2, even, coefficients[0]);
+    const float polynomial = std::fma(odd, fpart, even);
     const std::uint32_t exponent_bits = std::uint32_t(int(ipart) + 127) << 23; // 0 below 2^−126, as llvmpipe flushes
     float power = 0;
     std::memcpy(&power, &exponent_bits, sizeof power);

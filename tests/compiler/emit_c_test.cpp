@@ -64,7 +64,7 @@ TEST(EmitC, EverySamplePlanEmitsItsGoldenCAndItCompiles) {
         EXPECT_EQ(result.exit_status, 0) << stem << ":\n" << result.messages;
         ++samples;
     }
-    EXPECT_EQ(samples, 4);
+    EXPECT_EQ(samples, 5);
 }
 
 TEST(EmitC, TheCompilersAbPlusCdPlanCompilesForEveryGLES1Target) {

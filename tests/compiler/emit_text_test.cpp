@@ -31,7 +31,7 @@ TEST(EmitText, EverySamplePlanListsAsItsGoldenFile) {
         expect_golden((entry.path().parent_path() / (entry.path().stem().string() + ".txt")).string(), listing);
         ++samples;
     }
-    EXPECT_EQ(samples, 4);
+    EXPECT_EQ(samples, 5);
 }
 
 TEST(EmitText, TheDocumentedListingIsCurrent) {

@@ -21,6 +21,8 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace passplan::gl::testing {
 
@@ -104,8 +106,10 @@ inline std::size_t first_differing_step(Device& device, const plan::Plan& plan, 
     return plan.steps.size();
 }
 
-// Runs `plans` random plans on the device and under `model`; every value must agree.
-inline void expect_random_plans_match(Device& device, RoundingModel model, int plans, std::uint64_t seed) {
+// Runs `plans` random plans on the device and under `model`; every value must agree. With
+// `fog`, passes have fog too, and a fog coordinate is bound (one, or one a pixel).
+inline void expect_random_plans_match(Device& device, RoundingModel model, int plans, std::uint64_t seed,
+                                      bool fog = false) {
     static constexpr PixelFormat formats[] = {PixelFormat::Rgba8888, PixelFormat::Rgb888, PixelFormat::Rgb565,
                                               PixelFormat::Rgba4444, PixelFormat::Rgba5551};
     static constexpr TextureFormat input_formats[] = {TextureFormat::Rgba,  TextureFormat::Rgba,
@@ -115,6 +119,7 @@ inline void expect_random_plans_match(Device& device, RoundingModel model, int p
     test_support::RandomPlanOptions options;
     options.es_blend_factors = true;
     options.depth_stencil = true;
+    options.fog = fog;
     Random random(seed);
     std::size_t values = 0, differing = 0, failed_plans = 0;
     for (int index = 0; index < plans; ++index) {
@@ -125,6 +130,8 @@ inline void expect_random_plans_match(Device& device, RoundingModel model, int p
             bindings.textures[name] = test_support::random_texture(random, size, random.pick(input_formats));
         // One vertex colour, or one a pixel.
         bindings.primary_color = test_support::random_texture(random, random.chance(0.5) ? 1 : size, TextureFormat::Rgba);
+        if (fog)
+            bindings.fog_coordinate = test_support::random_texture(random, random.chance(0.3) ? 1 : size, TextureFormat::Rgba);
         runtime::Framebuffer emulated;
         GlRun run;
         try {
@@ -151,9 +158,58 @@ inline void expect_random_plans_match(Device& device, RoundingModel model, int p
                           << comparison.first << "; textures" << texture_formats(bindings) << "\n"
                           << plan::emit_text(plan);
     }
-    std::printf("%d random plans under %s: %zu of %zu values differ (%zu plans)\n", plans,
+    std::printf("%d random plans%s under %s: %zu of %zu values differ (%zu plans)\n", plans, fog ? " with fog" : "",
                 std::string(name_of(model)).c_str(), differing, values, failed_plans);
     EXPECT_EQ(differing, 0u);
+}
+
+// --- fog ----------------------------------------------------------------------------------
+
+inline plan::FogState fog_of(FogMode mode, double start, double end, double density, plan::Rgba8 colour) {
+    plan::FogState fog;
+    fog.mode = mode;
+    fog.start = start;
+    fog.end = end;
+    fog.density = density;
+    fog.color = colour;
+    return fog;
+}
+
+// One pass, REPLACE(A) of noise or (without a unit) a glColor, fogged with `fog`; column x has
+// fog coordinate x/255, so every code of c meets 64 colours.
+inline Comparison compare_fog(Device& device, const plan::FogState& fog, bool with_unit, RoundingModel model) {
+    plan::Plan plan;
+    plan.rounding = model;
+    plan::Pass pass;
+    if (with_unit) {
+        plan.textures = {"A"};
+        plan::TextureStage stage;
+        stage.texture = "A";
+        stage.mode = TexEnvMode::Replace;
+        pass.stages = {stage};
+    } else {
+        pass.primary_color = plan::Rgba8{200, 90, 17, 255};
+    }
+    pass.fog = fog;
+    plan.steps = {pass};
+    const int width = 256, height = 64;
+    runtime::Bindings bindings;
+    bindings.textures["A"] = runtime::generate_procedural(runtime::Noise{5}, width, height);
+    bindings.fog_coordinate = runtime::generate_procedural(runtime::Gradient{runtime::GradientAxis::X}, width, height);
+    const GlRun run = execute_on_device(device, plan, bindings, width, height);
+    return compare(run.framebuffer, emulate(plan, bindings, width, height, model));
+}
+
+// 60 fog states: each mode, LINEAR over ranges that shrink and shift (one reversed end to
+// start among them), densities from 0.05 to 7.3, a fog colour each; every fifth without a unit.
+inline std::vector<std::pair<plan::FogState, bool>> many_fog_states() {
+    static constexpr FogMode modes[] = {FogMode::Linear, FogMode::Exp, FogMode::Exp2};
+    std::vector<std::pair<plan::FogState, bool>> states;
+    for (int i = 0; i < 60; ++i) {
+        const plan::Rgba8 colour{std::uint8_t(i * 7), std::uint8_t(255 - i), std::uint8_t(i * 13), 0};
+        states.emplace_back(fog_of(modes[i % 3], -0.3 + i * 0.0074, 1.1 - i * 0.0082, 0.05 + i * 0.122, colour), i % 5 != 0);
+    }
+    return states;
 }
 
 } // namespace passplan::gl::testing

@@ -1,8 +1,8 @@
 // The emitted C of compiler/emit_c.hpp, built with the system's C compiler and linked with
 // -lGLESv1_CM -lEGL alone, called in the GL backend's context on the framebuffer and inputs
 // execute_on_device sets up: its bytes must be the plan's own execution on the device, for
-// the pass-count table on every ES target and 200 random plans (copies, clears, every test
-// and blend state, all five framebuffer formats, per-pixel vertex colours).
+// the pass-count table on every ES target, 200 random plans (copies, clears, every test
+// and blend state, all five framebuffer formats, per-pixel vertex colours) and 40 with fog.
 
 #include "compiler/compile.hpp"
 #include "compiler/emit_c.hpp"
@@ -56,6 +56,20 @@ std::vector<Case> cases() {
         for (const std::string& name : item.plan.textures)
             item.bindings.textures[name] = test_support::random_texture(random, item.size, random.pick(input_formats));
         item.bindings.primary_color = test_support::random_texture(random, random.chance(0.5) ? 1 : item.size, TextureFormat::Rgba);
+        all.push_back(std::move(item));
+    }
+    // Fog of every mode, with a fog coordinate a pixel or one for all.
+    options.fog = true;
+    Random fog_random(20261224);
+    for (int index = 0; index < 40; ++index) {
+        Case item;
+        item.what = "random plan with fog " + std::to_string(index);
+        item.plan = test_support::random_plan(fog_random, fog_random.pick(formats), options);
+        item.size = 8;
+        for (const std::string& name : item.plan.textures)
+            item.bindings.textures[name] = test_support::random_texture(fog_random, item.size, fog_random.pick(input_formats));
+        item.bindings.primary_color = test_support::random_texture(fog_random, fog_random.chance(0.5) ? 1 : item.size, TextureFormat::Rgba);
+        item.bindings.fog_coordinate = test_support::random_texture(fog_random, fog_random.chance(0.3) ? 1 : item.size, TextureFormat::Rgba);
         all.push_back(std::move(item));
     }
     return all;

@@ -197,5 +197,42 @@ TEST(GlExecute, ExtensionsArePickedFromThePlan) {
                                         "GL_OES_packed_depth_stencil", "GL_OES_rgb8_rgba8", "GL_OES_stencil_wrap"}));
 }
 
+// --- fog --------------------------------------------------------------------------------
+
+using testing::fog_of;
+
+// Fog on the device: the fog coordinate is the quad's eye distance (a quad a pixel when it
+// varies), glFog sets the state; the llvmpipe model agrees value for value.
+TEST(GlExecute, FogMatchesTheLlvmpipeModel) {
+    const std::pair<const char*, plan::FogState> cases[] = {
+        {"linear 0..1", fog_of(FogMode::Linear, 0, 1, 1, {255, 255, 255, 0})},
+        {"linear 0.2..0.7", fog_of(FogMode::Linear, 0.2, 0.7, 1, {30, 60, 200, 255})},
+        {"linear reversed", fog_of(FogMode::Linear, 1, 0.1, 1, {128, 128, 128, 128})},
+        {"exp 1", fog_of(FogMode::Exp, 0, 1, 1, {255, 255, 255, 0})},
+        {"exp 3.7", fog_of(FogMode::Exp, 0, 1, 3.7, {30, 60, 200, 255})},
+        {"exp2 1", fog_of(FogMode::Exp2, 0, 1, 1, {255, 255, 255, 0})},
+        {"exp2 2.5", fog_of(FogMode::Exp2, 0, 1, 2.5, {0, 0, 0, 0})},
+    };
+    for (const auto& [name, fog] : cases)
+        for (const bool with_unit : {true, false}) {
+            const testing::Comparison comparison = testing::compare_fog(device(), fog, with_unit, RoundingModel::Llvmpipe);
+            EXPECT_EQ(comparison.differing, 0u) << name << (with_unit ? "" : ", no unit") << ": " << comparison.first;
+        }
+}
+
+// 60 fog states on every fog coordinate code and 64 colours each: the llvmpipe model agrees on
+// all 3,932,160 values; the exact model (f in double) differs on a few hundred, where the
+// blend lies within float error of a tie, so the comparison tells the models apart.
+TEST(GlExecute, FogOfManyStatesMatchesTheLlvmpipeModel) {
+    std::size_t llvmpipe = 0, exact = 0;
+    for (const auto& [fog, with_unit] : testing::many_fog_states()) {
+        llvmpipe += testing::compare_fog(device(), fog, with_unit, RoundingModel::Llvmpipe).differing;
+        exact += testing::compare_fog(device(), fog, with_unit, RoundingModel::Exact).differing;
+    }
+    EXPECT_EQ(llvmpipe, 0u);
+    EXPECT_GT(exact, 0u);
+    std::printf("fog on llvmpipe: the llvmpipe model differs on %zu values, the exact model on %zu\n", llvmpipe, exact);
+}
+
 } // namespace
 } // namespace passplan::gl

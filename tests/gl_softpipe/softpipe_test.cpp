@@ -20,6 +20,24 @@ TEST(RandomPlansOnSoftpipe, MatchTheSoftpipeModelValueForValue) {
     expect_random_plans_match(softpipe(), RoundingModel::Softpipe, 1000, 20261221);
 }
 
+TEST(RandomPlansOnSoftpipe, WithFogMatchTheSoftpipeModelValueForValue) {
+    expect_random_plans_match(softpipe(), RoundingModel::Softpipe, 300, 20261223, true);
+}
+
+// The fog states of tests/gl/execute_test.cpp on every fog coordinate code: softpipe's powf and
+// its lerp f·(C − Cf) + Cf.
+TEST(FogOnSoftpipe, ManyStatesMatchTheSoftpipeModel) {
+    std::size_t differing = 0, values = 0;
+    for (const auto& [fog, with_unit] : many_fog_states()) {
+        const Comparison comparison = compare_fog(softpipe(), fog, with_unit, RoundingModel::Softpipe);
+        differing += comparison.differing;
+        values += comparison.values;
+        EXPECT_EQ(comparison.differing, 0u) << name_of(fog.mode) << " " << fog.start << " " << fog.end << " "
+                                            << fog.density << ": " << comparison.first;
+    }
+    std::printf("fog on softpipe: %zu of %zu values differ\n", differing, values);
+}
+
 class PassCountTableOnSoftpipe : public ::testing::TestWithParam<test_support::PassCountRow> {};
 
 TEST_P(PassCountTableOnSoftpipe, MatchesTheSoftpipeModel) {
