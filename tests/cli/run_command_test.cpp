@@ -187,6 +187,28 @@ TEST(RunCommand, PlanFromCompileGivesTheSameImageBytes) {
               runtime::read_image_file(folder + "/direct.png").texels);
 }
 
+// The golden fogged plan: A*B fogged towards a colour, C*D added fogged towards black, is the
+// expression fogged once; with A·B + C·D ≤ 1 its error is the roundings' alone (two products,
+// two fog blends: below 2 LSB).
+TEST(RunCommand, AFoggedPlanIsMeasuredAgainstItsExpressionFoggedOnce) {
+    const std::string folder = scratch_directory("run-fog");
+    const std::string plan = std::string(PASSPLAN_SOURCE_DIR) + "/tests/golden/plans/fog_gles11.json";
+    auto result = run_passplan("run --plan " + shell_quote(plan) +
+                               " -q --bind A=gradient:x --bind B=const:0.5,0.5,0.5 --bind C=gradient:y --bind "
+                               "D=const:0.5,0.5,0.5 --bind fog_coordinate=gradient:x --size 64x64 --report " +
+                               shell_quote(folder + "/r.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const auto report = nlohmann::json::parse(read_file(folder + "/r.json"));
+    const double max_lsb = report["error"]["max_lsb"].get<double>();
+    EXPECT_GT(max_lsb, 0.0);
+    EXPECT_LT(max_lsb, 2.0);
+    // Without the fog coordinate it does not run.
+    auto unbound = run_passplan("run --plan " + shell_quote(plan) +
+                                " -q --bind A=gradient:x --bind B=gradient:y --bind C=checker:8 --bind D=noise:1");
+    EXPECT_EQ(unbound.exit_status, 2);
+    EXPECT_EQ(unbound.err, "passplan: error: no binding for the fog coordinate (use --bind fog_coordinate=SPEC)\n");
+}
+
 TEST(RunCommand, EveryTileSizeAndThreadCountGivesTheSameBytes) {
     const std::string folder = scratch_directory("run-tiles");
     std::string expected;
