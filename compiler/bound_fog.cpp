@@ -17,20 +17,6 @@ using namespace bound_domain;
 
 namespace {
 
-double factor_at(const plan::FogState& fog, double c) {
-    double f = 1.0;
-    switch (fog.mode) {
-    case FogMode::Linear: f = (fog.end - c) / (fog.end - fog.start); break;
-    case FogMode::Exp: f = std::exp(-(fog.density * c)); break;
-    case FogMode::Exp2: {
-        const double t = fog.density * c;
-        f = std::exp(-(t * t));
-        break;
-    }
-    }
-    return std::clamp(f, 0.0, 1.0);
-}
-
 constexpr double float_unit = 0x1p-24; // float32's unit roundoff
 
 // Mesa's exp2 (llvmpipe's polynomial, softpipe's powf) and the float roundings of its argument
@@ -43,7 +29,7 @@ constexpr double exp_factor_error = 1e-6;
 
 Interval fog_factor_range(const plan::FogState& fog, Interval coordinate) {
     // Every mode is monotone in c, EXP2 on each side of 0 (it is even in c).
-    const double at_lo = factor_at(fog, coordinate.lo), at_hi = factor_at(fog, coordinate.hi);
+    const double at_lo = plan::fog_factor(fog, coordinate.lo), at_hi = plan::fog_factor(fog, coordinate.hi);
     Interval range{std::min(at_lo, at_hi), std::max(at_lo, at_hi)};
     if (fog.mode == FogMode::Exp2 && coordinate.contains(0)) range.hi = 1.0;
     // Room for the double arithmetic of f itself.

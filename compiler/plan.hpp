@@ -10,7 +10,9 @@
 #include "compiler/gl_enums.hpp"
 #include "compiler/pixel_format.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -128,6 +130,23 @@ struct FogState {
 
     friend bool operator==(const FogState&, const FogState&) = default;
 };
+
+// The fog factor f at fog coordinate c in real arithmetic (double), clamped to [0,1]: LINEAR
+// (end − c)/(end − start), EXP exp(−density·c), EXP2 exp(−(density·c)²). The exact model
+// blends by it, and the bound ranges over it.
+inline double fog_factor(const FogState& fog, double c) {
+    double f = 1.0;
+    switch (fog.mode) {
+    case FogMode::Linear: f = (fog.end - c) / (fog.end - fog.start); break;
+    case FogMode::Exp: f = std::exp(-(fog.density * c)); break;
+    case FogMode::Exp2: {
+        const double t = fog.density * c;
+        f = std::exp(-(t * t));
+        break;
+    }
+    }
+    return std::clamp(f, 0.0, 1.0);
+}
 
 // One full-screen multitextured pass through the per-fragment pipeline.
 struct Pass {

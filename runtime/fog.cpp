@@ -9,20 +9,6 @@
 
 namespace passplan::runtime {
 
-double fog_factor(const plan::FogState& fog, double c) {
-    double f = 1.0;
-    switch (fog.mode) {
-    case FogMode::Linear: f = (fog.end - c) / (fog.end - fog.start); break;
-    case FogMode::Exp: f = std::exp(-(fog.density * c)); break;
-    case FogMode::Exp2: {
-        const double t = fog.density * c;
-        f = std::exp(-(t * t));
-        break;
-    }
-    }
-    return std::clamp(f, 0.0, 1.0);
-}
-
 MesaFogParameters mesa_fog_parameters(const plan::FogState& fog) {
     // The float state glFogf leaves, and the arithmetic of Mesa's prog_statevars.c.
     const float start = float(fog.start), end = float(fog.end), density = float(fog.density);

@@ -20,9 +20,8 @@
 
 namespace passplan::runtime {
 
-// f for fog coordinate c in real arithmetic (double), clamped to [0,1]: LINEAR
-// (end − c)/(end − start), EXP exp(−density·c), EXP2 exp(−(density·c)²).
-double fog_factor(const plan::FogState& fog, double c);
+// f in real arithmetic, as the plan defines it (compiler/plan.hpp).
+using plan::fog_factor;
 
 // One channel of the exact blend before it is rounded: f·C + (1 − f)·Cf on codes (or on
 // values in [0,1]), evaluated in that order in double.
