@@ -8,7 +8,9 @@
 #include <GLES/glext.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -470,7 +472,7 @@ private:
         set_blend(pass.blend);
         if (geometry_) {
             if (const auto found = geometry_->passes.find(step); found != geometry_->passes.end()) {
-                draw_triangles(found->second, units, !pass.primary_color);
+                draw_triangles(found->second, units, !pass.primary_color, pass.fog.has_value());
                 return;
             }
         }
@@ -492,12 +494,23 @@ private:
         glFrontFace(cull.front_face == raster::FrontFace::Cw ? GL_CW : GL_CCW);
     }
 
-    void draw_triangles(const PassGeometry& geometry, int units, bool vertex_color) {
+    // With fog, each triangle is drawn from eye coordinates (X, Y, −W, 1), so that Mesa's fog
+    // coordinate |z_e| is the eye distance w, through a projection of its own that gives back
+    // its clip coordinates (X, Y, W·z, W): z is affine in the window over a triangle,
+    // z = α·x + β·y + γ, so clip z = α·X + β·Y + γ·W.
+    void draw_triangles(const PassGeometry& geometry, int units, bool vertex_color, bool fog) {
         set_culling(geometry.cull);
         const GLsizei stride = sizeof(GlVertex);
         const GlVertex* first = geometry.vertices.data();
+        std::vector<GLfloat> eye;
         glEnableClientState(GL_VERTEX_ARRAY);
-        glVertexPointer(4, GL_FLOAT, stride, first->position);
+        if (fog) {
+            for (const GlVertex& vertex : geometry.vertices)
+                eye.insert(eye.end(), {vertex.position[0], vertex.position[1], -vertex.position[3], 1.0f});
+            glVertexPointer(4, GL_FLOAT, 0, eye.data());
+        } else {
+            glVertexPointer(4, GL_FLOAT, stride, first->position);
+        }
         if (vertex_color) {
             glEnableClientState(GL_COLOR_ARRAY);
             glColorPointer(4, GL_FLOAT, stride, first->colour);
@@ -514,9 +527,43 @@ private:
                 glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             }
         }
-        glDrawArrays(GL_TRIANGLES, 0, GLsizei(geometry.vertices.size()));
+        if (fog) {
+            glMatrixMode(GL_PROJECTION);
+            for (std::size_t vertex = 0; vertex + 3 <= geometry.vertices.size(); vertex += 3) {
+                const auto projection = fog_projection(&geometry.vertices[vertex]);
+                if (!projection) continue; // no area on screen: nothing to draw
+                glLoadMatrixf(projection->data());
+                glDrawArrays(GL_TRIANGLES, GLint(vertex), 3);
+            }
+            glLoadIdentity();
+            glMatrixMode(GL_MODELVIEW);
+        } else {
+            glDrawArrays(GL_TRIANGLES, 0, GLsizei(geometry.vertices.size()));
+        }
         if (vertex_color) glDisableClientState(GL_COLOR_ARRAY);
         glDisable(GL_CULL_FACE);
+    }
+
+    // The column-major projection taking (X, Y, −W, 1) to (X, Y, W·z, W) for the three vertices
+    // of a triangle; empty when the triangle has no area on screen.
+    static std::optional<std::array<GLfloat, 16>> fog_projection(const GlVertex* vertices) {
+        double m[3][4];
+        for (int k = 0; k < 3; ++k) {
+            const double w = vertices[k].position[3];
+            m[k][0] = vertices[k].position[0] / w;
+            m[k][1] = vertices[k].position[1] / w;
+            m[k][2] = 1.0;
+            m[k][3] = vertices[k].position[2] / w;
+        }
+        // [x y 1]·(α, β, γ) = z by Cramer's rule.
+        auto det = [&](int a, int b, int c) {
+            return m[0][a] * (m[1][b] * m[2][c] - m[1][c] * m[2][b]) - m[0][b] * (m[1][a] * m[2][c] - m[1][c] * m[2][a]) +
+                   m[0][c] * (m[1][a] * m[2][b] - m[1][b] * m[2][a]);
+        };
+        const double d = det(0, 1, 2);
+        if (std::abs(d) < 1e-300) return std::nullopt;
+        const double alpha = det(3, 1, 2) / d, beta = det(0, 3, 2) / d, gamma = det(0, 1, 3) / d;
+        return std::array<GLfloat, 16>{1, 0, GLfloat(alpha), 0, 0, 1, GLfloat(beta), 0, 0, 0, GLfloat(-gamma), -1, 0, 0, 0, 0};
     }
 
     // The quad over the viewport at window depth window_z, texture coordinates 0..1 on units

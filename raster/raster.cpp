@@ -238,6 +238,7 @@ void shade_span(const TriangleSetup& setup, const Interpolants& in, const Raster
         const double pa = ea * in.inverse_w[0], pb = eb * in.inverse_w[1], pc = ec * in.inverse_w[2];
         const double inverse_sum = 1.0 / (pa + pb + pc);
         const double mu_b = pb * inverse_sum, mu_c = pc * inverse_sum;
+        span.w[lane] = area * inverse_sum; // Σ λk = 1: the edge values sum to 2·area
         for (int channel = 0; channel < 4; ++channel) {
             const double value = in.color_base[channel] + mu_b * in.color_delta_b[channel] + mu_c * in.color_delta_c[channel];
             span.color[channel][lane] = std::clamp(value, 0.0, 1.0);

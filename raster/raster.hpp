@@ -61,6 +61,7 @@ struct FragmentSpan {
     alignas(64) std::uint32_t depth[runtime::span_capacity];   // depth codes after polygon offset
     alignas(64) double z[runtime::span_capacity];              // window z after offset, clamped to [0,1]
     alignas(64) double color[4][runtime::span_capacity];       // perspective-correct, clamped to [0,1]
+    alignas(64) double w[runtime::span_capacity];              // w perspective-correct: 1/(Σ λk/wk), the eye distance
     alignas(64) double s[max_coordinate_sets][runtime::span_capacity];
     alignas(64) double t[max_coordinate_sets][runtime::span_capacity];
 };

@@ -5,6 +5,7 @@
 #include "raster/raster.hpp"
 #include "raster/sampler.hpp"
 #include "runtime/exact_fragment_ops.hpp"
+#include "runtime/fog.hpp"
 #include "runtime/fragment_ops.hpp"
 
 #include <algorithm>
@@ -105,7 +106,13 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
                                              fragments.color[3][i]};
                     }
                 }
-                const ir::Vec4 value = evaluator.evaluate(leaf_values);
+                ir::Vec4 value = evaluator.evaluate(leaf_values);
+                if (scene.fog) {
+                    // The object's colour, clamped, fogged once with the real fog colour.
+                    const double f = runtime::fog_factor(scene.fog->pass_fog({}), fragments.w[i]);
+                    for (int channel = 0; channel < 3; ++channel)
+                        value[channel] = runtime::fog_blend(f, value[channel], scene.fog->color[std::size_t(channel)]);
+                }
                 if (pass.alpha_test.enabled &&
                     !runtime::alpha_test_passes(pass.alpha_test.function, value[3], pass.alpha_test.reference / 255.0))
                     continue;

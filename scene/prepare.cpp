@@ -1,5 +1,6 @@
 #include "scene/prepare.hpp"
 
+#include "compiler/fog_passes.hpp"
 #include "raster/clip.hpp"
 #include "scene/scene_textures.hpp"
 #include "scene/specialize.hpp"
@@ -71,6 +72,33 @@ void window_triangles(const Scene& scene, const SceneObject& object, std::vector
     }
 }
 
+// The fog of pass `index` of an object (compiler/fog_passes.hpp): the object's colour is fogged
+// once, so its first pass fogs towards the scene's fog colour and each later pass towards what
+// its blend needs; a blend that no fog colour makes exact is an error naming the pass.
+plan::FogState pass_fog_state(const SceneFog& fog, const SceneObject& object, const plan::Plan& plan,
+                              const std::vector<plan::Pass>& passes, std::size_t index) {
+    const plan::Rgba8 colour = fog.color_code();
+    if (index == 0) return fog.pass_fog(colour);
+    const plan::Rgba8 black{0, 0, 0, colour[3]};
+    const bool black_fog = colour[0] == 0 && colour[1] == 0 && colour[2] == 0;
+    const plan::BlendState& blend = passes[index].blend;
+    switch (compiler::pass_fog(blend)) {
+    case compiler::PassFog::FogColour: return fog.pass_fog(colour);
+    case compiler::PassFog::Black: return fog.pass_fog(black);
+    case compiler::PassFog::BlackOnly:
+        if (black_fog) return fog.pass_fog(black);
+        break;
+    case compiler::PassFog::Never: break;
+    }
+    throw InputError(object.material_where + ": material '" + object.material + "' cannot be fogged exactly on target '" +
+                     plan.target + "': its pass " + std::to_string(index + 1) + " of " + std::to_string(passes.size()) +
+                     " blends " + compiler::blend_rgb_text(blend) +
+                     (compiler::pass_fog(blend) == compiler::PassFog::Never
+                          ? ", a product with the fogged framebuffer"
+                          : ", which keeps the fog colour only when it is black") +
+                     "; with fog, a material must compile into one pass or into passes that add or mix");
+}
+
 // The passes of a compiled material with the object's state: the first pass tests and lays
 // depth as the object says, later ones shade only what it left (depth EQUAL, no writes).
 std::vector<plan::Pass> object_passes(const Scene& scene, const SceneObject& object, const plan::Plan& plan) {
@@ -106,6 +134,7 @@ std::vector<plan::Pass> object_passes(const Scene& scene, const SceneObject& obj
             pass.depth.write = false;
             pass.stencil = plan::StencilState{};
         }
+        if (scene.fog) pass.fog = pass_fog_state(*scene.fog, object, plan, passes, index);
     }
     return passes;
 }

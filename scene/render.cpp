@@ -367,6 +367,7 @@ private:
             span.first_pixel = std::size_t(fragments.row) * std::size_t(framebuffer.width) + std::size_t(fragments.x);
             std::memset(span.alive, 1, std::size_t(span.count));
             std::memcpy(span.fragment_depth, fragments.depth, sizeof(std::uint32_t) * std::size_t(span.count));
+            if (pass.fog) std::memcpy(span.fog_coordinate, fragments.w, sizeof(double) * std::size_t(span.count));
             counters.rasterized += std::uint64_t(span.count);
             int alive = span.count;
             if (program.tests_first()) {

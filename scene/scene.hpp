@@ -18,6 +18,7 @@
 #include "support/diagnostic.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -80,6 +81,23 @@ struct SceneObject {
     std::string json_pointer;   // "/objects/2"
 };
 
+// Fog on every object (ES 1.1 §3.8), with each fragment's eye distance w as its fog
+// coordinate. The colour is real; plans carry its 8-bit code.
+struct SceneFog {
+    FogMode mode = FogMode::Exp;
+    double start = 0.0, end = 1.0, density = 1.0;
+    std::array<double, 4> color{0, 0, 0, 1}; // each channel in [0,1]
+
+    // The colour as an 8-bit code, round(255·v) half up, as other scene colours are stored.
+    plan::Rgba8 color_code() const {
+        plan::Rgba8 codes{};
+        for (std::size_t i = 0; i < 4; ++i) codes[i] = std::uint8_t(std::floor(color[i] * 255.0 + 0.5));
+        return codes;
+    }
+    // The fog state of a pass that fogs towards `colour` (the scene's code, or black).
+    plan::FogState pass_fog(const plan::Rgba8& colour) const { return plan::FogState{mode, start, end, density, colour}; }
+};
+
 struct SceneClear {
     Rgba8 color{0, 0, 0, 255};
     double depth = 1.0;
@@ -97,6 +115,7 @@ struct Scene {
     int depth_bits = 24;                   // 0, 16 or 24
     int stencil_bits = 0;                  // 0 or 8
     SceneClear clear;
+    std::optional<SceneFog> fog;           // empty: no fog
     std::vector<SceneTexture> textures;    // sorted by name
     std::vector<SceneObject> objects;      // in file order (the renderer sorts: opaque front to back, transparent back to front)
     std::string path;                      // the file it came from ("<scene>" for text)

@@ -48,7 +48,7 @@ public:
         check_version(root);
         const JsonObjectReader top = scene_object(document_, root, "", "the scene",
                                                   {std::string(version_key), "description", "framebuffer", "target",
-                                                   "rounding", "clear", "textures", "objects"});
+                                                   "rounding", "clear", "fog", "textures", "objects"});
         Scene scene;
         scene.path = document_.where();
         scene.description = top.string("description", "");
@@ -56,6 +56,7 @@ public:
         scene.target = read_target(top);
         if (top.has("rounding")) scene.rounding = enumerator<RoundingModel>(top, "rounding", RoundingModel::Exact);
         if (top.has("clear")) read_clear(top, scene);
+        if (top.has("fog")) read_fog(top, scene);
         if (top.has("textures")) read_textures(top, scene);
         const Json& objects = top.array("objects", true);
         for (std::size_t i = 0; i < objects.size(); ++i) scene.objects.push_back(read_scene_object(document_, scene, i));
@@ -145,6 +146,22 @@ private:
         if (clear.has("stencil") && scene.stencil_bits == 0)
             clear.fail("stencil", "'stencil' needs a stencil buffer, but the framebuffer's 'stencil_bits' is 0");
         scene.clear.stencil = std::uint32_t(clear.integer("stencil", 0, 0, (1 << scene.stencil_bits) - 1));
+    }
+
+    void read_fog(const JsonObjectReader& top, Scene& scene) const {
+        const JsonObjectReader fog = top.object("fog", "the fog", {"mode", "start", "end", "density", "color"});
+        SceneFog out;
+        out.mode = enumerator<FogMode>(fog, "mode", out.mode);
+        constexpr double limit = 1e9; // as plans take them
+        out.start = fog.number("start", out.start, -limit, limit);
+        out.end = fog.number("end", out.end, -limit, limit);
+        out.density = fog.number("density", out.density, 0.0, limit);
+        if (out.mode == FogMode::Linear && out.end == out.start)
+            fog.fail(fog.has("end") ? "end" : "start",
+                     "LINEAR fog needs 'end' different from 'start' (f = (end - c)/(end - start)); both are " +
+                         Json(out.end).dump());
+        if (const Json* color = fog.find("color")) out.color = colour_at(values_, *color, fog.child("color"), "'color'");
+        scene.fog = out;
     }
 
     void read_textures(const JsonObjectReader& top, Scene& scene) const {

@@ -3,6 +3,7 @@
 #include "compiler/classic_modes.hpp"
 #include "runtime/combine.hpp"
 #include "runtime/executor.hpp"
+#include "runtime/float_chain.hpp"
 #include "runtime/framebuffer.hpp"
 
 #include <algorithm>
@@ -37,6 +38,8 @@ std::optional<plan::Rgba8> constant_vertex_color(const std::vector<std::array<do
 std::optional<plan::Pass> fold_constant_pass(const plan::Pass& pass, const ConstantInputs& inputs,
                                              RoundingModel model) {
     if (pass.stages.empty()) return std::nullopt; // nothing per fragment to fold
+    // The float models fog the unrounded colour of the chain, which a folded 8-bit colour is not.
+    if (pass.fog && runtime::uses_float_chain(model)) return std::nullopt;
     // A one-pixel plan whose inputs are the constants computes the fragment colour.
     runtime::Bindings bindings;
     for (const plan::TextureStage& stage : pass.stages) {
@@ -55,6 +58,7 @@ std::optional<plan::Pass> fold_constant_pass(const plan::Pass& pass, const Const
     unblended.logic_op.reset();
     unblended.dither = false;
     unblended.color_mask = {true, true, true, true};
+    unblended.fog.reset(); // the colour before fog, which the folded pass still applies
     if (!pass.primary_color) {
         if (!inputs.primary) return std::nullopt; // the colour varies per fragment
         unblended.primary_color = inputs.primary;
@@ -153,6 +157,7 @@ bool unit_is_identity(const plan::TextureStage& stage, const plan::TextureStage&
 
 plan::Pass drop_constant_units(const plan::Pass& pass, const ConstantInputs& inputs,
                                const std::map<std::string, TextureFormat>& base_formats, RoundingModel model) {
+    if (pass.fog && runtime::uses_float_chain(model)) return pass; // fog reads the float chain
     std::vector<plan::TextureStage> combines;
     for (const auto& stage : pass.stages) combines.push_back(as_combine_stage(stage, base_formats));
     bool numbered = false; // a unit reads another's texture by number: indices must stay
@@ -191,6 +196,7 @@ plan::Pass drop_constant_units(const plan::Pass& pass, const ConstantInputs& inp
 bool pass_is_identity(const plan::Pass& pass, PixelFormat format, RoundingModel model) {
     if (pass.depth.enabled && pass.depth.write) return false;
     if (pass.stencil.enabled) return false;
+    if (pass.fog) return false; // fog varies per fragment: never judged an identity
     if (!pass.stages.empty() || info(format).is_float) return false;
     // Every (colour, alpha) destination code pair, each at all 16 dither positions.
     const int block = pass.dither ? 4 : 1;

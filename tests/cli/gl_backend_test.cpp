@@ -1,12 +1,16 @@
 // `--backend gl`: the same image and report as the emulator, from the real GL ES 1.1 device.
 
+#include "runtime/image_io.hpp"
+#include "support/input_file.hpp"
 #include "support/output_files.hpp"
 #include "tests/common/run_command.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace passplan::cli {
 namespace {
@@ -164,6 +168,90 @@ TEST(GlBackend, RenderDrawsTheScenesTrianglesOnTheDevice) {
         EXPECT_TRUE(report["error"].contains("max_lsb"));
         EXPECT_FALSE(report.contains("fragments")); // the device counts nothing
     }
+}
+
+// --- fog in scenes --------------------------------------------------------------------------
+
+// `scene_file` with `fields` (JSON members, each followed by a comma) after its target, and
+// the llvmpipe model, written to `path`.
+std::string scene_with(const std::string& scene_file, const std::string& fields, const std::string& path) {
+    std::string text = read_file(std::string(PASSPLAN_SOURCE_DIR) + "/examples/scenes/" + scene_file);
+    const std::string target = "\"target\": \"gles11\",";
+    text.replace(text.find(target), target.size(), target + " \"rounding\": \"llvmpipe\", " + fields);
+    write_file_atomically(path, text);
+    return path;
+}
+
+// The device's and the emulator's images of a scene, value by value.
+struct SceneValues {
+    std::vector<plan::Rgba8> device, emulator;
+};
+SceneValues render_both(const std::string& scene, const std::string& folder, const std::string& name) {
+    const std::string device_image = folder + "/" + name + "-gl.png", emulator_image = folder + "/" + name + ".png";
+    const CommandResult device =
+        run_shell(llvmpipe + "\"$PASSPLAN\" render " + shell_quote(scene) + " --backend gl -q -o " + shell_quote(device_image));
+    EXPECT_EQ(device.exit_status, 0) << device.err;
+    const CommandResult emulator = run_shell("\"$PASSPLAN\" render " + shell_quote(scene) + " -q -o " + shell_quote(emulator_image));
+    EXPECT_EQ(emulator.exit_status, 0) << emulator.err;
+    return {runtime::read_image_file(device_image).texels, runtime::read_image_file(emulator_image).texels};
+}
+
+// Fog in scenes on the device: each triangle is drawn from eye coordinates whose |z_e| is the
+// eye distance w, so that llvmpipe fogs by the fog coordinate the emulator uses. The
+// perspective floor (byte for byte the same without fog) stays so with EXP and EXP2 fog; with
+// LINEAR fog a few values differ by one code, where w interpolated in float and in double
+// fall on the two sides of a rounding.
+TEST(GlBackend, RenderFogsScenesAsTheDeviceDoes) {
+    const std::string folder = scratch_directory("gl-fog");
+    const std::pair<const char*, std::size_t> cases[] = {
+        {R"("fog": {"mode": "LINEAR", "start": 1, "end": 9, "color": "#8c99b3"},)", 16},
+        {R"("fog": {"mode": "EXP", "density": 0.3, "color": "#8c99b3"},)", 0},
+        {R"("fog": {"mode": "EXP2", "density": 0.2, "color": "#204060"},)", 0},
+    };
+    int index = 0;
+    for (const auto& [fog, allowed] : cases) {
+        const std::string name = "perspective-" + std::to_string(index++);
+        const SceneValues values = render_both(scene_with("perspective.json", fog, folder + "/" + name + ".json"), folder, name);
+        ASSERT_EQ(values.device.size(), values.emulator.size());
+        std::size_t differing = 0;
+        for (std::size_t pixel = 0; pixel < values.device.size(); ++pixel)
+            for (std::size_t channel = 0; channel < 4; ++channel) {
+                const int difference = values.device[pixel][channel] - values.emulator[pixel][channel];
+                if (difference == 0) continue;
+                ++differing;
+                EXPECT_EQ(std::abs(difference), 1) << fog << " pixel " << pixel;
+            }
+        EXPECT_LE(differing, allowed) << fog;
+    }
+}
+
+// The fogged corridor on the device: where its shared edges rasterize differently (as they do
+// without fog: the device's window coordinates are floats) values differ by whole objects;
+// everywhere else fog leaves at most a few values one code apart.
+TEST(GlBackend, TheFoggedCorridorDiffersOnlyWhereItsEdgesDoWithoutFog) {
+    const std::string folder = scratch_directory("gl-corridor");
+    const SceneValues fogged = render_both(scene_with("fogged_corridor.json", "", folder + "/fogged.json"), folder, "fogged");
+    std::string plain = read_file(folder + "/fogged.json");
+    const std::size_t fog = plain.find("\"fog\":");
+    plain.erase(fog, plain.find('}', fog) + 3 - fog);
+    write_file_atomically(folder + "/plain.json", plain);
+    const SceneValues unfogged = render_both(folder + "/plain.json", folder, "plain");
+    std::size_t by_one = 0, at_edges = 0;
+    for (std::size_t pixel = 0; pixel < fogged.device.size(); ++pixel) {
+        if (unfogged.device[pixel] != unfogged.emulator[pixel]) {
+            at_edges += fogged.device[pixel] != fogged.emulator[pixel];
+            continue;
+        }
+        for (std::size_t channel = 0; channel < 4; ++channel) {
+            const int difference = fogged.device[pixel][channel] - fogged.emulator[pixel][channel];
+            if (difference == 0) continue;
+            ++by_one;
+            EXPECT_EQ(std::abs(difference), 1) << "pixel " << pixel;
+        }
+    }
+    EXPECT_LE(by_one, 40u);
+    std::printf("fogged corridor on llvmpipe: %zu pixels differ at edges that differ without fog too, %zu values by one code\n",
+                at_edges, by_one);
 }
 
 // Face culling on the device: GL_CULL_FACE, glCullFace and glFrontFace with every object's

@@ -90,8 +90,9 @@ std::array<double, 3> composite(const std::vector<const SceneObject*>& order, do
 }
 
 TEST(ExampleScenes, EveryExampleIsTestedHere) {
-    EXPECT_EQ(example_names(), (std::set<std::string>{"ab_plus_cd.json", "culled_mesh.json", "decal.json", "glass.json",
-                                                      "lightmap_room.json", "overdraw.json", "perspective.json",
+    EXPECT_EQ(example_names(), (std::set<std::string>{"ab_plus_cd.json", "culled_mesh.json", "decal.json",
+                                                      "fogged_corridor.json", "glass.json", "lightmap_room.json",
+                                                      "overdraw.json", "perspective.json",
                                                       "transparent_over_opaque.json"}));
     for (const std::string& name : example_names()) {
         const Scene scene = load_example(name);
@@ -242,6 +243,28 @@ TEST(ExampleScenes, ThePerspectiveFloorIsInsideTheClipVolumeWithVaryingW) {
         ws.insert(w);
     }
     EXPECT_EQ(ws, (std::set<double>{1.25, 8}));
+}
+
+TEST(ExampleScenes, TheFoggedCorridorRecedesIntoItsFog) {
+    const Scene scene = load_example("fogged_corridor.json");
+    expect_drawable(scene);
+    ASSERT_TRUE(scene.fog.has_value());
+    EXPECT_EQ(scene.fog->mode, FogMode::Linear);
+    EXPECT_EQ(scene.fog->start, 1.0);
+    EXPECT_EQ(scene.fog->end, 11.0);
+    // The frame is cleared to the fog colour, so the corridor fades into its background.
+    EXPECT_EQ(scene.clear.color, scene.fog->color_code());
+    std::set<double> ws;
+    for (const SceneObject& object : scene.objects) {
+        EXPECT_EQ(object.space, CoordinateSpace::Clip) << object.name;
+        for (const SceneVertex& vertex : object.vertices) {
+            const auto& [x, y, z, w] = vertex.position;
+            EXPECT_TRUE(std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w) << object.name;
+            ws.insert(w);
+        }
+    }
+    EXPECT_EQ(*ws.begin(), 1.25);
+    EXPECT_GE(*ws.rbegin(), 9.0);
 }
 
 TEST(ExampleScenes, TheCulledMeshIsAClosedCubeCulledBack) {

@@ -5,6 +5,7 @@
 #include "scene/prepare.hpp"
 
 #include "runtime/framebuffer.hpp"
+#include "runtime/metrics.hpp"
 #include "scene/exact_render.hpp"
 #include "scene/render.hpp"
 #include "tests/scene/scene_text.hpp"
@@ -154,6 +155,65 @@ TEST(SceneCull, OnlyTheDrawnTrianglesDecideTheObjectsDepthAndColour) {
     ASSERT_EQ(prepared.objects[0].triangles.size(), 1u);
     EXPECT_EQ(prepared.objects[0].nearest_z, 0.5);
     EXPECT_EQ(prepared.objects[0].constant_color, (Rgba8{255, 0, 0, 255}));
+}
+
+// --- fog ----------------------------------------------------------------------------------
+
+// A full-screen clip-space quad at eye distance w = 2 with `material`, in a scene with `fog`.
+std::string fogged_quad(const std::string& material, const std::string& fog, const std::string& target = "gles11") {
+    return R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"}, "target": ")" + target + R"(",
+        "fog": )" + fog + R"(,
+        "textures": {"A": {"source": "#ff8040", "size": "1x1"}, "B": {"source": "#c0c0c0", "size": "1x1"},
+                     "C": {"source": "#404040", "size": "1x1"}, "D": {"source": "#808080", "size": "1x1"}},
+        "objects": [{"name": "wall", "material": ")" + material + R"(", "space": "clip",
+          "vertices": [{"position": [-2, -2, 0, 2], "uv": [0, 0]}, {"position": [2, -2, 0, 2], "uv": [1, 0]},
+                       {"position": [2, 2, 0, 2], "uv": [1, 1]}, {"position": [-2, 2, 0, 2], "uv": [0, 1]}],
+          "triangles": [[0, 1, 2], [0, 2, 3]]}]})";
+}
+
+// Each pass of a material fogs towards what its blend needs: the first towards the fog
+// colour, a later one that adds towards black.
+TEST(SceneFog, EachPassFogsTowardsWhatItsBlendNeeds) {
+    const Scene scene = parse(fogged_quad("AB + CD", R"({"mode": "LINEAR", "start": 0, "end": 5, "color": [1, 0.5, 0, 1]})"));
+    const PreparedScene prepared = prepare_scene(scene);
+    ASSERT_EQ(prepared.objects.size(), 1u);
+    const std::vector<plan::Pass>& passes = prepared.objects[0].passes;
+    ASSERT_EQ(passes.size(), 2u);
+    ASSERT_TRUE(passes[0].fog && passes[1].fog);
+    EXPECT_EQ(passes[0].fog->color, (plan::Rgba8{255, 128, 0, 255}));
+    EXPECT_EQ(passes[1].fog->color, (plan::Rgba8{0, 0, 0, 255}));
+    EXPECT_EQ(passes[1].fog->mode, FogMode::Linear);
+    EXPECT_EQ(passes[1].fog->end, 5.0);
+}
+
+// The eye distance is w: at w = 2, LINEAR fog from 0 to 5 keeps f = 0.6 of the colour.
+TEST(SceneFog, TheFogCoordinateIsTheEyeDistanceW) {
+    const Scene scene = parse(fogged_quad("A", R"({"mode": "LINEAR", "start": 0, "end": 5, "color": [0, 0, 0, 1]})"));
+    const RenderResult result = render(scene);
+    // A = (255, 128, 64): 0.6·255 = 153, 0.6·128 = 76.8, 0.6·64 = 38.4; alpha unchanged.
+    EXPECT_EQ(runtime::read_rgba8(result.framebuffer).at(3, 4), (plan::Rgba8{153, 77, 38, 255}));
+    // With the scene's own fog colour every pass of AB + CD stays within its roundings of the
+    // exact render (nothing saturates: A·B + C·D ≤ 1 here).
+    const Scene sum = parse(fogged_quad("AB + CD", R"({"mode": "EXP", "density": 0.3, "color": [0.2, 0.4, 0.9, 1]})"));
+    const PreparedScene prepared = prepare_scene(sum);
+    const runtime::ErrorMetrics metrics = runtime::measure_error(render_scene(prepared).framebuffer, render_exact(prepared));
+    EXPECT_LE(metrics.max_lsb, 1.5);
+}
+
+// A material whose later pass multiplies by the framebuffer cannot be fogged exactly.
+TEST(SceneFog, AMaterialThatMultipliesAcrossPassesIsRefused) {
+    const Scene scene = parse(fogged_quad("ABC", R"({"mode": "EXP", "density": 0.5, "color": [0.5, 0.5, 0.5, 1]})"));
+    try {
+        prepare_scene(scene);
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message,
+                  "s.json:/objects/0/material: material 'ABC' cannot be fogged exactly on target 'gles11': its pass 2 "
+                  "of 2 blends DST_COLOR·s + ZERO·d, a product with the fogged framebuffer; with fog, a material must "
+                  "compile into one pass or into passes that add or mix");
+    }
+    // On a target with three units it is one pass, and fogs.
+    EXPECT_NO_THROW(prepare_scene(parse(fogged_quad("ABC", R"({"mode": "EXP", "density": 0.5})", "gles11-ext"))));
 }
 
 } // namespace

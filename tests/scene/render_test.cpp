@@ -76,6 +76,29 @@ TEST_P(EveryExampleScene, EveryThreadCountGivesTheSameBytesAndCounts) {
 }
 
 
+// The corridor recedes into its fog: within one LSB of the exact render everywhere, the door at
+// its far end (two passes: the second adds C·D fogged towards black) all but gone into the fog.
+TEST(SceneRender, TheFoggedCorridorIsWithinOneLsbOfItsExactRender) {
+    const Scene scene = load_scene_file(examples_dir + "/fogged_corridor.json");
+    const PreparedScene prepared = prepare_scene(scene);
+    const RenderResult result = render_scene(prepared);
+    const runtime::ErrorMetrics metrics = runtime::measure_error(result.framebuffer, render_exact(prepared));
+    EXPECT_GT(metrics.max_lsb, 0.0);
+    EXPECT_LT(metrics.max_lsb, 1.0);
+    EXPECT_EQ(metrics.saturated_pixels, 0u);
+    const plan::Rgba8 fog = scene.fog->color_code();
+    const plan::Rgba8 centre = pixel(result.framebuffer, 64, 64);
+    for (std::size_t channel = 0; channel < 3; ++channel) EXPECT_LE(std::abs(centre[channel] - fog[channel]), 40);
+    for (const PreparedObject& object : prepared.objects) {
+        ASSERT_FALSE(object.passes.empty());
+        for (std::size_t index = 0; index < object.passes.size(); ++index) {
+            ASSERT_TRUE(object.passes[index].fog.has_value()) << object.object->name;
+            const plan::Rgba8 expected = index == 0 ? fog : plan::Rgba8{0, 0, 0, fog[3]};
+            EXPECT_EQ(object.passes[index].fog->color, expected) << object.object->name;
+        }
+    }
+}
+
 TEST(SceneRender, GlassComesOutAsTheBookSays) {
     const Scene scene = load_scene_file(examples_dir + "/glass.json");
     const PreparedScene prepared = prepare_scene(scene);

@@ -16,7 +16,7 @@ TEST(SceneJsonErrors, AnUnknownFieldIsShownAtItsNameWithTheClosestName) {
               "                                   ^\n");
     EXPECT_EQ(header_of(with(R"("passplan_scene": 1,)", R"("passplan_scene": 1, "zzz": 0,)")),
               "s.json:2:24: error: /zzz: unknown field 'zzz' in the scene (accepted: passplan_scene, description, "
-              "framebuffer, target, rounding, clear, textures or objects)");
+              "framebuffer, target, rounding, clear, fog, textures or objects)");
     EXPECT_EQ(header_of(with_object(R"({"material": "A", "rect": [0, 0, 1, 1], "transparant": true})")),
               "s.json:5:55: error: /objects/0/transparant: unknown field 'transparant' in an object; did you mean "
               "'transparent'? (accepted: name, material, textures, space, color, vertices, triangles, rect, z, uv_rects, "
@@ -28,6 +28,31 @@ TEST(SceneJsonErrors, AnUnknownFieldIsShownAtItsNameWithTheClosestName) {
     EXPECT_EQ(header_of(with(R"("size": "8x8")", R"("size": "8x8", "wrap_s": "repeat")")),
               "s.json:4:60: error: /textures/A/wrap_s: unknown field 'wrap_s' in texture 'A'; did you mean 'wrap'? "
               "(accepted: source, size, format, filter, wrap or set)");
+}
+
+// Fog is checked as plans check it: its mode by name, density ≥ 0, LINEAR end ≠ start, and a
+// colour of numbers in [0,1].
+TEST(SceneJsonErrors, FogStateIsChecked) {
+    const std::string framebuffer = R"("framebuffer": {"size": "32x16"},)";
+    auto with_fog = [&](const std::string& fog) { return with(framebuffer, framebuffer + "\n  \"fog\": " + fog + ","); };
+    EXPECT_EQ(header_of(with_fog(R"({"mode": "FOGGY"})")),
+              "s.json:4:19: error: /fog/mode: unknown fog mode 'FOGGY'; expected LINEAR, EXP or EXP2");
+    EXPECT_EQ(header_of(with_fog(R"({"mode": "EXP", "density": -1})")),
+              "s.json:4:37: error: /fog/density: 'density' must be between 0 and 1000000000, not -1");
+    EXPECT_EQ(header_of(with_fog(R"({"mode": "LINEAR", "start": 2, "end": 2})")),
+              "s.json:4:48: error: /fog/end: LINEAR fog needs 'end' different from 'start' (f = (end - c)/(end - start)); "
+              "both are 2.0");
+    EXPECT_EQ(header_of(with_fog(R"({"mode": "EXP2", "color": [0.5, 1.5, 0]})")),
+              "s.json:4:42: error: /fog/color/1: each colour component must be between 0 and 1, not 1.5");
+    EXPECT_EQ(header_of(with_fog(R"({"mode": "EXP", "thickness": 1})")),
+              "s.json:4:26: error: /fog/thickness: unknown field 'thickness' in the fog (accepted: mode, start, end, "
+              "density or color)");
+    const Scene scene = parse(with_fog(R"({"mode": "LINEAR", "start": 1, "end": 11, "color": "#8c99b3"})"));
+    ASSERT_TRUE(scene.fog.has_value());
+    EXPECT_EQ(scene.fog->mode, FogMode::Linear);
+    EXPECT_EQ(scene.fog->end, 11);
+    EXPECT_EQ(scene.fog->color_code(), (plan::Rgba8{0x8c, 0x99, 0xb3, 255}));
+    EXPECT_FALSE(parse(minimal).fog.has_value());
 }
 
 TEST(SceneJsonErrors, TheVersionComesFirst) {
