@@ -46,6 +46,7 @@ std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::s
     }
     std::vector<std::string> inputs = plan.textures;
     if (plan.uses_primary_color) inputs.emplace_back(runtime::primary_color_name);
+    if (plan::uses_fog(plan)) inputs.emplace_back(runtime::fog_coordinate_name);
     std::size_t defaults = 0;
     for (const auto& input : inputs)
         if (!bound.count(input)) bindings.push_back({input, default_binding(defaults++)});

@@ -86,10 +86,12 @@ int check(const CheckCommandOptions& options) {
             const plan::Rgba8& texel = texture.at(x, y);
             inputs[name] = {texel[0], texel[1], texel[2], texel[3]};
         }
-        if (bindings.primary_color) {
-            const runtime::Texture& colour = *bindings.primary_color;
-            const plan::Rgba8& texel = colour.width == 1 && colour.height == 1 ? colour.at(0, 0) : colour.at(x, y);
-            inputs[std::string(runtime::primary_color_name)] = {texel[0], texel[1], texel[2], texel[3]};
+        for (const auto& [name, input] : {std::pair{runtime::primary_color_name, &bindings.primary_color},
+                                          std::pair{runtime::fog_coordinate_name, &bindings.fog_coordinate}}) {
+            if (!*input) continue;
+            const runtime::Texture& image = **input;
+            const plan::Rgba8& texel = image.width == 1 && image.height == 1 ? image.at(0, 0) : image.at(x, y);
+            inputs[std::string(name)] = {texel[0], texel[1], texel[2], texel[3]};
         }
         entry["inputs"] = inputs;
         first.push_back(entry);

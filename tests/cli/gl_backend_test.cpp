@@ -170,6 +170,14 @@ TEST(GlBackend, RenderDrawsTheScenesTrianglesOnTheDevice) {
     }
 }
 
+// A plan with fog checks as any other: its fog coordinate takes the next default binding.
+TEST(GlBackend, CheckOfAFoggedPlanFindsNoDifference) {
+    const std::string plan = std::string(PASSPLAN_SOURCE_DIR) + "/tests/golden/plans/fog_gles11.json";
+    const CommandResult result = run_shell(llvmpipe + "\"$PASSPLAN\" check --plan " + shell_quote(plan) + " -s 32x32 </dev/null");
+    EXPECT_EQ(result.exit_status, 0) << result.err;
+    EXPECT_NE(result.out.find("against the emulator's llvmpipe model: 0 of 4096 values differ"), std::string::npos) << result.out;
+}
+
 // --- fog in scenes --------------------------------------------------------------------------
 
 // `scene_file` with `fields` (JSON members, each followed by a comma) after its target, and
