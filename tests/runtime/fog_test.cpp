@@ -243,11 +243,19 @@ TEST(Fog, ClampedReferenceIsTheRealBlend) {
     }
 }
 
-TEST(Fog, LlvmpipeExp2IsCloseToExp2AndExactAtIntegers) {
+// The polynomial's relative error, which the static bound takes as at most 5·10⁻⁷: 2^x depends
+// on x's fraction alone up to an exact power of two, checked on 2^24 fractions k·2^−24 of [−1, 0).
+TEST(Fog, LlvmpipeExp2IsWithinItsBoundOfExp2AndExactAtIntegers) {
     for (int k = -20; k <= 20; ++k) EXPECT_EQ(llvmpipe_exp2(float(k)), std::ldexp(1.0f, k)) << k;
+    double worst = 0;
+    for (std::uint32_t k = 1; k <= (1u << 24); ++k) {
+        const float x = -float(k) * 0x1p-24f;
+        worst = std::max(worst, std::fabs(double(llvmpipe_exp2(x)) / std::exp2(double(x)) - 1.0));
+    }
+    EXPECT_LT(worst, 5e-7);
     for (int i = 0; i <= 4000; ++i) {
         const float x = -20.0f + float(i) * 0.005f;
-        EXPECT_NEAR(llvmpipe_exp2(x) / std::exp2(double(x)), 1.0, 3e-7) << x;
+        EXPECT_NEAR(llvmpipe_exp2(x) / std::exp2(double(x)), 1.0, 5e-7) << x;
     }
     EXPECT_EQ(llvmpipe_exp2(-200.0f), 0.0f); // below 2^−126: flushed
 }
