@@ -49,6 +49,7 @@ std::vector<runtime::BindingArgument> complete_bindings(const std::vector<std::s
     for (const auto& name : also)
         if (std::find(inputs.begin(), inputs.end(), name) == inputs.end()) inputs.push_back(name);
     if (plan.uses_primary_color) inputs.emplace_back(runtime::primary_color_name);
+    if (plan::uses_fog(plan)) inputs.emplace_back(runtime::fog_coordinate_name);
     std::size_t defaults = 0;
     for (const auto& input : inputs)
         if (!bound.count(input)) bindings.push_back({input, default_binding(defaults++)});
