@@ -280,8 +280,7 @@ void Selector::add_classic_tiles(NodeId id, ChannelGroup group, std::vector<Stag
             if (!in_unit_interval(leaf.value)) return std::nullopt;
             input.kind = StageInput::Kind::Constant;
             input.via_primary = true;
-        } else if (leaf.op == Op::Texture) return std::nullopt; // only the unit's own texture is read
-        else input.kind = StageInput::Kind::Previous;
+        } else input.kind = StageInput::Kind::Previous; // a texture too: a unit below replaces it
         return input;
     };
     auto emit = [&](TexEnvMode mode, unsigned alpha_modes, std::initializer_list<std::optional<StageInput>> inputs) {

@@ -104,6 +104,27 @@ TEST(Schedule, TheClassicAbPlusCdAddsTheSecondPassWithOneOne) {
     EXPECT_EQ(compiled.plan.textures, (std::vector<std::string>{"A", "B", "C", "D"}));
 }
 
+TEST(Schedule, ClassicUnitsChainInOnePass) {
+    // Two units with classic modes only: A·B is REPLACE then MODULATE in one pass, and
+    // AB + CD two passes added with ONE, ONE, as with GL_COMBINE.
+    Target target = builtin_target("gl11");
+    target.texture_units = 2;
+    Compiled compiled = compile("AB + CD", "<expr>", target);
+    ASSERT_EQ(compiled.plan.steps.size(), 2u);
+    for (const plan::Step& step : compiled.plan.steps) {
+        const auto& pass = std::get<plan::Pass>(step);
+        ASSERT_EQ(pass.stages.size(), 2u);
+        EXPECT_EQ(pass.stages[0].mode, TexEnvMode::Replace);
+        EXPECT_EQ(pass.stages[1].mode, TexEnvMode::Modulate);
+    }
+    const auto& second = std::get<plan::Pass>(compiled.plan.steps[1]);
+    EXPECT_EQ(second.blend.source_rgb, BlendFactor::One);
+    EXPECT_EQ(second.blend.destination_rgb, BlendFactor::One);
+    EXPECT_EQ(plan::summarize(compile("ABC", "<expr>", target).plan).passes, 2);
+    target.texture_units = 3;
+    EXPECT_EQ(plan::summarize(compile("ABC", "<expr>", target).plan).passes, 1);
+}
+
 TEST(Schedule, OneMinusAcIsOneInterpolateStage) {
     Compiled compiled = compile("1 - AC", "<expr>", builtin_target("gles11"));
     ASSERT_EQ(compiled.plan.steps.size(), 1u);

@@ -44,10 +44,9 @@ std::string chain_text(const ir::Graph& graph, const Chain& chain) {
 }
 
 // The chain for the RGB (or alpha) of `expression` on `target`.
-std::optional<std::string> select(const std::string& target_name, const std::string& expression,
+std::optional<std::string> select(const Target& target, const std::string& expression,
                                   ChannelGroup group = ChannelGroup::Rgb) {
     ir::Graph graph = lower_source(expression, "<expr>");
-    const Target target = builtin_target(target_name);
     Selector selector(graph, target);
     const ir::NodeId node = group == ChannelGroup::Rgb ? graph.output.rgb : graph.output.alpha;
     std::optional<Chain> chain = selector.chain(node, group);
@@ -55,6 +54,18 @@ std::optional<std::string> select(const std::string& target_name, const std::str
     EXPECT_EQ(chain->group, group);
     EXPECT_EQ(chain->value, node);
     return chain_text(graph, *chain);
+}
+
+std::optional<std::string> select(const char* target_name, const std::string& expression,
+                                  ChannelGroup group = ChannelGroup::Rgb) {
+    return select(builtin_target(target_name), expression, group);
+}
+
+// gl11 with `units` texture units: classic modes on every unit.
+Target classic_target(int units) {
+    Target target = builtin_target("gl11");
+    target.texture_units = units;
+    return target;
 }
 
 TEST(Select, ATextureIsOneReplaceStage) {
@@ -107,6 +118,19 @@ TEST(Select, ClassicModesOnGl11) {
     EXPECT_EQ(select("gl11", "A color"), "MODULATE(color, A)");
     EXPECT_EQ(select("gl11", "A"), "REPLACE(A)");
     EXPECT_EQ(select("gl11", "AB"), std::nullopt);
+}
+
+TEST(Select, ClassicModesChainOverSeveralUnits) {
+    // A unit's fragment colour Cf is the previous unit's output, so a texture read on unit 0
+    // by REPLACE reaches unit 1 as Cf: A·B is one pass on two classic units.
+    const Target two = classic_target(2);
+    EXPECT_EQ(select(two, "AB"), "REPLACE(B) | MODULATE(PREVIOUS, A)");
+    EXPECT_EQ(select(two, "A + B"), "REPLACE(B) | ADD(PREVIOUS, A)");
+    EXPECT_EQ(select(two, "A color"), "MODULATE(color, A)");
+    EXPECT_EQ(select(two, "ABC"), std::nullopt);
+    EXPECT_EQ(select(classic_target(3), "ABC"), "REPLACE(B) | MODULATE(PREVIOUS, A) | MODULATE(PREVIOUS, C)");
+    // DECAL: lerp(Cf, Ct, At), with Cf the product of the units below.
+    EXPECT_EQ(select(classic_target(3), "lerp(B color, A, A.a)"), "MODULATE(color, B) | DECAL(PREVIOUS, A)");
 }
 
 } // namespace
