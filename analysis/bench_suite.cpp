@@ -240,7 +240,7 @@ BenchResult run_bench(const BenchSuite& suite, const BenchConfig& config, const 
             clamped_plan = &plan;
             clamped_entry = item.entry;
         }
-        compiler::BoundFacts facts = compiler::bound_facts_for(item.compiled.graph);
+        compiler::BoundFacts facts = compiler::bound_facts_for(item.compiled.graph, item.compiled.meaning);
         for (const auto& [name, texture] : inputs.textures) facts.texture_formats[name] = texture.base_format;
         const auto summary = plan::summarize(plan);
 

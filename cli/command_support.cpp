@@ -49,7 +49,7 @@ compiler::Compiled plan_from_arguments(const std::string& expression, const std:
         return compiler::compile(source.text, source.where, target, options);
     }
     if (!expression.empty() || !file.empty()) throw InputError("give an expression, -f FILE or --plan FILE, not several");
-    compiler::Compiled loaded{{}, plan::load_plan_file(plan_file)};
+    compiler::Compiled loaded{{}, plan::load_plan_file(plan_file), {}}; // a loaded plan has no known meaning
     if (!loaded.plan.expression.empty())
         loaded.graph = compiler::lower_source(loaded.plan.expression, plan_file + " (expression)");
     return loaded;

@@ -152,13 +152,17 @@ private:
 
 // The pass carrying both halves, or one pass per half when they cannot share after all
 // (their temporaries' names differ).
-void emit_passes(plan::Plan& plan, const PassBuilder& builder, const PassBuilder& checker, const PassHalf* rgb,
+void emit_passes(Assembled& assembled, const PassBuilder& builder, const PassBuilder& checker, const PassHalf* rgb,
                  const PassHalf* alpha) {
     auto alone = [&](const PassHalf* rgb_half, const PassHalf* alpha_half) {
         auto built = builder.build(rgb_half, alpha_half);
         // The scheduler only produces halves that fit a pass on their own.
         if (!built) throw std::logic_error("assemble: a scheduled pass does not fit the target");
-        plan.steps.emplace_back(std::in_place_type<plan::Pass>, std::move(*built));
+        assembled.plan.steps.emplace_back(std::in_place_type<plan::Pass>, std::move(*built));
+        StepMeaning meaning;
+        if (rgb_half) meaning.rgb = rgb_half->result;
+        if (alpha_half) meaning.alpha = alpha_half->result;
+        assembled.meaning.steps.push_back(meaning);
     };
     if (rgb && alpha && !checker.build(rgb, alpha)) {
         alone(rgb, nullptr);
@@ -212,7 +216,7 @@ void record_inputs(plan::Plan& plan, const Target& target) {
 
 } // namespace
 
-plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha) {
+Assembled assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha) {
     static const std::vector<HalfStep> no_steps;
     const std::vector<HalfStep>& r = rgb.steps;
     const std::vector<HalfStep>& a = alpha ? alpha->steps : no_steps;
@@ -221,7 +225,8 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
     const PassBuilder checker(graph, target, namer.rgb_names(), namer.alpha_names(), false);
     const std::vector<Pairing> order = pair_schedules(r, a, checker);
 
-    plan::Plan plan;
+    Assembled assembled;
+    plan::Plan& plan = assembled.plan;
     plan.version = plan::format_version;
     plan.target = target.name;
     plan.framebuffer = target.framebuffer.format;
@@ -233,15 +238,19 @@ plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule
         const auto* rp = rs ? std::get_if<PassHalf>(rs) : nullptr;
         const auto* ap = as ? std::get_if<PassHalf>(as) : nullptr;
         if (rp || ap) {
-            emit_passes(plan, builder, checker, rp, ap);
+            emit_passes(assembled, builder, checker, rp, ap);
             continue;
         }
         const std::string name = namer.name_copy(order, k);
-        plan.steps.emplace_back(copy_step(rs ? &std::get<CopyHalf>(*rs) : nullptr, as ? &std::get<CopyHalf>(*as) : nullptr,
-                                          name, has_alpha(target.framebuffer.format), builder));
+        const auto* rc = rs ? &std::get<CopyHalf>(*rs) : nullptr;
+        const auto* ac = as ? &std::get<CopyHalf>(*as) : nullptr;
+        plan.steps.emplace_back(copy_step(rc, ac, name, has_alpha(target.framebuffer.format), builder));
+        assembled.meaning.steps.emplace_back();
+        for (const CopyHalf* copy : {rc, ac})
+            if (copy) assembled.meaning.temporaries.emplace_back(copy->temporary, copy->value);
     }
     record_inputs(plan, target);
-    return plan;
+    return assembled;
 }
 
 } // namespace passplan::compiler

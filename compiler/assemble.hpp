@@ -11,12 +11,18 @@
 
 #include "compiler/ir.hpp"
 #include "compiler/plan.hpp"
+#include "compiler/plan_meaning.hpp"
 #include "compiler/schedule.hpp"
 #include "compiler/target.hpp"
 
 namespace passplan::compiler {
 
+struct Assembled {
+    plan::Plan plan;
+    PlanMeaning meaning;
+};
+
 // `alpha` is null when the framebuffer stores no alpha.
-plan::Plan assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha);
+Assembled assemble(const ir::Graph& graph, const Target& target, const Schedule& rgb, const Schedule* alpha);
 
 } // namespace passplan::compiler

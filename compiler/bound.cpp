@@ -1,10 +1,12 @@
 #include "compiler/bound.hpp"
 
 #include "compiler/bound_interpreter.hpp"
+#include "compiler/ranges.hpp"
 #include "compiler/rounding_error.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace passplan::compiler {
 
@@ -28,7 +30,36 @@ ErrorBound bound_plan(const plan::Plan& plan, RoundingModel model, PixelFormat f
     return bound_interpreter::Interpreter(plan, model, format, facts).run();
 }
 
-BoundFacts bound_facts_for(const ir::Graph& graph) {
+namespace {
+
+// Each step's exact value range: the graph's ranges with every temporary within its value's
+// range (a temporary may be read by the values of later temporaries, so in copy order).
+void add_step_values(const ir::Graph& graph, const PlanMeaning& meaning, BoundFacts& facts) {
+    if (meaning.steps.empty()) return;
+    RangeFacts inputs;
+    std::vector<ChannelRanges> computed = ranges(graph, inputs);
+    for (const auto& [temporary, value] : meaning.temporaries) {
+        inputs.set_channels(graph[temporary].name, computed[value]);
+        computed = ranges(graph, inputs);
+    }
+    for (std::size_t step = 0; step < meaning.steps.size(); ++step) {
+        const StepMeaning& values = meaning.steps[step];
+        if (!values.rgb && !values.alpha) continue;
+        std::array<std::pair<double, double>, 4> known;
+        known.fill({-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
+        for (int channel = 0; channel < 4; ++channel) {
+            const std::optional<ir::NodeId>& node = channel < 3 ? values.rgb : values.alpha;
+            if (!node) continue;
+            const Interval range = computed[*node][std::size_t(channel)];
+            known[std::size_t(channel)] = {range.lo, range.hi};
+        }
+        facts.step_values[step] = known;
+    }
+}
+
+} // namespace
+
+BoundFacts bound_facts_for(const ir::Graph& graph, const PlanMeaning& meaning) {
     BoundFacts facts;
     double worst = 0;
     for (ir::NodeId id : ir::live_nodes(graph)) {
@@ -40,6 +71,7 @@ BoundFacts bound_facts_for(const ir::Graph& graph) {
         }
     }
     facts.constant_error_lsb = std::min(worst + 1e-9, constant_error_lsb);
+    add_step_values(graph, meaning, facts);
     return facts;
 }
 

@@ -23,6 +23,7 @@
 #include "compiler/ir.hpp"
 #include "compiler/pixel_format.hpp"
 #include "compiler/plan.hpp"
+#include "compiler/plan_meaning.hpp"
 
 #include <array>
 #include <cstddef>
@@ -50,6 +51,11 @@ struct BoundFacts {
     // The fog coordinates c the fragments of passes with fog may have; default [0, 1], what
     // an 8-bit fog_coordinate binding gives.
     std::pair<double, double> fog_coordinate{0.0, 1.0};
+    // Per step index, per channel [lo, hi] of the exact value the framebuffer holds after
+    // the step where its fragments are written (what the compiler knows of its plan's
+    // meaning, compiler/plan_meaning.hpp). A blend whose exact value stays within [0, 1]
+    // cannot saturate, however wide interval arithmetic over the plan finds it.
+    std::map<std::size_t, std::array<std::pair<double, double>, 4>> step_values;
 };
 
 enum class ErrorSourceKind : std::uint8_t {
@@ -125,8 +131,10 @@ struct ErrorBound {
 
 // Facts for a plan compiled from `graph`: every constant the plan holds is one of the
 // graph's constants in [0,1], its complement, 0 or 1, so each is as far from its real value
-// as the worst of the graph's constants rounds (0 when they are all k/255).
-BoundFacts bound_facts_for(const ir::Graph& graph);
+// as the worst of the graph's constants rounds (0 when they are all k/255); and with the
+// plan's `meaning`, the range of each step's exact value (compiler/ranges.hpp), the inputs
+// in [0, 1] and each temporary within the range of the value it holds.
+BoundFacts bound_facts_for(const ir::Graph& graph, const PlanMeaning& meaning = {});
 
 // The bound of `plan` executed with `model` into a framebuffer of `format`. A plan the
 // runtime would reject (a stage that reads TEXTURE without naming one, …) is an InputError.

@@ -139,10 +139,17 @@ Value Interpreter::blend_channel(const plan::BlendState& state, int channel, con
     };
     combined.pipeline = combine(source_term.pipeline, destination_term.pipeline);
     combined.clamped = combine(source_term.clamped, destination_term.clamped);
-    combined.exact = combine(source_term.exact, destination_term.exact);
+    combined.exact = known_exact(channel, combine(source_term.exact, destination_term.exact));
     const std::size_t saturation = saturation_source(-1, channel, saturation_distance(combined.exact), "the blend");
     return unit_result(combined.exact, combined.clamped, combined.pipeline, source_rounding + destination_rounding,
                        clamped_gap, q, rounding_source, saturation);
+}
+
+Interval Interpreter::known_exact(int channel, Interval exact) const {
+    const auto known = facts_.step_values.find(step_);
+    if (known == facts_.step_values.end()) return exact;
+    const auto [lo, hi] = known->second[std::size_t(channel)];
+    return intersect(exact, Interval{lo, hi});
 }
 
 Value Interpreter::store_channel(const Value& fragment, int channel, bool dither) {

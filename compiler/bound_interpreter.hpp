@@ -118,6 +118,8 @@ private:
     Value blend_channel(const plan::BlendState& state, int channel, const Pixel& fragment, const Pixel& destination,
                         const Pixel& constant, bool dither);
     Value store_channel(const Value& fragment, int channel, bool dither);
+    // `exact` narrowed by what the facts know of this step's exact value in `channel`.
+    Interval known_exact(int channel, Interval exact) const;
 
     // The bound per step and at the output (bound_report.cpp).
     double constant_part(const ErrorForm& form) const;

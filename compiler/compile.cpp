@@ -49,7 +49,7 @@ std::tuple<int, int, int> plan_cost(const plan::Plan& plan) {
 
 // The plan of a simplified graph: RGB and alpha scheduled, then assembled. InputError when
 // the target cannot compute it.
-plan::Plan plan_graph(ir::Graph& g, const Target& target, const CompileOptions& options) {
+Assembled plan_graph(ir::Graph& g, const Target& target, const CompileOptions& options) {
     const ir::Output output = g.output;
 
     Scheduler scheduler(g, target, options.schedule);
@@ -67,8 +67,8 @@ plan::Plan plan_graph(ir::Graph& g, const Target& target, const CompileOptions& 
     };
     auto assembled = [&](const Schedule& rgb, const std::optional<Schedule>& alpha) {
         return logged(options, "assemble", [&] { return assemble(g, target, rgb, alpha ? &*alpha : nullptr); },
-                      [](const plan::Plan& plan) {
-                          auto summary = plan::summarize(plan);
+                      [](const Assembled& assembled) {
+                          auto summary = plan::summarize(assembled.plan);
                           return std::to_string(summary.passes) + " passes, " + std::to_string(summary.copies) +
                                  " copies, " + std::to_string(summary.stages) + " stages";
                       });
@@ -77,13 +77,13 @@ plan::Plan plan_graph(ir::Graph& g, const Target& target, const CompileOptions& 
     std::optional<Schedule> alpha;
     if (has_alpha(target.framebuffer.format))
         alpha = schedule_group(scheduler, output.alpha, ChannelGroup::Alpha, "schedule alpha");
-    plan::Plan chosen = assembled(rgb, alpha);
+    Assembled chosen = assembled(rgb, alpha);
 
     // An RGB pass that blends by its own alpha shares no pass with an alpha pass that blends
     // otherwise: lerp(A, B, C.a) is 2 passes in RGB by (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) and 2
     // in alpha by (ONE, ONE), but 3 merged. Where the merge lost passes, RGB is planned again
     // as the alpha group is — as sums of products — and the plan with fewer passes is kept.
-    const int merged_passes = plan::summarize(chosen).passes;
+    const int merged_passes = plan::summarize(chosen.plan).passes;
     const bool merge_lost = alpha && merged_passes > std::max(rgb.cost.passes, alpha->cost.passes);
     const bool read_source_alpha = std::any_of(rgb.steps.begin(), rgb.steps.end(), [](const HalfStep& step) {
         const auto* pass = std::get_if<PassHalf>(&step);
@@ -94,8 +94,8 @@ plan::Plan plan_graph(ir::Graph& g, const Target& target, const CompileOptions& 
         without.source_alpha_forms = false;
         Scheduler plain(g, target, without);
         if (auto other = plain.schedule(output.rgb, ChannelGroup::Rgb)) {
-            plan::Plan replanned = assembled(*other, alpha);
-            if (plan_cost(replanned) < plan_cost(chosen)) chosen = std::move(replanned);
+            Assembled replanned = assembled(*other, alpha);
+            if (plan_cost(replanned.plan) < plan_cost(chosen.plan)) chosen = std::move(replanned);
         }
     }
     return chosen;
@@ -149,11 +149,11 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
     // not an equal 8-bit one where a form leaves [0, 1] on the way ((1 − B·C) − (1 − A)
     // equals A − B·C, but its pass computes A − 1 < 0, which the combiner clamps). Where the
     // written form has no plan, a form is taken only if nothing it computes is clamped.
-    auto bound_of = [](const plan::Plan& plan, const ir::Graph& graph) {
-        return bound_plan(plan, bound_facts_for(graph));
+    auto bound_of = [](const plan::Plan& plan, const ir::Graph& graph, const PlanMeaning& meaning) {
+        return bound_plan(plan, bound_facts_for(graph, meaning));
     };
     const std::optional<double> written_bound =
-        planned ? std::optional(bound_of(compiled.plan, g).max_lsb) : std::nullopt;
+        planned ? std::optional(bound_of(compiled.plan, g, compiled.meaning).max_lsb) : std::nullopt;
     // Time: passes, copies, bound, stages. Error (--optimize error): the bound first.
     auto key = [for_error](const plan::Plan& plan, double bound) {
         const auto [passes, copies, stages] = plan_cost(plan);
@@ -181,24 +181,25 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         const std::string text = ir::print_output(form);
         if (!seen.insert(text).second) continue; // the written form, or one already planned
         ++tried;
-        plan::Plan plan;
+        Assembled planned_form;
         try {
-            plan = plan_graph(form, target, quiet);
+            planned_form = plan_graph(form, target, quiet);
         } catch (const InputError&) {
             continue; // a form the target cannot compute
         }
+        const plan::Plan& plan = planned_form.plan;
         // In time, a plan with more passes or copies than the best loses whatever its bound.
         if (!for_error && best_key) {
             const auto [passes, copies, stages] = plan_cost(plan);
             if (std::pair<long long, long long>(passes, copies) > std::pair(std::get<0>(*best_key), std::get<1>(*best_key)))
                 continue;
         }
-        const ErrorBound form_bound = bound_of(plan, form);
+        const ErrorBound form_bound = bound_of(plan, form, planned_form.meaning);
         const double bound = form_bound.max_lsb;
         if (written_bound ? bound > *written_bound + bound_slack_lsb : form_bound.saturation_lsb > 0) continue;
         if (best_key && key(plan, bound) >= *best_key) continue;
         best_key = key(plan, bound);
-        compiled = Compiled{std::move(form), std::move(plan)};
+        compiled = Compiled{std::move(form), std::move(planned_form.plan), std::move(planned_form.meaning)};
         kept = text;
         // In time, a plan at the lower bound is beaten by none: the rest could only round less.
         if (!for_error && meets(compiled.plan, pass_lower_bound(compiled.graph, target))) break;
@@ -219,12 +220,14 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
 Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptions& options) {
     ir::Graph simplified = logged(options, "simplify", [&] { return simplify(graph); },
                                   [](const ir::Graph& g) { return ir::print_output(g); });
-    Compiled compiled{std::move(simplified), {}};
+    Compiled compiled{std::move(simplified), {}, {}};
     // The expression as written is planned first; its failure is the one reported when no
     // equal form can be planned either, as it points at what the user wrote.
     std::exception_ptr failure;
     try {
-        compiled.plan = plan_graph(compiled.graph, target, options);
+        Assembled assembled = plan_graph(compiled.graph, target, options);
+        compiled.plan = std::move(assembled.plan);
+        compiled.meaning = std::move(assembled.meaning);
     } catch (const InputError&) {
         failure = std::current_exception();
     }

@@ -12,6 +12,7 @@
 
 #include "compiler/ir.hpp"
 #include "compiler/plan.hpp"
+#include "compiler/plan_meaning.hpp"
 #include "compiler/schedule.hpp"
 #include "compiler/target.hpp"
 
@@ -26,8 +27,9 @@ struct CompileOptions {
 };
 
 struct Compiled {
-    ir::Graph graph; // the simplified IR the plan computes
+    ir::Graph graph;     // the simplified IR the plan computes
     plan::Plan plan;
+    PlanMeaning meaning; // each step's exact value in `graph` (bound_facts_for reads it)
 };
 
 // Compiles `source` (named `where` in diagnostics: a file name or "<expr>") for `target`.

@@ -145,6 +145,28 @@ void contract_lerp(EGraph& egraph, ClassId, const Node& node, Found& equal) {
                     }
 }
 
+// a·c + b·d = lerp(a, b, d) for constants c + d = 1 in [0, 1]: halving a sum is one
+// INTERPOLATE, ½(x + y) = lerp(x, y, ½), where x + y would saturate before the halving.
+void complementary_weights(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add) return;
+    auto weight = [&](const Node& product, int k) { return egraph.constant_value(product.operands[std::size_t(k)]); };
+    for (const Node& left : nodes_of(egraph, node.operands[0], Op::Multiply))
+        for (const Node& right : nodes_of(egraph, node.operands[1], Op::Multiply))
+            for (int i = 0; i < 2; ++i)
+                for (int j = 0; j < 2; ++j) {
+                    const auto c = weight(left, i), d = weight(right, j);
+                    if (!c || !d) continue;
+                    bool complementary = true;
+                    for (int channel = 0; channel < 4; ++channel) {
+                        const double t = (*d)[std::size_t(channel)];
+                        complementary &= t >= 0.0 && t <= 1.0 && (*c)[std::size_t(channel)] + t == 1.0;
+                    }
+                    if (complementary)
+                        equal.push_back(egraph.lerp(left.operands[std::size_t(1 - i)], right.operands[std::size_t(1 - j)],
+                                                    right.operands[std::size_t(j)]));
+                }
+}
+
 // 1 − (1 − x) = x
 void double_complement(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     if (node.op != Op::Subtract || !is_constant(egraph, node.operands[0], 1.0)) return;
@@ -234,6 +256,7 @@ constexpr EqualityRule rules[] = {
     {"cancel", "(a + b) − a = b, (a − b) + b = a", cancel},
     {"expand-lerp", "lerp(a, b, t) = a·(1 − t) + b·t", expand_lerp},
     {"contract-lerp", "a·(1 − t) + b·t = lerp(a, b, t)", contract_lerp},
+    {"complementary-weights", "a·c + b·t = lerp(a, b, t) for constants c + t = 1", complementary_weights},
     {"double-complement", "1 − (1 − x) = x", double_complement},
     {"complement-sum", "1 − (x + y) = (1 − x) − y", complement_sum},
     {"complement-difference", "1 − (x − y) = (1 − x) + y", complement_difference},

@@ -70,7 +70,7 @@ std::vector<PlanCandidate> plan_candidates(std::string_view source, std::string_
             PlanCandidate candidate;
             candidate.objectives = {objective};
             candidate.format = formats[f];
-            candidate.bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph));
+            candidate.bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning));
             candidate.bound_8bit_lsb = bound_in_8bit_lsb(candidate.bound);
             const auto summary = plan::summarize(compiled.plan);
             candidate.passes = summary.passes;

@@ -98,7 +98,7 @@ WorstCaseOptions small_search(std::uint64_t seed) {
 
 TEST(WorstCaseSearch, SampledSearchOnAbPlusCdReachesTheBoundAndNeverExceedsIt) {
     auto compiled = compile_for_gles11("AB + CD");
-    const double bound = compiler::bound_plan(compiled.plan, compiler::bound_facts_for(compiled.graph)).max_lsb;
+    const double bound = compiler::bound_plan(compiled.plan, compiler::bound_facts_for(compiled.graph, compiled.meaning)).max_lsb;
     EXPECT_NEAR(bound, 254.0 / 255.0, 1e-9);
     WorstCase worst = search_worst_case(compiled.plan, compiled.graph, small_search(1));
     EXPECT_EQ(worst.method, SearchMethod::Sampled);
@@ -124,7 +124,7 @@ TEST(WorstCaseSearch, SameSeedSameResult) {
     EXPECT_EQ(first.channel, second.channel);
     EXPECT_EQ(first.worst_input, second.worst_input);
     EXPECT_EQ(first.samples, second.samples);
-    const double bound = compiler::bound_plan(compiled.plan, compiler::bound_facts_for(compiled.graph)).max_lsb;
+    const double bound = compiler::bound_plan(compiled.plan, compiler::bound_facts_for(compiled.graph, compiled.meaning)).max_lsb;
     EXPECT_LE(first.max_lsb, bound + 1e-9);
     EXPECT_GT(first.max_lsb, 0.0);
 }

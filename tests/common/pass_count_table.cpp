@@ -32,6 +32,8 @@ namespace passplan::test_support {
 //               multiply in (C + D)², which needs C and D twice.
 //  lerp(A, B, C.a)  three textures: 2 passes at least. (1 − C.a)·A by MODULATE with
 //               1-TEXTURE.a on unit 1, then C.a·B added by (ONE, ONE), in RGB and alpha alike.
+//  (A + B)·½    the halving as weights, ½A + ½B = lerp(A, B, ½): one INTERPOLATE with a
+//               constant weight, where A + B then ×½ takes three stages.
 const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "A", 1, 0},
     {"gles11", "AB", 1, 0},
@@ -64,6 +66,7 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "let t = A + B; out = t*C + E + t*D;", 3, 0},
     {"gles11", "let t0 = A + B; let t1 = t0*C + t0*D; let t2 = t1*C + t1*D; out = t2;", 3, 0},
     {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
+    {"gles11", "(A + B) * 0.5", 1, 0},
     {"gles11-ext", "ABCD", 1, 0},
     {"gles11-ext", "AB + CD", 2, 0},
     {"gles11-ext", "A - BC", 1, 0},

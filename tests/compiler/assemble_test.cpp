@@ -17,7 +17,7 @@ plan::Plan assembled(const std::string& target_name, const std::string& expressi
     const std::optional<Schedule> rgb = scheduler.schedule(graph.output.rgb, ChannelGroup::Rgb);
     const std::optional<Schedule> alpha = scheduler.schedule(graph.output.alpha, ChannelGroup::Alpha);
     EXPECT_TRUE(rgb && alpha) << expression;
-    return assemble(graph, target, *rgb, &*alpha);
+    return assemble(graph, target, *rgb, &*alpha).plan;
 }
 
 // A step as "pass: (A * B)" or "copy t0: (B * C)".

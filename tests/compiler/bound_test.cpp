@@ -36,7 +36,7 @@ plan::Pass replace_pass(const std::string& name) {
 
 TEST(Bound, ABPlusCDOnGles11IsTwoProductRoundingsUnderExact) {
     const Compiled compiled = compile("AB + CD", "<expr>", builtin_target("gles11"));
-    const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph));
+    const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning));
     ASSERT_EQ(bound.steps.size(), 2u);
     EXPECT_DOUBLE_EQ(bound.steps[0].bound_lsb, 127.0 / 255.0);
     EXPECT_DOUBLE_EQ(bound.steps[1].bound_lsb, 254.0 / 255.0);
@@ -51,6 +51,46 @@ TEST(Bound, ABPlusCDOnGles11IsTwoProductRoundingsUnderExact) {
     EXPECT_DOUBLE_EQ(bound.attribution[0].lsb, 127.0 / 255.0);
     EXPECT_EQ(bound.sources[bound.attribution[0].source].description, "step 1 (pass 1), unit 1: MODULATE rounds");
     EXPECT_EQ(bound.sources[bound.attribution[1].source].description, "step 2 (pass 2), unit 1: MODULATE rounds");
+}
+
+TEST(Bound, APassWhoseExactValueStaysInTheUnitIntervalCannotSaturate) {
+    // lerp(A, B, C)·D on gles11: (1 − C)·A, then C·B added by (ONE, ONE), then ×D. Over the
+    // plan alone the sum of two products lies in [0, 2]; its meaning, lerp(A, B, C), lies in
+    // [0, 1], so clamping it loses nothing: three roundings of half an LSB (0.498 each, the
+    // last one's scaled by D ≤ 1), no saturation.
+    const Compiled compiled = compile("lerp(A, B, C) * D", "<expr>", builtin_target("gles11"));
+    ASSERT_EQ(compiled.plan.steps.size(), 3u);
+    ASSERT_EQ(compiled.meaning.steps.size(), 3u);
+    const ErrorBound alone = bound_plan(compiled.plan, bound_facts_for(compiled.graph));
+    EXPECT_EQ(alone.saturation_lsb, 255.0);
+    const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning));
+    EXPECT_EQ(bound.saturation_lsb, 0.0);
+    EXPECT_NEAR(bound.max_lsb, 3 * 127.0 / 255.0, 1e-9);
+    EXPECT_FALSE(bound.steps[1].may_saturate);
+}
+
+TEST(Bound, StepValuesCoverEveryWrittenChannelAndTemporariesTheirValues) {
+    // A − BC on gles11 spills BC: pass, copy, pass. The copy writes nothing; the temporary
+    // (one copy for the RGB and the alpha half) has BC's range, [0, 1], so the last pass's
+    // exact value A − BC lies in [−1, 1].
+    const Compiled compiled = compile("A - BC", "<expr>", builtin_target("gles11"));
+    ASSERT_EQ(compiled.meaning.steps.size(), compiled.plan.steps.size());
+    ASSERT_EQ(compiled.meaning.temporaries.size(), 2u);
+    const BoundFacts facts = bound_facts_for(compiled.graph, compiled.meaning);
+    for (std::size_t step = 0; step < compiled.plan.steps.size(); ++step) {
+        const bool is_pass = std::holds_alternative<plan::Pass>(compiled.plan.steps[step]);
+        EXPECT_EQ(facts.step_values.count(step), is_pass ? 1u : 0u) << step;
+    }
+    const auto& last = facts.step_values.at(compiled.plan.steps.size() - 1);
+    for (int channel = 0; channel < 4; ++channel)
+        EXPECT_EQ(last[std::size_t(channel)], (std::pair<double, double>{-1.0, 1.0})) << channel;
+
+    // (AB + CD)(EF + GH): a temporary holds one sum, in [0, 2] (not a texture's [0, 1]), so
+    // the product the last pass leaves lies in [0, 4].
+    const Compiled spilled = compile("(AB + CD)(EF + GH)", "<expr>", builtin_target("gles11"));
+    ASSERT_FALSE(spilled.meaning.temporaries.empty());
+    const BoundFacts spilled_facts = bound_facts_for(spilled.graph, spilled.meaning);
+    EXPECT_EQ(spilled_facts.step_values.at(spilled.plan.steps.size() - 1)[0], (std::pair<double, double>{0.0, 4.0}));
 }
 
 TEST(Bound, LlvmpipeOverChargesBothMulNormTerms) {

@@ -553,7 +553,7 @@ TEST(BoundSoundness, CompiledPlansNeverExceedTheBound) {
         }
         ++compiled;
         Bindings bindings;
-        BoundFacts facts = compiler::bound_facts_for(result.graph);
+        BoundFacts facts = compiler::bound_facts_for(result.graph, result.meaning);
         for (const char* name : {"A", "B", "C", "D"}) {
             bindings.textures[name] = random_texture(random, size, TextureFormat::Rgba);
             facts.texture_formats[name] = TextureFormat::Rgba;
