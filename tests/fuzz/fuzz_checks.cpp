@@ -112,10 +112,15 @@ Finding check_parse(std::string_view input) {
 }
 
 Finding check_compile(std::string_view input) {
+    // A search budget a tenth of the default: under the sanitizers an input is checked in
+    // tens of milliseconds rather than seconds, and the search still runs out of budget and
+    // finishes greedily, the path a large budget reaches only on larger inputs.
+    compiler::CompileOptions options;
+    options.schedule.search_budget = 2000;
     for (std::string_view name : {"gles11", "gl13"}) {
         compiler::Compiled compiled;
         try {
-            compiled = compiler::compile(input, "<fuzz>", builtin(name));
+            compiled = compiler::compile(input, "<fuzz>", builtin(name), options);
         } catch (const InputError&) {
             continue;
         }
