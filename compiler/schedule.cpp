@@ -176,6 +176,10 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
     auto add = [&](BlendForm form, NodeId source, NodeId destination, std::optional<NodeId> source_alpha = {}) {
         if (source == node || destination == node) return;
         if (uses_source_alpha(form) && !options_.source_alpha_forms) return;
+        // A part that clamps for nearly every input loses what the whole keeps.
+        if ((selector_.surely_saturates_in(source, group) || selector_.surely_saturates_in(destination, group)) &&
+            !selector_.surely_saturates_in(node, group))
+            return;
         if (realizations(form, group, target_).empty()) return;
         result.push_back(Decomposition{form, source, destination, source_alpha});
     };

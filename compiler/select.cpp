@@ -379,6 +379,15 @@ bool Selector::may_saturate_in(NodeId node, ChannelGroup group) {
     return may_saturate(ranges_[node], mask);
 }
 
+bool Selector::surely_saturates_in(NodeId node, ChannelGroup group) {
+    if (ranges_.size() < graph_.size()) extend_ranges(graph_, ranges_, facts_);
+    for (int c = first_channel(group); c < first_channel(group) + channel_count(group); ++c) {
+        const Interval range = ranges_[node][std::size_t(c)];
+        if ((range.lo >= 1.0 && range.hi > 1.0) || (range.hi <= 0.0 && range.lo < 0.0)) return true;
+    }
+    return false;
+}
+
 int Selector::saturating_intermediates(const Chain& chain) {
     int count = 0;
     for (std::size_t i = 0; i + 1 < chain.stages.size(); ++i)

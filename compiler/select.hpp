@@ -87,6 +87,9 @@ public:
 
     // Whether `node`'s exact value may leave [0,1] in the group's channels.
     bool may_saturate_in(ir::NodeId node, ChannelGroup group);
+    // Whether in some channel of the group `node`'s exact value is never inside (0, 1) and
+    // may leave [0,1]: a pass storing it keeps a clamped constant, D·D + 1 as 1.
+    bool surely_saturates_in(ir::NodeId node, ChannelGroup group);
 
 private:
     ir::Graph& graph_; // re-associated products are added to it

@@ -57,6 +57,31 @@ TEST(PlanCandidates, AbPlusCdOnGles11IsTwoPassesWithTwoRoundedProducts) {
     for (const auto& candidate : candidates) EXPECT_GE(candidate.bound_8bit_lsb, 2 * 127.0 / 255.0 - 1e-12);
 }
 
+TEST(PlanCandidates, TheErrorObjectiveFindsAFormThatCannotSaturateAtTheSamePassCount) {
+    // (D·A + D)·(A·D·color) on gles11, 3 passes either way. Fewest copies first, the form as
+    // written computes D·A + D, which exceeds 1 where the whole does not (the sampled search
+    // finds 127.5 LSB). Error first, the e-graph's distributed form A·D·color·A·D +
+    // A·D·color·D keeps every intermediate in [0, 1], for one copy: 889/255 LSB.
+    auto candidates = plan_candidates("(D*A + D) * (A*D*color)", "<expr>", gles11_target());
+    auto with = [&](ScheduleObjective objective) {
+        auto found = std::find_if(candidates.begin(), candidates.end(), [&](const PlanCandidate& candidate) {
+            return std::find(candidate.objectives.begin(), candidate.objectives.end(), objective) !=
+                   candidate.objectives.end();
+        });
+        EXPECT_NE(found, candidates.end());
+        return *found;
+    };
+    const PlanCandidate time = with(ScheduleObjective::Time);
+    const PlanCandidate error = with(ScheduleObjective::Error);
+    EXPECT_EQ(time.passes, 3);
+    EXPECT_EQ(time.copies, 0);
+    EXPECT_GT(time.bound.saturation_lsb, 0.0);
+    EXPECT_EQ(error.passes, 3);
+    EXPECT_EQ(error.copies, 1);
+    EXPECT_EQ(error.bound.saturation_lsb, 0.0);
+    EXPECT_NEAR(error.bound.max_lsb, 889.0 / 255.0, 1e-9);
+}
+
 TEST(PlanCandidates, IdenticalPlansAreListedOnce) {
     for (const auto& source : suite) {
         auto candidates = plan_candidates(source, "<expr>", gles11_target());

@@ -3,6 +3,7 @@
 // if fewer, that the row was wrong and must be re-derived).
 #include "compiler/compile.hpp"
 
+#include "compiler/bound.hpp"
 #include "compiler/emit_text.hpp"
 #include "compiler/lower_bound.hpp"
 #include "compiler/schedule.hpp"
@@ -123,6 +124,20 @@ TEST(Schedule, ClassicUnitsChainInOnePass) {
     EXPECT_EQ(plan::summarize(compile("ABC", "<expr>", target).plan).passes, 2);
     target.texture_units = 3;
     EXPECT_EQ(plan::summarize(compile("ABC", "<expr>", target).plan).passes, 1);
+}
+
+TEST(Schedule, NoPassStoresAPartThatClampsForNearlyEveryInput) {
+    // D − (D·D + C·C) = 1 − ((1 − D) + D·D + C·C) in ADD-only blends could be split as
+    // (D·D + 1) + (C·C − D), whose first pass clamps to 1 for every D > 0 (63.7 LSB off).
+    // Such splits are not taken: the sum goes to a temporary and D − t0 is one SUBTRACT,
+    // 3 passes and a copy within 2·127/255 LSB.
+    const Compiled compiled = compile("D - (D*D + C*C)", "<expr>", builtin_target("gles11"));
+    const plan::PlanSummary summary = plan::summarize(compiled.plan);
+    EXPECT_EQ(summary.passes, 3);
+    EXPECT_EQ(summary.copies, 1);
+    const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning));
+    EXPECT_EQ(bound.saturation_lsb, 0.0);
+    EXPECT_NEAR(bound.max_lsb, 2 * 127.0 / 255.0, 1e-9);
 }
 
 TEST(Schedule, OneMinusAcIsOneInterpolateStage) {
