@@ -69,8 +69,7 @@ std::vector<BlendRealization> realizations(BlendForm form, ChannelGroup group, c
             allowed.push_back(candidate);
             continue;
         }
-        if (target.has_source_factor(candidate.source) && target.has_destination_factor(candidate.destination) &&
-            target.has_equation(candidate.equation))
+        if (target.allows_blend(candidate.source, candidate.destination, candidate.equation))
             allowed.push_back(candidate);
     }
     return allowed;

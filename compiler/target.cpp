@@ -130,10 +130,42 @@ CombinerCaps read_combiner(const JsonDocument& document) {
     return caps;
 }
 
+// "pairs": [["SRC_ALPHA", "ONE_MINUS_SRC_ALPHA"], ...], each factor one the section lists on
+// its side, no pair twice.
+std::vector<std::pair<BlendFactor, BlendFactor>> read_blend_pairs(const JsonObjectReader& section, const BlendCaps& caps) {
+    const auto& list = section.array("pairs", false);
+    std::vector<std::pair<BlendFactor, BlendFactor>> pairs;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string where = json_pointer_child(section.child("pairs"), i);
+        if (!list[i].is_array())
+            section.fail_at(where, "each entry of 'pairs' must be a list of two blend factors, [source, destination], not " +
+                                       json_type_phrase(list[i]));
+        if (list[i].size() != 2)
+            section.fail_at(where, "each entry of 'pairs' must be two blend factors, [source, destination]; this one has " +
+                                       std::to_string(list[i].size()));
+        std::pair<BlendFactor, BlendFactor> pair;
+        for (std::size_t side = 0; side < 2; ++side) {
+            const std::string at = json_pointer_child(where, side);
+            const BlendFactor factor = enum_at<BlendFactor>(section, list[i][side], at, side == 0 ? "a pair's source factor"
+                                                                                               : "a pair's destination factor");
+            const auto& listed = side == 0 ? caps.source_factors : caps.destination_factors;
+            if (std::find(listed.begin(), listed.end(), factor) == listed.end())
+                section.fail_at(at, std::string(name_of(factor)) + " is not listed in '" +
+                                        (side == 0 ? "source_factors" : "destination_factors") + "'");
+            (side == 0 ? pair.first : pair.second) = factor;
+        }
+        if (std::find(pairs.begin(), pairs.end(), pair) != pairs.end())
+            section.fail_at(where, "the pair [" + std::string(name_of(pair.first)) + ", " + std::string(name_of(pair.second)) +
+                                       "] is listed twice in 'pairs'");
+        pairs.push_back(pair);
+    }
+    return pairs;
+}
+
 BlendCaps read_blend(const JsonDocument& document) {
     const JsonObjectReader section = section_at(document, "/blend", "blend",
         {"source_factors", "destination_factors", "equations", "separate_func", "separate_equation",
-         "constant_color"});
+         "constant_color", "pairs"});
     BlendCaps caps;
     caps.source_factors = enum_list<BlendFactor>(section, "source_factors", false);
     caps.destination_factors = enum_list<BlendFactor>(section, "destination_factors", false);
@@ -152,6 +184,7 @@ BlendCaps read_blend(const JsonDocument& document) {
                 document.fail(where, "SRC_ALPHA_SATURATE is a source factor only");
         }
     }
+    if (section.has("pairs")) caps.pairs = read_blend_pairs(section, caps);
     return caps;
 }
 

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace passplan {
@@ -56,6 +57,10 @@ struct BlendCaps {
     bool separate_func = false;     // BlendFuncSeparate: RGB and alpha factors apart
     bool separate_equation = false; // BlendEquationSeparate: RGB and alpha equations apart
     bool constant_color = false;    // BlendColor and the CONSTANT_* factors
+    // Empty: any listed source factor with any listed destination factor. Otherwise only
+    // these (source, destination) pairs, as hardware with fixed blend presets offers (M3G's
+    // CompositingMode: ALPHA is (SRC_ALPHA, ONE_MINUS_SRC_ALPHA), and no ONE, ONE).
+    std::vector<std::pair<BlendFactor, BlendFactor>> pairs;
 
     friend bool operator==(const BlendCaps&, const BlendCaps&) = default;
 };
@@ -103,6 +108,11 @@ struct Target {
     bool has_source_factor(BlendFactor factor) const { return contains(blend.source_factors, factor); }
     bool has_destination_factor(BlendFactor factor) const { return contains(blend.destination_factors, factor); }
     bool has_equation(BlendEquation equation) const { return contains(blend.equations, equation); }
+    // Whether one blend (of RGB, or of alpha) may use these factors and this equation.
+    bool allows_blend(BlendFactor source, BlendFactor destination, BlendEquation equation) const {
+        return has_source_factor(source) && has_destination_factor(destination) && has_equation(equation) &&
+               (blend.pairs.empty() || contains(blend.pairs, std::pair(source, destination)));
+    }
 
     friend bool operator==(const Target&, const Target&) = default;
 

@@ -140,6 +140,29 @@ TEST(Schedule, NoPassStoresAPartThatClampsForNearlyEveryInput) {
     EXPECT_NEAR(bound.max_lsb, 2 * 127.0 / 255.0, 1e-9);
 }
 
+TEST(Schedule, BlendPresetsAreTheOnlyBlends) {
+    // Fixed presets (REPLACE, ALPHA, ALPHA_ADD, MODULATE, MODULATE_X2) on two classic units:
+    // products blend by MODULATE (DST_COLOR, ZERO), twice a product by MODULATE_X2
+    // (DST_COLOR, SRC_COLOR), and a sum has no ONE, ONE to add with.
+    const Target target = load_target_file(std::string(PASSPLAN_SOURCE_DIR) + "/tests/golden/targets/good/presets.json");
+    const Compiled abc = compile("ABC", "<expr>", target);
+    ASSERT_EQ(abc.plan.steps.size(), 2u);
+    const auto& times_c = std::get<plan::Pass>(abc.plan.steps[1]).blend;
+    EXPECT_EQ(std::pair(times_c.source_rgb, times_c.destination_rgb), std::pair(BlendFactor::DstColor, BlendFactor::Zero));
+    const Compiled twice = compile("2AB", "<expr>", target);
+    ASSERT_EQ(twice.plan.steps.size(), 2u);
+    const auto& doubled = std::get<plan::Pass>(twice.plan.steps[1]).blend;
+    EXPECT_EQ(std::pair(doubled.source_rgb, doubled.destination_rgb), std::pair(BlendFactor::DstColor, BlendFactor::SrcColor));
+    try {
+        compile("AB + CD", "<expr>", target);
+        ADD_FAILURE() << "AB + CD compiled without ONE, ONE";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().render(),
+                  "<expr>:1:1: error: target 'presets' cannot compute this add in rgb with its texture units, blending and "
+                  "temporaries\nAB + CD\n^\n");
+    }
+}
+
 TEST(Schedule, OneMinusAcIsOneInterpolateStage) {
     Compiled compiled = compile("1 - AC", "<expr>", builtin_target("gles11"));
     ASSERT_EQ(compiled.plan.steps.size(), 1u);

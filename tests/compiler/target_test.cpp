@@ -34,7 +34,28 @@ TEST(TargetFile, EveryBadFileGivesItsGoldenDiagnostic) {
         EXPECT_EQ(load_error(read_file(entry.path().string()), name), read_file(expected_path)) << name;
         ++cases;
     }
-    EXPECT_EQ(cases, 40);
+    EXPECT_EQ(cases, 43);
+}
+
+TEST(TargetFile, BlendPairsLimitTheFactorsToFixedPresets) {
+    const Target target = load_target_file(golden_dir + "/good/presets.json");
+    using F = BlendFactor;
+    EXPECT_EQ(target.blend.pairs, (std::vector<std::pair<F, F>>{{F::One, F::Zero},
+                                                                {F::SrcAlpha, F::OneMinusSrcAlpha},
+                                                                {F::SrcAlpha, F::One},
+                                                                {F::DstColor, F::Zero},
+                                                                {F::DstColor, F::SrcColor}}));
+    const BlendEquation add = BlendEquation::Add;
+    EXPECT_TRUE(target.allows_blend(F::SrcAlpha, F::One, add));
+    EXPECT_TRUE(target.allows_blend(F::DstColor, F::SrcColor, add));
+    // Both factors are listed, but not as a pair: no ONE, ONE.
+    EXPECT_TRUE(target.has_source_factor(F::One) && target.has_destination_factor(F::One));
+    EXPECT_FALSE(target.allows_blend(F::One, F::One, add));
+    EXPECT_FALSE(target.allows_blend(F::SrcAlpha, F::Zero, add));
+    EXPECT_FALSE(target.allows_blend(F::SrcAlpha, F::One, BlendEquation::Subtract));
+    // Without pairs, every listed source goes with every listed destination.
+    EXPECT_TRUE(builtin_target("gles11").allows_blend(F::One, F::One, add));
+    EXPECT_TRUE(builtin_target("gles11").blend.pairs.empty());
 }
 
 TEST(TargetFile, ASmallValidFileLoadsEveryField) {
