@@ -93,6 +93,12 @@ DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
     gl::SceneGeometry geometry;
     for (std::size_t index = 0; index < prepared.objects.size(); ++index) {
         const scene::PreparedObject& object = prepared.objects[index];
+        if (object.composite || !object.copies.empty())
+            throw InputError(object.object->material_where + ": --backend gl draws an object's passes straight into the "
+                             "framebuffer, but object '" + object.object->name + "' needs " +
+                             (object.composite ? "a scratch buffer to compose its passes in"
+                                               : "temporary textures read at the window position") +
+                             " (docs/rendering.md); render it with the emulator");
         // The culled triangles too, with GL_CULL_FACE on: the device decides their facing itself.
         std::vector<gl::GlVertex> vertices;
         for (const auto* triangles : {&object.triangles, &object.culled_triangles})

@@ -61,6 +61,8 @@ nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
     out["folded"] = passes.folded;
     out["stages_planned"] = passes.stages_planned;
     out["stages_run"] = passes.stages_run;
+    out["copies"] = passes.copies;
+    out["composites"] = passes.composites;
     return out;
 }
 
@@ -170,11 +172,9 @@ void run_render(const RenderCommandOptions& options) {
     report["triangles"] = triangles_json(counters.triangles);
     report["fragments"] = fragments_json(counters.fragments);
     report["passes"] = passes_json(counters.passes);
-    // Objects draw their passes into the framebuffer (a scene's plans copy nothing): the one
-    // synchronisation point is the read-back.
-    int copies = 0;
-    for (const auto& object : prepared.objects) copies += plan::summarize(object.compiled.plan).copies;
-    report["sync_points"] = plan::sync_points_of(copies);
+    // Each copy a later pass reads (a plan's copy to a temporary, a composed group's scratch
+    // buffer) and the read-back.
+    report["sync_points"] = plan::sync_points_of(counters.passes.copies);
     nlohmann::ordered_json buffers;
     buffers["allocated"] = counters.buffers_allocated.size();
     buffers["names"] = counters.buffers_allocated;

@@ -72,7 +72,8 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         const Texture& texture = find_texture(stage.texture);
         base_formats[unit] = texture.base_format;
         samples_[unit] = SampleContext{&texture, int(unit)};
-        stages_.push_back({external ? texel_format_stage(texture.base_format) : sample_stage(texture.base_format),
+        const bool sampled_here = !external || options.window_textures.contains(stage.texture);
+        stages_.push_back({sampled_here ? sample_stage(texture.base_format) : texel_format_stage(texture.base_format),
                            &samples_[unit]});
     }
     primary_ = resolve_primary(plan, pass, bindings, framebuffer, options.inputs);

@@ -8,7 +8,8 @@
 // bound primary colour and test the pass's one quad depth. Geometry (the scene renderer)
 // brings its own fragments: the caller sets the span's coverage (`alive`), per-lane depth
 // codes, the sampled texels of every unit and the interpolated primary colour, and the
-// program runs the rest. Its tests then split in two: when no alpha test can discard a
+// program runs the rest, sampling itself only the temporaries it reads at the fragment's
+// window position (`window_textures`). Its tests then split in two: when no alpha test can discard a
 // fragment after texturing (ES 1.1 §4.1: scissor, alpha, stencil, depth), scissor, stencil
 // and depth run first (`run_tests`), so a hidden fragment never samples or shades; with an
 // alpha test they run in their place, after the units, as the spec orders them.
@@ -25,6 +26,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,9 @@ struct PassProgramOptions {
     bool fast_paths = true; // full-screen passes only
     FragmentInputs inputs = FragmentInputs::FullScreen;
     bool early_tests = true; // external inputs: run the tests first when the spec allows it
+    // External inputs: textures the program samples itself, texel (x, y) for the fragment at
+    // pixel (x, y), as a full-screen pass does (temporaries, which hold a copy of a framebuffer).
+    std::set<std::string> window_textures{};
 };
 
 class PassProgram {

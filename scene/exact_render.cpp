@@ -79,7 +79,7 @@ runtime::ImageF render_exact(const PreparedScene& prepared) {
         buffers.stencil.assign(pixels, scene.clear.stencil & runtime::code_max(buffers.stencil_bits));
 
     for (const PreparedObject& object : prepared.objects) {
-        const plan::Pass& pass = object.passes.front();
+        const plan::Pass& pass = scene_pass(object); // the object's tests and blend in the scene
         ir::Evaluator evaluator(object.compiled.graph);
         const ir::Graph& graph = object.compiled.graph;
         std::vector<const ObjectTexture*> leaf_textures;

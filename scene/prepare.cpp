@@ -2,6 +2,8 @@
 
 #include "compiler/fog_passes.hpp"
 #include "raster/clip.hpp"
+#include "scene/composite.hpp"
+#include "scene/later_pass_stencil.hpp"
 #include "scene/scene_textures.hpp"
 #include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"
@@ -99,32 +101,95 @@ plan::FogState pass_fog_state(const SceneFog& fog, const SceneObject& object, co
                      "; with fog, a material must compile into one pass or into passes that add or mix");
 }
 
-// The passes of a compiled material with the object's state: the first pass tests and lays
-// depth as the object says, later ones shade only what it left (depth EQUAL, no writes).
-std::vector<plan::Pass> object_passes(const Scene& scene, const SceneObject& object, const plan::Plan& plan) {
-    std::vector<plan::Pass> passes;
-    for (const plan::Step& step : plan.steps) {
-        const auto* pass = std::get_if<plan::Pass>(&step);
-        if (!pass) {
-            const bool copy = std::holds_alternative<plan::Copy>(step);
-            throw InputError(object.material_where + ": material '" + object.material + "' needs " +
-                             (copy ? "a temporary texture" : "a clear") + " on target '" + plan.target +
-                             "'; a scene object's material must compile into passes alone");
+std::string stencil_ops_text(const plan::StencilState& stencil) {
+    return "fail " + std::string(name_of(stencil.fail)) + ", depth_fail " + std::string(name_of(stencil.depth_fail)) +
+           ", depth_pass " + std::string(name_of(stencil.depth_pass));
+}
+
+// Every later pass's stencil test (scene/later_pass_stencil.hpp), in draw order: what the
+// objects before can leave in the stencil buffer decides what a test can tell apart. An
+// object whose first pass leaves no test that finds what it drew is an error naming it.
+void set_later_pass_stencil(const Scene& scene, std::vector<PreparedObject>& objects) {
+    const int bits = scene.stencil_bits;
+    if (bits == 0) return;
+    StencilValues values = only_stencil_value(scene.clear.stencil, bits);
+    for (PreparedObject& object : objects) {
+        const plan::StencilState& first = scene_pass(object).stencil;
+        if (!first.enabled) continue;
+        const bool one_fragment_per_pixel =
+            (object.composite ? object.groups : disjoint_groups(object.triangles, scene.width, scene.height)).size() <= 1;
+        if (!object.composite && object.passes.size() > 1) {
+            const LaterPassStencil later = later_pass_stencil(first, bits, values, one_fragment_per_pixel);
+            if (!later.state) {
+                const SceneObject& source = *object.object;
+                throw InputError(
+                    scene.path + ":" + source.json_pointer + "/stencil: material '" + source.material + "' needs " +
+                    std::to_string(object.passes.size()) + " passes on target '" + object.compiled.plan.target +
+                    "', and no stencil test of its later passes finds the pixels its first pass drew: its stencil ops (" +
+                    stencil_ops_text(first) + ") leave " +
+                    (later.witness ? "the value " + std::to_string(*later.witness) + " both where it drew and"
+                                   : "no value that tells where it drew from") +
+                    " where its stencil test failed; give it ops that keep the values it tests, or that write a "
+                    "value the pixels it refuses cannot hold");
+            }
+            for (std::size_t index = 1; index < object.passes.size(); ++index) object.passes[index].stencil = *later.state;
         }
-        passes.push_back(*pass);
+        values = stencil_values_after(first, bits, values, one_fragment_per_pixel);
     }
-    if ((object.transparent || object.alpha_test.enabled) && passes.size() > 1)
-        throw InputError(object.material_where + ": material '" + object.material + "' needs " +
-                         std::to_string(passes.size()) + " passes on target '" + plan.target + "'; a " +
-                         (object.transparent ? "transparent" : "alpha-tested") + " object must be drawn in one pass");
+}
+
+// Whether a blend or alpha test reads the source alpha, which a scratch copy of a framebuffer
+// without alpha reads as 1.
+bool reads_source_alpha(const SceneObject& object) {
+    if (object.alpha_test.enabled) return true;
+    if (!object.transparent) return false;
+    for (const BlendFactor factor : {object.blend.source_rgb, object.blend.destination_rgb})
+        if (factor == BlendFactor::SrcAlpha || factor == BlendFactor::OneMinusSrcAlpha ||
+            factor == BlendFactor::SrcAlphaSaturate)
+            return true;
+    return false;
+}
+
+// The passes and copies of a compiled material with the object's state. Drawn into the scene,
+// the first pass tests and lays depth as the object says and later ones shade only what it
+// left (depth EQUAL, no writes; their stencil test is set_later_pass_stencil's). Composed
+// (scene/composite.hpp), every pass blends as the plan says and tests the object's depth
+// without writing it, and the composite pass carries the object's tests and blend.
+void object_steps(const Scene& scene, const SceneObject& object, const plan::Plan& plan, PreparedObject& out) {
+    for (const plan::Step& step : plan.steps) {
+        if (const auto* pass = std::get_if<plan::Pass>(&step)) {
+            out.passes.push_back(*pass);
+        } else if (const auto* copy = std::get_if<plan::Copy>(&step)) {
+            out.copies.push_back(ObjectCopy{*copy, out.passes.size()});
+        } else {
+            throw InputError(object.material_where + ": material '" + object.material + "' needs a clear on target '" +
+                             plan.target + "'; a scene object's material must compile into passes and copies");
+        }
+    }
+    std::vector<plan::Pass>& passes = out.passes;
     const bool has_depth = scene.depth_bits > 0;
+    const bool composed = needs_composition(object, passes.size(), scene.depth_bits);
+    if (composed) {
+        if (!has_alpha(scene.format) && reads_source_alpha(object))
+            throw InputError(object.material_where + ": material '" + object.material + "' needs " +
+                             std::to_string(passes.size()) + " passes on target '" + plan.target + "', so the " +
+                             (object.transparent ? "transparent" : "alpha-tested") +
+                             " object is composed in a scratch buffer of the framebuffer's format, and " +
+                             std::string(info(scene.format).name) + " keeps no alpha for its " +
+                             (object.alpha_test.enabled ? "alpha test" : "blend") + " to read");
+        out.composite = composite_pass(scene, object);
+        // The composed colour is fogged once, as one pass would fog it, before its blend.
+        if (scene.fog) out.composite->fog = scene.fog->pass_fog(scene.fog->color_code());
+    }
     for (std::size_t index = 0; index < passes.size(); ++index) {
         plan::Pass& pass = passes[index];
         pass.dither = scene.dither;
         pass.scissor.reset();
         pass.depth = object.depth;
         pass.depth.enabled = object.depth.enabled && has_depth;
-        if (index == 0) {
+        if (composed) {
+            pass.depth.write = false;
+        } else if (index == 0) {
             pass.stencil = object.stencil;
             pass.alpha_test = object.alpha_test;
             if (object.transparent) pass.blend = object.blend;
@@ -132,11 +197,10 @@ std::vector<plan::Pass> object_passes(const Scene& scene, const SceneObject& obj
             pass.depth.enabled = has_depth;
             pass.depth.function = CompareFunction::Equal;
             pass.depth.write = false;
-            pass.stencil = plan::StencilState{};
+            pass.stencil = plan::StencilState{}; // set in draw order, set_later_pass_stencil
         }
-        if (scene.fog) pass.fog = pass_fog_state(*scene.fog, object, plan, passes, index);
+        if (scene.fog && !composed) pass.fog = pass_fog_state(*scene.fog, object, plan, passes, index);
     }
-    return passes;
 }
 
 // The one value of every texel `sampler` can read from `levels`: level 0's, or with a mipmap
@@ -169,7 +233,7 @@ PreparedScene prepare_scene(const Scene& scene) {
         out.scene_index = int(index);
         out.compiled = compiler::compile(object.material, object.material_where, prepared.target);
         out.compiled.plan.rounding = prepared.rounding;
-        out.passes = object_passes(scene, object, out.compiled.plan);
+        object_steps(scene, object, out.compiled.plan, out);
         for (const auto& [material_name, scene_name] : object.material_textures) {
             const SceneTexture* texture = scene.find_texture(scene_name);
             if (!texture) throw InputError(object.material_where + ": no scene texture '" + scene_name + "'");
@@ -180,6 +244,7 @@ PreparedScene prepare_scene(const Scene& scene) {
             out.needs_derivatives = out.needs_derivatives || raster::needs_level_of_detail(texture->sampler);
         }
         window_triangles(scene, object, out.triangles, out.culled_triangles);
+        if (out.composite) out.groups = disjoint_groups(out.triangles, scene.width, scene.height);
         if (out.compiled.plan.uses_primary_color) {
             std::vector<std::array<double, 4>> colors;
             for (const WindowTriangle& triangle : out.triangles)
@@ -200,6 +265,7 @@ PreparedScene prepare_scene(const Scene& scene) {
                          if (!a.object->transparent) return a.nearest_z < b.nearest_z;
                          return a.farthest_z > b.farthest_z;
                      });
+    set_later_pass_stencil(scene, prepared.objects);
     return prepared;
 }
 

@@ -4,6 +4,7 @@
 #include "runtime/fragment_ops.hpp"
 #include "runtime/framebuffer.hpp"
 #include "runtime/pass_program.hpp"
+#include "scene/composite.hpp"
 #include "scene/depth_tiles.hpp"
 #include "scene/specialize.hpp"
 #include "support/diagnostic.hpp"
@@ -12,7 +13,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
+#include <map>
 #include <memory>
+#include <set>
+#include <span>
+#include <variant>
 
 namespace passplan::scene {
 
@@ -22,6 +28,18 @@ FragmentCounters& FragmentCounters::operator+=(const FragmentCounters& other) {
     early_z_rejected += other.early_z_rejected;
     written += other.written;
     tiles_rejected += other.tiles_rejected;
+    return *this;
+}
+
+PassCounters& PassCounters::operator+=(const PassCounters& other) {
+    planned += other.planned;
+    run += other.run;
+    skipped += other.skipped;
+    folded += other.folded;
+    stages_planned += other.stages_planned;
+    stages_run += other.stages_run;
+    copies += other.copies;
+    composites += other.composites;
     return *this;
 }
 
@@ -36,18 +54,22 @@ namespace {
 using raster::FragmentSpan;
 using raster::RasterVertex;
 
-bool uses_depth(const PreparedScene& scene) {
-    for (const PreparedObject& object : scene.objects)
+// Whether some pass of the scene's, composite passes included, satisfies `uses`.
+template <class Uses> bool any_pass(const PreparedScene& scene, const Uses& uses) {
+    for (const PreparedObject& object : scene.objects) {
+        if (object.composite && uses(*object.composite)) return true;
         for (const plan::Pass& pass : object.passes)
-            if (pass.depth.enabled) return true;
+            if (uses(pass)) return true;
+    }
     return false;
 }
 
+bool uses_depth(const PreparedScene& scene) {
+    return any_pass(scene, [](const plan::Pass& pass) { return pass.depth.enabled; });
+}
+
 bool uses_stencil(const PreparedScene& scene) {
-    for (const PreparedObject& object : scene.objects)
-        for (const plan::Pass& pass : object.passes)
-            if (pass.stencil.enabled) return true;
-    return false;
+    return any_pass(scene, [](const plan::Pass& pass) { return pass.stencil.enabled; });
 }
 
 raster::RasterOptions raster_options(const PreparedObject& object, const plan::Pass& pass,
@@ -162,6 +184,7 @@ ClearElision find_clear_elision(const PreparedScene& prepared, const runtime::Fr
     ClearElision elision;
     if (prepared.objects.empty()) return elision;
     const PreparedObject& object = prepared.objects.front();
+    if (object.composite) return elision; // its first pass draws into the scratch buffer
     const plan::Pass& pass = object.passes.front();
     const bool writes_everything = !pass.blend.enabled && !pass.alpha_test.enabled && !pass.stencil.enabled &&
                                    !pass.logic_op && pass.color_mask == std::array<bool, 4>{true, true, true, true};
@@ -227,45 +250,25 @@ public:
         if (options_.skip && depth_bits > 0) tiles = std::make_unique<DepthTiles>(framebuffer);
         std::vector<std::uint8_t> visible(std::size_t(scene_.width) * std::size_t(scene_.height), 0);
 
+        // The scratch buffer and its texture, for composed objects (scene/composite.hpp).
+        const bool composes = std::any_of(prepared_.objects.begin(), prepared_.objects.end(),
+                                          [](const PreparedObject& object) { return object.composite.has_value(); });
+        if (composes) {
+            scratch_ = runtime::make_framebuffer(scene_.width, scene_.height, scene_.format);
+            scratch_texture_ = runtime::copy_to_texture(scratch_, scratch_texture_format(scene_.format),
+                                                        prepared_.rounding, scratch_texture_name);
+            counters.buffers_allocated.push_back("scratch");
+        }
+
         // What to draw, in order: each object's passes after specialization, compiled once.
-        std::vector<std::unique_ptr<DrawItem>> items;
+        std::vector<Item> items;
         for (std::size_t index = 0; index < prepared_.objects.size(); ++index) {
-            const PreparedObject& object = prepared_.objects[index];
-            ObjectCounters object_counters;
-            object_counters.name = object.object->name;
-            object_counters.triangles = {object.triangles.size(), object.culled_triangles.size()};
+            ObjectCounters object_counters = add_object_items(index, framebuffer, tiles.get(), elision, items);
             counters.triangles += object_counters.triangles;
-            const ConstantInputs constants = constant_inputs(object);
-            const std::map<std::string, TextureFormat> formats = base_formats(object);
-            for (std::size_t pass_index = 0; pass_index < object.passes.size(); ++pass_index) {
-                plan::Pass pass = object.passes[pass_index];
-                ++object_counters.passes.planned;
-                object_counters.passes.stages_planned += int(pass.stages.size());
-                if (index == 0 && pass_index == 0 && elision.depth) pass.depth.function = CompareFunction::Always;
-                if (options_.skip) {
-                    if (auto folded = fold_constant_pass(pass, constants, prepared_.rounding)) {
-                        if (pass_index > 0 && pass_is_identity(*folded, scene_.format, prepared_.rounding)) {
-                            ++object_counters.passes.skipped;
-                            continue;
-                        }
-                        pass = std::move(*folded);
-                        ++object_counters.passes.folded;
-                    } else {
-                        pass = drop_constant_units(pass, constants, formats, prepared_.rounding);
-                    }
-                }
-                ++object_counters.passes.run;
-                object_counters.passes.stages_run += int(pass.stages.size());
-                items.push_back(make_item(index, std::move(pass), int(pass_index) + 1, constants, framebuffer, tiles.get()));
-            }
-            counters.passes.planned += object_counters.passes.planned;
-            counters.passes.run += object_counters.passes.run;
-            counters.passes.skipped += object_counters.passes.skipped;
-            counters.passes.folded += object_counters.passes.folded;
-            counters.passes.stages_planned += object_counters.passes.stages_planned;
-            counters.passes.stages_run += object_counters.passes.stages_run;
+            counters.passes += object_counters.passes;
             counters.objects.push_back(std::move(object_counters));
         }
+        for (const auto& temporary : temporaries_) counters.buffers_allocated.push_back("temporary " + temporary.name);
 
         // Bands of rows, whole depth tiles each, run every item in order on any thread: a
         // fragment's history is its pixel's alone, so the bytes do not depend on the bands.
@@ -283,9 +286,16 @@ public:
         pool.parallel_for(band_count, [&](std::size_t band, int worker_index) {
             Worker& worker = workers[std::size_t(worker_index)];
             const int y0 = int(band) * band_rows, y1 = std::min(y0 + band_rows, scene_.height);
-            for (const auto& item : items)
-                draw_pass(*item, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
-                          worker.objects[item->object]);
+            for (const Item& item : items) {
+                if (const auto* draw = std::get_if<std::unique_ptr<DrawItem>>(&item)) {
+                    draw_pass(**draw, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
+                              worker.objects[(*draw)->object]);
+                } else if (const auto* copy = std::get_if<CopyItem>(&item)) {
+                    runtime::copy_rows_to_texture(*copy->source, *copy->texture, prepared_.rounding, y0, y1);
+                } else {
+                    clear_scratch_rows(y0, y1);
+                }
+            }
         });
         for (std::size_t index = 0; index < prepared_.objects.size(); ++index) {
             for (const Worker& worker : workers) counters.objects[index].fragments += worker.objects[index];
@@ -309,11 +319,24 @@ private:
         return constants;
     }
 
-    static PassInputs pass_inputs(const PreparedObject& object, const plan::Pass& pass, const ConstantInputs& constants) {
+    // A temporary texture of one object's plan, or the scratch texture: read at window position.
+    struct Temporary {
+        std::string name; // "<object> t0", for the report
+        runtime::Texture texture;
+    };
+
+    // The textures one object's passes read, by the names its stages use.
+    struct ObjectTextures {
+        std::map<std::string, runtime::Texture*> temporaries; // read at window position
+        std::map<std::string, TextureFormat> base_formats;          // of every texture a unit reads
+    };
+
+    static PassInputs pass_inputs(const PreparedObject& object, const plan::Pass& pass, const ConstantInputs& constants,
+                                  const std::set<std::string>& window_textures) {
         PassInputs inputs;
         for (const plan::TextureStage& stage : pass.stages) {
             PassInputs::Unit unit;
-            if (!stage.texture.empty()) {
+            if (!stage.texture.empty() && !window_textures.contains(stage.texture)) {
                 const auto found = object.textures.find(stage.texture);
                 if (found == object.textures.end())
                     throw InputError(object.object->material_where + ": no texture bound to '" + stage.texture + "'");
@@ -327,32 +350,45 @@ private:
         return inputs;
     }
 
-    static std::map<std::string, TextureFormat> base_formats(const PreparedObject& object) {
-        std::map<std::string, TextureFormat> formats;
-        for (const auto& [name, texture] : object.textures) formats[name] = texture.texture->base_format;
-        return formats;
-    }
-
-    // One pass of one object, compiled for the span pipeline.
+    // One pass of one object over some of its triangles, compiled for the span pipeline.
     struct DrawItem {
         std::size_t object = 0;
         plan::Pass pass;
         PassInputs inputs;
         std::unique_ptr<runtime::PassProgram> program;
+        // A pass into the scratch buffer: the object's depth test, read-only against the scene's
+        // depth, run before shading (with skipping only; the composite pass decides).
+        std::unique_ptr<runtime::PassProgram> scene_depth_probe;
+        std::span<const WindowTriangle> triangles;
         raster::RasterOptions raster;
+        bool into_scene = true; // else into the scratch buffer
         bool writes_depth = false;
         bool reject_tiles = false;
     };
+    // Rows of a buffer copied to a texture: a plan's copy, or the scratch buffer's hand-off.
+    struct CopyItem {
+        const runtime::Framebuffer* source = nullptr;
+        runtime::Texture* texture = nullptr;
+    };
+    struct ClearScratchItem {};
+    using Item = std::variant<std::unique_ptr<DrawItem>, CopyItem, ClearScratchItem>;
 
     std::unique_ptr<DrawItem> make_item(std::size_t index, plan::Pass pass, int pass_number,
-                                        const ConstantInputs& constants, runtime::Framebuffer& framebuffer,
-                                        const DepthTiles* tiles) const {
+                                        const ConstantInputs& constants, const ObjectTextures& textures,
+                                        std::span<const WindowTriangle> triangles, runtime::Framebuffer& target,
+                                        runtime::Framebuffer& framebuffer, const DepthTiles* tiles) const {
         const PreparedObject& object = prepared_.objects[index];
         auto item = std::make_unique<DrawItem>();
         item->object = index;
         item->pass = std::move(pass);
-        item->inputs = pass_inputs(object, item->pass, constants);
+        item->triangles = triangles;
+        item->into_scene = &target == &framebuffer;
+        std::set<std::string> window_textures;
+        for (const auto& [name, texture] : textures.temporaries) window_textures.insert(name);
+        item->inputs = pass_inputs(object, item->pass, constants, window_textures);
         const runtime::TextureLookup find_texture = [&](const std::string& name) -> const runtime::Texture& {
+            if (const auto temporary = textures.temporaries.find(name); temporary != textures.temporaries.end())
+                return *temporary->second;
             return *object.textures.at(name).texture;
         };
         runtime::PassProgramOptions program_options;
@@ -361,19 +397,130 @@ private:
         program_options.fast_paths = false;
         program_options.inputs = runtime::FragmentInputs::External;
         program_options.early_tests = options_.skip;
+        program_options.window_textures = window_textures;
         item->program = std::make_unique<runtime::PassProgram>(object.compiled.plan, item->pass, pass_number,
-                                                               find_texture, runtime::Bindings{}, framebuffer,
+                                                               find_texture, runtime::Bindings{}, target,
                                                                program_options);
+        const bool scene_depth = item->pass.depth.enabled && framebuffer.depth_bits > 0;
+        if (!item->into_scene && options_.skip && scene_depth) {
+            plan::Pass probe;
+            probe.depth = item->pass.depth;
+            probe.primary_color = plan::Rgba8{255, 255, 255, 255};
+            item->scene_depth_probe = std::make_unique<runtime::PassProgram>(
+                object.compiled.plan, probe, pass_number, find_texture, runtime::Bindings{}, framebuffer, program_options);
+        }
         item->raster = raster_options(object, item->pass, framebuffer);
-        item->writes_depth = item->pass.depth.enabled && item->pass.depth.write && framebuffer.depth_bits > 0;
-        item->reject_tiles = tiles && hidden_fragments_inert(item->pass) && framebuffer.depth_bits > 0;
+        item->writes_depth = item->into_scene && scene_depth && item->pass.depth.write;
+        item->reject_tiles = tiles && hidden_fragments_inert(item->pass) && scene_depth;
         return item;
+    }
+
+    // The temporaries of `object`'s plan, made once (a composed object's groups reuse them),
+    // and the base format of every texture its units read.
+    ObjectTextures object_textures(const PreparedObject& object, const runtime::Framebuffer& source) {
+        ObjectTextures textures;
+        for (const auto& [name, texture] : object.textures) textures.base_formats[name] = texture.texture->base_format;
+        for (const ObjectCopy& copy : object.copies) {
+            if (textures.temporaries.contains(copy.copy.temporary)) continue;
+            runtime::Texture texture;
+            try {
+                texture = runtime::copy_to_texture(source, copy.copy.format, prepared_.rounding, copy.copy.temporary);
+            } catch (const InputError& error) {
+                throw InputError(object.object->material_where + ": " + error.diagnostic().message);
+            }
+            temporaries_.push_back(Temporary{object.object->name + " " + copy.copy.temporary, std::move(texture)});
+            textures.temporaries[copy.copy.temporary] = &temporaries_.back().texture;
+            textures.base_formats[copy.copy.temporary] = copy.copy.format;
+        }
+        return textures;
+    }
+
+    // The object's passes after specialization (skipped ones dropped), with their numbers.
+    std::vector<std::pair<plan::Pass, int>> specialized_passes(std::size_t index, const ConstantInputs& constants,
+                                                               const ObjectTextures& textures, bool elide_depth_clear,
+                                                               PassCounters& counters) const {
+        const PreparedObject& object = prepared_.objects[index];
+        std::vector<std::pair<plan::Pass, int>> passes;
+        for (std::size_t pass_index = 0; pass_index < object.passes.size(); ++pass_index) {
+            plan::Pass pass = object.passes[pass_index];
+            ++counters.planned;
+            counters.stages_planned += int(pass.stages.size());
+            if (pass_index == 0 && elide_depth_clear) pass.depth.function = CompareFunction::Always;
+            if (options_.skip) {
+                if (auto folded = fold_constant_pass(pass, constants, prepared_.rounding)) {
+                    if (pass_index > 0 && pass_is_identity(*folded, scene_.format, prepared_.rounding)) {
+                        ++counters.skipped;
+                        passes.emplace_back(plan::Pass{}, -1);
+                        continue;
+                    }
+                    pass = std::move(*folded);
+                    ++counters.folded;
+                } else {
+                    pass = drop_constant_units(pass, constants, textures.base_formats, prepared_.rounding);
+                }
+            }
+            ++counters.run;
+            counters.stages_run += int(pass.stages.size());
+            passes.emplace_back(std::move(pass), int(pass_index) + 1);
+        }
+        return passes;
+    }
+
+    // Appends what draws object `index` to `items`: its passes and copies into the scene, or,
+    // composed, group by group into the scratch buffer and then into the scene. Returns its
+    // counters so far (the fragments are counted as the items run).
+    ObjectCounters add_object_items(std::size_t index, runtime::Framebuffer& framebuffer, const DepthTiles* tiles,
+                                    const ClearElision& elision, std::vector<Item>& items) {
+        const PreparedObject& object = prepared_.objects[index];
+        ObjectCounters counters;
+        counters.name = object.object->name;
+        counters.triangles = {object.triangles.size(), object.culled_triangles.size()};
+        const ConstantInputs constants = constant_inputs(object);
+        runtime::Framebuffer& target = object.composite ? scratch_ : framebuffer;
+        const ObjectTextures textures = object_textures(object, target);
+        const auto passes = specialized_passes(index, constants, textures, index == 0 && elision.depth, counters.passes);
+        const std::span<const WindowTriangle> all(object.triangles);
+        const std::vector<std::size_t> whole{0};
+        const std::vector<std::size_t>& groups = object.composite ? object.groups : whole;
+        for (std::size_t group = 0; group < groups.size(); ++group) {
+            const std::size_t end = group + 1 < groups.size() ? groups[group + 1] : object.triangles.size();
+            const std::span<const WindowTriangle> triangles = all.subspan(groups[group], end - groups[group]);
+            if (object.composite) items.emplace_back(ClearScratchItem{});
+            auto add_copies = [&](std::size_t before_pass) {
+                for (const ObjectCopy& copy : object.copies) {
+                    if (copy.before_pass != before_pass) continue;
+                    items.emplace_back(CopyItem{&target, textures.temporaries.at(copy.copy.temporary)});
+                    ++counters.passes.copies;
+                }
+            };
+            for (std::size_t pass_index = 0; pass_index < passes.size(); ++pass_index) {
+                add_copies(pass_index);
+                const auto& [pass, number] = passes[pass_index];
+                if (number < 0) continue; // skipped
+                items.emplace_back(make_item(index, pass, number, constants, textures, triangles, target, framebuffer, tiles));
+            }
+            add_copies(passes.size());
+            if (!object.composite) continue;
+            items.emplace_back(CopyItem{&scratch_, &scratch_texture_});
+            ++counters.passes.copies;
+            ObjectTextures scratch;
+            scratch.temporaries[scratch_texture_name] = &scratch_texture_;
+            items.emplace_back(make_item(index, *object.composite, int(passes.size()) + 1, ConstantInputs{}, scratch,
+                                         triangles, framebuffer, framebuffer, tiles));
+            ++counters.passes.composites;
+        }
+        return counters;
+    }
+
+    void clear_scratch_rows(int y0, int y1) {
+        plan::Clear clear;
+        clear.color = plan::Rgba8{0, 0, 0, 0};
+        runtime::clear_rectangle(scratch_, clear, prepared_.rounding, false, 0, y0, scratch_.width, y1);
     }
 
     // Draws `item` over rows [y0, y1), which are whole depth tiles.
     void draw_pass(const DrawItem& item, int y0, int y1, runtime::Framebuffer& framebuffer, DepthTiles* tiles,
                    std::vector<std::uint8_t>& visible, runtime::SpanState& span, FragmentCounters& counters) const {
-        const PreparedObject& object = prepared_.objects[item.object];
         const plan::Pass& pass = item.pass;
         const runtime::PassProgram& program = *item.program;
         auto shade = [&](const FragmentSpan& fragments) {
@@ -387,8 +534,9 @@ private:
             if (pass.fog) std::memcpy(span.fog_coordinate, fragments.w, sizeof(double) * std::size_t(span.count));
             counters.rasterized += std::uint64_t(span.count);
             int alive = span.count;
-            if (program.tests_first()) {
-                program.run_tests(span);
+            const runtime::PassProgram* tests = item.scene_depth_probe ? item.scene_depth_probe.get() : &program;
+            if (tests->tests_first()) {
+                tests->run_tests(span);
                 alive = int(std::count(span.alive, span.alive + span.count, std::uint8_t(1)));
                 counters.early_z_rejected += std::uint64_t(span.count - alive);
                 if (alive == 0) return;
@@ -399,7 +547,7 @@ private:
             for (int i = 0; i < span.count; ++i) {
                 if (!span.alive[i]) continue;
                 ++counters.written;
-                visible[span.first_pixel + std::size_t(i)] = 1;
+                if (item.into_scene) visible[span.first_pixel + std::size_t(i)] = 1;
             }
             if (tiles && item.writes_depth) tiles->mark_written(span.row, span.x, span.x + span.count);
         };
@@ -408,7 +556,7 @@ private:
         options.region.y0 = std::max(options.region.y0, y0);
         options.region.y1 = std::min(options.region.y1, y1);
         if (options.region.empty()) return;
-        for (const WindowTriangle& triangle : object.triangles) {
+        for (const WindowTriangle& triangle : item.triangles) {
             const auto range = item.reject_tiles ? depth_code_range(triangle, pass, framebuffer.depth_bits) : std::nullopt;
             if (!range) {
                 raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
@@ -437,6 +585,9 @@ private:
     const PreparedScene& prepared_;
     const Scene& scene_;
     RenderOptions options_;
+    runtime::Framebuffer scratch_;    // composed objects draw their passes here
+    runtime::Texture scratch_texture_; // the scratch buffer as the composite pass reads it
+    std::deque<Temporary> temporaries_; // stable addresses: programs keep pointers to them
 };
 
 } // namespace

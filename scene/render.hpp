@@ -59,6 +59,12 @@ struct PassCounters {
     int folded = 0;  // run without units: every input constant
     int stages_planned = 0; // texture units of the passes planned
     int stages_run = 0;     // texture units of the passes run, after constant units were dropped
+    // Copies of a framebuffer to a texture that a later pass reads: the plans' copies to
+    // temporaries and each composed group's scratch buffer; each is a synchronisation point.
+    int copies = 0;
+    int composites = 0; // composite passes: one for each group of a composed object
+
+    PassCounters& operator+=(const PassCounters& other);
 };
 
 struct ObjectCounters {
@@ -72,7 +78,7 @@ struct RenderCounters {
     TriangleCounters triangles;
     FragmentCounters fragments;
     PassCounters passes;
-    std::vector<std::string> buffers_allocated; // "color", "depth", "stencil"
+    std::vector<std::string> buffers_allocated; // "color", "depth", "stencil", "scratch", "temporary <object> t0"
     std::vector<std::string> clears_elided;     // buffers whose clear was elided
     std::uint64_t visible_pixels = 0;           // pixels some fragment was stored into
     std::vector<ObjectCounters> objects;        // in draw order

@@ -92,7 +92,7 @@ std::array<double, 3> composite(const std::vector<const SceneObject*>& order, do
 TEST(ExampleScenes, EveryExampleIsTestedHere) {
     EXPECT_EQ(example_names(), (std::set<std::string>{"ab_plus_cd.json", "culled_mesh.json", "decal.json",
                                                       "fogged_corridor.json", "glass.json", "lightmap_room.json",
-                                                      "mipmapped_floor.json", "overdraw.json", "perspective.json",
+                                                      "mipmapped_floor.json", "multipass_glass.json", "overdraw.json", "perspective.json",
                                                       "transparent_over_opaque.json"}));
     for (const std::string& name : example_names()) {
         const Scene scene = load_example(name);

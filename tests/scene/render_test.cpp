@@ -411,6 +411,78 @@ TEST(SceneRender, TheCulledMeshIsItsFrontFacesAloneWithLessWork) {
     EXPECT_EQ(render(unculled, false).counters.fragments.shaded, 2 * 3850u);
 }
 
+// --- later passes under a stencil test -------------------------------------------------------
+
+// An 8×8 wall at depth 0.5, a stencil mask over (2, 2)–(6, 6) that draws nothing the wall does
+// not cover again, and a two-pass decal `AB + CD` coplanar with the wall (LEQUAL) with the
+// stencil test `decal_stencil`.
+std::string masked_decal_scene(const std::string& decal_stencil) {
+    return R"({"passplan_scene": 1, "framebuffer": {"size": "8x8", "stencil_bits": 8},
+        "textures": {"A": {"source": "#804020", "size": "2x2"}, "B": {"source": "#ff8040", "size": "2x2"},
+                     "C": {"source": "#404040", "size": "2x2"}, "D": {"source": "#ffffff", "size": "2x2"},
+                     "W": {"source": "#204060", "size": "2x2"}},
+        "objects": [{"name": "wall", "material": "W", "rect": [0, 0, 8, 8], "z": 0.5},
+                    {"name": "mask", "material": "color", "color": "#000000", "rect": [2, 2, 6, 6], "z": 0.25,
+                     "depth": {"write": false}, "stencil": {"function": "ALWAYS", "reference": 1, "depth_pass": "REPLACE"}},
+                    {"name": "decal", "material": "AB + CD", "rect": [0, 0, 8, 8], "z": 0.5,
+                     "depth": {"function": "LEQUAL"}, "stencil": )" + decal_stencil + "}]}";
+}
+
+TEST(SceneStencil, LaterPassesShadeOnlyThePixelsTheFirstPassDrew) {
+    // The decal tests EQUAL 1 and increments where it draws: its second pass must test EQUAL 2.
+    const Scene scene = parse(masked_decal_scene(R"({"function": "EQUAL", "reference": 1, "depth_pass": "INCR"})"));
+    const PreparedScene prepared = prepare_scene(scene);
+    ASSERT_EQ(prepared.objects.size(), 3u);
+    const PreparedObject& decal = prepared.objects[2];
+    ASSERT_EQ(decal.object->name, "decal");
+    ASSERT_EQ(decal.passes.size(), 2u);
+    EXPECT_EQ(decal.passes[1].stencil.function, CompareFunction::Equal);
+    EXPECT_EQ(decal.passes[1].stencil.reference, 2u);
+    EXPECT_EQ(decal.passes[1].stencil.value_mask, 0xFFu);
+    EXPECT_EQ(decal.passes[1].stencil.depth_pass, StencilOp::Keep);
+    EXPECT_EQ(decal.passes[1].depth.function, CompareFunction::Equal);
+    for (const bool skip : {true, false}) {
+        const RenderResult result = render(scene, skip);
+        const runtime::Texture image = runtime::read_rgba8(result.framebuffer);
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) {
+                const bool masked = x >= 2 && x < 6 && y >= 2 && y < 6;
+                // A·B = (128, 32, 8) (64·128/255 = 32.1, 32·64/255 = 8.03), C·D = (64, 64, 64).
+                // Outside the mask the wall, which the decal's second pass passes depth EQUAL
+                // against: without the stencil test it would add C·D there, (96, 128, 160).
+                const plan::Rgba8 expected = masked ? plan::Rgba8{192, 96, 72, 255} : plan::Rgba8{32, 64, 96, 255};
+                EXPECT_EQ(image.at(x, y), expected) << x << ", " << y << (skip ? "" : " without skipping");
+                const std::size_t pixel = std::size_t(y) * 8 + std::size_t(x);
+                EXPECT_EQ(result.framebuffer.stencil[pixel], masked ? 2 : 0) << x << ", " << y;
+            }
+    }
+}
+
+TEST(SceneStencil, ALaterPassKeepsAMaskTestThatChangesNothing) {
+    const Scene scene = parse(masked_decal_scene(R"({"function": "EQUAL", "reference": 1})"));
+    const PreparedScene prepared = prepare_scene(scene);
+    const plan::Pass& later = prepared.objects[2].passes[1];
+    EXPECT_TRUE(later.stencil.enabled);
+    EXPECT_EQ(later.stencil.function, CompareFunction::Equal);
+    EXPECT_EQ(later.stencil.reference, 1u);
+    EXPECT_EQ(pixel(render_scene(prepared).framebuffer, 3, 3), (plan::Rgba8{192, 96, 72, 255}));
+    EXPECT_EQ(pixel(render_scene(prepared).framebuffer, 7, 0), (plan::Rgba8{32, 64, 96, 255}));
+}
+
+TEST(SceneStencil, FirstPassOpsThatHideWhatTheyDrewAreRefused) {
+    // ZERO where it drew: the drawn pixels hold 0, as the ones the mask never reached do.
+    try {
+        prepare_scene(parse(masked_decal_scene(R"({"function": "EQUAL", "reference": 1, "depth_pass": "ZERO"})")));
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message,
+                  "s.json:/objects/2/stencil: material 'AB + CD' needs 2 passes on target 'gles11', and no stencil test of "
+                  "its later passes finds the pixels its first pass drew: its stencil ops (fail KEEP, depth_fail KEEP, "
+                  "depth_pass ZERO) leave the value 0 both where it drew and where its stencil test failed; give it ops "
+                  "that keep the values it tests, or that write a value the pixels it refuses cannot hold");
+    }
+}
+
 std::vector<std::string> example_files() {
     std::vector<std::string> names;
     for (const auto& entry : std::filesystem::directory_iterator(examples_dir))
