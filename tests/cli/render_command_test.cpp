@@ -37,7 +37,8 @@ TEST(RenderCommand, WritesTheImageAndAReportWithTheCounters) {
 
 TEST(RenderCommand, NoSkipGivesTheSameBytes) {
     const std::string dir = scratch_directory("render_no_skip");
-    for (const char* scene : {"glass.json", "lightmap_room.json", "culled_mesh.json", "mipmapped_floor.json"}) {
+    for (const char* scene :
+         {"glass.json", "lightmap_room.json", "culled_mesh.json", "mipmapped_floor.json", "multipass_glass.json"}) {
         const std::string skipped = dir + "/skip.png", full = dir + "/full.png";
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q -o " + shell_quote(skipped)).exit_status, 0);
         ASSERT_EQ(run_passplan("render " + shell_quote(examples + scene) + " -q --no-skip -o " + shell_quote(full)).exit_status, 0);
@@ -72,6 +73,37 @@ TEST(RenderCommand, GlassReportStatesTheErrorOfTheBooksValue) {
     const auto report = nlohmann::json::parse(read_file(dir + "/g.json"));
     // (0.75, 0.25, 0.5) comes out as (191, 63, 127): 0.25, 0.75 and 0.5 LSB away.
     EXPECT_DOUBLE_EQ(report["error"]["max_lsb"].get<double>(), 0.75);
+}
+
+TEST(RenderCommand, TheMultipassGlassReportCountsItsCopiesAndStatesTheError) {
+    const std::string dir = scratch_directory("render_multipass_glass");
+    const auto result = run_passplan("render " + shell_quote(examples + "multipass_glass.json") + " -q -o " +
+                                     shell_quote(dir + "/glass.png") + " --report " + shell_quote(dir + "/r.json"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const auto report = nlohmann::json::parse(read_file(dir + "/r.json"));
+    // The floor's copy to a temporary, the pane's scratch buffer, the read-back.
+    EXPECT_EQ(report["sync_points"], 3);
+    EXPECT_EQ(report["passes"]["copies"], 2);
+    EXPECT_EQ(report["passes"]["composites"], 1);
+    EXPECT_EQ(report["buffers"]["names"],
+              nlohmann::json::parse(R"(["color", "depth", "scratch", "temporary floor t0"])"));
+    ASSERT_EQ(report["objects"].size(), 2u);
+    EXPECT_EQ(report["objects"][1]["name"], "pane");
+    EXPECT_EQ(report["objects"][1]["passes"]["composites"], 1);
+    EXPECT_NEAR(report["error"]["max_lsb"].get<double>(), 1.463, 0.001);
+}
+
+TEST(RenderCommand, TheGlBackendRefusesAComposedObject) {
+    const std::string dir = scratch_directory("render_gl_composed");
+    const auto result = run_passplan("render " + shell_quote(examples + "multipass_glass.json") + " --backend gl -o " +
+                                     shell_quote(dir + "/glass.png"));
+    EXPECT_EQ(result.exit_status, 2);
+    EXPECT_NE(result.err.find("multipass_glass.json:/objects/1/material: --backend gl draws an object's passes straight "
+                              "into the framebuffer, but object 'floor' needs temporary textures read at the window "
+                              "position"),
+              std::string::npos)
+        << result.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/glass.png"));
 }
 
 TEST(RenderCommand, TheReportCountsTheCulledTriangles) {

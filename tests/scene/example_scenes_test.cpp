@@ -286,6 +286,29 @@ TEST(ExampleScenes, TheFoggedCorridorRecedesIntoItsFog) {
     EXPECT_GE(*ws.rbegin(), 9.0);
 }
 
+TEST(ExampleScenes, TheMultipassGlassIsATwoPassPaneOverAFloorWithATemporary) {
+    const Scene scene = load_example("multipass_glass.json");
+    ASSERT_EQ(scene.objects.size(), 2u);
+    const compiler::Target target = compiler::resolve_target(scene.target);
+    const SceneObject& pane = object_named(scene, "pane");
+    const SceneObject& floor = object_named(scene, "floor");
+    EXPECT_TRUE(pane.transparent);
+    EXPECT_FALSE(floor.transparent);
+    EXPECT_EQ(pane.blend.source_rgb, BlendFactor::SrcAlpha);
+    EXPECT_EQ(pane.blend.destination_rgb, BlendFactor::OneMinusSrcAlpha);
+    EXPECT_LT(pane.vertices[0].position[2], floor.vertices[0].position[2]);
+    const plan::PlanSummary pane_plan = plan::summarize(compiler::compile(pane.material, pane.material_where, target).plan);
+    EXPECT_EQ(pane_plan.passes, 2);
+    EXPECT_EQ(pane_plan.copies, 0);
+    const plan::PlanSummary floor_plan = plan::summarize(compiler::compile(floor.material, floor.material_where, target).plan);
+    EXPECT_EQ(floor_plan.passes, 3);
+    EXPECT_EQ(floor_plan.copies, 1);
+    // The pane's textures are its own size, so pixel (8 + u, 8 + v) reads texel (u, v).
+    EXPECT_EQ(bounds(pane), (std::array<double, 4>{8, 8, 56, 56}));
+    for (const char* name : {"A", "B", "C"})
+        EXPECT_EQ(scene.find_texture(name)->size, (runtime::ImageSize{48, 48})) << name;
+}
+
 TEST(ExampleScenes, TheCulledMeshIsAClosedCubeCulledBack) {
     const Scene scene = load_example("culled_mesh.json");
     ASSERT_EQ(scene.objects.size(), 1u);

@@ -216,5 +216,22 @@ TEST(SceneFog, AMaterialThatMultipliesAcrossPassesIsRefused) {
     EXPECT_NO_THROW(prepare_scene(parse(fogged_quad("ABC", R"({"mode": "EXP", "density": 0.5})", "gles11-ext"))));
 }
 
+// A composed object is fogged once, in its composite pass, so a material that multiplies
+// across passes fogs exactly there.
+TEST(SceneFog, AComposedObjectIsFoggedOnceBeforeItsBlend) {
+    std::string text = fogged_quad("ABC", R"({"mode": "EXP", "density": 0.5, "color": [0.5, 0.5, 0.5, 1]})");
+    text.replace(text.find(R"("space": "clip",)"), 16, R"("space": "clip", "transparent": true,)");
+    const Scene scene = parse(text);
+    const PreparedScene prepared = prepare_scene(scene);
+    const PreparedObject& wall = prepared.objects[0];
+    ASSERT_TRUE(wall.composite.has_value());
+    for (const plan::Pass& pass : wall.passes) EXPECT_FALSE(pass.fog.has_value());
+    ASSERT_TRUE(wall.composite->fog.has_value());
+    EXPECT_EQ(wall.composite->fog->color, (plan::Rgba8{128, 128, 128, 255}));
+    const runtime::ErrorMetrics metrics = runtime::measure_error(render(scene).framebuffer, render_exact(prepared));
+    // ABC rounds after each product and the fog after the composed colour; the blend once more.
+    EXPECT_NEAR(metrics.max_lsb, 0.677, 0.001);
+}
+
 } // namespace
 } // namespace passplan::scene

@@ -411,6 +411,179 @@ TEST(SceneRender, TheCulledMeshIsItsFrontFacesAloneWithLessWork) {
     EXPECT_EQ(render(unculled, false).counters.fragments.shaded, 2 * 3850u);
 }
 
+// --- composed objects and temporaries ------------------------------------------------------
+
+// round(a·b/255) of two 8-bit codes: a product never ties.
+int times(int a, int b) { return (2 * a * b + 255) / 510; }
+
+// The pane (A·B + C·D at alpha 0.5, two passes) over the floor ((AB + CD)(AB + CD), a copy to
+// a temporary between its passes), worked out per pixel in integers as the exact model rounds:
+// the pane's passes compose A·B + C·D in the scratch buffer, which the composite pass blends
+// over the floor once; the floor's last pass multiplies the temporary by the framebuffer.
+TEST(SceneCompose, TheMultipassGlassBlendsItsComposedColourOnce) {
+    const Scene scene = load_scene_file(examples_dir + "/multipass_glass.json");
+    const PreparedScene prepared = prepare_scene(scene);
+    ASSERT_EQ(prepared.objects.size(), 2u);
+    const PreparedObject& floor = prepared.objects[0];
+    const PreparedObject& pane = prepared.objects[1];
+    ASSERT_EQ(pane.object->name, "pane");
+    EXPECT_FALSE(floor.composite.has_value());
+    ASSERT_EQ(floor.copies.size(), 1u);
+    EXPECT_EQ(floor.copies[0].before_pass, 2u);
+    ASSERT_TRUE(pane.composite.has_value());
+    EXPECT_EQ(pane.groups, (std::vector<std::size_t>{0})); // the rect's two halves share no pixel
+    EXPECT_EQ(pane.passes.size(), 2u);
+    EXPECT_FALSE(pane.passes[0].blend.enabled);            // the plan's own blend: ONE, ONE later
+    EXPECT_EQ(pane.composite->blend, pane.object->blend);  // SRC_ALPHA, ONE_MINUS_SRC_ALPHA once
+
+    auto texel = [&](const std::string& name, int x, int y) { return prepared.textures.at(name)[0].at(x, y); };
+    for (const bool skip : {true, false}) {
+        const RenderResult result = render(scene, skip);
+        const runtime::Texture image = runtime::read_rgba8(result.framebuffer);
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                plan::Rgba8 floor_colour{}, expected{};
+                for (std::size_t c = 0; c < 4; ++c) {
+                    const int sum = std::min(times(texel("tiles", x, y)[c], texel("light", 0, 0)[c]) +
+                                                 times(texel("dust", x, y)[c], texel("shade", 0, 0)[c]),
+                                             255);
+                    floor_colour[c] = std::uint8_t(times(sum, sum));
+                }
+                expected = floor_colour;
+                if (x >= 8 && x < 56 && y >= 8 && y < 56) {
+                    const int u = x - 8, v = y - 8;
+                    for (std::size_t c = 0; c < 4; ++c) {
+                        const int pane_colour =
+                            c == 3 ? 128
+                                   : std::min(times(texel("A", u, v)[c], texel("B", u, v)[c]) +
+                                                  times(texel("C", u, v)[c], texel("D", 0, 0)[c]),
+                                              255);
+                        // Over: (s·128 + d·127)/255, rounded once.
+                        expected[c] = std::uint8_t((2 * (pane_colour * 128 + floor_colour[c] * 127) + 255) / 510);
+                    }
+                }
+                ASSERT_EQ(image.at(x, y), expected) << x << ", " << y << (skip ? "" : " without skipping");
+            }
+        // The floor's copy, the pane's scratch buffer, and the read-back.
+        EXPECT_EQ(result.counters.passes.copies, 2);
+        EXPECT_EQ(result.counters.passes.composites, 1);
+        EXPECT_EQ(result.counters.objects[1].passes.run, 2);
+        EXPECT_EQ(result.counters.buffers_allocated,
+                  (std::vector<std::string>{"color", "depth", "scratch", "temporary floor t0"}));
+        EXPECT_EQ(result.counters.visible_pixels, 64u * 64u);
+    }
+    // Within 1.47 LSB of the exact render: the floor squares a sum rounded once.
+    const runtime::ErrorMetrics metrics = runtime::measure_error(render_scene(prepared).framebuffer, render_exact(prepared));
+    EXPECT_NEAR(metrics.max_lsb, 1.463, 0.001);
+}
+
+// One object of two overlapping squares, (1, 1)–(5, 5) and (3, 3)–(7, 7), transparent with a
+// two-pass material: the second square blends over the first where they overlap, as two
+// objects drawn in turn would.
+std::string overlapping_squares(const std::string& material, const std::string& state) {
+    const std::string square_vertices = R"({"position": [1, 1, 0.5], "uv": [0, 0]}, {"position": [5, 1, 0.5], "uv": [1, 0]},
+        {"position": [5, 5, 0.5], "uv": [1, 1]}, {"position": [1, 5, 0.5], "uv": [0, 1]},
+        {"position": [3, 3, 0.5], "uv": [0, 0]}, {"position": [7, 3, 0.5], "uv": [1, 0]},
+        {"position": [7, 7, 0.5], "uv": [1, 1]}, {"position": [3, 7, 0.5], "uv": [0, 1]})";
+    return R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"}, "clear": {"color": "#102030ff"},
+        "textures": {"A": {"source": "#804020", "size": "1x1"}, "B": {"source": "#ff8040", "size": "1x1"},
+                     "C": {"source": "#404040", "size": "1x1"}, "D": {"source": "#ffffff80", "size": "1x1"}},
+        "objects": [{"name": "squares", "material": ")" + material + R"(", )" + state + R"(
+                     "vertices": [)" + square_vertices + R"(],
+                     "triangles": [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]]}]})";
+}
+
+TEST(SceneCompose, TrianglesThatOverlapAreComposedInGroupsInTheirOrder) {
+    const Scene scene = parse(overlapping_squares("out.rgb = AB + CD; out.a = D.a;", R"("transparent": true,)"));
+    const PreparedScene prepared = prepare_scene(scene);
+    ASSERT_TRUE(prepared.objects[0].composite.has_value());
+    EXPECT_EQ(prepared.objects[0].groups, (std::vector<std::size_t>{0, 2}));
+    for (const bool skip : {true, false}) {
+        const RenderResult result = render(scene, skip);
+        EXPECT_EQ(result.counters.passes.composites, 2);
+        EXPECT_EQ(result.counters.passes.copies, 2);
+        // A·B + C·D = (192, 96, 72) at alpha 128/255 over (16, 32, 48): blended once, and twice
+        // where the squares overlap.
+        auto over = [](int s, int d) { return (2 * (s * 128 + d * 127) + 255) / 510; };
+        const plan::Rgba8 once{std::uint8_t(over(192, 16)), std::uint8_t(over(96, 32)), std::uint8_t(over(72, 48)),
+                               std::uint8_t(over(128, 255))};
+        const plan::Rgba8 twice{std::uint8_t(over(192, once[0])), std::uint8_t(over(96, once[1])),
+                                std::uint8_t(over(72, once[2])), std::uint8_t(over(128, once[3]))};
+        EXPECT_EQ(once, (plan::Rgba8{104, 64, 60, 191}));
+        EXPECT_EQ(twice, (plan::Rgba8{148, 80, 66, 159}));
+        EXPECT_EQ(pixel(result.framebuffer, 2, 2), once);
+        EXPECT_EQ(pixel(result.framebuffer, 4, 4), twice);
+        EXPECT_EQ(pixel(result.framebuffer, 6, 6), once);
+        EXPECT_EQ(pixel(result.framebuffer, 6, 1), (plan::Rgba8{16, 32, 48, 255}));
+    }
+    const runtime::ErrorMetrics metrics = runtime::measure_error(render_scene(prepared).framebuffer, render_exact(prepared));
+    EXPECT_LE(metrics.max_lsb, 1.0);
+}
+
+TEST(SceneCompose, AnAlphaTestedObjectTestsTheComposedAlpha) {
+    // Alpha A.a + C.a·D.a from two passes: the first alone (0.25) fails GREATER 0.5, the sum passes.
+    const Scene scene = parse(R"({"passplan_scene": 1, "framebuffer": {"size": "4x4"}, "clear": {"color": "#000000ff"},
+        "textures": {"A": {"source": "#80402040", "size": "1x1"}, "C": {"source": "#40404080", "size": "1x1"},
+                     "D": {"source": "#ffffffff", "size": "1x1"}, "E": {"source": "#ffffff00", "size": "1x1"}},
+        "objects": [{"name": "cut-out", "material": "A + CD", "rect": [0, 0, 4, 2],
+                     "alpha_test": {"function": "GREATER", "reference": 128}},
+                    {"name": "cut-away", "material": "A + CE", "rect": [0, 2, 4, 4],
+                     "alpha_test": {"function": "GREATER", "reference": 128}}]})");
+    const PreparedScene prepared = prepare_scene(scene);
+    for (const PreparedObject& object : prepared.objects) {
+        ASSERT_EQ(object.passes.size(), 2u) << object.object->name;
+        ASSERT_TRUE(object.composite.has_value());
+        EXPECT_FALSE(object.passes[0].alpha_test.enabled);
+        EXPECT_TRUE(object.composite->alpha_test.enabled);
+    }
+    const RenderResult result = render(scene, true);
+    EXPECT_EQ(pixel(result.framebuffer, 1, 0), (plan::Rgba8{192, 128, 96, 192})); // 64 + 128 > 128: drawn
+    EXPECT_EQ(pixel(result.framebuffer, 1, 3), (plan::Rgba8{0, 0, 0, 255}));      // 64 + 0: refused
+    EXPECT_EQ(result.framebuffer.color, render(scene, false).framebuffer.color);
+}
+
+TEST(SceneCompose, AnObjectWithoutTheDepthTestIsComposedToo) {
+    // Depth EQUAL cannot find fragments whose depth was never written: an object without the
+    // depth test is composed, and shows A·B + C·D over the nearer wall drawn before it.
+    const Scene scene = parse(R"({"passplan_scene": 1, "framebuffer": {"size": "4x4"},
+        "textures": {"A": {"source": "#804020", "size": "1x1"}, "B": {"source": "#ff8040", "size": "1x1"},
+                     "C": {"source": "#404040", "size": "1x1"}, "D": {"source": "#ffffff", "size": "1x1"},
+                     "W": {"source": "#204060", "size": "1x1"}},
+        "objects": [{"name": "wall", "material": "W", "rect": [0, 0, 4, 4], "z": 0.75},
+                    {"name": "sticker", "material": "AB + CD", "rect": [0, 0, 2, 4], "z": 0.875,
+                     "depth": {"enabled": false}}]})");
+    const PreparedScene prepared = prepare_scene(scene);
+    ASSERT_EQ(prepared.objects[1].object->name, "sticker");
+    EXPECT_TRUE(prepared.objects[1].composite.has_value());
+    const RenderResult result = render(scene, true);
+    EXPECT_EQ(pixel(result.framebuffer, 1, 1), (plan::Rgba8{192, 96, 72, 255}));
+    EXPECT_EQ(pixel(result.framebuffer, 3, 1), (plan::Rgba8{32, 64, 96, 255}));
+    EXPECT_EQ(result.framebuffer.color, render(scene, false).framebuffer.color);
+}
+
+TEST(SceneCompose, AComposedObjectInAFormatWithoutAlphaMustNotReadTheSourceAlpha) {
+    const std::string scene_text = R"({"passplan_scene": 1, "framebuffer": {"size": "4x4", "format": "rgb888"},
+        "textures": {"A": {"source": "#804020", "size": "1x1"}, "B": {"source": "#ff8040", "size": "1x1"},
+                     "C": {"source": "#404040", "size": "1x1"}, "D": {"source": "#ffffff", "size": "1x1"}},
+        "objects": [{"name": "pane", "material": "AB + CD", "rect": [0, 0, 4, 4], "transparent": true, "blend": BLEND}]})";
+    auto with_blend = [&](const std::string& blend) {
+        std::string text = scene_text;
+        return text.replace(text.find("BLEND"), 5, blend);
+    };
+    try {
+        prepare_scene(parse(with_blend("{}")));
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message,
+                  "s.json:/objects/0/material: material 'AB + CD' needs 2 passes on target 'gles11', so the transparent "
+                  "object is composed in a scratch buffer of the framebuffer's format, and rgb888 keeps no alpha for its "
+                  "blend to read");
+    }
+    // An additive blend reads no alpha: (192, 96, 72) added to black.
+    const Scene additive = parse(with_blend(R"({"source": "ONE", "destination": "ONE"})"));
+    EXPECT_EQ(pixel(render(additive, true).framebuffer, 2, 2), (plan::Rgba8{192, 96, 72, 255}));
+}
+
 // --- later passes under a stencil test -------------------------------------------------------
 
 // An 8×8 wall at depth 0.5, a stencil mask over (2, 2)–(6, 6) that draws nothing the wall does
