@@ -20,7 +20,7 @@
 // (its ops leave the values it tests unchanged, such as all KEEP); EQUAL on the bits that every
 // value a passing fragment leaves has in common; any function and reference on all bits or on
 // the first test's value mask. The later test's ops are KEEP: it changes no stencil value. A
-// later test that always passes (after a first test that refuses nothing) is left off.
+// chosen test of ALWAYS (after a first test of ALWAYS, which refuses nothing) is left off.
 
 #include "compiler/plan.hpp"
 

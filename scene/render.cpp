@@ -291,9 +291,11 @@ public:
                     draw_pass(**draw, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
                               worker.objects[(*draw)->object]);
                 } else if (const auto* copy = std::get_if<CopyItem>(&item)) {
-                    runtime::copy_rows_to_texture(*copy->source, *copy->texture, prepared_.rounding, y0, y1);
+                    const int first = std::max(y0, copy->rows.y0), last = std::min(y1, copy->rows.y1);
+                    if (first < last)
+                        runtime::copy_rows_to_texture(*copy->source, *copy->texture, prepared_.rounding, first, last);
                 } else {
-                    clear_scratch_rows(y0, y1);
+                    clear_scratch(std::get<ClearScratchItem>(item).region, y0, y1);
                 }
             }
         });
@@ -365,12 +367,17 @@ private:
         bool writes_depth = false;
         bool reject_tiles = false;
     };
-    // Rows of a buffer copied to a texture: a plan's copy, or the scratch buffer's hand-off.
+    // A buffer copied to a texture (a plan's copy, or the scratch buffer's hand-off) over the
+    // rows of the triangles that read it, which are all the copy's readers look at.
     struct CopyItem {
         const runtime::Framebuffer* source = nullptr;
         runtime::Texture* texture = nullptr;
+        raster::RasterRegion rows;
     };
-    struct ClearScratchItem {};
+    // The scratch buffer cleared under a group's triangles.
+    struct ClearScratchItem {
+        raster::RasterRegion region;
+    };
     using Item = std::variant<std::unique_ptr<DrawItem>, CopyItem, ClearScratchItem>;
 
     std::unique_ptr<DrawItem> make_item(std::size_t index, plan::Pass pass, int pass_number,
@@ -485,11 +492,12 @@ private:
         for (std::size_t group = 0; group < groups.size(); ++group) {
             const std::size_t end = group + 1 < groups.size() ? groups[group + 1] : object.triangles.size();
             const std::span<const WindowTriangle> triangles = all.subspan(groups[group], end - groups[group]);
-            if (object.composite) items.emplace_back(ClearScratchItem{});
+            const raster::RasterRegion region = bounds_of(triangles);
+            if (object.composite) items.emplace_back(ClearScratchItem{region});
             auto add_copies = [&](std::size_t before_pass) {
                 for (const ObjectCopy& copy : object.copies) {
                     if (copy.before_pass != before_pass) continue;
-                    items.emplace_back(CopyItem{&target, textures.temporaries.at(copy.copy.temporary)});
+                    items.emplace_back(CopyItem{&target, textures.temporaries.at(copy.copy.temporary), region});
                     ++counters.passes.copies;
                 }
             };
@@ -501,21 +509,38 @@ private:
             }
             add_copies(passes.size());
             if (!object.composite) continue;
-            items.emplace_back(CopyItem{&scratch_, &scratch_texture_});
+            items.emplace_back(CopyItem{&scratch_, &scratch_texture_, region});
             ++counters.passes.copies;
             ObjectTextures scratch;
             scratch.temporaries[scratch_texture_name] = &scratch_texture_;
-            items.emplace_back(make_item(index, *object.composite, int(passes.size()) + 1, ConstantInputs{}, scratch,
+            ConstantInputs texel_only; // the composite pass reads no colour of the vertices
+            texel_only.primary = object.composite->primary_color;
+            items.emplace_back(make_item(index, *object.composite, int(passes.size()) + 1, texel_only, scratch,
                                          triangles, framebuffer, framebuffer, tiles));
             ++counters.passes.composites;
         }
         return counters;
     }
 
-    void clear_scratch_rows(int y0, int y1) {
+    void clear_scratch(const raster::RasterRegion& region, int y0, int y1) {
+        const int first = std::max(y0, region.y0), last = std::min(y1, region.y1);
+        if (first >= last) return;
         plan::Clear clear;
         clear.color = plan::Rgba8{0, 0, 0, 0};
-        runtime::clear_rectangle(scratch_, clear, prepared_.rounding, false, 0, y0, scratch_.width, y1);
+        runtime::clear_rectangle(scratch_, clear, prepared_.rounding, false, region.x0, first, region.x1, last);
+    }
+
+    // The pixels `triangles` can cover.
+    raster::RasterRegion bounds_of(std::span<const WindowTriangle> triangles) const {
+        const raster::RasterRegion frame{0, 0, scene_.width, scene_.height};
+        raster::RasterRegion bounds{scene_.width, scene_.height, 0, 0};
+        for (const WindowTriangle& triangle : triangles) {
+            const raster::RasterRegion box = raster::triangle_bounds(triangle[0], triangle[1], triangle[2], frame);
+            if (box.x1 <= box.x0 || box.y1 <= box.y0) continue;
+            bounds = {std::min(bounds.x0, box.x0), std::min(bounds.y0, box.y0), std::max(bounds.x1, box.x1),
+                      std::max(bounds.y1, box.y1)};
+        }
+        return bounds.x1 > bounds.x0 ? bounds : raster::RasterRegion{};
     }
 
     // Draws `item` over rows [y0, y1), which are whole depth tiles.

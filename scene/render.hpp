@@ -17,7 +17,9 @@
 //
 // Every skip is counted, for the scene and per object. Bands of rows are drawn in parallel,
 // each through every object's passes in order; the bytes and counts are the same for every
-// thread count.
+// thread count. That holds for copies too: a plan's temporaries, and the scratch buffer a
+// composed object is drawn through (scene/composite.hpp), are read at the fragment's own
+// pixel, so a band copies its own rows.
 
 #include "runtime/image.hpp"
 #include "scene/prepare.hpp"
