@@ -111,7 +111,10 @@ std::string stencil_ops_text(const plan::StencilState& stencil) {
 // object whose first pass leaves no test that finds what it drew is an error naming it.
 void set_later_pass_stencil(const Scene& scene, std::vector<PreparedObject>& objects) {
     const int bits = scene.stencil_bits;
-    if (bits == 0) return;
+    const bool any_later_test = std::any_of(objects.begin(), objects.end(), [](const PreparedObject& object) {
+        return !object.composite && object.passes.size() > 1 && object.passes.front().stencil.enabled;
+    });
+    if (bits == 0 || !any_later_test) return;
     StencilValues values = only_stencil_value(scene.clear.stencil, bits);
     for (PreparedObject& object : objects) {
         const plan::StencilState& first = scene_pass(object).stencil;

@@ -195,7 +195,11 @@ plan::Pass drop_constant_units(const plan::Pass& pass, const ConstantInputs& inp
 
 bool pass_is_identity(const plan::Pass& pass, PixelFormat format, RoundingModel model) {
     if (pass.depth.enabled && pass.depth.write) return false;
-    if (pass.stencil.enabled) return false;
+    const plan::StencilState& stencil = pass.stencil;
+    const bool writes_stencil = stencil.write_mask != 0 && (stencil.fail != StencilOp::Keep ||
+                                                            stencil.depth_fail != StencilOp::Keep ||
+                                                            stencil.depth_pass != StencilOp::Keep);
+    if (stencil.enabled && writes_stencil) return false; // a test alone decides only where the colour goes
     if (pass.fog) return false; // fog varies per fragment: never judged an identity
     if (!pass.stages.empty() || info(format).is_float) return false;
     // Every (colour, alpha) destination code pair, each at all 16 dither positions.
@@ -218,6 +222,7 @@ bool pass_is_identity(const plan::Pass& pass, PixelFormat format, RoundingModel 
     const runtime::ColorCodes before = framebuffer.color;
     plan::Pass unconditional = pass;
     unconditional.depth.enabled = false;
+    unconditional.stencil = plan::StencilState{};
     plan::Plan plan;
     plan.rounding = model;
     plan.steps = {unconditional};

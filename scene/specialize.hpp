@@ -7,7 +7,7 @@
 // fragment colour is one 8-bit value: the pass is replaced by one without texture units
 // whose colour is that value, computed once by the pipeline itself, so nothing per
 // fragment samples or combines. A later pass of an object (depth EQUAL, no depth or
-// stencil writes) whose constant colour leaves every possible destination value unchanged
+// stencil writes, perhaps a stencil test) whose constant colour leaves every possible destination value unchanged
 // (checked by running it over all of them, at every dither position) is dropped.
 
 #include "compiler/gl_enums.hpp"
@@ -49,7 +49,8 @@ plan::Pass drop_constant_units(const plan::Pass& pass, const ConstantInputs& inp
                                const std::map<std::string, TextureFormat>& base_formats, RoundingModel model);
 
 // Whether `pass` (units-free, see fold_constant_pass) leaves every colour the framebuffer
-// format can hold unchanged. Passes that write depth or stencil are never identities.
+// format can hold unchanged, whatever its depth and stencil tests decide. Passes that write
+// depth or stencil are never identities.
 bool pass_is_identity(const plan::Pass& pass, PixelFormat format, RoundingModel model);
 
 } // namespace passplan::scene

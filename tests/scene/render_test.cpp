@@ -589,10 +589,10 @@ TEST(SceneCompose, AComposedObjectInAFormatWithoutAlphaMustNotReadTheSourceAlpha
 // An 8×8 wall at depth 0.5, a stencil mask over (2, 2)–(6, 6) that draws nothing the wall does
 // not cover again, and a two-pass decal `AB + CD` coplanar with the wall (LEQUAL) with the
 // stencil test `decal_stencil`.
-std::string masked_decal_scene(const std::string& decal_stencil) {
+std::string masked_decal_scene(const std::string& decal_stencil, const std::string& c_source = "#404040") {
     return R"({"passplan_scene": 1, "framebuffer": {"size": "8x8", "stencil_bits": 8},
         "textures": {"A": {"source": "#804020", "size": "2x2"}, "B": {"source": "#ff8040", "size": "2x2"},
-                     "C": {"source": "#404040", "size": "2x2"}, "D": {"source": "#ffffff", "size": "2x2"},
+                     "C": {"source": ")" + c_source + R"(", "size": "2x2"}, "D": {"source": "#ffffff", "size": "2x2"},
                      "W": {"source": "#204060", "size": "2x2"}},
         "objects": [{"name": "wall", "material": "W", "rect": [0, 0, 8, 8], "z": 0.5},
                     {"name": "mask", "material": "color", "color": "#000000", "rect": [2, 2, 6, 6], "z": 0.25,
@@ -640,6 +640,16 @@ TEST(SceneStencil, ALaterPassKeepsAMaskTestThatChangesNothing) {
     EXPECT_EQ(later.stencil.reference, 1u);
     EXPECT_EQ(pixel(render_scene(prepared).framebuffer, 3, 3), (plan::Rgba8{192, 96, 72, 255}));
     EXPECT_EQ(pixel(render_scene(prepared).framebuffer, 7, 0), (plan::Rgba8{32, 64, 96, 255}));
+}
+
+TEST(SceneStencil, ALaterPassThatOnlyTestsStencilMayBeAnIdentity) {
+    // C·D = 0 adds nothing: the second pass is dropped, its stencil test notwithstanding.
+    const Scene scene =
+        parse(masked_decal_scene(R"({"function": "EQUAL", "reference": 1, "depth_pass": "INCR"})", "#00000000"));
+    const RenderResult skipped = render(scene, true);
+    EXPECT_EQ(skipped.counters.objects[2].passes.skipped, 1);
+    EXPECT_EQ(skipped.framebuffer.color, render(scene, false).framebuffer.color);
+    EXPECT_EQ(pixel(skipped.framebuffer, 3, 3), (plan::Rgba8{128, 32, 8, 255}));
 }
 
 TEST(SceneStencil, FirstPassOpsThatHideWhatTheyDrewAreRefused) {
