@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <deque>
 #include <map>
 #include <memory>
 #include <set>
@@ -203,7 +202,7 @@ public:
             counters.passes += object_counters.passes;
             counters.objects.push_back(std::move(object_counters));
         }
-        for (const auto& temporary : temporaries_) counters.buffers_allocated.push_back("temporary " + temporary.name);
+        for (const auto& [key, texture] : temporaries_) counters.buffers_allocated.push_back("temporary " + key.first);
 
         // Bands of rows, whole depth tiles each, run every item in order on any thread: a
         // fragment's history is its pixel's alone, so the bytes do not depend on the bands.
@@ -222,9 +221,9 @@ public:
             Worker& worker = workers[std::size_t(worker_index)];
             const int y0 = int(band) * band_rows, y1 = std::min(y0 + band_rows, scene_.height);
             for (const Item& item : items) {
-                if (const auto* draw = std::get_if<std::unique_ptr<DrawItem>>(&item)) {
-                    draw_pass(**draw, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
-                              worker.objects[(*draw)->object]);
+                if (const auto* draw = std::get_if<DrawItem>(&item)) {
+                    draw_pass(*draw, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
+                              worker.objects[draw->pass->object]);
                 } else if (const auto* copy = std::get_if<CopyItem>(&item)) {
                     const int first = std::max(y0, copy->rows.y0), last = std::min(y1, copy->rows.y1);
                     if (first < last)
@@ -256,20 +255,15 @@ private:
         return constants;
     }
 
-    // A temporary texture of one object's plan, read at the fragment's window position.
-    struct Temporary {
-        std::string name; // "<object> t0", for the report
-        runtime::Texture texture;
-    };
-
     // The textures one object's passes read, by the names its stages use.
     struct ObjectTextures {
         std::map<std::string, runtime::Texture*> temporaries; // read at window position
         std::map<std::string, TextureFormat> base_formats;    // of every texture a unit reads
     };
 
-    // One pass of one object over some of its triangles, compiled for the span pipeline.
-    struct DrawItem {
+    // One pass of one object, compiled for the span pipeline once, however many groups of
+    // triangles it draws.
+    struct CompiledPass {
         std::size_t object = 0;
         plan::Pass pass;
         PassInputs inputs;
@@ -277,11 +271,15 @@ private:
         // A pass into the scratch buffer: the object's depth test, read-only against the scene's
         // depth, run before shading (with skipping only; the composite pass decides).
         std::unique_ptr<runtime::PassProgram> scene_depth_probe;
-        std::span<const WindowTriangle> triangles;
         raster::RasterOptions raster;
         bool into_scene = true; // else into the scratch buffer
         bool writes_depth = false;
         bool reject_tiles = false;
+    };
+    // A compiled pass over some of its object's triangles.
+    struct DrawItem {
+        std::shared_ptr<const CompiledPass> pass;
+        std::span<const WindowTriangle> triangles;
     };
     // A buffer copied to a texture (a plan's copy, or the scratch buffer's hand-off) over the
     // rows of the triangles that read it, which are all the copy's readers look at.
@@ -294,17 +292,16 @@ private:
     struct ClearScratchItem {
         raster::RasterRegion region;
     };
-    using Item = std::variant<std::unique_ptr<DrawItem>, CopyItem, ClearScratchItem>;
+    using Item = std::variant<DrawItem, CopyItem, ClearScratchItem>;
 
-    std::unique_ptr<DrawItem> make_item(std::size_t index, plan::Pass pass, int pass_number,
-                                        const ConstantInputs& constants, const ObjectTextures& textures,
-                                        std::span<const WindowTriangle> triangles, runtime::Framebuffer& target,
-                                        runtime::Framebuffer& framebuffer, const DepthTiles* tiles) const {
+    std::shared_ptr<const CompiledPass> compile_pass(std::size_t index, plan::Pass pass, int pass_number,
+                                                     const ConstantInputs& constants, const ObjectTextures& textures,
+                                                     runtime::Framebuffer& target, runtime::Framebuffer& framebuffer,
+                                                     const DepthTiles* tiles) const {
         const PreparedObject& object = prepared_.objects[index];
-        auto item = std::make_unique<DrawItem>();
+        auto item = std::make_shared<CompiledPass>();
         item->object = index;
         item->pass = std::move(pass);
-        item->triangles = triangles;
         item->into_scene = &target == &framebuffer;
         std::set<std::string> window_textures;
         for (const auto& [name, texture] : textures.temporaries) window_textures.insert(name);
@@ -338,21 +335,23 @@ private:
         return item;
     }
 
-    // The temporaries of `object`'s plan, made once (a composed object's groups reuse them),
-    // and the base format of every texture its units read.
+    // The temporaries of `object`'s plan and the base format of every texture its units read.
+    // Objects share temporaries of one name and format: each fills one before its own passes
+    // read it, after every pass of the objects before it has run.
     ObjectTextures object_textures(const PreparedObject& object, const runtime::Framebuffer& source) {
         ObjectTextures textures;
         for (const auto& [name, texture] : object.textures) textures.base_formats[name] = texture.texture->base_format;
         for (const ObjectCopy& copy : object.copies) {
-            if (textures.temporaries.contains(copy.copy.temporary)) continue;
-            runtime::Texture texture;
-            try {
-                texture = runtime::copy_to_texture(source, copy.copy.format, prepared_.rounding, copy.copy.temporary);
-            } catch (const InputError& error) {
-                throw InputError(object.object->material_where + ": " + error.diagnostic().message);
+            const auto key = std::make_pair(copy.copy.temporary, copy.copy.format);
+            if (!temporaries_.contains(key)) {
+                try {
+                    temporaries_[key] = runtime::copy_to_texture(source, copy.copy.format, prepared_.rounding,
+                                                                 copy.copy.temporary);
+                } catch (const InputError& error) {
+                    throw InputError(object.object->material_where + ": " + error.diagnostic().message);
+                }
             }
-            temporaries_.push_back(Temporary{object.object->name + " " + copy.copy.temporary, std::move(texture)});
-            textures.temporaries[copy.copy.temporary] = &temporaries_.back().texture;
+            textures.temporaries[copy.copy.temporary] = &temporaries_.at(key);
             textures.base_formats[copy.copy.temporary] = copy.copy.format;
         }
         return textures;
@@ -402,6 +401,19 @@ private:
         runtime::Framebuffer& target = object.composite ? scratch_ : framebuffer;
         const ObjectTextures textures = object_textures(object, target);
         const auto passes = specialized_passes(index, constants, textures, index == 0 && elision.depth, counters.passes);
+        std::vector<std::shared_ptr<const CompiledPass>> compiled; // null: skipped
+        for (const auto& [pass, number] : passes)
+            compiled.push_back(number < 0 ? nullptr
+                                          : compile_pass(index, pass, number, constants, textures, target, framebuffer, tiles));
+        std::shared_ptr<const CompiledPass> composite;
+        if (object.composite) {
+            ObjectTextures scratch;
+            scratch.temporaries[scratch_texture_name] = &scratch_texture_;
+            ConstantInputs texel_only; // the composite pass reads no colour of the vertices
+            texel_only.primary = object.composite->primary_color;
+            composite = compile_pass(index, *object.composite, int(passes.size()) + 1, texel_only, scratch, framebuffer,
+                                     framebuffer, tiles);
+        }
         const std::span<const WindowTriangle> all(object.triangles);
         const std::vector<std::size_t> whole{0};
         const std::vector<std::size_t>& groups = object.composite ? object.groups : whole;
@@ -419,20 +431,13 @@ private:
             };
             for (std::size_t pass_index = 0; pass_index < passes.size(); ++pass_index) {
                 add_copies(pass_index);
-                const auto& [pass, number] = passes[pass_index];
-                if (number < 0) continue; // skipped
-                items.emplace_back(make_item(index, pass, number, constants, textures, triangles, target, framebuffer, tiles));
+                if (compiled[pass_index]) items.emplace_back(DrawItem{compiled[pass_index], triangles});
             }
             add_copies(passes.size());
             if (!object.composite) continue;
             items.emplace_back(CopyItem{&scratch_, &scratch_texture_, region});
             ++counters.passes.copies;
-            ObjectTextures scratch;
-            scratch.temporaries[scratch_texture_name] = &scratch_texture_;
-            ConstantInputs texel_only; // the composite pass reads no colour of the vertices
-            texel_only.primary = object.composite->primary_color;
-            items.emplace_back(make_item(index, *object.composite, int(passes.size()) + 1, texel_only, scratch,
-                                         triangles, framebuffer, framebuffer, tiles));
+            items.emplace_back(DrawItem{composite, triangles});
             ++counters.passes.composites;
         }
         return counters;
@@ -460,8 +465,9 @@ private:
     }
 
     // Draws `item` over rows [y0, y1), which are whole depth tiles.
-    void draw_pass(const DrawItem& item, int y0, int y1, runtime::Framebuffer& framebuffer, DepthTiles* tiles,
+    void draw_pass(const DrawItem& draw, int y0, int y1, runtime::Framebuffer& framebuffer, DepthTiles* tiles,
                    std::vector<std::uint8_t>& visible, runtime::SpanState& span, FragmentCounters& counters) const {
+        const CompiledPass& item = *draw.pass;
         const plan::Pass& pass = item.pass;
         const runtime::PassProgram& program = *item.program;
         auto shade = [&](const FragmentSpan& fragments) {
@@ -497,7 +503,7 @@ private:
         options.region.y0 = std::max(options.region.y0, y0);
         options.region.y1 = std::min(options.region.y1, y1);
         if (options.region.empty()) return;
-        for (const WindowTriangle& triangle : item.triangles) {
+        for (const WindowTriangle& triangle : draw.triangles) {
             const auto range = item.reject_tiles ? depth_code_range(triangle, pass, framebuffer.depth_bits) : std::nullopt;
             if (!range) {
                 raster::rasterize_triangle(triangle[0], triangle[1], triangle[2], options, shade);
@@ -528,7 +534,9 @@ private:
     RenderOptions options_;
     runtime::Framebuffer scratch_;    // composed objects draw their passes here
     runtime::Texture scratch_texture_; // the scratch buffer as the composite pass reads it
-    std::deque<Temporary> temporaries_; // stable addresses: programs keep pointers to them
+    // The plans' temporaries by name and format; a map keeps them in place, as programs keep
+    // pointers to them.
+    std::map<std::pair<std::string, TextureFormat>, runtime::Texture> temporaries_;
 };
 
 } // namespace

@@ -80,7 +80,7 @@ struct RenderCounters {
     TriangleCounters triangles;
     FragmentCounters fragments;
     PassCounters passes;
-    std::vector<std::string> buffers_allocated; // "color", "depth", "stencil", "scratch", "temporary <object> t0"
+    std::vector<std::string> buffers_allocated; // "color", "depth", "stencil", "scratch", "temporary t0"
     std::vector<std::string> clears_elided;     // buffers whose clear was elided
     std::uint64_t visible_pixels = 0;           // pixels some fragment was stored into
     std::vector<ObjectCounters> objects;        // in draw order

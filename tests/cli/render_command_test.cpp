@@ -86,7 +86,7 @@ TEST(RenderCommand, TheMultipassGlassReportCountsItsCopiesAndStatesTheError) {
     EXPECT_EQ(report["passes"]["copies"], 2);
     EXPECT_EQ(report["passes"]["composites"], 1);
     EXPECT_EQ(report["buffers"]["names"],
-              nlohmann::json::parse(R"(["color", "depth", "scratch", "temporary floor t0"])"));
+              nlohmann::json::parse(R"(["color", "depth", "scratch", "temporary t0"])"));
     ASSERT_EQ(report["objects"].size(), 2u);
     EXPECT_EQ(report["objects"][1]["name"], "pane");
     EXPECT_EQ(report["objects"][1]["passes"]["composites"], 1);

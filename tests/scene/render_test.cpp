@@ -469,7 +469,7 @@ TEST(SceneCompose, TheMultipassGlassBlendsItsComposedColourOnce) {
         EXPECT_EQ(result.counters.passes.composites, 1);
         EXPECT_EQ(result.counters.objects[1].passes.run, 2);
         EXPECT_EQ(result.counters.buffers_allocated,
-                  (std::vector<std::string>{"color", "depth", "scratch", "temporary floor t0"}));
+                  (std::vector<std::string>{"color", "depth", "scratch", "temporary t0"}));
         EXPECT_EQ(result.counters.visible_pixels, 64u * 64u);
     }
     // Within 1.47 LSB of the exact render: the floor squares a sum rounded once.
