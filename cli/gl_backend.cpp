@@ -3,10 +3,12 @@
 #include "gl/device.hpp"
 #include "gl/device_target.hpp"
 #include "gl/execute.hpp"
+#include "scene/composite.hpp"
 #include "support/diagnostic.hpp"
 #include "support/json_document.hpp"
 
 #include <memory>
+#include <span>
 #include <stdexcept>
 
 namespace passplan::cli {
@@ -76,63 +78,140 @@ gl::GlVertex clip_vertex(const raster::RasterVertex& vertex, int width, int heig
 
 } // namespace
 
-DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
-    const scene::Scene& scene = *prepared.scene;
-    plan::Plan plan;
-    plan.target = prepared.target.name;
-    plan.rounding = prepared.rounding;
-    plan.framebuffer = scene.format;
-    plan.depth_bits = scene.depth_bits;
-    plan.stencil_bits = scene.stencil_bits;
-    plan::Clear clear;
-    clear.color = scene.clear.color;
-    if (scene.depth_bits > 0) clear.depth = scene.clear.depth;
-    if (scene.stencil_bits > 0) clear.stencil = scene.clear.stencil;
-    plan.steps.push_back(clear);
-    runtime::Bindings bindings;
-    gl::SceneGeometry geometry;
-    for (std::size_t index = 0; index < prepared.objects.size(); ++index) {
-        const scene::PreparedObject& object = prepared.objects[index];
-        if (object.composite || !object.copies.empty())
-            throw InputError(object.object->material_where + ": --backend gl draws an object's passes straight into the "
-                             "framebuffer, but object '" + object.object->name + "' needs " +
-                             (object.composite ? "a scratch buffer to compose its passes in"
-                                               : "temporary textures read at the window position") +
-                             " (docs/rendering.md); render it with the emulator");
-        // The culled triangles too, with GL_CULL_FACE on: the device decides their facing itself.
-        std::vector<gl::GlVertex> vertices;
-        for (const auto* triangles : {&object.triangles, &object.culled_triangles})
-            for (const scene::WindowTriangle& triangle : *triangles)
-                for (const raster::RasterVertex& vertex : triangle)
-                    vertices.push_back(clip_vertex(vertex, scene.width, scene.height));
-        for (plan::Pass pass : object.passes) {
-            gl::PassGeometry pass_geometry;
-            pass_geometry.vertices = vertices;
-            pass_geometry.cull = object.object->cull;
-            for (plan::TextureStage& stage : pass.stages) {
-                if (stage.texture.empty()) {
-                    pass_geometry.unit_coordinate_set.push_back(0);
-                    continue;
-                }
-                // Textures are named per object: two objects may sample one image differently.
-                const scene::ObjectTexture& texture = object.textures.at(stage.texture);
-                const std::string name = "object " + std::to_string(index) + " " + stage.texture;
-                stage.texture = name;
-                pass_geometry.unit_coordinate_set.push_back(texture.coordinate_set);
-                if (bindings.textures.count(name)) continue;
-                bindings.textures[name] = *texture.texture;
-                plan.textures.push_back(name);
-                gl::TextureSampling& sampling = geometry.sampling[name];
-                sampling.sampler = texture.sampler;
-                if (raster::uses_mipmaps(texture.sampler.min_filter))
-                    sampling.mipmaps.assign(texture.levels.begin() + 1, texture.levels.end());
+namespace {
+
+// The plan and geometry that draw a prepared scene on the device: the clear, then each
+// object's passes over its triangles, with its copies to temporaries; a composed object group
+// by group into the scratch framebuffer, copied to a texture that its composite pass draws
+// into the framebuffer (docs/rendering.md, "Composed objects").
+class SceneSteps {
+public:
+    explicit SceneSteps(const scene::PreparedScene& prepared) : prepared_(prepared), scene_(*prepared.scene) {
+        plan_.target = prepared.target.name;
+        plan_.rounding = prepared.rounding;
+        plan_.framebuffer = scene_.format;
+        plan_.depth_bits = scene_.depth_bits;
+        plan_.stencil_bits = scene_.stencil_bits;
+        plan::Clear clear;
+        clear.color = scene_.clear.color;
+        if (scene_.depth_bits > 0) clear.depth = scene_.clear.depth;
+        if (scene_.stencil_bits > 0) clear.stencil = scene_.clear.stencil;
+        plan_.steps.push_back(clear);
+        for (std::size_t index = 0; index < prepared.objects.size(); ++index) add_object(index);
+    }
+
+    const plan::Plan& plan() const { return plan_; }
+    const runtime::Bindings& bindings() const { return bindings_; }
+    const gl::SceneGeometry& geometry() const { return geometry_; }
+
+private:
+    const scene::PreparedScene& prepared_;
+    const scene::Scene& scene_;
+    plan::Plan plan_;
+    runtime::Bindings bindings_;
+    gl::SceneGeometry geometry_;
+
+    std::vector<gl::GlVertex> vertices(std::span<const scene::WindowTriangle> triangles) const {
+        std::vector<gl::GlVertex> out;
+        for (const scene::WindowTriangle& triangle : triangles)
+            for (const raster::RasterVertex& vertex : triangle) out.push_back(clip_vertex(vertex, scene_.width, scene_.height));
+        return out;
+    }
+
+    void add_step(plan::Step step, bool into_scratch) {
+        if (into_scratch) geometry_.into_scratch.insert(plan_.steps.size());
+        plan_.steps.push_back(std::move(step));
+    }
+
+    // `pass` of object `index` over `vertices`; textures are named per object (two objects may
+    // sample one image differently), and a temporary is read at the window position.
+    void add_pass(std::size_t index, plan::Pass pass, std::vector<gl::GlVertex> vertices, const raster::CullState& cull,
+                  bool into_scratch) {
+        const scene::PreparedObject& object = prepared_.objects[index];
+        gl::PassGeometry pass_geometry;
+        pass_geometry.vertices = std::move(vertices);
+        pass_geometry.cull = cull;
+        for (plan::TextureStage& stage : pass.stages) {
+            if (stage.texture.empty()) {
+                pass_geometry.unit_coordinate_set.push_back(0);
+                continue;
             }
-            geometry.passes[plan.steps.size()] = std::move(pass_geometry);
-            plan.steps.push_back(std::move(pass));
+            const auto texture = object.textures.find(stage.texture);
+            if (texture == object.textures.end()) { // a temporary, or the scratch buffer's copy
+                if (stage.texture != scene::scratch_texture_name) stage.texture = temporary_name(index, stage.texture);
+                pass_geometry.unit_coordinate_set.push_back(gl::window_position_set);
+                continue;
+            }
+            const std::string name = "object " + std::to_string(index) + " " + stage.texture;
+            stage.texture = name;
+            pass_geometry.unit_coordinate_set.push_back(texture->second.coordinate_set);
+            if (bindings_.textures.count(name)) continue;
+            bindings_.textures[name] = *texture->second.texture;
+            plan_.textures.push_back(name);
+            gl::TextureSampling& sampling = geometry_.sampling[name];
+            sampling.sampler = texture->second.sampler;
+            if (raster::uses_mipmaps(texture->second.sampler.min_filter))
+                sampling.mipmaps.assign(texture->second.levels.begin() + 1, texture->second.levels.end());
+        }
+        geometry_.passes[plan_.steps.size()] = std::move(pass_geometry);
+        add_step(std::move(pass), into_scratch);
+    }
+
+    static std::string temporary_name(std::size_t index, const std::string& temporary) {
+        return "object " + std::to_string(index) + " " + temporary;
+    }
+
+    // The object's passes and copies over `triangles`, in its plan's order.
+    void add_passes_and_copies(std::size_t index, const std::vector<gl::GlVertex>& vertices,
+                               const raster::CullState& cull, bool into_scratch) {
+        const scene::PreparedObject& object = prepared_.objects[index];
+        for (std::size_t pass_index = 0; pass_index <= object.passes.size(); ++pass_index) {
+            for (const scene::ObjectCopy& copy : object.copies) {
+                if (copy.before_pass != pass_index) continue;
+                plan::Copy renamed = copy.copy;
+                renamed.temporary = temporary_name(index, copy.copy.temporary);
+                add_step(renamed, into_scratch);
+            }
+            if (pass_index < object.passes.size()) add_pass(index, object.passes[pass_index], vertices, cull, into_scratch);
         }
     }
+
+    void add_object(std::size_t index) {
+        const scene::PreparedObject& object = prepared_.objects[index];
+        if (!object.composite) {
+            // The culled triangles too, with GL_CULL_FACE on: the device decides their facing itself.
+            std::vector<gl::GlVertex> all = vertices(object.triangles);
+            const std::vector<gl::GlVertex> culled = vertices(object.culled_triangles);
+            all.insert(all.end(), culled.begin(), culled.end());
+            add_passes_and_copies(index, all, object.object->cull, false);
+            return;
+        }
+        // Composed: the triangles drawn, group by group (culling has decided already).
+        const std::span<const scene::WindowTriangle> triangles(object.triangles);
+        for (std::size_t group = 0; group < object.groups.size(); ++group) {
+            const std::size_t end = group + 1 < object.groups.size() ? object.groups[group + 1] : triangles.size();
+            const std::vector<gl::GlVertex> group_vertices =
+                vertices(triangles.subspan(object.groups[group], end - object.groups[group]));
+            plan::Clear clear;
+            clear.color = plan::Rgba8{0, 0, 0, 0};
+            add_step(clear, true);
+            add_passes_and_copies(index, group_vertices, raster::CullState{}, true);
+            plan::Copy copy;
+            copy.temporary = scene::scratch_texture_name;
+            copy.format = scene::scratch_texture_format(scene_.format);
+            add_step(copy, true);
+            add_pass(index, *object.composite, group_vertices, raster::CullState{}, false);
+        }
+    }
+};
+
+} // namespace
+
+DeviceRun render_on_gl(const scene::PreparedScene& prepared) {
+    const SceneSteps steps(prepared);
     gl::Device& device = shared_device();
-    gl::GlRun run = gl::execute_geometry_on_device(device, plan, bindings, scene.width, scene.height, geometry, scene.dither);
+    gl::GlRun run = gl::execute_geometry_on_device(device, steps.plan(), steps.bindings(), prepared.scene->width,
+                                                   prepared.scene->height, steps.geometry(), prepared.scene->dither);
     return DeviceRun{std::move(run.framebuffer), run.execute_ms, device_json(device, run.extensions_used)};
 }
 

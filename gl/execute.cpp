@@ -114,6 +114,9 @@ public:
             std::size_t number = 0;
             for (const plan::Step& step : plan_.steps) {
                 ++number;
+                if (scratch_framebuffer_)
+                    bind_framebuffer_(GL_FRAMEBUFFER_OES,
+                                      geometry_->into_scratch.contains(number - 1) ? scratch_framebuffer_ : framebuffer_);
                 if (const auto* pass = std::get_if<Pass>(&step)) draw(*pass, number - 1);
                 else if (const auto* copy = std::get_if<Copy>(&step)) copy_to(*copy);
                 else clear(std::get<Clear>(step));
@@ -161,9 +164,11 @@ private:
         check_supported();
         load_entry_points();
         make_framebuffer();
+        if (geometry_ && !geometry_->into_scratch.empty()) make_scratch_framebuffer();
         upload_inputs();
         const auto start = std::chrono::steady_clock::now();
         steps();
+        if (scratch_framebuffer_) bind_framebuffer_(GL_FRAMEBUFFER_OES, framebuffer_);
         glFinish();
         GlRun result;
         result.execute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -197,6 +202,8 @@ private:
     PFNGLBLENDEQUATIONSEPARATEOESPROC blend_equation_separate_ = nullptr;
 
     GLuint framebuffer_ = 0;
+    GLuint scratch_framebuffer_ = 0; // 0: none
+    GLuint depth_renderbuffer_ = 0, stencil_renderbuffer_ = 0; // 0: none; one name when packed
     std::vector<GLuint> renderbuffers_;
     std::map<std::string, GLuint> textures_; // inputs and temporaries
     std::set<std::string> temporaries_made_;
@@ -276,10 +283,12 @@ private:
         if (plan_.depth_bits > 0 && plan_.stencil_bits > 0) {
             const GLuint both = renderbuffer(GL_DEPTH24_STENCIL8_OES, GL_DEPTH_ATTACHMENT_OES);
             framebuffer_renderbuffer_(GL_FRAMEBUFFER_OES, GL_STENCIL_ATTACHMENT_OES, GL_RENDERBUFFER_OES, both);
+            depth_renderbuffer_ = stencil_renderbuffer_ = both;
         } else if (plan_.depth_bits > 0) {
-            renderbuffer(plan_.depth_bits == 24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16_OES, GL_DEPTH_ATTACHMENT_OES);
+            depth_renderbuffer_ = renderbuffer(plan_.depth_bits == 24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16_OES,
+                                               GL_DEPTH_ATTACHMENT_OES);
         } else if (plan_.stencil_bits > 0) {
-            renderbuffer(GL_STENCIL_INDEX8_OES, GL_STENCIL_ATTACHMENT_OES);
+            stencil_renderbuffer_ = renderbuffer(GL_STENCIL_INDEX8_OES, GL_STENCIL_ATTACHMENT_OES);
         }
         const GLenum status = check_framebuffer_status_(GL_FRAMEBUFFER_OES);
         if (status != GL_FRAMEBUFFER_COMPLETE_OES)
@@ -302,6 +311,25 @@ private:
         glClearStencil(0);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
         check_error("the framebuffer's set-up");
+    }
+
+    // The scratch framebuffer: its own colour buffer, the framebuffer's depth and stencil.
+    void make_scratch_framebuffer() {
+        gen_framebuffers_(1, &scratch_framebuffer_);
+        bind_framebuffer_(GL_FRAMEBUFFER_OES, scratch_framebuffer_);
+        renderbuffer(color_storage(plan_.framebuffer)->internal_format, GL_COLOR_ATTACHMENT0_OES);
+        if (depth_renderbuffer_)
+            framebuffer_renderbuffer_(GL_FRAMEBUFFER_OES, GL_DEPTH_ATTACHMENT_OES, GL_RENDERBUFFER_OES, depth_renderbuffer_);
+        if (stencil_renderbuffer_)
+            framebuffer_renderbuffer_(GL_FRAMEBUFFER_OES, GL_STENCIL_ATTACHMENT_OES, GL_RENDERBUFFER_OES,
+                                      stencil_renderbuffer_);
+        const GLenum status = check_framebuffer_status_(GL_FRAMEBUFFER_OES);
+        if (status != GL_FRAMEBUFFER_COMPLETE_OES)
+            refuse("its scratch framebuffer object is incomplete (status 0x" + hex(status) + ")");
+        glClearColor(0, 0, 0, 0);
+        glClear(GL_COLOR_BUFFER_BIT);
+        bind_framebuffer_(GL_FRAMEBUFFER_OES, framebuffer_);
+        check_error("the scratch framebuffer's set-up");
     }
 
     static std::string hex(unsigned value) {
@@ -539,14 +567,27 @@ private:
             glEnableClientState(GL_COLOR_ARRAY);
             glColorPointer(4, GL_FLOAT, stride, first->colour);
         }
+        std::vector<GLfloat> window_coordinates;
         for (int unit = 0; unit < device_.info().texture_units; ++unit) {
             glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
             if (unit < units) {
-                const std::size_t set = std::size_t(unit) < geometry.unit_coordinate_set.size()
-                                            ? std::size_t(geometry.unit_coordinate_set[std::size_t(unit)])
-                                            : 0;
+                const int set = std::size_t(unit) < geometry.unit_coordinate_set.size()
+                                    ? geometry.unit_coordinate_set[std::size_t(unit)]
+                                    : 0;
                 glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-                glTexCoordPointer(2, GL_FLOAT, stride, first->texcoord[set]);
+                if (set != window_position_set) {
+                    glTexCoordPointer(2, GL_FLOAT, stride, first->texcoord[std::size_t(set)]);
+                    continue;
+                }
+                // (x/w + 1)/2 and (y/w + 1)/2 run 0..1 across the window, row 0 at the bottom,
+                // as a copy of the framebuffer lies in its texture.
+                if (window_coordinates.empty())
+                    for (const GlVertex& vertex : geometry.vertices) {
+                        const GLfloat w = vertex.position[3];
+                        window_coordinates.insert(window_coordinates.end(), {(vertex.position[0] + w) / 2,
+                                                                             (vertex.position[1] + w) / 2, 0, w});
+                    }
+                glTexCoordPointer(4, GL_FLOAT, 0, window_coordinates.data());
             } else {
                 glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             }
@@ -738,6 +779,7 @@ private:
         glDeleteTextures(GLsizei(names.size()), names.data());
         delete_renderbuffers_(GLsizei(renderbuffers_.size()), renderbuffers_.data());
         delete_framebuffers_(1, &framebuffer_);
+        if (scratch_framebuffer_) delete_framebuffers_(1, &scratch_framebuffer_);
     }
 };
 

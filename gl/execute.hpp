@@ -19,6 +19,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ struct GlVertex {
     float colour[4];
     float texcoord[4][2];
 };
+// The coordinate set of a unit that reads its texture at the fragment's window position,
+// texel (x, y) for pixel (x, y), as a full-screen pass does: a temporary, copied from the
+// framebuffer. Its coordinates are the vertex's window position, projective (s·w, t·w, 0, w)
+// so that they interpolate linearly on screen.
+inline constexpr int window_position_set = -1;
 struct PassGeometry {
     std::vector<GlVertex> vertices;
     std::vector<int> unit_coordinate_set; // by unit; missing units read set 0
@@ -77,6 +83,10 @@ struct TextureSampling {
 struct SceneGeometry {
     std::map<std::size_t, PassGeometry> passes;      // by step index
     std::map<std::string, TextureSampling> sampling; // by texture name
+    // Steps (passes, copies, clears) that draw into, copy from or clear the scratch framebuffer:
+    // a second framebuffer object of the same format whose colour buffer is its own and whose
+    // depth and stencil buffers are the framebuffer's.
+    std::set<std::size_t> into_scratch;
 };
 
 // As execute_on_device, with the passes of `geometry` drawn as its triangles and textures of

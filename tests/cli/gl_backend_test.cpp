@@ -233,6 +233,53 @@ TEST(GlBackend, RenderFogsScenesAsTheDeviceDoes) {
     }
 }
 
+// A composed object on the device: the multipass glass's pane drawn group by group into a
+// second framebuffer object that shares the depth buffer, copied to a texture and drawn once
+// more, REPLACE of that texture at the window position and the pane's blend; the floor's
+// temporary read at the window position too. llvmpipe stores the emulator's llvmpipe bytes.
+TEST(GlBackend, ComposedObjectsAndTemporariesDrawAsOnTheEmulator) {
+    const std::string folder = scratch_directory("gl-composed");
+    std::string text = read_file(std::string(PASSPLAN_SOURCE_DIR) + "/examples/scenes/multipass_glass.json");
+    const std::string exact = R"("rounding": "exact")";
+    text.replace(text.find(exact), exact.size(), R"("rounding": "llvmpipe")");
+    write_file_atomically(folder + "/glass.json", text);
+    const SceneValues values = render_both(folder + "/glass.json", folder, "glass");
+    ASSERT_EQ(values.device.size(), 64u * 64u);
+    EXPECT_EQ(values.device, values.emulator);
+}
+
+// Overlapping triangles of one transparent object, composed in two groups, and a two-pass
+// decal under a stencil mask whose later pass tests EQUAL 2 against what its first pass left.
+TEST(GlBackend, GroupsAndLaterPassStencilTestsDrawAsOnTheEmulator) {
+    const std::string folder = scratch_directory("gl-groups");
+    const std::string squares = folder + "/squares.json";
+    write_file_atomically(squares, R"({"passplan_scene": 1, "framebuffer": {"size": "8x8"}, "target": "gles11",
+        "rounding": "llvmpipe", "clear": {"color": "#102030ff"},
+        "textures": {"A": {"source": "noise:1", "size": "8x8"}, "B": {"source": "noise:2", "size": "8x8"},
+                     "C": {"source": "noise:3", "size": "8x8"}, "D": {"source": "#ffffff80", "size": "1x1"}},
+        "objects": [{"name": "squares", "material": "out.rgb = AB + CD; out.a = D.a;", "transparent": true,
+          "vertices": [{"position": [1, 1, 0.5], "uv": [0, 0]}, {"position": [5, 1, 0.5], "uv": [1, 0]},
+                       {"position": [5, 5, 0.5], "uv": [1, 1]}, {"position": [1, 5, 0.5], "uv": [0, 1]},
+                       {"position": [3, 3, 0.5], "uv": [0, 0]}, {"position": [7, 3, 0.5], "uv": [1, 0]},
+                       {"position": [7, 7, 0.5], "uv": [1, 1]}, {"position": [3, 7, 0.5], "uv": [0, 1]}],
+          "triangles": [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]]}]})");
+    const SceneValues composed = render_both(squares, folder, "squares");
+    EXPECT_EQ(composed.device, composed.emulator);
+    const std::string decal = folder + "/decal.json";
+    write_file_atomically(decal, R"({"passplan_scene": 1, "framebuffer": {"size": "8x8", "stencil_bits": 8},
+        "target": "gles11", "rounding": "llvmpipe",
+        "textures": {"A": {"source": "noise:1", "size": "8x8"}, "B": {"source": "noise:2", "size": "8x8"},
+                     "C": {"source": "noise:3", "size": "8x8"}, "D": {"source": "noise:4", "size": "8x8"},
+                     "W": {"source": "#204060", "size": "1x1"}},
+        "objects": [{"name": "wall", "material": "W", "rect": [0, 0, 8, 8], "z": 0.5},
+                    {"name": "mask", "material": "color", "color": "#000000", "rect": [2, 2, 6, 6], "z": 0.25,
+                     "depth": {"write": false}, "stencil": {"function": "ALWAYS", "reference": 1, "depth_pass": "REPLACE"}},
+                    {"name": "decal", "material": "AB + CD", "rect": [0, 0, 8, 8], "z": 0.5,
+                     "depth": {"function": "LEQUAL"}, "stencil": {"function": "EQUAL", "reference": 1, "depth_pass": "INCR"}}]})");
+    const SceneValues masked = render_both(decal, folder, "decal");
+    EXPECT_EQ(masked.device, masked.emulator);
+}
+
 // The fogged corridor on the device: where its shared edges rasterize differently (as they do
 // without fog: the device's window coordinates are floats) values differ by whole objects;
 // everywhere else fog leaves at most a few values one code apart.

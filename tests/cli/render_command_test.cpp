@@ -93,19 +93,6 @@ TEST(RenderCommand, TheMultipassGlassReportCountsItsCopiesAndStatesTheError) {
     EXPECT_NEAR(report["error"]["max_lsb"].get<double>(), 1.463, 0.001);
 }
 
-TEST(RenderCommand, TheGlBackendRefusesAComposedObject) {
-    const std::string dir = scratch_directory("render_gl_composed");
-    const auto result = run_passplan("render " + shell_quote(examples + "multipass_glass.json") + " --backend gl -o " +
-                                     shell_quote(dir + "/glass.png"));
-    EXPECT_EQ(result.exit_status, 2);
-    EXPECT_NE(result.err.find("multipass_glass.json:/objects/1/material: --backend gl draws an object's passes straight "
-                              "into the framebuffer, but object 'floor' needs temporary textures read at the window "
-                              "position"),
-              std::string::npos)
-        << result.err;
-    EXPECT_FALSE(std::filesystem::exists(dir + "/glass.png"));
-}
-
 TEST(RenderCommand, TheReportCountsTheCulledTriangles) {
     const std::string dir = scratch_directory("render_culled");
     const auto result = run_passplan("render " + shell_quote(examples + "culled_mesh.json") + " -q -o " +
