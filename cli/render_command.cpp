@@ -22,6 +22,7 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <set>
 
 namespace passplan::cli {
 
@@ -68,8 +69,9 @@ nlohmann::ordered_json passes_json(const scene::PassCounters& passes) {
 
 // What a render holds at once, worked out from the scene file before any texture is made:
 // the textures whose size the scene gives (every mipmap level), the framebuffer with depth
-// and stencil, the image read back and encoded, and with a report the exact render.
-MemoryEstimate render_memory(const scene::Scene& scene, bool with_report) {
+// and stencil, the image read back and encoded, and with a report the exact render; once
+// the objects are prepared, also the scratch buffer and the temporaries they draw through.
+MemoryEstimate render_memory(const scene::Scene& scene, bool with_report, const scene::PreparedScene* prepared = nullptr) {
     const std::uint64_t pixels = std::uint64_t(scene.width) * std::uint64_t(scene.height);
     std::uint64_t texels = 0;
     for (const scene::SceneTexture& texture : scene.textures) {
@@ -86,6 +88,18 @@ MemoryEstimate render_memory(const scene::Scene& scene, bool with_report) {
     memory.add("the framebuffer", pixels * runtime::framebuffer_bytes_per_pixel(scene.format, scene.depth_bits, scene.stencil_bits));
     memory.add("the output image", pixels * 2 * sizeof(plan::Rgba8));
     if (with_report) memory.add("the exact render", pixels * 4 * sizeof(double));
+    if (!prepared) return memory;
+    std::set<std::pair<std::string, TextureFormat>> temporaries;
+    bool composes = false;
+    for (const scene::PreparedObject& object : prepared->objects) {
+        composes = composes || object.composite.has_value();
+        for (const scene::ObjectCopy& copy : object.copies) temporaries.emplace(copy.copy.temporary, copy.copy.format);
+    }
+    if (composes)
+        memory.add("the scratch buffer",
+                   pixels * (runtime::framebuffer_bytes_per_pixel(scene.format, 0, 0) + sizeof(plan::Rgba8)));
+    memory.add(std::to_string(temporaries.size()) + (temporaries.size() == 1 ? " temporary" : " temporaries"),
+               pixels * temporaries.size() * sizeof(plan::Rgba8));
     return memory;
 }
 
@@ -133,6 +147,7 @@ void run_render(const RenderCommandOptions& options) {
     const scene::Scene scene = scene::load_scene_file(options.scene);
     check_memory(render_memory(scene, !options.report.empty()), "rendering " + options.scene);
     const scene::PreparedScene prepared = scene::prepare_scene(scene);
+    check_memory(render_memory(scene, !options.report.empty(), &prepared), "rendering " + options.scene);
     for (const std::string& path : {options.output, options.report})
         if (!path.empty()) OutputFiles::check_destination(path);
     OutputFiles outputs;

@@ -191,6 +191,21 @@ TEST(HostileInput, ASceneOfEightHugeTexturesIsRefusedBeforeAnyIsMade) {
     EXPECT_EQ(files_in(folder), (std::set<std::string>{"s.json"}));
 }
 
+TEST(HostileInput, AComposedSceneCountsItsScratchBufferAndTemporaries) {
+    // The multipass glass: its pane is composed (a 64 × 64 scratch buffer and its texture,
+    // 12 bytes a pixel) and its floor copies to one temporary (4 bytes a pixel).
+    const std::string scene = std::string(PASSPLAN_SOURCE_DIR) + "/examples/scenes/multipass_glass.json";
+    const std::string folder = scratch_directory("composed-memory");
+    const CommandResult result = run_shell("PASSPLAN_MEMORY_LIMIT=150K \"$PASSPLAN\" render " + shell_quote(scene) +
+                                           " -o " + shell_quote(folder + "/out.png") + " </dev/null");
+    EXPECT_EQ(result.exit_status, 2);
+    EXPECT_EQ(result.err, "passplan: error: rendering " + scene +
+                              " would take about 203.0 KiB (8 textures 59.0 KiB, the framebuffer 48.0 KiB, the output "
+                              "image 32.0 KiB, the scratch buffer 48.0 KiB, 1 temporary 16.0 KiB), more than the 150.0 "
+                              "KiB allowed (PASSPLAN_MEMORY_LIMIT)\n");
+    EXPECT_TRUE(files_in(folder).empty());
+}
+
 // --- image headers ---------------------------------------------------------------------------
 
 // A 69-byte PNG that claims 16384 × 16384 RGBA16, and a 21-byte PGM header that claims as
