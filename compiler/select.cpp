@@ -280,8 +280,7 @@ void Selector::add_classic_tiles(NodeId id, ChannelGroup group, std::vector<Stag
             if (!in_unit_interval(leaf.value)) return std::nullopt;
             input.kind = StageInput::Kind::Constant;
             input.via_primary = true;
-        } else if (leaf.op == Op::Texture) return std::nullopt; // only the unit's own texture is read
-        else input.kind = StageInput::Kind::Previous;
+        } else input.kind = StageInput::Kind::Previous; // a texture too: a unit below replaces it
         return input;
     };
     auto emit = [&](TexEnvMode mode, unsigned alpha_modes, std::initializer_list<std::optional<StageInput>> inputs) {
@@ -378,6 +377,15 @@ bool Selector::may_saturate_in(NodeId node, ChannelGroup group) {
     ChannelMask mask{false, false, false, false};
     for (int c = first_channel(group); c < first_channel(group) + channel_count(group); ++c) mask[std::size_t(c)] = true;
     return may_saturate(ranges_[node], mask);
+}
+
+bool Selector::surely_saturates_in(NodeId node, ChannelGroup group) {
+    if (ranges_.size() < graph_.size()) extend_ranges(graph_, ranges_, facts_);
+    for (int c = first_channel(group); c < first_channel(group) + channel_count(group); ++c) {
+        const Interval range = ranges_[node][std::size_t(c)];
+        if ((range.lo >= 1.0 && range.hi > 1.0) || (range.hi <= 0.0 && range.lo < 0.0)) return true;
+    }
+    return false;
 }
 
 int Selector::saturating_intermediates(const Chain& chain) {

@@ -3,6 +3,7 @@
 // if fewer, that the row was wrong and must be re-derived).
 #include "compiler/compile.hpp"
 
+#include "compiler/bound.hpp"
 #include "compiler/emit_text.hpp"
 #include "compiler/lower_bound.hpp"
 #include "compiler/schedule.hpp"
@@ -102,6 +103,41 @@ TEST(Schedule, TheClassicAbPlusCdAddsTheSecondPassWithOneOne) {
     EXPECT_EQ(second.stages[0].texture, "C");
     EXPECT_EQ(second.stages[1].texture, "D");
     EXPECT_EQ(compiled.plan.textures, (std::vector<std::string>{"A", "B", "C", "D"}));
+}
+
+TEST(Schedule, ClassicUnitsChainInOnePass) {
+    // Two units with classic modes only: A·B is REPLACE then MODULATE in one pass, and
+    // AB + CD two passes added with ONE, ONE, as with GL_COMBINE.
+    Target target = builtin_target("gl11");
+    target.texture_units = 2;
+    Compiled compiled = compile("AB + CD", "<expr>", target);
+    ASSERT_EQ(compiled.plan.steps.size(), 2u);
+    for (const plan::Step& step : compiled.plan.steps) {
+        const auto& pass = std::get<plan::Pass>(step);
+        ASSERT_EQ(pass.stages.size(), 2u);
+        EXPECT_EQ(pass.stages[0].mode, TexEnvMode::Replace);
+        EXPECT_EQ(pass.stages[1].mode, TexEnvMode::Modulate);
+    }
+    const auto& second = std::get<plan::Pass>(compiled.plan.steps[1]);
+    EXPECT_EQ(second.blend.source_rgb, BlendFactor::One);
+    EXPECT_EQ(second.blend.destination_rgb, BlendFactor::One);
+    EXPECT_EQ(plan::summarize(compile("ABC", "<expr>", target).plan).passes, 2);
+    target.texture_units = 3;
+    EXPECT_EQ(plan::summarize(compile("ABC", "<expr>", target).plan).passes, 1);
+}
+
+TEST(Schedule, NoPassStoresAPartThatClampsForNearlyEveryInput) {
+    // D − (D·D + C·C) = 1 − ((1 − D) + D·D + C·C) in ADD-only blends could be split as
+    // (D·D + 1) + (C·C − D), whose first pass clamps to 1 for every D > 0 (63.7 LSB off).
+    // Such splits are not taken: the sum goes to a temporary and D − t0 is one SUBTRACT,
+    // 3 passes and a copy within 2·127/255 LSB.
+    const Compiled compiled = compile("D - (D*D + C*C)", "<expr>", builtin_target("gles11"));
+    const plan::PlanSummary summary = plan::summarize(compiled.plan);
+    EXPECT_EQ(summary.passes, 3);
+    EXPECT_EQ(summary.copies, 1);
+    const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning));
+    EXPECT_EQ(bound.saturation_lsb, 0.0);
+    EXPECT_NEAR(bound.max_lsb, 2 * 127.0 / 255.0, 1e-9);
 }
 
 TEST(Schedule, OneMinusAcIsOneInterpolateStage) {
