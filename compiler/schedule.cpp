@@ -158,15 +158,21 @@ static std::vector<bool> last_selected(std::size_t count, std::size_t how_many) 
 constexpr std::size_t max_subset_terms = 7;
 
 // The ways a flattened sum or product of `count` terms is split into the pass (selected)
-// and the framebuffer (the rest). Greedy: the last `greedy_suffixes` lengths. A node too long
+// and the framebuffer (the rest). Greedy: the last `greedy_suffixes` lengths, longest first. A node too long
 // to flatten is split into its two operands, either of which may be the pass.
 static std::vector<std::vector<bool>> term_splits(std::size_t count, bool exhaustive, std::size_t greedy_suffixes,
                                                   bool operands_only) {
     if (count < 2) return {};
     if (operands_only || (exhaustive && count <= max_subset_terms)) return proper_subsets(count);
     std::vector<std::vector<bool>> splits;
-    const std::size_t longest = exhaustive ? count - 1 : std::min(count - 1, greedy_suffixes);
-    for (std::size_t length = 1; length <= longest; ++length) splits.push_back(last_selected(count, length));
+    if (exhaustive) {
+        for (std::size_t length = 1; length < count; ++length) splits.push_back(last_selected(count, length));
+        return splits;
+    }
+    // Greedy takes the first split that plans, so the longest first: a pass takes as many
+    // terms as its units can, not one at a time.
+    for (std::size_t length = std::min(count - 1, greedy_suffixes); length >= 1; --length)
+        splits.push_back(last_selected(count, length));
     return splits;
 }
 
@@ -235,8 +241,12 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
             for (std::size_t i = 0; i < list.size(); ++i) (selected[i] ? chosen : rest).push_back(list[i]);
             add(form, product(chosen), product(rest));
         };
+        // Greedy, the pass takes the last k factors for every k a pass can multiply (its units,
+        // and the colour or a constant beside them): one factor a pass would waste the units.
+        const std::size_t greedy_factors = std::size_t(target_.texture_units) + 1;
         auto splits = [&](const std::vector<NodeId>& list, BlendForm form) {
-            for (const auto& selected : term_splits(list.size(), exhaustive_, 1, operands_only)) split(selected, list, form);
+            for (const auto& selected : term_splits(list.size(), exhaustive_, greedy_factors, operands_only))
+                split(selected, list, form);
         };
         splits(factors, BlendForm::Multiply);
         for (std::size_t i = 0; i < count; ++i) {

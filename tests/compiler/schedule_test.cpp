@@ -163,6 +163,18 @@ TEST(Schedule, BlendPresetsAreTheOnlyBlends) {
     }
 }
 
+TEST(Schedule, GreedyPassesTakeAsManyFactorsAsTheirUnits) {
+    // Past the exhaustive search's 12 operations a product is planned greedily; each pass
+    // still multiplies in two textures on two units: ⌈n / 2⌉ passes, the lower bound.
+    for (int count : {14, 16, 17}) {
+        std::string product = "T0";
+        for (int i = 1; i < count; ++i) product += " * T" + std::to_string(i);
+        const Compiled compiled = compile(product, "<expr>", builtin_target("gles11"));
+        EXPECT_EQ(plan::summarize(compiled.plan).passes, (count + 1) / 2) << count;
+        EXPECT_EQ(plan::summarize(compiled.plan).copies, 0) << count;
+    }
+}
+
 TEST(Schedule, OneMinusAcIsOneInterpolateStage) {
     Compiled compiled = compile("1 - AC", "<expr>", builtin_target("gles11"));
     ASSERT_EQ(compiled.plan.steps.size(), 1u);
