@@ -74,7 +74,8 @@ NodeId Scheduler::substitute_all(NodeId node, const std::map<NodeId, NodeId>& re
 // A sum or product is flattened into at most this many terms, and never through a square
 // (x + x, x·x): a chain of squares (let t1 = t0·t0; let t2 = t1·t1; …) would otherwise expand
 // into exponentially many terms, where spilling its shared values is what the plan needs.
-// Past the limit the node splits into its two operands only.
+// Past the limit a sum splits into its two operands only, and a product into a subtree and
+// the factors nearest its leaves (collect_factors).
 constexpr std::size_t max_flattened_terms = 16;
 
 static bool is_square(const ir::Node& n) { return n.operands[0] == n.operands[1]; }
@@ -108,11 +109,26 @@ static bool collect_factors_into(const ir::Graph& graph, NodeId node, std::vecto
     return factors.size() <= max_flattened_terms;
 }
 
+// The factors of a product. Past max_flattened_terms, the factors nearest the leaves are
+// expanded first and what is left whole comes first: a chain of 40 textures is one subtree of
+// 25 and the last 15, a pass's worth of which the splits take from the end.
 static std::vector<NodeId> collect_factors(const ir::Graph& graph, NodeId node, bool& operands_only) {
     std::vector<NodeId> factors;
-    operands_only = !collect_factors_into(graph, node, factors, true);
-    if (!operands_only) return factors;
-    return {graph[node].operands[0], graph[node].operands[1]};
+    operands_only = false;
+    if (collect_factors_into(graph, node, factors, true)) return factors;
+    auto expands = [&](NodeId id) { return graph[id].op == Op::Multiply && !is_square(graph[id]); };
+    factors = {graph[node].operands[0], graph[node].operands[1]};
+    for (std::size_t i = 0; i < factors.size() && factors.size() < max_flattened_terms;) {
+        if (!expands(factors[i])) {
+            ++i;
+            continue;
+        }
+        const ir::Node& n = graph[factors[i]];
+        factors[i] = n.operands[0];
+        factors.insert(factors.begin() + std::ptrdiff_t(i) + 1, n.operands[1]);
+    }
+    std::stable_partition(factors.begin(), factors.end(), expands);
+    return factors;
 }
 
 // The node whose alpha a uniform RGB factor reads: s for s.aaa, the constant itself for a

@@ -164,9 +164,10 @@ TEST(Schedule, BlendPresetsAreTheOnlyBlends) {
 }
 
 TEST(Schedule, GreedyPassesTakeAsManyFactorsAsTheirUnits) {
-    // Past the exhaustive search's 12 operations a product is planned greedily; each pass
-    // still multiplies in two textures on two units: ⌈n / 2⌉ passes, the lower bound.
-    for (int count : {14, 16, 17}) {
+    // Past the exhaustive search's 12 operations a product is planned greedily, and past 16
+    // factors from a subtree and its last 15; each pass still multiplies in two textures on
+    // two units: ⌈n / 2⌉ passes, the lower bound.
+    for (int count : {14, 16, 17, 40, 110}) {
         std::string product = "T0";
         for (int i = 1; i < count; ++i) product += " * T" + std::to_string(i);
         const Compiled compiled = compile(product, "<expr>", builtin_target("gles11"));
