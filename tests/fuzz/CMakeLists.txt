@@ -9,7 +9,7 @@ passplan_warnings(passplan_fuzz_checks)
 if(PASSPLAN_FUZZ)
   # One libFuzzer program per check: fuzz_parse, fuzz_compile, ... (scripts/fuzz runs them).
   add_custom_target(fuzz)
-  foreach(check parse compile plan target scene suite)
+  foreach(check parse compile plan target scene render suite)
     add_executable(fuzz_${check} fuzz_target.cpp)
     target_compile_definitions(fuzz_${check} PRIVATE PASSPLAN_FUZZ_CHECK=passplan::fuzz::check_${check})
     target_link_libraries(fuzz_${check} PRIVATE passplan_fuzz_checks)

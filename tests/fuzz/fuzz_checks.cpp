@@ -11,6 +11,8 @@
 #include "grammar/parse.hpp"
 #include "grammar/printer.hpp"
 #include "raster/sampler.hpp"
+#include "scene/prepare.hpp"
+#include "scene/render.hpp"
 #include "scene/scene_json.hpp"
 #include "support/diagnostic.hpp"
 #include "support/json_document.hpp"
@@ -209,6 +211,40 @@ Finding check_scene(std::string_view input) {
     return {};
 }
 
+Finding check_render(std::string_view input) {
+    // Small enough that a scene draws in milliseconds under the sanitizers.
+    constexpr int max_side = 32, max_texture_side = 64;
+    scene::Scene scene;
+    try {
+        scene = scene::parse_scene(input, "<fuzz>", scene_directory);
+    } catch (const InputError&) {
+        return {};
+    }
+    for (const scene::SceneTexture& texture : scene.textures)
+        if (texture.size && (texture.size->width > max_texture_side || texture.size->height > max_texture_side)) return {};
+    scene.width = std::min(scene.width, max_side);
+    scene.height = std::min(scene.height, max_side);
+    scene::PreparedScene prepared;
+    try {
+        prepared = scene::prepare_scene(scene);
+    } catch (const InputError&) {
+        return {};
+    }
+    auto drawn = [&](bool skip, int threads) {
+        scene::RenderOptions options;
+        options.skip = skip;
+        options.threads = threads;
+        return scene::render_scene(prepared, options).framebuffer;
+    };
+    auto same_image = [](const runtime::Framebuffer& a, const runtime::Framebuffer& b) {
+        return a.color == b.color && a.color_float == b.color_float;
+    };
+    const runtime::Framebuffer skipped = drawn(true, 1);
+    if (!same_image(skipped, drawn(false, 1))) return "skipping changed the image's bytes";
+    if (!same_image(skipped, drawn(true, 2))) return "two threads drew other bytes than one";
+    return {};
+}
+
 Finding check_suite(std::string_view input) {
     analysis::BenchSuite suite;
     try {
@@ -233,7 +269,8 @@ Finding check_suite(std::string_view input) {
 const std::vector<NamedCheck>& all_checks() {
     static const std::vector<NamedCheck> checks{{"parse", check_parse},   {"compile", check_compile},
                                                 {"plan", check_plan},     {"target", check_target},
-                                                {"scene", check_scene},   {"suite", check_suite}};
+                                                {"scene", check_scene},   {"render", check_render},
+                                                {"suite", check_suite}};
     return checks;
 }
 

@@ -38,11 +38,16 @@ Finding check_target(std::string_view input);
 // Scenes have no writer, so there is no scene round trip.
 Finding check_scene(std::string_view input);
 
+// scene::parse_scene, prepare_scene and render_scene on a framebuffer of at most 32×32 (its
+// textures at most 64×64): every skip leaves the image's bytes as drawing everything does,
+// and two threads draw the bytes one does.
+Finding check_render(std::string_view input);
+
 // analysis::parse_bench_suite; a suite it accepts has uniquely named entries whose
 // expressions parse. Suites have no writer, so there is no suite round trip.
 Finding check_suite(std::string_view input);
 
-// A check by its target name ("parse", "compile", "plan", "target", "scene", "suite").
+// A check by its target name ("parse", "compile", "plan", "target", "scene", "render", "suite").
 using Check = Finding (*)(std::string_view input);
 struct NamedCheck {
     std::string_view name;
