@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <climits>
 #include <csignal>
+#include <pthread.h>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
@@ -64,6 +65,24 @@ void register_temporary(const std::string& path) {
     std::memcpy(temporary_paths[temporary_count], path.c_str(), path.size() + 1);
     std::atomic_signal_fence(std::memory_order_seq_cst);
     temporary_count = temporary_count + 1;
+}
+
+// Runs `run` with the cleaned signals blocked; a signal that arrived meanwhile is handled as
+// they are unblocked, after `run` has registered what it created. errno is `run`'s.
+template <class Run> auto with_cleaned_signals_blocked(Run run) {
+    sigset_t cleaned, previous;
+    sigemptyset(&cleaned);
+    for (int signal_number : cleaned_signals) sigaddset(&cleaned, signal_number);
+    ::pthread_sigmask(SIG_BLOCK, &cleaned, &previous);
+    struct Restore {
+        sigset_t* previous;
+        ~Restore() {
+            const int saved = errno;
+            ::pthread_sigmask(SIG_SETMASK, previous, nullptr);
+            errno = saved;
+        }
+    } restore{&previous};
+    return run();
 }
 
 // --- destinations -------------------------------------------------------------------------
@@ -157,10 +176,22 @@ std::string write_temporary(const std::string& path, const Destination& destinat
     std::string name = (target.parent_path() / ("." + target.filename().string() + ".XXXXXX")).string();
     std::vector<char> pattern(name.begin(), name.end());
     pattern.push_back('\0');
-    const int fd = ::mkstemp(pattern.data());
+    // The cleaned signals wait while the file is created and registered: one arriving in
+    // between would find nothing to remove and leave the file behind.
+    const int fd = with_cleaned_signals_blocked([&] {
+        const int created = ::mkstemp(pattern.data());
+        if (created < 0) return created;
+        try {
+            register_temporary(pattern.data());
+        } catch (...) {
+            ::close(created);
+            ::unlink(pattern.data());
+            throw;
+        }
+        return created;
+    });
     if (fd < 0) refuse(path, cannot_write(errno));
     const std::string temporary(pattern.data());
-    register_temporary(temporary);
     const mode_t mode = destination.existing ? (destination.existing->st_mode & 07777) : new_file_mode();
     int error = ::fchmod(fd, mode) != 0 ? errno : 0;
     if (!error) error = write_all(fd, content);
