@@ -10,13 +10,22 @@
 //
 // Shapes: unit 0 REPLACE(T0), optionally unit 1 MODULATE(T1, PREVIOUS) on both halves, then
 // no blending, ADD (ONE, ONE) or OVER (SRC_ALPHA, ONE_MINUS_SRC_ALPHA).
+//
+// Every other pass of the integer models (exact, truncate, swrast) without tests, masks,
+// logic op or fog, whose primary colour is one constant, runs as a register program
+// (register_kernels.hpp) where its blend allows: no blending or ONE + ONE into every format,
+// any blend into formats of 8-bit channels (not dithered, unless ONE + ONE); rgba16 blends
+// under exact and truncate only; the narrow formats (rgb565, rgba4444, rgba5551) take exact
+// and truncate, never dithered.
 
 #include "compiler/plan.hpp"
 #include "runtime/combine.hpp"
 #include "runtime/image.hpp"
 #include "runtime/lane_kernels.hpp"
+#include "runtime/register_kernels.hpp"
 #include "runtime/span.hpp"
 
+#include <array>
 #include <optional>
 #include <span>
 
@@ -32,6 +41,9 @@ struct FastPathContext {
     bool previous_first = true; // MODULATE reads PREVIOUS as its first argument
     unsigned writes = 15; // bit c: the format stores channel c
     bool luminance = false; // l8: the red result goes to r, g and b
+    // A register program instead: the program and each unit's texture (null: none).
+    lanes::RegisterProgram program;
+    std::array<const Texture*, max_texture_units> unit_textures{};
 };
 
 // What the executor knows about a compiled pass, for matching.
@@ -42,6 +54,7 @@ struct PassShape {
     RoundingModel model = RoundingModel::Exact;
     bool dither = false;
     bool tests_active = false; // scissor, alpha, stencil or depth test in effect
+    const PrimaryContext* primary = nullptr; // the pass's primary colour
 };
 
 // The fused stage for this pass, if one matches; it fills `context`.

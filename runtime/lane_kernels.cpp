@@ -11,6 +11,7 @@
 
 #include <hwy/highway.h>
 
+#include "runtime/lane_arithmetic-inl.h"
 #include "runtime/lane_kernels.hpp"
 #include "runtime/pixel_convert.hpp"
 #include "runtime/span.hpp"
@@ -19,56 +20,7 @@ HWY_BEFORE_NAMESPACE();
 namespace passplan::runtime::lanes::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using D16 = hn::ScalableTag<std::uint16_t>;
-using V16 = hn::Vec<D16>;
-using DI16 = hn::ScalableTag<std::int16_t>;
 constexpr std::size_t capacity = std::size_t(span_capacity);
-
-// round(x/255) or floor(x/255) for x ≤ 65025: (x + b + ((x + b) >> 8)) >> 8, b = 128 or 1.
-template <RoundingModel model> HWY_INLINE V16 divide_255(D16 d, V16 x) {
-    const V16 biased = hn::Add(x, hn::Set(d, model == RoundingModel::Truncate ? 1 : 128));
-    return hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
-}
-
-// min(x·2^shift, 255²) for x ≤ 255²: x·2^shift wraps in 16 bits exactly when it exceeds the limit.
-HWY_INLINE V16 scale_product(D16 d, V16 x, int shift) {
-    if (shift == 0) return x;
-    const V16 one = hn::Set(d, std::uint16_t(255 * 255));
-    return hn::IfThenElse(hn::Gt(x, hn::Set(d, std::uint16_t((255 * 255) >> shift))), one, hn::ShiftLeftSame(x, shift));
-}
-
-// The old software rasterisers' product (a·(b + 1)) >> 8.
-HWY_INLINE V16 swrast_product(D16 d, V16 a, V16 b) { return hn::ShiftRight<8>(hn::Mul(a, hn::Add(b, hn::Set(d, 1)))); }
-
-template <RoundingModel model, CombineFunction function>
-HWY_INLINE V16 combine_vector(D16 d, V16 a0, V16 a1, V16 a2, int shift) {
-    const V16 max = hn::Set(d, 255);
-    constexpr bool swrast = model == RoundingModel::Swrast;
-    if constexpr (function == CombineFunction::Replace) {
-        return hn::Min(hn::ShiftLeftSame(a0, shift), max);
-    } else if constexpr (function == CombineFunction::Modulate) {
-        if constexpr (swrast) return hn::Min(hn::ShiftLeftSame(swrast_product(d, a0, a1), shift), max);
-        return divide_255<model>(d, scale_product(d, hn::Mul(a0, a1), shift));
-    } else if constexpr (function == CombineFunction::Add) {
-        return hn::Min(hn::ShiftLeftSame(hn::Add(a0, a1), shift), max);
-    } else if constexpr (function == CombineFunction::Subtract) {
-        return hn::Min(hn::ShiftLeftSame(hn::SaturatedSub(a0, a1), shift), max);
-    } else if constexpr (function == CombineFunction::AddSigned) {
-        // (2(a0 + a1) − 255)·2^shift halved: rounded half up by exact, floored by the others.
-        const DI16 di;
-        const auto twice = hn::ShiftLeftSame(
-            hn::Sub(hn::BitCast(di, hn::ShiftLeft<1>(hn::Add(a0, a1))), hn::Set(di, 255)), shift);
-        const auto rounded = model == RoundingModel::Exact ? hn::ShiftRight<1>(hn::Add(twice, hn::Set(di, 1)))
-                                                           : hn::ShiftRight<1>(twice);
-        return hn::BitCast(d, hn::Min(hn::Max(rounded, hn::Zero(di)), hn::Set(di, 255)));
-    } else { // Interpolate: a0·a2 + a1·(1 − a2)
-        const V16 inverse = hn::Sub(max, a2);
-        if constexpr (swrast)
-            return hn::Min(hn::ShiftLeftSame(hn::Add(swrast_product(d, a0, a2), swrast_product(d, a1, inverse)), shift),
-                           max);
-        return divide_255<model>(d, scale_product(d, hn::Add(hn::Mul(a0, a2), hn::Mul(a1, inverse)), shift));
-    }
-}
 
 template <RoundingModel model, CombineFunction function>
 void combine_span(const std::uint16_t* a0, const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out,
@@ -121,28 +73,13 @@ void dot3_model(int shift, const std::uint16_t* const (&first)[3], const std::ui
     const hn::ScalableTag<std::int32_t> d32;
     const hn::Rebind<std::uint16_t, decltype(d32)> d16;
     const std::size_t step = hn::Lanes(d32);
-    const auto c255 = hn::Set(d32, 255);
     for (std::size_t i = 0; i < count; i += step) {
-        auto signed_term = [&](const std::uint16_t* lanes) {
-            return hn::Sub(hn::ShiftLeft<1>(hn::PromoteTo(d32, hn::LoadU(d16, lanes + i))), c255);
-        };
-        hn::Vec<decltype(d32)> result;
-        if constexpr (model == RoundingModel::Swrast) {
-            // Each signed product shifted (arithmetically) by 8 instead of divided by 255.
-            auto sum = hn::Zero(d32);
-            for (int channel = 0; channel < 3; ++channel)
-                sum = hn::Add(sum, hn::ShiftRight<8>(hn::Mul(signed_term(first[channel]), signed_term(second[channel]))));
-            result = hn::Min(hn::Max(hn::ShiftLeftSame(sum, shift), hn::Zero(d32)), c255);
-        } else {
-            auto sum = hn::Zero(d32);
-            for (int channel = 0; channel < 3; ++channel)
-                sum = hn::Add(sum, hn::Mul(signed_term(first[channel]), signed_term(second[channel])));
-            // sum ≤ 3·255²: clamp to [0, 255²] after the scale, then round or floor over 255.
-            const auto clamped = hn::Min(hn::ShiftLeftSame(hn::Max(sum, hn::Zero(d32)), shift), hn::Set(d32, 255 * 255));
-            const auto biased = hn::Add(clamped, hn::Set(d32, model == RoundingModel::Truncate ? 1 : 128));
-            result = hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
+        hn::Vec<decltype(d32)> a0[3], a1[3];
+        for (int channel = 0; channel < 3; ++channel) {
+            a0[channel] = hn::PromoteTo(d32, hn::LoadU(d16, first[channel] + i));
+            a1[channel] = hn::PromoteTo(d32, hn::LoadU(d16, second[channel] + i));
         }
-        hn::StoreU(hn::DemoteTo(d16, result), d16, out + i);
+        hn::StoreU(hn::DemoteTo(d16, dot3_vector<model>(d32, a0, a1, shift)), d16, out + i);
     }
 }
 
@@ -366,8 +303,6 @@ void InterleaveRgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int cou
         for (std::size_t channel = 0; channel < 4; ++channel) pixels[4 * i + channel] = lanes[channel * capacity + i];
 }
 
-// Codes ≤ 255 as bytes (Highway 1.0 demotes signed 16-bit lanes to bytes, saturating).
-template <class D8> HWY_INLINE hn::Vec<D8> to_bytes(D8 d8, V16 codes) { return hn::DemoteTo(d8, hn::BitCast(DI16(), codes)); }
 
 // Lanes of codes ≤ 255 to interleaved bytes, and the masked store of StoreRgba16Masked on bytes.
 void NarrowRgba8(const std::uint16_t* lanes, std::uint8_t* pixels, int count) {

@@ -188,6 +188,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         shape.model = options.model;
         shape.dither = options.dither;
         shape.tests_active = may_discard_;
+        shape.primary = &primary_;
         if (const auto fused = find_fast_path(shape, framebuffer, fast_path_)) {
             stages_ = {*fused};
             fused_ = true;

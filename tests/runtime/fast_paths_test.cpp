@@ -1,12 +1,16 @@
-// The fused passes compute the same bytes as the general stage lists.
+// The fused passes (the byte shapes and the register programs) compute the same bytes as
+// the general stage lists, on every instruction set.
 #include "runtime/fast_paths.hpp"
 
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
+#include "runtime/lane_kernels.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 namespace passplan::runtime {
 namespace {
@@ -98,8 +102,10 @@ TEST_F(FastPaths, EveryShapeMatchesTheGeneralPathUnderEveryModelAndEightBitForma
                         plan.steps = {pass, pass};
                         const Outcome fast = run(plan, bindings, true, format, model);
                         const Outcome general = run(plan, bindings, false, format, model);
-                        // OVER is fused where the model blends as exact or truncate does.
-                        const bool fused = blend != 2 || model == RoundingModel::Exact || model == RoundingModel::Truncate;
+                        // OVER is fused where the model blends as exact or truncate does, or
+                        // where its units are integers (a register program: swrast).
+                        const bool fused = blend != 2 || model == RoundingModel::Exact ||
+                                           model == RoundingModel::Truncate || model == RoundingModel::Swrast;
                         const std::string where = std::string(info(format).name) + " " + std::string(name_of(model)) +
                                                   (modulate ? " modulate" : "") +
                                                   (swapped ? " swapped" : "") + " blend " + std::to_string(blend);
@@ -110,7 +116,7 @@ TEST_F(FastPaths, EveryShapeMatchesTheGeneralPathUnderEveryModelAndEightBitForma
                     }
 }
 
-TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
+TEST_F(FastPaths, WhatFusesAndWhatFallsBackToTheGeneralPath) {
     auto fused_count = [&](plan::Pass pass, PixelFormat format = PixelFormat::Rgba8888,
                            RoundingModel model = RoundingModel::Exact) {
         plan::Plan plan;
@@ -129,11 +135,23 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
     EXPECT_EQ(fused_count(dithered_add), 1); // ADD of whole codes: dithering changes nothing
     plan::Pass rgb_texture = shaped_pass(false, 1);
     rgb_texture.stages[0].texture = "RGB";
-    EXPECT_EQ(fused_count(rgb_texture), 0);
+    EXPECT_EQ(fused_count(rgb_texture), 1); // a register program
     EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgb888), 1);
+    // Register programs store into every format and accumulate ONE + ONE there, OVER only into
+    // formats of 8-bit channels; narrow formats do not dither there.
     for (PixelFormat format : {PixelFormat::Rgb565, PixelFormat::Rgba4444, PixelFormat::Rgba5551, PixelFormat::Rgba16,
-                               PixelFormat::Float32})
-        EXPECT_EQ(fused_count(shaped_pass(true, 1), format), 0) << info(format).name;
+                               PixelFormat::Float32}) {
+        EXPECT_EQ(fused_count(shaped_pass(true, 0), format), 1) << info(format).name;
+        EXPECT_EQ(fused_count(shaped_pass(true, 1), format), 1) << info(format).name;
+        EXPECT_EQ(fused_count(shaped_pass(true, 2), format), 0) << info(format).name;
+        EXPECT_EQ(fused_count(shaped_pass(true, 1), format, RoundingModel::Llvmpipe), 0) << info(format).name;
+    }
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgb565, RoundingModel::Swrast), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba16, RoundingModel::Swrast), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 0), PixelFormat::Rgba16, RoundingModel::Swrast), 1);
+    plan::Pass dithered_narrow = shaped_pass(true, 0);
+    dithered_narrow.dither = true;
+    EXPECT_EQ(fused_count(dithered_narrow, PixelFormat::Rgb565), 0);
     // The float-chain models round one product as exact does; their OVER differs.
     for (RoundingModel model : {RoundingModel::Llvmpipe, RoundingModel::Softpipe}) {
         EXPECT_EQ(fused_count(shaped_pass(true, 0), PixelFormat::Rgba8888, model), 1);
@@ -142,7 +160,7 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
         EXPECT_EQ(fused_count(shaped_pass(true, 2), PixelFormat::Rgba8888, model), 0);
     }
     EXPECT_EQ(fused_count(shaped_pass(true, 1), PixelFormat::Rgba8888, RoundingModel::Truncate), 1);
-    EXPECT_EQ(fused_count(shaped_pass(true, 2), PixelFormat::Rgba8888, RoundingModel::Swrast), 0);
+    EXPECT_EQ(fused_count(shaped_pass(true, 2), PixelFormat::Rgba8888, RoundingModel::Swrast), 1);
     plan::Pass masked = shaped_pass(false, 0);
     masked.color_mask[3] = false;
     EXPECT_EQ(fused_count(masked), 0);
@@ -152,14 +170,140 @@ TEST_F(FastPaths, OtherShapesFallBackToTheGeneralPath) {
     plan::Pass scaled = shaped_pass(true, 0);
     scaled.stages[1].mode = TexEnvMode::Combine;
     scaled.stages[1].rgb.scale = 2;
-    EXPECT_EQ(fused_count(scaled), 0);
+    EXPECT_EQ(fused_count(scaled), 1);
+    EXPECT_EQ(fused_count(scaled, PixelFormat::Rgba8888, RoundingModel::Llvmpipe), 0); // a float chain
     EXPECT_EQ(fused_count(swapped_arguments(shaped_pass(true, 0))), 1); // MODULATE(PREVIOUS, TEXTURE) too
     plan::Pass mixed = swapped_arguments(shaped_pass(true, 0)); // RGB and alpha read them in other orders
     std::swap(mixed.stages[1].alpha.arguments[0], mixed.stages[1].alpha.arguments[1]);
-    EXPECT_EQ(fused_count(mixed, PixelFormat::Rgba8888, RoundingModel::Swrast), 0);
+    EXPECT_EQ(fused_count(mixed, PixelFormat::Rgba8888, RoundingModel::Swrast), 1);
     plan::Pass separate = shaped_pass(false, 1);
     separate.blend.destination_alpha = BlendFactor::Zero;
-    EXPECT_EQ(fused_count(separate), 0);
+    EXPECT_EQ(fused_count(separate), 1);
+    plan::Pass dithered_separate = separate;
+    dithered_separate.dither = true;
+    EXPECT_EQ(fused_count(dithered_separate), 0);
+    // A primary colour that varies per pixel is not a register program's.
+    plan::Pass primary = shaped_pass(false, 0);
+    primary.stages[0].mode = TexEnvMode::Modulate;
+    Bindings with_image = bindings;
+    with_image.primary_color = bindings.textures.at("C");
+    plan::Plan primary_plan;
+    primary_plan.steps = {primary};
+    EXPECT_EQ(run(primary_plan, with_image, true).counters.fast_path_passes, 0);
+    primary.primary_color = Rgba8{10, 200, 30, 128};
+    primary_plan.steps = {primary};
+    EXPECT_EQ(run(primary_plan, with_image, true).counters.fast_path_passes, 1);
+    EXPECT_EQ(run(primary_plan, with_image, true).framebuffer.color, run(primary_plan, with_image, false).framebuffer.color);
+}
+
+// Random passes of every combine function, operand, source and scale, blended by every
+// equation and factor, into every format under the integer models: the register programs
+// give the stage lists' bytes on every instruction set.
+TEST_F(FastPaths, RegisterProgramsMatchTheStageListsOnEveryInstructionSet) {
+    std::mt19937 random(1234);
+    auto pick = [&](auto... values) {
+        using Value = std::common_type_t<decltype(values)...>;
+        const Value list[] = {values...};
+        return list[random() % sizeof...(values)];
+    };
+    for (const auto& [name, format] : {std::pair{"L", TextureFormat::Luminance}, std::pair{"LA", TextureFormat::LuminanceAlpha},
+                                       std::pair{"ALPHA", TextureFormat::Alpha}})
+        bindings.textures[name] = random_texture(random, 71, 13, format);
+    const std::vector<std::string> textures = {"A", "B", "RGB", "L", "LA", "ALPHA", ""};
+    constexpr PixelFormat formats[] = {PixelFormat::Rgba8888, PixelFormat::Rgb888, PixelFormat::Rgb565,
+                                       PixelFormat::Rgba4444, PixelFormat::Rgba5551, PixelFormat::L8,
+                                       PixelFormat::A8,       PixelFormat::Rgba16,   PixelFormat::Float32};
+    const std::vector<std::string> sets = lanes::instruction_sets();
+    int fused = 0;
+    for (int index = 0; index < 400; ++index) {
+        plan::Pass pass;
+        const int units = 1 + int(random() % 3);
+        std::vector<bool> textured;
+        for (int unit = 0; unit < units; ++unit) {
+            plan::TextureStage stage;
+            stage.texture = textures[random() % textures.size()];
+            if (unit == 0 && stage.texture.empty()) stage.texture = "A";
+            textured.push_back(!stage.texture.empty());
+            stage.mode = TexEnvMode::Combine;
+            stage.constant = Rgba8{std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random())};
+            auto argument = [&](bool alpha) {
+                plan::CombineArgument result;
+                result.source = pick(CombineSource::Texture, CombineSource::TextureUnit, CombineSource::Constant,
+                                     CombineSource::PrimaryColor, CombineSource::Previous);
+                if (result.source == CombineSource::TextureUnit) {
+                    std::vector<int> candidates;
+                    for (int k = 0; k < units && k < int(textured.size()); ++k)
+                        if (textured[std::size_t(k)]) candidates.push_back(k);
+                    result.unit = candidates[random() % candidates.size()];
+                }
+                if (result.source == CombineSource::Texture && stage.texture.empty()) result.source = CombineSource::Previous;
+                result.operand = alpha ? pick(CombineOperand::SrcAlpha, CombineOperand::OneMinusSrcAlpha)
+                                       : pick(CombineOperand::SrcColor, CombineOperand::OneMinusSrcColor,
+                                              CombineOperand::SrcAlpha, CombineOperand::OneMinusSrcAlpha);
+                return result;
+            };
+            stage.rgb.function = pick(CombineFunction::Replace, CombineFunction::Modulate, CombineFunction::Add,
+                                      CombineFunction::AddSigned, CombineFunction::Interpolate, CombineFunction::Subtract,
+                                      CombineFunction::Dot3Rgb, CombineFunction::Dot3Rgba);
+            stage.alpha.function = pick(CombineFunction::Replace, CombineFunction::Modulate, CombineFunction::Add,
+                                        CombineFunction::AddSigned, CombineFunction::Interpolate, CombineFunction::Subtract);
+            for (int k = 0; k < 3; ++k) {
+                stage.rgb.arguments[std::size_t(k)] = argument(false);
+                stage.alpha.arguments[std::size_t(k)] = argument(true);
+            }
+            stage.rgb.scale = pick(1, 1, 2, 4);
+            stage.alpha.scale = pick(1, 1, 2, 4);
+            pass.stages.push_back(stage);
+        }
+        pass.primary_color = Rgba8{std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random())};
+        const PixelFormat format = formats[std::size_t(index) % std::size(formats)];
+        const int blend = int(random() % 3); // none, ONE + ONE, any
+        if (blend > 0) {
+            pass.blend.enabled = true;
+            if (blend == 1) {
+                pass.blend.source_rgb = pass.blend.source_alpha = BlendFactor::One;
+                pass.blend.destination_rgb = pass.blend.destination_alpha = BlendFactor::One;
+            } else {
+                auto factor = [&] {
+                    return pick(BlendFactor::Zero, BlendFactor::One, BlendFactor::SrcColor, BlendFactor::OneMinusSrcColor,
+                                BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha, BlendFactor::DstAlpha,
+                                BlendFactor::OneMinusDstAlpha, BlendFactor::DstColor, BlendFactor::OneMinusDstColor,
+                                BlendFactor::SrcAlphaSaturate, BlendFactor::ConstantColor,
+                                BlendFactor::OneMinusConstantColor, BlendFactor::ConstantAlpha,
+                                BlendFactor::OneMinusConstantAlpha);
+                };
+                auto equation = [&] {
+                    return pick(BlendEquation::Add, BlendEquation::Subtract, BlendEquation::ReverseSubtract,
+                                BlendEquation::Min, BlendEquation::Max);
+                };
+                pass.blend.source_rgb = factor();
+                pass.blend.destination_rgb = factor();
+                pass.blend.source_alpha = pick(factor(), BlendFactor::SrcAlphaSaturate);
+                pass.blend.destination_alpha = factor();
+                pass.blend.equation_rgb = equation();
+                pass.blend.equation_alpha = pick(equation(), pass.blend.equation_rgb);
+                pass.blend.constant = Rgba8{std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random()),
+                                            std::uint8_t(random())};
+            }
+        }
+        const RoundingModel model = pick(RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Swrast);
+        plan::Plan plan;
+        plan.steps = {pass};
+        lanes::use_instruction_set(int(sets.size()) - 1);
+        const Outcome general = run(plan, bindings, false, format, model);
+        for (int set = 0; set < int(sets.size()); ++set) {
+            lanes::use_instruction_set(set);
+            const Outcome fast = run(plan, bindings, true, format, model);
+            fused += fast.counters.fast_path_passes > 0 ? 1 : 0;
+            ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color)
+                << "pass " << index << " into " << info(format).name << " under " << name_of(model) << " on "
+                << sets[std::size_t(set)];
+            ASSERT_EQ(fast.framebuffer.color_float, general.framebuffer.color_float)
+                << "pass " << index << " into " << info(format).name << " on " << sets[std::size_t(set)];
+        }
+    }
+    lanes::use_instruction_set(-1);
+    EXPECT_GT(fused, 400 * int(sets.size()) / 2); // most of them run as register programs
 }
 
 } // namespace

@@ -1,0 +1,106 @@
+// The vector arithmetic the SIMD kernels share (lane_kernels.cpp, register_kernels.cpp): one
+// unit's combine function on 16-bit lanes under each integer rounding model, the division
+// by 255 each model rounds, and codes to bytes. Each file that includes it is compiled once
+// per instruction set (Highway's foreach_target), so this header is too: the guard below
+// toggles with HWY_TARGET_TOGGLE, as Highway's own -inl.h headers do.
+
+#if defined(PASSPLAN_RUNTIME_LANE_ARITHMETIC_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef PASSPLAN_RUNTIME_LANE_ARITHMETIC_INL_H_
+#undef PASSPLAN_RUNTIME_LANE_ARITHMETIC_INL_H_
+#else
+#define PASSPLAN_RUNTIME_LANE_ARITHMETIC_INL_H_
+#endif
+
+#include <hwy/highway.h>
+
+#include "compiler/gl_enums.hpp"
+
+#include <cstdint>
+
+HWY_BEFORE_NAMESPACE();
+namespace passplan::runtime::lanes::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D16 = hn::ScalableTag<std::uint16_t>;
+using V16 = hn::Vec<D16>;
+using DI16 = hn::ScalableTag<std::int16_t>;
+
+// round(x/255) or floor(x/255) for x ≤ 65025: (x + b + ((x + b) >> 8)) >> 8, b = 128 or 1.
+template <RoundingModel model> HWY_INLINE V16 divide_255(D16 d, V16 x) {
+    const V16 biased = hn::Add(x, hn::Set(d, model == RoundingModel::Truncate ? 1 : 128));
+    return hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
+}
+
+// min(x·2^shift, 255²) for x ≤ 255²: x·2^shift wraps in 16 bits exactly when it exceeds the limit.
+HWY_INLINE V16 scale_product(D16 d, V16 x, int shift) {
+    if (shift == 0) return x;
+    const V16 one = hn::Set(d, std::uint16_t(255 * 255));
+    return hn::IfThenElse(hn::Gt(x, hn::Set(d, std::uint16_t((255 * 255) >> shift))), one, hn::ShiftLeftSame(x, shift));
+}
+
+// The old software rasterisers' product (a·(b + 1)) >> 8.
+HWY_INLINE V16 swrast_product(D16 d, V16 a, V16 b) { return hn::ShiftRight<8>(hn::Mul(a, hn::Add(b, hn::Set(d, 1)))); }
+
+template <RoundingModel model, CombineFunction function>
+HWY_INLINE V16 combine_vector(D16 d, V16 a0, V16 a1, V16 a2, int shift) {
+    const V16 max = hn::Set(d, 255);
+    constexpr bool swrast = model == RoundingModel::Swrast;
+    if constexpr (function == CombineFunction::Replace) {
+        return hn::Min(hn::ShiftLeftSame(a0, shift), max);
+    } else if constexpr (function == CombineFunction::Modulate) {
+        if constexpr (swrast) return hn::Min(hn::ShiftLeftSame(swrast_product(d, a0, a1), shift), max);
+        return divide_255<model>(d, scale_product(d, hn::Mul(a0, a1), shift));
+    } else if constexpr (function == CombineFunction::Add) {
+        return hn::Min(hn::ShiftLeftSame(hn::Add(a0, a1), shift), max);
+    } else if constexpr (function == CombineFunction::Subtract) {
+        return hn::Min(hn::ShiftLeftSame(hn::SaturatedSub(a0, a1), shift), max);
+    } else if constexpr (function == CombineFunction::AddSigned) {
+        // (2(a0 + a1) − 255)·2^shift halved: rounded half up by exact, floored by the others.
+        const DI16 di;
+        const auto twice = hn::ShiftLeftSame(
+            hn::Sub(hn::BitCast(di, hn::ShiftLeft<1>(hn::Add(a0, a1))), hn::Set(di, 255)), shift);
+        const auto rounded = model == RoundingModel::Exact ? hn::ShiftRight<1>(hn::Add(twice, hn::Set(di, 1)))
+                                                           : hn::ShiftRight<1>(twice);
+        return hn::BitCast(d, hn::Min(hn::Max(rounded, hn::Zero(di)), hn::Set(di, 255)));
+    } else { // Interpolate: a0·a2 + a1·(1 − a2)
+        const V16 inverse = hn::Sub(max, a2);
+        if constexpr (swrast)
+            return hn::Min(hn::ShiftLeftSame(hn::Add(swrast_product(d, a0, a2), swrast_product(d, a1, inverse)), shift),
+                           max);
+        return divide_255<model>(d, scale_product(d, hn::Add(hn::Mul(a0, a2), hn::Mul(a1, inverse)), shift));
+    }
+}
+
+// Codes ≤ 255 as bytes (Highway 1.0 demotes signed 16-bit lanes to bytes, saturating).
+template <class D8> HWY_INLINE hn::Vec<D8> to_bytes(D8 d8, V16 codes) { return hn::DemoteTo(d8, hn::BitCast(DI16(), codes)); }
+
+// DOT3's last step in 32-bit lanes, as CombineArithmetic<model>::dot3_channels: the sum N of
+// the three signed products (swrast: of each product shifted by 8) times the scale, clamped
+// to [0, 255²] and rounded or floored over 255 (swrast: clamped to [0, 255]).
+template <RoundingModel model, class D32> HWY_INLINE hn::Vec<D32> dot3_finish(D32 d32, hn::Vec<D32> sum, int shift) {
+    if constexpr (model == RoundingModel::Swrast) {
+        return hn::Min(hn::Max(hn::ShiftLeftSame(sum, shift), hn::Zero(d32)), hn::Set(d32, 255));
+    } else {
+        const auto clamped = hn::Min(hn::ShiftLeftSame(hn::Max(sum, hn::Zero(d32)), shift), hn::Set(d32, 255 * 255));
+        const auto biased = hn::Add(clamped, hn::Set(d32, model == RoundingModel::Truncate ? 1 : 128));
+        return hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
+    }
+}
+
+// DOT3 of three channel pairs in 32-bit lanes: N = Σ(2a0 − 255)(2a1 − 255), then dot3_finish.
+template <RoundingModel model, class D32>
+HWY_INLINE hn::Vec<D32> dot3_vector(D32 d32, const hn::Vec<D32> (&first)[3], const hn::Vec<D32> (&second)[3], int shift) {
+    const auto c255 = hn::Set(d32, 255);
+    auto signed_term = [&](hn::Vec<D32> value) { return hn::Sub(hn::ShiftLeft<1>(value), c255); };
+    auto sum = hn::Zero(d32);
+    for (int channel = 0; channel < 3; ++channel) {
+        const auto product = hn::Mul(signed_term(first[channel]), signed_term(second[channel]));
+        sum = hn::Add(sum, model == RoundingModel::Swrast ? hn::ShiftRight<8>(product) : product);
+    }
+    return dot3_finish<model>(d32, sum, shift);
+}
+
+} // namespace passplan::runtime::lanes::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif
