@@ -82,24 +82,79 @@ inline void fused_pixel(const Rgba8& first, const Rgba8* second, bool previous_f
             stored[channel] = std::uint8_t(destination[context.luminance && channel < 3 ? 0 : channel]);
 }
 
+// One pixel into the other formats' codes, the scalar tail: store_from_8 and the integer
+// accumulation (blend.cpp) for narrow codes, 257·v for 16-bit codes, blend_float for floats.
+template <RoundingModel model, bool modulate, FastBlend blend>
+void fused_code_pixel(const Rgba8& first, const Rgba8* second, bool previous_first, const FastPathContext& context,
+                      std::size_t at) {
+    Framebuffer& framebuffer = *context.framebuffer;
+    for (int channel = 0; channel < 4; ++channel) {
+        std::uint16_t value = first[std::size_t(channel)];
+        if constexpr (modulate) {
+            const std::uint16_t other = (*second)[std::size_t(channel)];
+            value = previous_first ? product<model>(value, other) : product<model>(other, value);
+        }
+        const std::size_t index = at + std::size_t(channel);
+        switch (context.codes) {
+        case FastPathContext::Codes::Narrow: {
+            const std::uint32_t levels = context.levels[channel];
+            if (levels == 0) break;
+            const Quantization quantization = model == RoundingModel::Truncate ? Quantization::Floor : Quantization::Nearest;
+            std::uint32_t code = quantize_over_255(value * levels, quantization, 0);
+            if constexpr (blend == FastBlend::Add) code = std::min(levels, framebuffer.color[index] + code);
+            framebuffer.color.set(index, code);
+            break;
+        }
+        case FastPathContext::Codes::Words: {
+            std::uint32_t code = 257u * value;
+            if constexpr (blend == FastBlend::Add) code = std::min<std::uint32_t>(65535, framebuffer.color[index] + code);
+            framebuffer.color.set(index, code);
+            break;
+        }
+        case FastPathContext::Codes::Floats: {
+            double x = value / 255.0;
+            if constexpr (blend == FastBlend::Add)
+                x = std::clamp(x + std::clamp(double(framebuffer.color_float[index]), 0.0, 1.0), 0.0, 1.0);
+            framebuffer.color_float[index] = float(x);
+            break;
+        }
+        case FastPathContext::Codes::Bytes8: break;
+        }
+    }
+}
+
 template <RoundingModel model, bool modulate, FastBlend blend> void fused_pass(SpanState& span, const void* opaque) {
     const auto& context = *static_cast<const FastPathContext*>(opaque);
     const Rgba8* first = &context.first->texels[span.first_pixel];
     const Rgba8* second = modulate ? &context.second->texels[span.first_pixel] : nullptr;
-    std::uint8_t* destination = context.framebuffer->color.bytes() + span.first_pixel * 4;
+    Framebuffer& framebuffer = *context.framebuffer;
+    const std::size_t at = span.first_pixel * 4;
     const bool previous_first = context.previous_first;
     lanes::FusedPixels pixels;
     pixels.first = reinterpret_cast<const std::uint8_t*>(first);
     pixels.second = reinterpret_cast<const std::uint8_t*>(second);
-    pixels.destination = destination;
     pixels.count = span.count;
     pixels.previous_first = previous_first;
     pixels.writes = context.writes;
     pixels.luminance = context.luminance;
+    switch (context.codes) {
+    case FastPathContext::Codes::Bytes8: pixels.destination = framebuffer.color.bytes() + at; break;
+    case FastPathContext::Codes::Narrow:
+        pixels.destination = framebuffer.color.bytes() + at;
+        pixels.levels = context.levels;
+        break;
+    case FastPathContext::Codes::Words: pixels.words = framebuffer.color.words() + at; break;
+    case FastPathContext::Codes::Floats: pixels.floats = framebuffer.color_float.data() + at; break;
+    }
     int i = lanes::fused_pass(model, blend, pixels);
-    for (; i < span.count; ++i)
-        fused_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first, context,
-                                            destination + std::size_t(i) * 4);
+    for (; i < span.count; ++i) {
+        if (context.codes == FastPathContext::Codes::Bytes8)
+            fused_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first, context,
+                                                pixels.destination + std::size_t(i) * 4);
+        else
+            fused_code_pixel<model, modulate, blend>(first[i], modulate ? second + i : nullptr, previous_first, context,
+                                                     at + std::size_t(i) * 4);
+    }
 }
 
 template <RoundingModel model, bool modulate> StageFunction fused_function(FastBlend blend) {
@@ -230,8 +285,21 @@ std::optional<Stage> find_byte_fast_path(const PassShape& shape, Framebuffer& fr
     // channel (alpha of rgb888 and l8, colour of a8) feeds only the result of its own
     // channel, which is not stored; l8's g and b hold L, and only r's result is stored.
     const FormatLayout& layout = layout_of(framebuffer.format);
-    if (!layout.all_8_bit) return std::nullopt;
     const auto blend = fast_blend_of(pass);
+    // Other formats: exact and truncate store and accumulate as the kernel does; narrow codes
+    // are not dithered there.
+    if (!layout.all_8_bit) {
+        const bool modelled = shape.model == RoundingModel::Exact || shape.model == RoundingModel::Truncate;
+        const bool narrow = !layout.is_float && !has_wide_codes(framebuffer.format);
+        if (!modelled || !blend || *blend == FastBlend::Over || (narrow && shape.dither)) return std::nullopt;
+        context.codes = layout.is_float ? FastPathContext::Codes::Floats
+                        : narrow        ? FastPathContext::Codes::Narrow
+                                        : FastPathContext::Codes::Words;
+        for (int channel = 0; channel < 4; ++channel)
+            context.levels[channel] = std::uint16_t(code_max(layout.bits[std::size_t(channel)]));
+    } else {
+        context.codes = FastPathContext::Codes::Bytes8;
+    }
     // Dithering changes OVER's rounding; ADD and no blending produce whole codes.
     if (!blend || (shape.dither && *blend == FastBlend::Over)) return std::nullopt;
     // The float chains of llvmpipe and softpipe compute one texel or one product of two

@@ -3,9 +3,9 @@
 // the time run fused on interleaved pixels instead of through the general stage list.
 //
 // A shape matches only where it computes the same codes as the general path (formats of 8-bit
-// channels: rgba8888, rgb888, l8, a8; RGBA textures, no tests, no masks, no dithering effect;
-// every rounding model's product, OVER under exact and truncate), so the table is purely a
-// speed-up: tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes. The
+// channels: rgba8888, rgb888, l8, a8, under every rounding model's product, OVER under exact
+// and truncate; the other formats under exact and truncate without OVER, and the narrow ones
+// undithered; RGBA textures, no tests, no masks), so the table is purely a speed-up: tests/runtime/fast_paths_test.cpp runs both paths and compares the bytes. The
 // pixels go through lanes::fused_pass (lane_kernels.hpp), the tail one by one here.
 //
 // Shapes: unit 0 REPLACE(T0), optionally unit 1 MODULATE(T1, PREVIOUS) on both halves, then
@@ -41,6 +41,10 @@ struct FastPathContext {
     bool previous_first = true; // MODULATE reads PREVIOUS as its first argument
     unsigned writes = 15; // bit c: the format stores channel c
     bool luminance = false; // l8: the red result goes to r, g and b
+    // Formats of other codes (lanes::FusedPixels): narrow codes of levels[c] levels in
+    // bytes, 16-bit codes, or floats.
+    enum class Codes : std::uint8_t { Bytes8, Narrow, Words, Floats } codes = Codes::Bytes8;
+    std::uint16_t levels[4] = {};
     // A register program instead: the program and each unit's texture (null: none).
     lanes::RegisterProgram program;
     std::array<const Texture*, max_texture_units> unit_textures{};

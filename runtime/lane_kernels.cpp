@@ -341,6 +341,67 @@ void StoreRgba8Masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pi
     }
 }
 
+// A fused pass into codes other than bytes of 8-bit values (FusedPixels): the lanes in the
+// pixels' order, as store_from_8, blend_integer (ONE + ONE) and blend_float compute them.
+template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fused_codes(const FusedPixels& pixels) {
+    const std::uint8_t* const first = pixels.first;
+    const std::uint8_t* const second = pixels.second;
+    const bool previous_first = pixels.previous_first;
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d), count = 4 * std::size_t(pixels.count); // a multiple of 4, or 1 (scalar)
+    auto fragment = [&](std::size_t at) {
+        V16 value = hn::PromoteTo(d, hn::LoadU(d8, first + at));
+        if constexpr (modulate) {
+            const V16 other = hn::PromoteTo(d, hn::LoadU(d8, second + at));
+            value = previous_first ? combine_vector<model, CombineFunction::Modulate>(d, value, other, other, 0)
+                                   : combine_vector<model, CombineFunction::Modulate>(d, other, value, other, 0);
+        }
+        return value;
+    };
+    std::size_t at = 0;
+    if (pixels.levels) {
+        std::uint8_t* const destination = pixels.destination;
+        std::uint16_t levels[HWY_MAX_BYTES / 2 + 4];
+        for (std::size_t k = 0; k < std::size(levels); ++k) levels[k] = pixels.levels[k % 4];
+        for (; at + step <= count; at += step) {
+            const V16 max = hn::LoadU(d, levels + at % 4);
+            const V16 stored = hn::PromoteTo(d, hn::LoadU(d8, destination + at));
+            V16 code = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(
+                d, hn::Mul(fragment(at), max));
+            if constexpr (blend == FusedBlend::Add) code = hn::Min(max, hn::Add(stored, code));
+            code = hn::IfThenElse(hn::Eq(max, hn::Zero(d)), stored, code); // a channel not stored keeps its byte
+            hn::StoreU(to_bytes(d8, code), d8, destination + at);
+        }
+    } else if (pixels.words) {
+        std::uint16_t* const words = pixels.words;
+        for (; at + step <= count; at += step) {
+            const V16 code = hn::Mul(fragment(at), hn::Set(d, 257));
+            hn::StoreU(blend == FusedBlend::Add ? hn::SaturatedAdd(hn::LoadU(d, words + at), code) : code, d, words + at);
+        }
+    } else {
+        float* const floats = pixels.floats;
+        const hn::ScalableTag<double> dd;
+        const hn::Rebind<float, decltype(dd)> df;
+        const hn::Rebind<std::int32_t, decltype(dd)> di;
+        const hn::Rebind<std::uint16_t, decltype(dd)> du;
+        const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0), divisor = hn::Set(dd, 255.0);
+        auto clamp = [&](hn::Vec<decltype(dd)> x) {
+            return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
+        };
+        HWY_ALIGN std::uint16_t lanes[HWY_MAX_BYTES / 2];
+        for (; at + step <= count; at += step) {
+            hn::Store(fragment(at), d, lanes);
+            for (std::size_t j = 0; j < step; j += hn::Lanes(dd)) {
+                auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, lanes + j))), divisor);
+                if constexpr (blend == FusedBlend::Add) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + at + j)))));
+                hn::StoreU(hn::DemoteTo(df, x), df, floats + at + j);
+            }
+        }
+    }
+    return at / 4;
+}
+
 // A fused pass (lane_kernels.hpp): unit 0's texel, times unit 1's as MODULATE forms it,
 // blended onto the framebuffer's bytes, whole vectors of pixels at a time.
 template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fused_span(const FusedPixels& pixels) {
@@ -356,6 +417,9 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     const std::size_t step = hn::Lanes(d), count = std::size_t(pixels.count);
     const bool partial = luminance || writes != 15;
     std::size_t i = 0;
+    if constexpr (blend != FusedBlend::Over) {
+        if (pixels.levels || pixels.words || pixels.floats) return fused_codes<model, modulate, blend>(pixels);
+    }
     if constexpr (!modulate && blend == FusedBlend::Add) {
         if (!partial) {
             // Whole codes added, saturating at 255: the bytes as they are.

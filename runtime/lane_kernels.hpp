@@ -51,6 +51,12 @@ struct FusedPixels {
     bool previous_first = true; // MODULATE reads PREVIOUS as its first argument (swrast's order)
     unsigned writes = 15;       // bit c: the format stores channel c
     bool luminance = false;     // the red result goes to r, g and b
+    // Other formats (no OVER): codes of 2^b − 1 levels per channel in bytes (levels[c], 0 for
+    // a channel not stored; exact and truncate), or 16-bit codes (words), or floats (floats),
+    // in place of the bytes of 8-bit codes at `destination`.
+    const std::uint16_t* levels = nullptr;
+    std::uint16_t* words = nullptr;
+    float* floats = nullptr;
 };
 
 // The kernels for the instruction set in use, resolved once (not per call).

@@ -116,6 +116,34 @@ TEST_F(FastPaths, EveryShapeMatchesTheGeneralPathUnderEveryModelAndEightBitForma
                     }
 }
 
+TEST_F(FastPaths, ShapesIntoOtherFormatsMatchTheGeneralPathOnEveryInstructionSet) {
+    const std::vector<std::string> sets = lanes::instruction_sets();
+    for (PixelFormat format : {PixelFormat::Rgb565, PixelFormat::Rgba4444, PixelFormat::Rgba5551, PixelFormat::Rgba16,
+                               PixelFormat::Float32})
+        for (RoundingModel model : {RoundingModel::Exact, RoundingModel::Truncate})
+            for (bool modulate : {false, true})
+                for (bool swapped : {false, true})
+                    for (int blend : {0, 1}) {
+                        if (swapped && !modulate) continue;
+                        const plan::Pass pass = swapped ? swapped_arguments(shaped_pass(modulate, blend)) : shaped_pass(modulate, blend);
+                        plan::Plan plan;
+                        plan.steps = {pass, pass};
+                        lanes::use_instruction_set(int(sets.size()) - 1);
+                        const Outcome general = run(plan, bindings, false, format, model);
+                        for (int set = 0; set < int(sets.size()); ++set) {
+                            lanes::use_instruction_set(set);
+                            const Outcome fast = run(plan, bindings, true, format, model);
+                            const std::string where = std::string(info(format).name) + " " + std::string(name_of(model)) +
+                                                      (modulate ? " modulate" : "") + (swapped ? " swapped" : "") +
+                                                      " blend " + std::to_string(blend) + " on " + sets[std::size_t(set)];
+                            EXPECT_EQ(fast.counters.fast_path_passes, 2) << where;
+                            ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color) << where;
+                            ASSERT_EQ(fast.framebuffer.color_float, general.framebuffer.color_float) << where;
+                        }
+                    }
+    lanes::use_instruction_set(-1);
+}
+
 TEST_F(FastPaths, WhatFusesAndWhatFallsBackToTheGeneralPath) {
     auto fused_count = [&](plan::Pass pass, PixelFormat format = PixelFormat::Rgba8888,
                            RoundingModel model = RoundingModel::Exact) {
