@@ -341,6 +341,19 @@ void StoreRgba8Masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pi
     }
 }
 
+// Each pixel's red lane copied into its green and blue lanes, a byte shuffle inside 128-bit
+// blocks (vectors of whole pixels; the one-lane instruction set never calls it).
+HWY_INLINE V16 red_to_green_blue(D16 d, V16 value) {
+#if HWY_TARGET == HWY_SCALAR
+    (void)d;
+    return value;
+#else
+    const hn::Repartition<std::uint8_t, D16> bytes;
+    static constexpr std::uint8_t to_red[16] = {0, 1, 0, 1, 0, 1, 6, 7, 8, 9, 8, 9, 8, 9, 14, 15};
+    return hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(bytes, value), hn::LoadDup128(bytes, to_red)));
+#endif
+}
+
 // A fused pass into codes other than bytes of 8-bit values (FusedPixels): the lanes in the
 // pixels' order, as store_from_8, blend_integer (ONE + ONE) and blend_float compute them.
 template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fused_codes(const FusedPixels& pixels) {
@@ -364,8 +377,9 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
         std::uint8_t* const destination = pixels.destination;
         std::uint16_t levels[HWY_MAX_BYTES / 2 + 4];
         for (std::size_t k = 0; k < std::size(levels); ++k) levels[k] = pixels.levels[k % 4];
+        const V16 whole_pixels = hn::LoadU(d, levels); // every vector's, when `step` is a multiple of 4
         for (; at + step <= count; at += step) {
-            const V16 max = hn::LoadU(d, levels + at % 4);
+            const V16 max = step % 4 == 0 ? whole_pixels : hn::LoadU(d, levels + at % 4);
             const V16 stored = hn::PromoteTo(d, hn::LoadU(d8, destination + at));
             V16 code = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(
                 d, hn::Mul(fragment(at), max));
@@ -434,10 +448,12 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     }
     const V16 c255 = hn::Set(d, 255);
     if constexpr (blend != FusedBlend::Over) {
-        if (!luminance) {
+        if (!luminance || step >= 8) {
             // Every channel alike (no alpha read across the pixel): the bytes in order, no
             // transpose; `step` bytes a vector, a multiple of 4 or 1 (scalar). A channel the
             // format does not store keeps its byte: kept[k] is 0xFF where byte k is written.
+            // Luminance copies each pixel's red result into its green and blue lanes (a byte
+            // shuffle inside 128-bit blocks, so vectors of two pixels or more).
             std::uint8_t kept[HWY_MAX_BYTES + 4];
             for (std::size_t k = 0; k < sizeof kept; ++k) kept[k] = (writes >> (k % 4)) & 1u ? 0xFF : 0;
             std::size_t at = 0;
@@ -450,6 +466,7 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
                 }
                 if constexpr (blend == FusedBlend::Add) // to_bytes saturates the sum at 255
                     value = hn::Add(value, hn::PromoteTo(d, hn::LoadU(d8, destination + at)));
+                if (luminance) value = red_to_green_blue(d, value);
                 V8 bytes = to_bytes(d8, value);
                 if (partial)
                     bytes = hn::IfThenElse(hn::MaskFromVec(hn::LoadU(d8, kept + at % 4)), bytes, hn::LoadU(d8, destination + at));
