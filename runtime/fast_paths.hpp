@@ -45,6 +45,10 @@ struct FastPathContext {
     // bytes, 16-bit codes, or floats.
     enum class Codes : std::uint8_t { Bytes8, Narrow, Words, Floats } codes = Codes::Bytes8;
     std::uint16_t levels[4] = {};
+    // Unit 1 in general instead of MODULATE (lanes::FusedUnit), when `general`.
+    lanes::FusedUnit unit;
+    bool general = false;
+    lanes::FusedFactors factors; // FastBlend::General
     // A register program instead: the program and each unit's texture (null: none).
     lanes::RegisterProgram program;
     std::array<const Texture*, max_texture_units> unit_textures{};

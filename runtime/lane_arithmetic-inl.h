@@ -100,6 +100,54 @@ HWY_INLINE hn::Vec<D32> dot3_vector(D32 d32, const hn::Vec<D32> (&first)[3], con
     return dot3_finish<model>(d32, sum, shift);
 }
 
+// The 8-bit blender of BlendArithmetic<model> without dithering, as blend_span (lane_kernels.cpp).
+template <RoundingModel model>
+HWY_INLINE V16 blend_vector(D16 d, BlendEquation equation, V16 s, V16 S, V16 destination, V16 D) {
+    constexpr bool rounds_each_product = model == RoundingModel::Swrast;
+    if (equation == BlendEquation::Min) return hn::Min(s, destination);
+    if (equation == BlendEquation::Max) return hn::Max(s, destination);
+    auto term = [&](V16 value, V16 factor) {
+        if constexpr (rounds_each_product) return swrast_product(d, value, factor);
+        else return hn::Mul(value, factor);
+    };
+    const V16 source_term = term(s, S), destination_term = term(destination, D);
+    V16 combined;
+    if (equation == BlendEquation::Add)
+        combined = hn::Min(hn::SaturatedAdd(source_term, destination_term), hn::Set(d, rounds_each_product ? 255 : 255 * 255));
+    else if (equation == BlendEquation::Subtract)
+        combined = hn::SaturatedSub(source_term, destination_term);
+    else
+        combined = hn::SaturatedSub(destination_term, source_term);
+    if constexpr (rounds_each_product) return combined;
+    else return divide_255<model>(d, combined);
+}
+
+#if HWY_TARGET != HWY_SCALAR
+// DOT3 of each pixel's r, g, b in every lane of the pixel (lanes in the pixels' order): the
+// signed terms' products summed in pairs into 32-bit lanes (alpha's zeroed), each 32-bit lane
+// added to its neighbour, finished as dot3_finish and copied into both 16-bit halves.
+template <RoundingModel model> HWY_INLINE V16 dot3_in_order(D16 d, V16 a0, V16 a1, int shift, hn::Mask<D16> alpha) {
+    const hn::Repartition<std::int32_t, D16> d32;
+    auto signed_term = [&](V16 v) { return hn::Sub(hn::BitCast(DI16(), hn::ShiftLeft<1>(v)), hn::Set(DI16(), 255)); };
+    const auto first = signed_term(a0), second = signed_term(a1);
+    const auto colour = hn::BitCast(DI16(), hn::IfThenZeroElse(alpha, hn::Set(d, 0xFFFF)));
+    auto unused = hn::Zero(d32);
+    hn::Vec<decltype(d32)> pairs;
+    if constexpr (model == RoundingModel::Swrast) {
+        // Each product shifted by 8 first: (high << 8) | (low >> 8) of the 32-bit product.
+        const V16 low = hn::BitCast(d, hn::Mul(first, second));
+        const V16 high = hn::BitCast(d, hn::MulHigh(first, second));
+        const auto shifted = hn::BitCast(DI16(), hn::Or(hn::ShiftLeft<8>(high), hn::ShiftRight<8>(low)));
+        pairs = hn::ReorderWidenMulAccumulate(d32, hn::And(shifted, colour), hn::Set(DI16(), 1), hn::Zero(d32), unused);
+    } else {
+        pairs = hn::ReorderWidenMulAccumulate(d32, first, hn::And(second, colour), hn::Zero(d32), unused);
+    }
+    const auto result = dot3_finish<model>(d32, hn::Add(pairs, hn::Shuffle2301(pairs)), shift);
+    return hn::BitCast(d, hn::Or(result, hn::ShiftLeft<16>(result)));
+}
+
+#endif
+
 } // namespace passplan::runtime::lanes::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

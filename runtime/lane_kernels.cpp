@@ -512,16 +512,225 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     return i;
 }
 
+#if HWY_TARGET != HWY_SCALAR
+HWY_INLINE V16 alpha_to_every_lane(D16 d, V16 value) {
+    const hn::Repartition<std::uint8_t, D16> bytes;
+    static constexpr std::uint8_t to_alpha[16] = {6, 7, 6, 7, 6, 7, 6, 7, 14, 15, 14, 15, 14, 15, 14, 15};
+    return hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(bytes, value), hn::LoadDup128(bytes, to_alpha)));
+}
+
+// A fused pass whose unit 1 is a FusedUnit, the lanes in the pixels' order (vectors of whole
+// pixels: the one-lane instruction set leaves every pixel to the caller).
+template <RoundingModel model, CombineFunction function, FusedBlend blend>
+std::size_t fused_unit_span(const FusedPixels& pixels) {
+    const std::uint8_t* const first = pixels.first;
+    const std::uint8_t* const second = pixels.second;
+    std::uint8_t* const destination = pixels.destination;
+    const FusedUnit unit = *pixels.unit;
+    const bool luminance = pixels.luminance;
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d), count = 4 * std::size_t(pixels.count);
+    if (step < 8) return 0;
+    auto per_pixel = [&](const std::uint16_t (&values)[4]) {
+        const std::uint16_t twice[8] = {values[0], values[1], values[2], values[3], values[0], values[1], values[2], values[3]};
+        return hn::LoadDup128(d, twice);
+    };
+    const std::uint16_t alpha_lane[4] = {0, 0, 0, 0xFFFF};
+    const auto alpha = hn::MaskFromVec(per_pixel(alpha_lane));
+    std::uint16_t written[4];
+    for (int c = 0; c < 4; ++c) written[c] = (pixels.writes >> c) & 1u ? 0xFFFF : 0;
+    const auto kept = hn::MaskFromVec(hn::Not(per_pixel(written)));
+    const bool partial = pixels.writes != 15;
+    V16 constant[3], complement[3];
+    for (int k = 0; k < 3; ++k) {
+        constant[k] = per_pixel(unit.constant[k]);
+        complement[k] = per_pixel(unit.complement[k]);
+    }
+    const bool alpha_differs = function == CombineFunction::Dot3Rgb ||
+                               (function != CombineFunction::Dot3Rgba &&
+                                (unit.alpha_function != function || unit.alpha_shift != unit.rgb_shift));
+    const int used = function == CombineFunction::Interpolate || unit.alpha_function == CombineFunction::Interpolate ? 3
+                     : function == CombineFunction::Replace && unit.alpha_function == CombineFunction::Replace ? 1
+                                                                                                               : 2;
+    const V16 c255 = hn::Set(d, 255);
+    // A general blend's patterns.
+    const FusedFactors factors = pixels.factors ? *pixels.factors : FusedFactors{};
+    const V16 factor_constant[2] = {per_pixel(factors.constant[0]), per_pixel(factors.constant[1])};
+    const V16 factor_complement[2] = {per_pixel(factors.complement[0]), per_pixel(factors.complement[1])};
+    std::uint16_t absent_lanes[4], absent_value[4] = {0, 0, 0, 255};
+    bool some_absent = false;
+    for (int c = 0; c < 4; ++c) {
+        absent_lanes[c] = factors.absent[c] ? 0xFFFF : 0;
+        some_absent = some_absent || factors.absent[c];
+    }
+    const auto absent = hn::MaskFromVec(per_pixel(absent_lanes));
+    const V16 absent_values = per_pixel(absent_value);
+    // `K` vectors at lane `at`: what the loop decides per unit, argument and factor it decides
+    // once for all of them.
+    auto run = [&](auto K_constant, std::size_t at) {
+        constexpr std::size_t K = decltype(K_constant)::value;
+        V16 sources[2][K];
+        for (std::size_t k = 0; k < K; ++k) {
+            sources[0][k] = hn::PromoteTo(d, hn::LoadU(d8, first + at + k * step));
+            sources[1][k] = second ? hn::PromoteTo(d, hn::LoadU(d8, second + at + k * step)) : sources[0][k];
+        }
+        V16 a[3][K];
+        for (int j = 0; j < 3; ++j) {
+            if (j >= used) {
+                for (std::size_t k = 0; k < K; ++k) a[j][k] = a[0][k];
+                continue;
+            }
+            const int colour = unit.colour_source[j], alpha_source = unit.alpha_source[j];
+            for (std::size_t k = 0; k < K; ++k) a[j][k] = colour == 2 ? constant[j] : sources[colour][k];
+            if (alpha_source != colour)
+                for (std::size_t k = 0; k < K; ++k)
+                    a[j][k] = hn::IfThenElse(alpha, alpha_source == 2 ? constant[j] : sources[alpha_source][k], a[j][k]);
+            for (std::size_t k = 0; k < K; ++k) a[j][k] = hn::Xor(a[j][k], complement[j]);
+        }
+        V16 value[K];
+        auto rgb_half = [&](int shift) { // called with a literal 0 for the common scale, its shifts folded away
+            for (std::size_t k = 0; k < K; ++k) {
+                if constexpr (function == CombineFunction::Dot3Rgb || function == CombineFunction::Dot3Rgba)
+                    value[k] = dot3_in_order<model>(d, a[0][k], a[1][k], shift, alpha);
+                else
+                    value[k] = combine_vector<model, function>(d, a[0][k], a[1][k], a[2][k], shift);
+            }
+        };
+        if (unit.rgb_shift == 0) rgb_half(0);
+        else rgb_half(unit.rgb_shift);
+        if (alpha_differs) {
+            V16 alpha_value[K];
+            auto alpha_half = [&](auto function_constant) {
+                for (std::size_t k = 0; k < K; ++k)
+                    alpha_value[k] = combine_vector<model, decltype(function_constant)::value>(d, a[0][k], a[1][k], a[2][k],
+                                                                                               unit.alpha_shift);
+            };
+            switch (unit.alpha_function) {
+            case CombineFunction::Replace: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Replace>{}); break;
+            case CombineFunction::Add: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Add>{}); break;
+            case CombineFunction::AddSigned: alpha_half(std::integral_constant<CombineFunction, CombineFunction::AddSigned>{}); break;
+            case CombineFunction::Subtract: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Subtract>{}); break;
+            case CombineFunction::Interpolate:
+                alpha_half(std::integral_constant<CombineFunction, CombineFunction::Interpolate>{});
+                break;
+            default: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Modulate>{}); break;
+            }
+            for (std::size_t k = 0; k < K; ++k) value[k] = hn::IfThenElse(alpha, alpha_value[k], value[k]);
+        }
+        const bool reads = blend != FusedBlend::None || partial;
+        V16 stored[K];
+        for (std::size_t k = 0; k < K; ++k) stored[k] = reads ? hn::PromoteTo(d, hn::LoadU(d8, destination + at + k * step)) : value[k];
+        if constexpr (blend == FusedBlend::General) {
+            V16 framebuffer[K], source_alpha[K], destination_alpha[K];
+            for (std::size_t k = 0; k < K; ++k) {
+                framebuffer[k] = some_absent ? hn::IfThenElse(absent, absent_values, stored[k]) : stored[k];
+                source_alpha[k] = alpha_to_every_lane(d, value[k]);
+                destination_alpha[k] = alpha_to_every_lane(d, framebuffer[k]);
+            }
+            auto base = [&](int f, int source, bool broadcast, V16 (&out)[K]) {
+                for (std::size_t k = 0; k < K; ++k) {
+                    switch (source) {
+                    case 1: out[k] = broadcast ? source_alpha[k] : value[k]; break;
+                    case 2: out[k] = broadcast ? destination_alpha[k] : framebuffer[k]; break;
+                    case 3: out[k] = factor_constant[f]; break;
+                    case 4: out[k] = hn::Min(source_alpha[k], hn::Sub(c255, destination_alpha[k])); break;
+                    default: out[k] = hn::Zero(d); break;
+                    }
+                }
+            };
+            V16 factor[2][K];
+            for (int f = 0; f < 2; ++f) {
+                base(f, factors.colour_source[f], factors.broadcast_alpha[f], factor[f]);
+                if (factors.colour_source[f] != factors.alpha_source[f] || factors.broadcast_alpha[f]) {
+                    V16 alpha_factor[K];
+                    base(f, factors.alpha_source[f], false, alpha_factor);
+                    for (std::size_t k = 0; k < K; ++k) factor[f][k] = hn::IfThenElse(alpha, alpha_factor[k], factor[f][k]);
+                }
+                for (std::size_t k = 0; k < K; ++k) factor[f][k] = hn::Xor(factor[f][k], factor_complement[f]);
+            }
+            auto apply = [&](BlendEquation equation, V16 (&out)[K]) {
+                switch (equation) {
+                case BlendEquation::Min:
+                    for (std::size_t k = 0; k < K; ++k) out[k] = hn::Min(value[k], framebuffer[k]);
+                    break;
+                case BlendEquation::Max:
+                    for (std::size_t k = 0; k < K; ++k) out[k] = hn::Max(value[k], framebuffer[k]);
+                    break;
+                default:
+                    for (std::size_t k = 0; k < K; ++k)
+                        out[k] = blend_vector<model>(d, equation, value[k], factor[0][k], framebuffer[k], factor[1][k]);
+                    break;
+                }
+            };
+            V16 blended[K];
+            apply(factors.equation[0], blended);
+            if (factors.equation[1] != factors.equation[0]) {
+                V16 alpha_blended[K];
+                apply(factors.equation[1], alpha_blended);
+                for (std::size_t k = 0; k < K; ++k) blended[k] = hn::IfThenElse(alpha, alpha_blended[k], blended[k]);
+            }
+            for (std::size_t k = 0; k < K; ++k) value[k] = blended[k];
+        } else if constexpr (blend == FusedBlend::Add) {
+            for (std::size_t k = 0; k < K; ++k) value[k] = hn::Min(hn::Add(value[k], stored[k]), c255);
+        } else if constexpr (blend == FusedBlend::Over) {
+            for (std::size_t k = 0; k < K; ++k) {
+                const V16 source_alpha = alpha_to_every_lane(d, value[k]);
+                const V16 x = hn::Add(hn::Mul(value[k], source_alpha), hn::Mul(stored[k], hn::Sub(c255, source_alpha)));
+                value[k] = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(d, x);
+            }
+        }
+        for (std::size_t k = 0; k < K; ++k) {
+            if (luminance) value[k] = red_to_green_blue(d, value[k]);
+            if (partial) value[k] = hn::IfThenElse(kept, stored[k], value[k]);
+            hn::StoreU(to_bytes(d8, value[k]), d8, destination + at + k * step);
+        }
+    };
+    std::size_t at = 0;
+    for (; at + 4 * step <= count; at += 4 * step) run(std::integral_constant<std::size_t, 4>{}, at);
+    for (; at + step <= count; at += step) run(std::integral_constant<std::size_t, 1>{}, at);
+    return at / 4;
+}
+
+template <RoundingModel model, FusedBlend blend> std::size_t fused_unit_function(const FusedPixels& pixels) {
+    switch (pixels.unit->rgb_function) {
+    case CombineFunction::Replace: return fused_unit_span<model, CombineFunction::Replace, blend>(pixels);
+    case CombineFunction::Add: return fused_unit_span<model, CombineFunction::Add, blend>(pixels);
+    case CombineFunction::AddSigned: return fused_unit_span<model, CombineFunction::AddSigned, blend>(pixels);
+    case CombineFunction::Subtract: return fused_unit_span<model, CombineFunction::Subtract, blend>(pixels);
+    case CombineFunction::Interpolate: return fused_unit_span<model, CombineFunction::Interpolate, blend>(pixels);
+    case CombineFunction::Dot3Rgb: return fused_unit_span<model, CombineFunction::Dot3Rgb, blend>(pixels);
+    case CombineFunction::Dot3Rgba: return fused_unit_span<model, CombineFunction::Dot3Rgba, blend>(pixels);
+    case CombineFunction::Modulate: break;
+    }
+    return fused_unit_span<model, CombineFunction::Modulate, blend>(pixels);
+}
+
+template <RoundingModel model> std::size_t fused_unit(FusedBlend blend, const FusedPixels& pixels) {
+    switch (blend) {
+    case FusedBlend::General: return fused_unit_function<model, FusedBlend::General>(pixels);
+    case FusedBlend::Add: return fused_unit_function<model, FusedBlend::Add>(pixels);
+    case FusedBlend::Over: return fused_unit_function<model, FusedBlend::Over>(pixels);
+    case FusedBlend::None: break;
+    }
+    return fused_unit_function<model, FusedBlend::None>(pixels);
+}
+#else
+template <RoundingModel model> std::size_t fused_unit(FusedBlend, const FusedPixels&) { return 0; }
+#endif
+
 template <RoundingModel model, bool modulate> std::size_t fused_blend(FusedBlend blend, const FusedPixels& pixels) {
     switch (blend) {
     case FusedBlend::Add: return fused_span<model, modulate, FusedBlend::Add>(pixels);
     case FusedBlend::Over: return fused_span<model, modulate, FusedBlend::Over>(pixels);
+    case FusedBlend::General: return 0; // only with a FusedUnit (fused_unit)
     case FusedBlend::None: break;
     }
     return fused_span<model, modulate, FusedBlend::None>(pixels);
 }
 
 template <RoundingModel model> std::size_t fused_model(FusedBlend blend, const FusedPixels& pixels) {
+    if (pixels.unit) return fused_unit<model>(blend, pixels);
     return pixels.second ? fused_blend<model, true>(blend, pixels) : fused_blend<model, false>(blend, pixels);
 }
 

@@ -39,7 +39,37 @@ struct Operands {
 };
 
 // The blend of a fused pass (fast_paths.hpp): none, ONE + ONE, or OVER.
-enum class FusedBlend : std::uint8_t { None, Add, Over };
+enum class FusedBlend : std::uint8_t { None, Add, Over, General };
+
+// Any blend of 8-bit values (FusedBlend::General, with a FusedUnit): the equation of each half,
+// and per factor the source of its colour lanes and of its alpha lane (0 zero, 1 the fragment,
+// 2 the destination, 3 the constant, 4 min(As, 1 − Ad)), whether its colour lanes read that
+// source's alpha, and the complement of each lane of the pixel.
+struct FusedFactors {
+    BlendEquation equation[2] = {BlendEquation::Add, BlendEquation::Add}; // RGB, alpha
+    std::uint8_t colour_source[2] = {}; // [0] source factor, [1] destination factor
+    std::uint8_t alpha_source[2] = {};
+    bool broadcast_alpha[2] = {};
+    std::uint16_t complement[2][4] = {};
+    std::uint16_t constant[2][4] = {}; // per factor, as it reads the constant colour
+    bool absent[4] = {}; // the format does not store the channel: it reads as alpha 1, colour 0
+};
+
+// Unit 1 of a fused pass when it is not MODULATE(TEXTURE, PREVIOUS): any function on each
+// half (DOT3 too) at any scale, each argument's colour lanes and alpha lane read from unit 0's
+// texel (0, which is also PREVIOUS), unit 1's texel (1) or a constant (2), each lane of the
+// pixel complemented (255) or not. A texel's colour lanes read its own channel; a constant
+// argument's lanes are given as read, operand applied.
+struct FusedUnit {
+    CombineFunction rgb_function = CombineFunction::Modulate;
+    CombineFunction alpha_function = CombineFunction::Modulate;
+    int rgb_shift = 0;
+    int alpha_shift = 0;
+    std::uint8_t colour_source[3] = {};
+    std::uint8_t alpha_source[3] = {};
+    std::uint16_t complement[3][4] = {};
+    std::uint16_t constant[3][4] = {};
+};
 
 // What a fused pass reads and writes: `count` interleaved RGBA8 pixels of `first` (unit 0's
 // texture), of `second` when unit 1 MODULATEs by it, and of the framebuffer's bytes.
@@ -57,6 +87,10 @@ struct FusedPixels {
     const std::uint16_t* levels = nullptr;
     std::uint16_t* words = nullptr;
     float* floats = nullptr;
+    // Unit 1 in general (formats of 8-bit channels, exact, truncate and swrast): `second` is
+    // its texel, and `previous_first` is not read.
+    const FusedUnit* unit = nullptr;
+    const FusedFactors* factors = nullptr; // FusedBlend::General
 };
 
 // The kernels for the instruction set in use, resolved once (not per call).

@@ -75,18 +75,24 @@ HWY_INLINE V16 per_pixel(D16 d, const std::uint16_t (&values)[4]) {
 constexpr std::size_t block = 8;
 using Block = V16[block];
 
-HWY_INLINE void operand_values(D16 d, const Bank& bank, const RegisterOperand& operand, const Patterns& patterns,
-                               Block& out) {
+// The slots of RGBA texels are read from the texture itself (no mapping, no copy): direct[slot]
+// is the texels' bytes, null for slots in the bank.
+using Direct = const std::uint8_t* [register_slots::count];
+
+HWY_INLINE V16 slot_vector(D16 d, const Bank& bank, const Direct& direct, int slot, std::size_t k) {
     const std::size_t n = hn::Lanes(d);
-    const std::uint16_t* colour = bank[operand.colour_slot];
+    if (direct[slot]) return hn::PromoteTo(d, hn::LoadU(D8(), direct[slot] + k * n));
+    return hn::Load(d, bank[slot] + k * n);
+}
+
+HWY_INLINE void operand_values(D16 d, const Bank& bank, const Direct& direct, const RegisterOperand& operand,
+                               const Patterns& patterns, Block& out) {
+    for (std::size_t k = 0; k < block; ++k) out[k] = slot_vector(d, bank, direct, operand.colour_slot, k);
     if (operand.broadcast_alpha)
-        for (std::size_t k = 0; k < block; ++k) out[k] = shuffle(d, hn::Load(d, colour + k * n), patterns.to_alpha);
-    else
-        for (std::size_t k = 0; k < block; ++k) out[k] = hn::Load(d, colour + k * n);
-    if (operand.alpha_slot != operand.colour_slot) {
-        const std::uint16_t* alpha = bank[operand.alpha_slot];
-        for (std::size_t k = 0; k < block; ++k) out[k] = hn::IfThenElse(patterns.alpha, hn::Load(d, alpha + k * n), out[k]);
-    }
+        for (std::size_t k = 0; k < block; ++k) out[k] = shuffle(d, out[k], patterns.to_alpha);
+    if (operand.alpha_slot != operand.colour_slot)
+        for (std::size_t k = 0; k < block; ++k)
+            out[k] = hn::IfThenElse(patterns.alpha, slot_vector(d, bank, direct, operand.alpha_slot, k), out[k]);
     if (!operand.complemented) return;
     const V16 complement = hn::LoadDup128(d, operand.complement);
     for (std::size_t k = 0; k < block; ++k) out[k] = hn::Xor(out[k], complement);
@@ -108,47 +114,26 @@ HWY_INLINE void combine_any(D16 d, CombineFunction function, const Block (&a)[3]
     case CombineFunction::AddSigned: return combine_block<model, CombineFunction::AddSigned>(d, a, shift, out);
     case CombineFunction::Subtract: return combine_block<model, CombineFunction::Subtract>(d, a, shift, out);
     case CombineFunction::Interpolate: return combine_block<model, CombineFunction::Interpolate>(d, a, shift, out);
-    default: break; // MODULATE (DOT3 is dot3_lanes)
+    default: break; // MODULATE (DOT3 is dot3_in_order)
     }
     combine_block<model, CombineFunction::Modulate>(d, a, shift, out);
 }
 
-// DOT3 of each pixel's r, g, b in every lane of the pixel: the products of the signed terms
-// (2a − 255) summed in pairs into 32-bit lanes (alpha's product zeroed), then each 32-bit
-// lane added to its neighbour, finished as dot3_finish and copied into both 16-bit halves.
-template <RoundingModel model> HWY_INLINE V16 dot3_lanes(D16 d, V16 a0, V16 a1, int shift, const Patterns& patterns) {
-    const DI16 di;
-    const hn::Repartition<std::int32_t, D16> d32;
-    auto signed_term = [&](V16 v) { return hn::Sub(hn::BitCast(di, hn::ShiftLeft<1>(v)), hn::Set(di, 255)); };
-    const auto first = signed_term(a0), second = signed_term(a1);
-    const auto colour = hn::BitCast(di, hn::IfThenZeroElse(patterns.alpha, hn::Set(d, 0xFFFF)));
-    auto unused = hn::Zero(d32);
-    hn::Vec<decltype(d32)> pairs;
-    if constexpr (model == RoundingModel::Swrast) {
-        // Each product shifted by 8 first: (high << 8) | (low >> 8) of the 32-bit product.
-        const auto low = hn::BitCast(d, hn::Mul(first, second));
-        const auto high = hn::BitCast(d, hn::MulHigh(first, second));
-        const auto shifted = hn::BitCast(di, hn::Or(hn::ShiftLeft<8>(high), hn::ShiftRight<8>(low)));
-        pairs = hn::ReorderWidenMulAccumulate(d32, hn::And(shifted, colour), hn::Set(di, 1), hn::Zero(d32), unused);
-    } else {
-        pairs = hn::ReorderWidenMulAccumulate(d32, first, hn::And(second, colour), hn::Zero(d32), unused);
-    }
-    const auto result = dot3_finish<model>(d32, hn::Add(pairs, hn::Shuffle2301(pairs)), shift);
-    return hn::BitCast(d, hn::Or(result, hn::ShiftLeft<16>(result)));
-}
-
+// One unit into `result`, and into its slot when `keep` (a later unit or the blend reads it).
 template <RoundingModel model>
-HWY_INLINE void run_unit(D16 d, Bank& bank, const RegisterUnit& unit, const RegisterUnitSteps& steps,
-                         const Patterns& patterns) {
+HWY_INLINE void run_unit(D16 d, Bank& bank, const Direct& direct, const RegisterUnit& unit, const RegisterUnitSteps& steps,
+                         const Patterns& patterns, Block& result, bool keep) {
     const std::size_t n = hn::Lanes(d);
+    const int used = std::max(combine_argument_count(unit.rgb.function), combine_argument_count(unit.alpha.function));
     Block a[3];
-    for (int index = 0; index < 3; ++index) operand_values(d, bank, steps.arguments[index], patterns, a[index]);
+    for (int index = 0; index < 3; ++index)
+        if (index < used) operand_values(d, bank, direct, steps.arguments[index], patterns, a[index]);
+        else for (std::size_t k = 0; k < block; ++k) a[index][k] = a[0][k];
     const RegisterHalf& rgb = unit.rgb;
     const RegisterHalf& alpha = unit.alpha;
-    Block result;
     const bool dot3 = rgb.function == CombineFunction::Dot3Rgb || rgb.function == CombineFunction::Dot3Rgba;
     if (dot3)
-        for (std::size_t k = 0; k < block; ++k) result[k] = dot3_lanes<model>(d, a[0][k], a[1][k], rgb.shift, patterns);
+        for (std::size_t k = 0; k < block; ++k) result[k] = dot3_in_order<model>(d, a[0][k], a[1][k], rgb.shift, patterns.alpha);
     else
         combine_any<model>(d, rgb.function, a, rgb.shift, result);
     if (rgb.function != CombineFunction::Dot3Rgba && (dot3 || alpha.function != rgb.function || alpha.shift != rgb.shift)) {
@@ -156,30 +141,8 @@ HWY_INLINE void run_unit(D16 d, Bank& bank, const RegisterUnit& unit, const Regi
         combine_any<model>(d, alpha.function, a, alpha.shift, alpha_result);
         for (std::size_t k = 0; k < block; ++k) result[k] = hn::IfThenElse(patterns.alpha, alpha_result[k], result[k]);
     }
-    for (std::size_t k = 0; k < block; ++k) hn::Store(result[k], d, bank[steps.output] + k * n);
-}
-
-// The 8-bit blender of BlendArithmetic<model> without dithering, as blend_span (lane_kernels.cpp).
-template <RoundingModel model>
-HWY_INLINE V16 blend_value(D16 d, BlendEquation equation, V16 s, V16 S, V16 destination, V16 D) {
-    constexpr bool rounds_each_product = model == RoundingModel::Swrast;
-    if (equation == BlendEquation::Min) return hn::Min(s, destination);
-    if (equation == BlendEquation::Max) return hn::Max(s, destination);
-    auto term = [&](V16 value, V16 factor) {
-        if constexpr (rounds_each_product) return swrast_product(d, value, factor);
-        else return hn::Mul(value, factor);
-    };
-    const V16 source_term = term(s, S);
-    const V16 destination_term = term(destination, D);
-    V16 combined;
-    if (equation == BlendEquation::Add)
-        combined = hn::Min(hn::SaturatedAdd(source_term, destination_term), hn::Set(d, rounds_each_product ? 255 : 255 * 255));
-    else if (equation == BlendEquation::Subtract)
-        combined = hn::SaturatedSub(source_term, destination_term);
-    else
-        combined = hn::SaturatedSub(destination_term, source_term);
-    if constexpr (rounds_each_product) return combined;
-    else return divide_255<model>(d, combined);
+    if (keep)
+        for (std::size_t k = 0; k < block; ++k) hn::Store(result[k], d, bank[steps.output] + k * n);
 }
 
 // The lane patterns of the store, per program.
@@ -219,8 +182,13 @@ HWY_INLINE void program_block(const RegisterProgram& program, Bank& bank, const 
     const D8 d8;
     const std::size_t n = hn::Lanes(d);
     const V16 c255 = hn::Set(d, 255);
+    Direct direct = {};
     for (int unit = 0; unit < program.unit_count; ++unit) {
         if (!(program.sampled & (1u << unit))) continue;
+        if (program.texel_formats[unit] == TextureFormat::Rgba) {
+            direct[register_slots::texel + unit] = texels[unit];
+            continue;
+        }
         // Mapped by base format as the sample stage maps texels (combine.hpp).
         std::uint16_t* slot = bank[register_slots::texel + unit];
         const std::uint8_t* source = texels[unit];
@@ -234,21 +202,28 @@ HWY_INLINE void program_block(const RegisterProgram& program, Bank& bank, const 
             break;
         case TextureFormat::LuminanceAlpha: map([&](V16 t) { return shuffle(d, t, patterns.to_red); }); break;
         case TextureFormat::Rgb: map([&](V16 t) { return hn::IfThenElse(patterns.alpha, c255, t); }); break;
-        case TextureFormat::Rgba: map([](V16 t) { return t; }); break;
+        case TextureFormat::Rgba: break;
         }
     }
-    for (int unit = 0; unit < program.unit_count; ++unit)
-        if (!program.steps[unit].skipped) run_unit<model>(d, bank, program.units[unit], program.steps[unit], patterns);
-    const std::uint16_t* fragment = bank[program.fragment];
+    // The fragment colour: the last unit's result as it leaves the unit, or a slot.
+    Block value;
+    bool computed = false;
+    for (int unit = 0; unit < program.unit_count; ++unit) {
+        if (program.steps[unit].skipped) continue;
+        const bool last = program.steps[unit].output == program.fragment && unit == program.unit_count - 1;
+        run_unit<model>(d, bank, direct, program.units[unit], program.steps[unit], patterns, value, !last || blending);
+        computed = last;
+    }
+    if (!computed)
+        for (std::size_t k = 0; k < block; ++k) value[k] = slot_vector(d, bank, direct, program.fragment, k);
+    if (blending && direct[program.fragment]) // a texel as it is: into the bank for the blend factors
+        for (std::size_t k = 0; k < block; ++k) hn::Store(value[k], d, bank[program.fragment] + k * n);
 
     if constexpr (store == RegisterStore::Bytes) {
         auto* bytes = static_cast<std::uint8_t*>(destination);
         const bool read = blending || !store_patterns.every_channel || program.luminance;
-        Block value, stored, result;
-        for (std::size_t k = 0; k < block; ++k) {
-            value[k] = hn::Load(d, fragment + k * n);
-            stored[k] = read ? hn::PromoteTo(d, hn::LoadU(d8, bytes + k * n)) : value[k];
-        }
+        Block stored, result;
+        for (std::size_t k = 0; k < block; ++k) stored[k] = read ? hn::PromoteTo(d, hn::LoadU(d8, bytes + k * n)) : value[k];
         if constexpr (narrow) {
             // Codes of M = 2^b − 1 levels: Q(v·M/255), or min(M, d + Q(v·M/255)) for ONE + ONE.
             for (std::size_t k = 0; k < block; ++k) {
@@ -267,14 +242,14 @@ HWY_INLINE void program_block(const RegisterProgram& program, Bank& bank, const 
                               d, bank[register_slots::saturate] + k * n);
             }
             Block S, D;
-            operand_values(d, bank, program.source_factor_operand, patterns, S);
-            operand_values(d, bank, program.destination_factor_operand, patterns, D);
+            operand_values(d, bank, direct, program.source_factor_operand, patterns, S);
+            operand_values(d, bank, direct, program.destination_factor_operand, patterns, D);
             const bool separate = program.equation[1] != program.equation[0];
             for (std::size_t k = 0; k < block; ++k) {
                 const V16 loaded = hn::Load(d, framebuffer + k * n);
-                result[k] = blend_value<model>(d, program.equation[0], value[k], S[k], loaded, D[k]);
+                result[k] = blend_vector<model>(d, program.equation[0], value[k], S[k], loaded, D[k]);
                 if (separate)
-                    result[k] = hn::IfThenElse(patterns.alpha, blend_value<model>(d, program.equation[1], value[k], S[k], loaded, D[k]),
+                    result[k] = hn::IfThenElse(patterns.alpha, blend_vector<model>(d, program.equation[1], value[k], S[k], loaded, D[k]),
                                                result[k]);
             }
         } else {
@@ -289,7 +264,7 @@ HWY_INLINE void program_block(const RegisterProgram& program, Bank& bank, const 
         // 16-bit codes: 257·v, or d + 257·v saturated for ONE + ONE.
         auto* words = static_cast<std::uint16_t*>(destination);
         for (std::size_t k = 0; k < block; ++k) {
-            const V16 code = hn::Mul(hn::Load(d, fragment + k * n), hn::Set(d, 257));
+            const V16 code = hn::Mul(value[k], hn::Set(d, 257));
             if constexpr (blending) hn::StoreU(hn::SaturatedAdd(hn::LoadU(d, words + k * n), code), d, words + k * n);
             else hn::StoreU(code, d, words + k * n);
         }
@@ -305,6 +280,8 @@ HWY_INLINE void program_block(const RegisterProgram& program, Bank& bank, const 
         auto clamp = [&](hn::Vec<decltype(dd)> x) {
             return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
         };
+        HWY_ALIGN std::uint16_t fragment[block * max_lanes];
+        for (std::size_t k = 0; k < block; ++k) hn::Store(value[k], d, fragment + k * n);
         for (std::size_t j = 0; j < block * n; j += hn::Lanes(dd)) {
             auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, fragment + j))), divisor);
             if constexpr (blending) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + j)))));
@@ -414,34 +391,6 @@ std::uint32_t operand_channel(const std::uint32_t (&bank)[register_slots::count]
     return value ^ operand.complement[c];
 }
 
-template <RoundingModel model>
-std::uint32_t combine_channel(CombineFunction function, std::uint32_t a0, std::uint32_t a1, std::uint32_t a2, int shift) {
-    using Arithmetic = CombineArithmetic<model>;
-    switch (function) {
-    case CombineFunction::Replace: return Arithmetic::replace(a0, shift);
-    case CombineFunction::Add: return Arithmetic::add(a0, a1, shift);
-    case CombineFunction::AddSigned: return Arithmetic::add_signed(a0, a1, shift);
-    case CombineFunction::Subtract: return Arithmetic::subtract(a0, a1, shift);
-    case CombineFunction::Interpolate: return Arithmetic::interpolate(a0, a1, a2, shift);
-    default: break;
-    }
-    return Arithmetic::modulate(a0, a1, shift);
-}
-
-template <RoundingModel model> std::uint32_t blend_channel(BlendEquation equation, std::uint32_t s, std::uint32_t S,
-                                                           std::uint32_t d, std::uint32_t D) {
-    using Arithmetic = BlendArithmetic<model>;
-    if (equation == BlendEquation::Min) return std::min(s, d);
-    if (equation == BlendEquation::Max) return std::max(s, d);
-    const std::uint32_t source = Arithmetic::term(s, S), destination = Arithmetic::term(d, D);
-    switch (equation) {
-    case BlendEquation::Subtract: return Arithmetic::finish(Arithmetic::subtract(source, destination));
-    case BlendEquation::ReverseSubtract: return Arithmetic::finish(Arithmetic::subtract(destination, source));
-    default: break;
-    }
-    return Arithmetic::finish(Arithmetic::add(source, destination));
-}
-
 template <RoundingModel model> void per_pixel(const RegisterProgram& program, const RegisterSpan& span) {
     std::uint32_t bank[register_slots::count][4] = {};
     for (int c = 0; c < 4; ++c) {
@@ -478,11 +427,11 @@ template <RoundingModel model> void per_pixel(const RegisterProgram& program, co
                 out[0] = out[1] = out[2] = dot;
                 out[3] = function == CombineFunction::Dot3Rgba
                              ? dot
-                             : combine_channel<model>(source.alpha.function, a[0][3], a[1][3], a[2][3], source.alpha.shift);
+                             : CombineArithmetic<model>::apply(source.alpha.function, a[0][3], a[1][3], a[2][3], source.alpha.shift);
             } else {
                 for (int c = 0; c < 4; ++c) {
                     const RegisterHalf& half = c == 3 ? source.alpha : source.rgb;
-                    out[c] = combine_channel<model>(half.function, a[0][c], a[1][c], a[2][c], half.shift);
+                    out[c] = CombineArithmetic<model>::apply(half.function, a[0][c], a[1][c], a[2][c], half.shift);
                 }
             }
         }
@@ -520,7 +469,7 @@ template <RoundingModel model> void per_pixel(const RegisterProgram& program, co
             for (int c = 0; c < 4; ++c) {
                 const std::uint32_t S = operand_channel(bank, program.source_factor_operand, c);
                 const std::uint32_t D = operand_channel(bank, program.destination_factor_operand, c);
-                result[c] = blend_channel<model>(program.equation[c == 3 ? 1 : 0], value[c], S, framebuffer[c], D);
+                result[c] = BlendArithmetic<model>::apply(program.equation[c == 3 ? 1 : 0], value[c], S, framebuffer[c], D);
             }
         } else {
             for (int c = 0; c < 4; ++c) result[c] = value[c];

@@ -125,6 +125,20 @@ template <RoundingModel model> struct CombineArithmetic {
         }
     }
 
+    // Any function but DOT3, chosen at run time.
+    static std::uint32_t apply(CombineFunction function, std::uint32_t a0, std::uint32_t a1, std::uint32_t a2,
+                               int shift) {
+        switch (function) {
+        case CombineFunction::Replace: return replace(a0, shift);
+        case CombineFunction::Add: return add(a0, a1, shift);
+        case CombineFunction::AddSigned: return add_signed(a0, a1, shift);
+        case CombineFunction::Subtract: return subtract(a0, a1, shift);
+        case CombineFunction::Interpolate: return interpolate(a0, a1, a2, shift);
+        default: break;
+        }
+        return modulate(a0, a1, shift);
+    }
+
     static constexpr std::uint32_t dot3(const std::uint32_t (&a0)[3], const std::uint32_t (&a1)[3],
                                         int shift) {
         if constexpr (swrast) {
@@ -174,6 +188,19 @@ template <RoundingModel model> struct BlendArithmetic {
         if constexpr (rounds_each_product) return combined;
         else if constexpr (model == RoundingModel::Truncate) return div255_floor(combined);
         else return div255_round(combined);
+    }
+    // One channel of the blend without dithering: equation(s·S, d·D) finished, or min / max
+    // of the values.
+    static constexpr std::uint32_t apply(BlendEquation equation, std::uint32_t s, std::uint32_t S, std::uint32_t d,
+                                         std::uint32_t D) {
+        switch (equation) {
+        case BlendEquation::Min: return std::min(s, d);
+        case BlendEquation::Max: return std::max(s, d);
+        case BlendEquation::Subtract: return finish(subtract(term(s, S), term(d, D)));
+        case BlendEquation::ReverseSubtract: return finish(subtract(term(d, D), term(s, S)));
+        case BlendEquation::Add: break;
+        }
+        return finish(add(term(s, S), term(d, D)));
     }
     // With dithering (exact and truncate only; see pixel_convert.hpp): the code is floor(c)
     // plus one when frac(c) > (threshold + ½)/16, c = combined/255.

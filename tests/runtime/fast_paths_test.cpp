@@ -46,6 +46,28 @@ plan::Pass shaped_pass(bool modulate, int blend) {
     return pass;
 }
 
+// Any blend: random factors (SRC_ALPHA_SATURATE among them), equations and constant colour.
+void randomize_blend(std::mt19937& random, plan::BlendState& blend) {
+    constexpr BlendFactor factors[] = {
+        BlendFactor::Zero,          BlendFactor::One,          BlendFactor::SrcColor,
+        BlendFactor::OneMinusSrcColor, BlendFactor::SrcAlpha,  BlendFactor::OneMinusSrcAlpha,
+        BlendFactor::DstAlpha,      BlendFactor::OneMinusDstAlpha, BlendFactor::DstColor,
+        BlendFactor::OneMinusDstColor, BlendFactor::SrcAlphaSaturate, BlendFactor::ConstantColor,
+        BlendFactor::OneMinusConstantColor, BlendFactor::ConstantAlpha, BlendFactor::OneMinusConstantAlpha};
+    constexpr BlendEquation equations[] = {BlendEquation::Add, BlendEquation::Subtract, BlendEquation::ReverseSubtract,
+                                           BlendEquation::Min, BlendEquation::Max};
+    auto factor = [&] { return factors[random() % std::size(factors)]; };
+    auto equation = [&] { return equations[random() % std::size(equations)]; };
+    blend.enabled = true;
+    blend.source_rgb = factor();
+    blend.destination_rgb = factor();
+    blend.source_alpha = factor();
+    blend.destination_alpha = factor();
+    blend.equation_rgb = equation();
+    blend.equation_alpha = random() % 2 ? equation() : blend.equation_rgb;
+    blend.constant = Rgba8{std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random())};
+}
+
 struct Outcome {
     Framebuffer framebuffer;
     ExecuteCounters counters;
@@ -77,6 +99,27 @@ protected:
         std::mt19937 random(99);
         for (const char* name : {"A", "B", "C"}) bindings.textures[name] = random_texture(random, 71, 13);
         bindings.textures["RGB"] = random_texture(random, 71, 13, TextureFormat::Rgb);
+    }
+    // Runs `pass` with and without fast paths on every instruction set (the stage lists on the
+    // scalar one are the reference) and compares the bytes; returns how many runs were fused.
+    int fused_on_every_set(const plan::Pass& pass, PixelFormat format, RoundingModel model, int index) {
+        const std::vector<std::string> sets = lanes::instruction_sets();
+        plan::Plan plan;
+        plan.steps = {pass};
+        lanes::use_instruction_set(int(sets.size()) - 1);
+        const Outcome general = run(plan, bindings, false, format, model);
+        int fused = 0;
+        for (int set = 0; set < int(sets.size()); ++set) {
+            lanes::use_instruction_set(set);
+            const Outcome fast = run(plan, bindings, true, format, model);
+            fused += fast.counters.fast_path_passes > 0 ? 1 : 0;
+            const std::string where = "pass " + std::to_string(index) + " into " + std::string(info(format).name) +
+                                      " under " + std::string(name_of(model)) + " on " + sets[std::size_t(set)];
+            EXPECT_EQ(fast.framebuffer.color, general.framebuffer.color) << where;
+            EXPECT_EQ(fast.framebuffer.color_float, general.framebuffer.color_float) << where;
+        }
+        lanes::use_instruction_set(-1);
+        return fused;
     }
     Bindings bindings;
 };
@@ -292,46 +335,68 @@ TEST_F(FastPaths, RegisterProgramsMatchTheStageListsOnEveryInstructionSet) {
                 pass.blend.source_rgb = pass.blend.source_alpha = BlendFactor::One;
                 pass.blend.destination_rgb = pass.blend.destination_alpha = BlendFactor::One;
             } else {
-                auto factor = [&] {
-                    return pick(BlendFactor::Zero, BlendFactor::One, BlendFactor::SrcColor, BlendFactor::OneMinusSrcColor,
-                                BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha, BlendFactor::DstAlpha,
-                                BlendFactor::OneMinusDstAlpha, BlendFactor::DstColor, BlendFactor::OneMinusDstColor,
-                                BlendFactor::SrcAlphaSaturate, BlendFactor::ConstantColor,
-                                BlendFactor::OneMinusConstantColor, BlendFactor::ConstantAlpha,
-                                BlendFactor::OneMinusConstantAlpha);
-                };
-                auto equation = [&] {
-                    return pick(BlendEquation::Add, BlendEquation::Subtract, BlendEquation::ReverseSubtract,
-                                BlendEquation::Min, BlendEquation::Max);
-                };
-                pass.blend.source_rgb = factor();
-                pass.blend.destination_rgb = factor();
-                pass.blend.source_alpha = pick(factor(), BlendFactor::SrcAlphaSaturate);
-                pass.blend.destination_alpha = factor();
-                pass.blend.equation_rgb = equation();
-                pass.blend.equation_alpha = pick(equation(), pass.blend.equation_rgb);
-                pass.blend.constant = Rgba8{std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random()),
-                                            std::uint8_t(random())};
+                randomize_blend(random, pass.blend);
             }
         }
         const RoundingModel model = pick(RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Swrast);
-        plan::Plan plan;
-        plan.steps = {pass};
-        lanes::use_instruction_set(int(sets.size()) - 1);
-        const Outcome general = run(plan, bindings, false, format, model);
-        for (int set = 0; set < int(sets.size()); ++set) {
-            lanes::use_instruction_set(set);
-            const Outcome fast = run(plan, bindings, true, format, model);
-            fused += fast.counters.fast_path_passes > 0 ? 1 : 0;
-            ASSERT_EQ(fast.framebuffer.color, general.framebuffer.color)
-                << "pass " << index << " into " << info(format).name << " under " << name_of(model) << " on "
-                << sets[std::size_t(set)];
-            ASSERT_EQ(fast.framebuffer.color_float, general.framebuffer.color_float)
-                << "pass " << index << " into " << info(format).name << " on " << sets[std::size_t(set)];
-        }
+        fused += fused_on_every_set(pass, format, model, index);
+        if (HasFailure()) return;
     }
     lanes::use_instruction_set(-1);
     EXPECT_GT(fused, 400 * int(sets.size()) / 2); // most of them run as register programs
+}
+
+// Unit 0 REPLACE, alone or before a unit 1 of any function on each half with arguments of
+// unit 0's texel, its own or its constant, then any blend: the fused shape matches the stage
+// lists into every 8-bit format.
+TEST_F(FastPaths, AnySecondUnitMatchesTheStageListsOnEveryInstructionSet) {
+    std::mt19937 random(4321);
+    auto pick = [&](auto... values) {
+        using Value = std::common_type_t<decltype(values)...>;
+        const Value list[] = {values...};
+        return list[random() % sizeof...(values)];
+    };
+    const std::vector<std::string> sets = lanes::instruction_sets();
+    int fused = 0;
+    for (int index = 0; index < 300; ++index) {
+        const bool two_units = index % 5 != 0;
+        plan::Pass pass = shaped_pass(two_units, int(random() % 3));
+        if (random() % 2 == 0) randomize_blend(random, pass.blend); // any blend
+        if (!two_units) pass.stages.push_back(stage("B", TexEnvMode::Combine)); // replaced below, then dropped
+        plan::TextureStage& stage = pass.stages[1];
+        stage.mode = TexEnvMode::Combine;
+        stage.constant = Rgba8{std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random()), std::uint8_t(random())};
+        stage.rgb.function = pick(CombineFunction::Replace, CombineFunction::Modulate, CombineFunction::Add,
+                                  CombineFunction::AddSigned, CombineFunction::Interpolate, CombineFunction::Subtract,
+                                  CombineFunction::Dot3Rgb, CombineFunction::Dot3Rgba);
+        stage.alpha.function = pick(stage.rgb.function == CombineFunction::Dot3Rgb || stage.rgb.function == CombineFunction::Dot3Rgba
+                                        ? CombineFunction::Modulate
+                                        : stage.rgb.function,
+                                    CombineFunction::Replace, CombineFunction::Add, CombineFunction::Interpolate,
+                                    CombineFunction::AddSigned);
+        for (int k = 0; k < 3; ++k) {
+            for (plan::CombineArgument* argument : {&stage.rgb.arguments[std::size_t(k)], &stage.alpha.arguments[std::size_t(k)]}) {
+                const bool alpha = argument == &stage.alpha.arguments[std::size_t(k)];
+                argument->source = pick(CombineSource::Texture, CombineSource::TextureUnit, CombineSource::Previous,
+                                        CombineSource::Constant);
+                argument->unit = int(random() % 2);
+                const bool constant = argument->source == CombineSource::Constant;
+                argument->operand = alpha ? pick(CombineOperand::SrcAlpha, CombineOperand::OneMinusSrcAlpha)
+                                    : constant ? pick(CombineOperand::SrcColor, CombineOperand::OneMinusSrcColor,
+                                                      CombineOperand::SrcAlpha, CombineOperand::OneMinusSrcAlpha)
+                                               : pick(CombineOperand::SrcColor, CombineOperand::OneMinusSrcColor);
+            }
+        }
+        stage.rgb.scale = pick(1, 1, 2, 4);
+        stage.alpha.scale = pick(1, 2, 4);
+        if (!two_units) pass.stages.pop_back();
+        const PixelFormat format = pick(PixelFormat::Rgba8888, PixelFormat::Rgb888, PixelFormat::L8, PixelFormat::A8);
+        const RoundingModel model = pick(RoundingModel::Exact, RoundingModel::Truncate, RoundingModel::Swrast);
+        fused += fused_on_every_set(pass, format, model, index);
+        if (HasFailure()) return;
+    }
+    lanes::use_instruction_set(-1);
+    EXPECT_EQ(fused, 300 * int(sets.size()));
 }
 
 } // namespace
