@@ -8,6 +8,7 @@
 #include "compiler/plan.hpp"
 #include "runtime/executor.hpp"
 #include "runtime/framebuffer.hpp"
+#include "support/thread_pool.hpp"
 
 #include <benchmark/benchmark.h>
 #include <pixman.h>
@@ -191,6 +192,50 @@ void ab_plus_cd_threads(benchmark::State& state, int threads) {
 BENCHMARK_CAPTURE(ab_plus_cd_threads, one, 1)->Name("plan_AB_plus_CD_2048_1thread")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(ab_plus_cd_threads, two, 2)->Name("plan_AB_plus_CD_2048_2threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The bytes AB + CD moves at 2048², streamed with no arithmetic to speak of: four inputs of
+// 4 bytes a pixel read, one output written, in bands of 64 rows on 1 and 2 threads of the
+// same pool as the executor's. Its speed-up is what this machine's memory allows the plan.
+void stream_bench(benchmark::State& state, int threads) {
+    const std::size_t count = std::size_t(threads_side) * threads_side;
+    static std::vector<std::uint32_t> inputs[4];
+    static std::vector<std::uint32_t> output;
+    if (output.empty()) {
+        for (std::uint32_t index = 0; index < 4; ++index) inputs[index].assign(count, 0x01020304u * (index + 1));
+        output.assign(count, 0);
+    }
+    const std::size_t band = std::size_t(64) * threads_side;
+    ThreadPool& pool = shared_pool(threads);
+    for (auto _ : state) {
+        pool.parallel_for(count / band, [&](std::size_t index, int) {
+            const std::uint32_t *a = inputs[0].data(), *b = inputs[1].data(), *c = inputs[2].data(), *d = inputs[3].data();
+            std::uint32_t* out = output.data();
+            for (std::size_t i = index * band; i < (index + 1) * band; ++i) out[i] = a[i] ^ b[i] ^ c[i] ^ d[i];
+        });
+        benchmark::DoNotOptimize(output.data());
+        benchmark::ClobberMemory();
+    }
+    set_rate(state, threads_side);
+}
+BENCHMARK_CAPTURE(stream_bench, one, 1)->Name("stream_AB_plus_CD_bytes_2048_1thread")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(stream_bench, two, 2)->Name("stream_AB_plus_CD_bytes_2048_2threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same 32 bands of work with no memory traffic at all (a multiply-add chain per band): its
+// speed-up is what the cores the machine gives this process allow.
+void compute_bench(benchmark::State& state, int threads) {
+    ThreadPool& pool = shared_pool(threads);
+    std::uint32_t results[32] = {};
+    for (auto _ : state) {
+        pool.parallel_for(32, [&](std::size_t index, int) {
+            std::uint32_t x = std::uint32_t(index) + 1;
+            for (int i = 0; i < 200000; ++i) x = x * 1664525u + 1013904223u;
+            results[index] = x;
+        });
+        benchmark::DoNotOptimize(results);
+    }
+}
+BENCHMARK_CAPTURE(compute_bench, one, 1)->Name("compute_32_bands_1thread")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(compute_bench, two, 2)->Name("compute_32_bands_2threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void pixman_bench(benchmark::State& state, pixman_op_t op) {
     std::mt19937 random(7);
     std::vector<std::uint32_t> source(static_cast<std::size_t>(pixels));
@@ -256,9 +301,14 @@ int main(int argc, char** argv) {
     };
     const double memcpy_rate = rate_of("memcpy_rgba8", memcpy_time);
     std::printf("\n%-30s %10s %10s %12s\n", "benchmark (1024x1024)", "ms", "Mpix/s", "vs memcpy");
-    for (const auto& [name, time_ms] : times)
+    for (const auto& [name, time_ms] : times) {
+        if (name.rfind("compute_", 0) == 0) { // no pixels
+            std::printf("%-30s %10.3f\n", name.c_str(), time_ms);
+            continue;
+        }
         std::printf("%-30s %10.3f %10.1f %11.3fx\n", name.c_str(), time_ms, rate_of(name, time_ms),
                     memcpy_rate > 0 ? rate_of(name, time_ms) / memcpy_rate : 0.0);
+    }
     auto ratio = [&](const char* ours, const char* theirs) {
         const double our_time = time_of(ours);
         const double their_time = time_of(theirs);
@@ -269,6 +319,10 @@ int main(int argc, char** argv) {
     ratio("blend_ADD_one_one", "pixman_ADD");
     ratio("blend_OVER", "pixman_OVER");
     ratio("plan_AB_plus_CD_2048_2threads", "plan_AB_plus_CD_2048_1thread");
+    ratio("stream_AB_plus_CD_bytes_2048_2threads", "stream_AB_plus_CD_bytes_2048_1thread");
+    ratio("compute_32_bands_2threads", "compute_32_bands_1thread");
+    ratio("plan_AB_plus_CD_2048_1thread", "stream_AB_plus_CD_bytes_2048_1thread");
+    ratio("plan_AB_plus_CD_2048_2threads", "stream_AB_plus_CD_bytes_2048_2threads");
     // Every other model and format against exact rgba8888 on the same plan.
     double worst_ratio = 0;
     std::string worst_name;
