@@ -565,6 +565,8 @@ std::size_t fused_unit_span(const FusedPixels& pixels) {
         some_absent = some_absent || factors.absent[c];
     }
     const auto absent = hn::MaskFromVec(per_pixel(absent_lanes));
+    const bool reads_alpha_across = factors.broadcast_alpha[0] || factors.broadcast_alpha[1] ||
+                                    factors.colour_source[0] == 4 || factors.colour_source[1] == 4;
     const V16 absent_values = per_pixel(absent_value);
     // `K` vectors at lane `at`: what the loop decides per unit, argument and factor it decides
     // once for all of them.
@@ -625,9 +627,13 @@ std::size_t fused_unit_span(const FusedPixels& pixels) {
             V16 framebuffer[K], source_alpha[K], destination_alpha[K];
             for (std::size_t k = 0; k < K; ++k) {
                 framebuffer[k] = some_absent ? hn::IfThenElse(absent, absent_values, stored[k]) : stored[k];
-                source_alpha[k] = alpha_to_every_lane(d, value[k]);
-                destination_alpha[k] = alpha_to_every_lane(d, framebuffer[k]);
+                source_alpha[k] = destination_alpha[k] = framebuffer[k];
             }
+            if (reads_alpha_across) // a factor reads a pixel's alpha in its colour lanes
+                for (std::size_t k = 0; k < K; ++k) {
+                    source_alpha[k] = alpha_to_every_lane(d, value[k]);
+                    destination_alpha[k] = alpha_to_every_lane(d, framebuffer[k]);
+                }
             auto base = [&](int f, int source, bool broadcast, V16 (&out)[K]) {
                 for (std::size_t k = 0; k < K; ++k) {
                     switch (source) {
