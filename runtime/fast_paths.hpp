@@ -11,12 +11,8 @@
 // Shapes: unit 0 REPLACE(T0), optionally unit 1 MODULATE(T1, PREVIOUS) on both halves, then
 // no blending, ADD (ONE, ONE) or OVER (SRC_ALPHA, ONE_MINUS_SRC_ALPHA).
 //
-// Every other pass of the integer models (exact, truncate, swrast) without tests, masks,
-// logic op or fog, whose primary colour is one constant, runs as a register program
-// (register_kernels.hpp) where its blend allows: no blending or ONE + ONE into every format,
-// any blend into formats of 8-bit channels (not dithered, unless ONE + ONE); rgba16 blends
-// under exact and truncate only; the narrow formats (rgb565, rgba4444, rgba5551) take exact
-// and truncate, never dithered.
+// Every other pass of the integer models that has the shape of a register program runs as one
+// (register_programs.hpp).
 
 #include "compiler/plan.hpp"
 #include "runtime/combine.hpp"
