@@ -11,6 +11,7 @@
 
 #include <hwy/highway.h>
 
+#include "runtime/lane_arithmetic-inl.h"
 #include "runtime/lane_kernels.hpp"
 #include "runtime/pixel_convert.hpp"
 #include "runtime/span.hpp"
@@ -19,56 +20,7 @@ HWY_BEFORE_NAMESPACE();
 namespace passplan::runtime::lanes::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using D16 = hn::ScalableTag<std::uint16_t>;
-using V16 = hn::Vec<D16>;
-using DI16 = hn::ScalableTag<std::int16_t>;
 constexpr std::size_t capacity = std::size_t(span_capacity);
-
-// round(x/255) or floor(x/255) for x ≤ 65025: (x + b + ((x + b) >> 8)) >> 8, b = 128 or 1.
-template <RoundingModel model> HWY_INLINE V16 divide_255(D16 d, V16 x) {
-    const V16 biased = hn::Add(x, hn::Set(d, model == RoundingModel::Truncate ? 1 : 128));
-    return hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
-}
-
-// min(x·2^shift, 255²) for x ≤ 255²: x·2^shift wraps in 16 bits exactly when it exceeds the limit.
-HWY_INLINE V16 scale_product(D16 d, V16 x, int shift) {
-    if (shift == 0) return x;
-    const V16 one = hn::Set(d, std::uint16_t(255 * 255));
-    return hn::IfThenElse(hn::Gt(x, hn::Set(d, std::uint16_t((255 * 255) >> shift))), one, hn::ShiftLeftSame(x, shift));
-}
-
-// The old software rasterisers' product (a·(b + 1)) >> 8.
-HWY_INLINE V16 swrast_product(D16 d, V16 a, V16 b) { return hn::ShiftRight<8>(hn::Mul(a, hn::Add(b, hn::Set(d, 1)))); }
-
-template <RoundingModel model, CombineFunction function>
-HWY_INLINE V16 combine_vector(D16 d, V16 a0, V16 a1, V16 a2, int shift) {
-    const V16 max = hn::Set(d, 255);
-    constexpr bool swrast = model == RoundingModel::Swrast;
-    if constexpr (function == CombineFunction::Replace) {
-        return hn::Min(hn::ShiftLeftSame(a0, shift), max);
-    } else if constexpr (function == CombineFunction::Modulate) {
-        if constexpr (swrast) return hn::Min(hn::ShiftLeftSame(swrast_product(d, a0, a1), shift), max);
-        return divide_255<model>(d, scale_product(d, hn::Mul(a0, a1), shift));
-    } else if constexpr (function == CombineFunction::Add) {
-        return hn::Min(hn::ShiftLeftSame(hn::Add(a0, a1), shift), max);
-    } else if constexpr (function == CombineFunction::Subtract) {
-        return hn::Min(hn::ShiftLeftSame(hn::SaturatedSub(a0, a1), shift), max);
-    } else if constexpr (function == CombineFunction::AddSigned) {
-        // (2(a0 + a1) − 255)·2^shift halved: rounded half up by exact, floored by the others.
-        const DI16 di;
-        const auto twice = hn::ShiftLeftSame(
-            hn::Sub(hn::BitCast(di, hn::ShiftLeft<1>(hn::Add(a0, a1))), hn::Set(di, 255)), shift);
-        const auto rounded = model == RoundingModel::Exact ? hn::ShiftRight<1>(hn::Add(twice, hn::Set(di, 1)))
-                                                           : hn::ShiftRight<1>(twice);
-        return hn::BitCast(d, hn::Min(hn::Max(rounded, hn::Zero(di)), hn::Set(di, 255)));
-    } else { // Interpolate: a0·a2 + a1·(1 − a2)
-        const V16 inverse = hn::Sub(max, a2);
-        if constexpr (swrast)
-            return hn::Min(hn::ShiftLeftSame(hn::Add(swrast_product(d, a0, a2), swrast_product(d, a1, inverse)), shift),
-                           max);
-        return divide_255<model>(d, scale_product(d, hn::Add(hn::Mul(a0, a2), hn::Mul(a1, inverse)), shift));
-    }
-}
 
 template <RoundingModel model, CombineFunction function>
 void combine_span(const std::uint16_t* a0, const std::uint16_t* a1, const std::uint16_t* a2, std::uint16_t* out,
@@ -121,28 +73,13 @@ void dot3_model(int shift, const std::uint16_t* const (&first)[3], const std::ui
     const hn::ScalableTag<std::int32_t> d32;
     const hn::Rebind<std::uint16_t, decltype(d32)> d16;
     const std::size_t step = hn::Lanes(d32);
-    const auto c255 = hn::Set(d32, 255);
     for (std::size_t i = 0; i < count; i += step) {
-        auto signed_term = [&](const std::uint16_t* lanes) {
-            return hn::Sub(hn::ShiftLeft<1>(hn::PromoteTo(d32, hn::LoadU(d16, lanes + i))), c255);
-        };
-        hn::Vec<decltype(d32)> result;
-        if constexpr (model == RoundingModel::Swrast) {
-            // Each signed product shifted (arithmetically) by 8 instead of divided by 255.
-            auto sum = hn::Zero(d32);
-            for (int channel = 0; channel < 3; ++channel)
-                sum = hn::Add(sum, hn::ShiftRight<8>(hn::Mul(signed_term(first[channel]), signed_term(second[channel]))));
-            result = hn::Min(hn::Max(hn::ShiftLeftSame(sum, shift), hn::Zero(d32)), c255);
-        } else {
-            auto sum = hn::Zero(d32);
-            for (int channel = 0; channel < 3; ++channel)
-                sum = hn::Add(sum, hn::Mul(signed_term(first[channel]), signed_term(second[channel])));
-            // sum ≤ 3·255²: clamp to [0, 255²] after the scale, then round or floor over 255.
-            const auto clamped = hn::Min(hn::ShiftLeftSame(hn::Max(sum, hn::Zero(d32)), shift), hn::Set(d32, 255 * 255));
-            const auto biased = hn::Add(clamped, hn::Set(d32, model == RoundingModel::Truncate ? 1 : 128));
-            result = hn::ShiftRight<8>(hn::Add(biased, hn::ShiftRight<8>(biased)));
+        hn::Vec<decltype(d32)> a0[3], a1[3];
+        for (int channel = 0; channel < 3; ++channel) {
+            a0[channel] = hn::PromoteTo(d32, hn::LoadU(d16, first[channel] + i));
+            a1[channel] = hn::PromoteTo(d32, hn::LoadU(d16, second[channel] + i));
         }
-        hn::StoreU(hn::DemoteTo(d16, result), d16, out + i);
+        hn::StoreU(hn::DemoteTo(d16, dot3_vector<model>(d32, a0, a1, shift)), d16, out + i);
     }
 }
 
@@ -366,8 +303,6 @@ void InterleaveRgba16(const std::uint16_t* lanes, std::uint16_t* pixels, int cou
         for (std::size_t channel = 0; channel < 4; ++channel) pixels[4 * i + channel] = lanes[channel * capacity + i];
 }
 
-// Codes ≤ 255 as bytes (Highway 1.0 demotes signed 16-bit lanes to bytes, saturating).
-template <class D8> HWY_INLINE hn::Vec<D8> to_bytes(D8 d8, V16 codes) { return hn::DemoteTo(d8, hn::BitCast(DI16(), codes)); }
 
 // Lanes of codes ≤ 255 to interleaved bytes, and the masked store of StoreRgba16Masked on bytes.
 void NarrowRgba8(const std::uint16_t* lanes, std::uint8_t* pixels, int count) {
@@ -406,6 +341,81 @@ void StoreRgba8Masked(const std::uint16_t* const (&sources)[4], std::uint8_t* pi
     }
 }
 
+// Each pixel's red lane copied into its green and blue lanes, a byte shuffle inside 128-bit
+// blocks (vectors of whole pixels; the one-lane instruction set never calls it).
+HWY_INLINE V16 red_to_green_blue(D16 d, V16 value) {
+#if HWY_TARGET == HWY_SCALAR
+    (void)d;
+    return value;
+#else
+    const hn::Repartition<std::uint8_t, D16> bytes;
+    static constexpr std::uint8_t to_red[16] = {0, 1, 0, 1, 0, 1, 6, 7, 8, 9, 8, 9, 8, 9, 14, 15};
+    return hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(bytes, value), hn::LoadDup128(bytes, to_red)));
+#endif
+}
+
+// A fused pass into codes other than bytes of 8-bit values (FusedPixels): the lanes in the
+// pixels' order, as store_from_8, blend_integer (ONE + ONE) and blend_float compute them.
+template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fused_codes(const FusedPixels& pixels) {
+    const std::uint8_t* const first = pixels.first;
+    const std::uint8_t* const second = pixels.second;
+    const bool previous_first = pixels.previous_first;
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d), count = 4 * std::size_t(pixels.count); // a multiple of 4, or 1 (scalar)
+    auto fragment = [&](std::size_t at) {
+        V16 value = hn::PromoteTo(d, hn::LoadU(d8, first + at));
+        if constexpr (modulate) {
+            const V16 other = hn::PromoteTo(d, hn::LoadU(d8, second + at));
+            value = previous_first ? combine_vector<model, CombineFunction::Modulate>(d, value, other, other, 0)
+                                   : combine_vector<model, CombineFunction::Modulate>(d, other, value, other, 0);
+        }
+        return value;
+    };
+    std::size_t at = 0;
+    if (pixels.levels) {
+        std::uint8_t* const destination = pixels.destination;
+        std::uint16_t levels[HWY_MAX_BYTES / 2 + 4];
+        for (std::size_t k = 0; k < std::size(levels); ++k) levels[k] = pixels.levels[k % 4];
+        const V16 whole_pixels = hn::LoadU(d, levels); // every vector's, when `step` is a multiple of 4
+        for (; at + step <= count; at += step) {
+            const V16 max = step % 4 == 0 ? whole_pixels : hn::LoadU(d, levels + at % 4);
+            const V16 stored = hn::PromoteTo(d, hn::LoadU(d8, destination + at));
+            V16 code = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(
+                d, hn::Mul(fragment(at), max));
+            if constexpr (blend == FusedBlend::Add) code = hn::Min(max, hn::Add(stored, code));
+            code = hn::IfThenElse(hn::Eq(max, hn::Zero(d)), stored, code); // a channel not stored keeps its byte
+            hn::StoreU(to_bytes(d8, code), d8, destination + at);
+        }
+    } else if (pixels.words) {
+        std::uint16_t* const words = pixels.words;
+        for (; at + step <= count; at += step) {
+            const V16 code = hn::Mul(fragment(at), hn::Set(d, 257));
+            hn::StoreU(blend == FusedBlend::Add ? hn::SaturatedAdd(hn::LoadU(d, words + at), code) : code, d, words + at);
+        }
+    } else {
+        float* const floats = pixels.floats;
+        const hn::ScalableTag<double> dd;
+        const hn::Rebind<float, decltype(dd)> df;
+        const hn::Rebind<std::int32_t, decltype(dd)> di;
+        const hn::Rebind<std::uint16_t, decltype(dd)> du;
+        const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0), divisor = hn::Set(dd, 255.0);
+        auto clamp = [&](hn::Vec<decltype(dd)> x) {
+            return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
+        };
+        HWY_ALIGN std::uint16_t lanes[HWY_MAX_BYTES / 2];
+        for (; at + step <= count; at += step) {
+            hn::Store(fragment(at), d, lanes);
+            for (std::size_t j = 0; j < step; j += hn::Lanes(dd)) {
+                auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, lanes + j))), divisor);
+                if constexpr (blend == FusedBlend::Add) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + at + j)))));
+                hn::StoreU(hn::DemoteTo(df, x), df, floats + at + j);
+            }
+        }
+    }
+    return at / 4;
+}
+
 // A fused pass (lane_kernels.hpp): unit 0's texel, times unit 1's as MODULATE forms it,
 // blended onto the framebuffer's bytes, whole vectors of pixels at a time.
 template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fused_span(const FusedPixels& pixels) {
@@ -421,6 +431,9 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     const std::size_t step = hn::Lanes(d), count = std::size_t(pixels.count);
     const bool partial = luminance || writes != 15;
     std::size_t i = 0;
+    if constexpr (blend != FusedBlend::Over) {
+        if (pixels.levels || pixels.words || pixels.floats) return fused_codes<model, modulate, blend>(pixels);
+    }
     if constexpr (!modulate && blend == FusedBlend::Add) {
         if (!partial) {
             // Whole codes added, saturating at 255: the bytes as they are.
@@ -435,10 +448,12 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     }
     const V16 c255 = hn::Set(d, 255);
     if constexpr (blend != FusedBlend::Over) {
-        if (!luminance) {
+        if (!luminance || step >= 8) {
             // Every channel alike (no alpha read across the pixel): the bytes in order, no
             // transpose; `step` bytes a vector, a multiple of 4 or 1 (scalar). A channel the
             // format does not store keeps its byte: kept[k] is 0xFF where byte k is written.
+            // Luminance copies each pixel's red result into its green and blue lanes (a byte
+            // shuffle inside 128-bit blocks, so vectors of two pixels or more).
             std::uint8_t kept[HWY_MAX_BYTES + 4];
             for (std::size_t k = 0; k < sizeof kept; ++k) kept[k] = (writes >> (k % 4)) & 1u ? 0xFF : 0;
             std::size_t at = 0;
@@ -451,6 +466,7 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
                 }
                 if constexpr (blend == FusedBlend::Add) // to_bytes saturates the sum at 255
                     value = hn::Add(value, hn::PromoteTo(d, hn::LoadU(d8, destination + at)));
+                if (luminance) value = red_to_green_blue(d, value);
                 V8 bytes = to_bytes(d8, value);
                 if (partial)
                     bytes = hn::IfThenElse(hn::MaskFromVec(hn::LoadU(d8, kept + at % 4)), bytes, hn::LoadU(d8, destination + at));
@@ -496,16 +512,231 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
     return i;
 }
 
+#if HWY_TARGET != HWY_SCALAR
+HWY_INLINE V16 alpha_to_every_lane(D16 d, V16 value) {
+    const hn::Repartition<std::uint8_t, D16> bytes;
+    static constexpr std::uint8_t to_alpha[16] = {6, 7, 6, 7, 6, 7, 6, 7, 14, 15, 14, 15, 14, 15, 14, 15};
+    return hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(bytes, value), hn::LoadDup128(bytes, to_alpha)));
+}
+
+// A fused pass whose unit 1 is a FusedUnit, the lanes in the pixels' order (vectors of whole
+// pixels: the one-lane instruction set leaves every pixel to the caller).
+template <RoundingModel model, CombineFunction function, FusedBlend blend>
+std::size_t fused_unit_span(const FusedPixels& pixels) {
+    const std::uint8_t* const first = pixels.first;
+    const std::uint8_t* const second = pixels.second;
+    std::uint8_t* const destination = pixels.destination;
+    const FusedUnit unit = *pixels.unit;
+    const bool luminance = pixels.luminance;
+    const D16 d;
+    const hn::Rebind<std::uint8_t, D16> d8;
+    const std::size_t step = hn::Lanes(d), count = 4 * std::size_t(pixels.count);
+    if (step < 8) return 0;
+    auto per_pixel = [&](const std::uint16_t (&values)[4]) {
+        const std::uint16_t twice[8] = {values[0], values[1], values[2], values[3], values[0], values[1], values[2], values[3]};
+        return hn::LoadDup128(d, twice);
+    };
+    const std::uint16_t alpha_lane[4] = {0, 0, 0, 0xFFFF};
+    const auto alpha = hn::MaskFromVec(per_pixel(alpha_lane));
+    std::uint16_t written[4];
+    for (int c = 0; c < 4; ++c) written[c] = (pixels.writes >> c) & 1u ? 0xFFFF : 0;
+    const auto kept = hn::MaskFromVec(hn::Not(per_pixel(written)));
+    const bool partial = pixels.writes != 15;
+    V16 constant[3], complement[3];
+    for (int k = 0; k < 3; ++k) {
+        constant[k] = per_pixel(unit.constant[k]);
+        complement[k] = per_pixel(unit.complement[k]);
+    }
+    const bool alpha_differs = function == CombineFunction::Dot3Rgb ||
+                               (function != CombineFunction::Dot3Rgba &&
+                                (unit.alpha_function != function || unit.alpha_shift != unit.rgb_shift));
+    const int used = function == CombineFunction::Interpolate || unit.alpha_function == CombineFunction::Interpolate ? 3
+                     : function == CombineFunction::Replace && unit.alpha_function == CombineFunction::Replace ? 1
+                                                                                                               : 2;
+    const V16 c255 = hn::Set(d, 255);
+    // A general blend's patterns.
+    const FusedFactors factors = pixels.factors ? *pixels.factors : FusedFactors{};
+    const V16 factor_constant[2] = {per_pixel(factors.constant[0]), per_pixel(factors.constant[1])};
+    const V16 factor_complement[2] = {per_pixel(factors.complement[0]), per_pixel(factors.complement[1])};
+    std::uint16_t absent_lanes[4], absent_value[4] = {0, 0, 0, 255};
+    bool some_absent = false;
+    for (int c = 0; c < 4; ++c) {
+        absent_lanes[c] = factors.absent[c] ? 0xFFFF : 0;
+        some_absent = some_absent || factors.absent[c];
+    }
+    const auto absent = hn::MaskFromVec(per_pixel(absent_lanes));
+    const bool reads_alpha_across = factors.broadcast_alpha[0] || factors.broadcast_alpha[1] ||
+                                    factors.colour_source[0] == 4 || factors.colour_source[1] == 4;
+    const V16 absent_values = per_pixel(absent_value);
+    // `K` vectors at lane `at`: what the loop decides per unit, argument and factor it decides
+    // once for all of them.
+    auto run = [&](auto K_constant, std::size_t at) {
+        constexpr std::size_t K = decltype(K_constant)::value;
+        V16 sources[2][K];
+        for (std::size_t k = 0; k < K; ++k) {
+            sources[0][k] = hn::PromoteTo(d, hn::LoadU(d8, first + at + k * step));
+            sources[1][k] = second ? hn::PromoteTo(d, hn::LoadU(d8, second + at + k * step)) : sources[0][k];
+        }
+        V16 a[3][K];
+        for (int j = 0; j < 3; ++j) {
+            if (j >= used) {
+                for (std::size_t k = 0; k < K; ++k) a[j][k] = a[0][k];
+                continue;
+            }
+            const int colour = unit.colour_source[j], alpha_source = unit.alpha_source[j];
+            for (std::size_t k = 0; k < K; ++k) a[j][k] = colour == 2 ? constant[j] : sources[colour][k];
+            if (alpha_source != colour)
+                for (std::size_t k = 0; k < K; ++k)
+                    a[j][k] = hn::IfThenElse(alpha, alpha_source == 2 ? constant[j] : sources[alpha_source][k], a[j][k]);
+            for (std::size_t k = 0; k < K; ++k) a[j][k] = hn::Xor(a[j][k], complement[j]);
+        }
+        V16 value[K];
+        auto rgb_half = [&](int shift) { // called with a literal 0 for the common scale, its shifts folded away
+            for (std::size_t k = 0; k < K; ++k) {
+                if constexpr (function == CombineFunction::Dot3Rgb || function == CombineFunction::Dot3Rgba)
+                    value[k] = dot3_in_order<model>(d, a[0][k], a[1][k], shift, alpha);
+                else
+                    value[k] = combine_vector<model, function>(d, a[0][k], a[1][k], a[2][k], shift);
+            }
+        };
+        if (unit.rgb_shift == 0) rgb_half(0);
+        else rgb_half(unit.rgb_shift);
+        if (alpha_differs) {
+            V16 alpha_value[K];
+            auto alpha_half = [&](auto function_constant) {
+                for (std::size_t k = 0; k < K; ++k)
+                    alpha_value[k] = combine_vector<model, decltype(function_constant)::value>(d, a[0][k], a[1][k], a[2][k],
+                                                                                               unit.alpha_shift);
+            };
+            switch (unit.alpha_function) {
+            case CombineFunction::Replace: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Replace>{}); break;
+            case CombineFunction::Add: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Add>{}); break;
+            case CombineFunction::AddSigned: alpha_half(std::integral_constant<CombineFunction, CombineFunction::AddSigned>{}); break;
+            case CombineFunction::Subtract: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Subtract>{}); break;
+            case CombineFunction::Interpolate:
+                alpha_half(std::integral_constant<CombineFunction, CombineFunction::Interpolate>{});
+                break;
+            default: alpha_half(std::integral_constant<CombineFunction, CombineFunction::Modulate>{}); break;
+            }
+            for (std::size_t k = 0; k < K; ++k) value[k] = hn::IfThenElse(alpha, alpha_value[k], value[k]);
+        }
+        const bool reads = blend != FusedBlend::None || partial;
+        V16 stored[K];
+        for (std::size_t k = 0; k < K; ++k) stored[k] = reads ? hn::PromoteTo(d, hn::LoadU(d8, destination + at + k * step)) : value[k];
+        if constexpr (blend == FusedBlend::General) {
+            V16 framebuffer[K], source_alpha[K], destination_alpha[K];
+            for (std::size_t k = 0; k < K; ++k) {
+                framebuffer[k] = some_absent ? hn::IfThenElse(absent, absent_values, stored[k]) : stored[k];
+                source_alpha[k] = destination_alpha[k] = framebuffer[k];
+            }
+            if (reads_alpha_across) // a factor reads a pixel's alpha in its colour lanes
+                for (std::size_t k = 0; k < K; ++k) {
+                    source_alpha[k] = alpha_to_every_lane(d, value[k]);
+                    destination_alpha[k] = alpha_to_every_lane(d, framebuffer[k]);
+                }
+            auto base = [&](int f, int source, bool broadcast, V16 (&out)[K]) {
+                for (std::size_t k = 0; k < K; ++k) {
+                    switch (source) {
+                    case 1: out[k] = broadcast ? source_alpha[k] : value[k]; break;
+                    case 2: out[k] = broadcast ? destination_alpha[k] : framebuffer[k]; break;
+                    case 3: out[k] = factor_constant[f]; break;
+                    case 4: out[k] = hn::Min(source_alpha[k], hn::Sub(c255, destination_alpha[k])); break;
+                    default: out[k] = hn::Zero(d); break;
+                    }
+                }
+            };
+            V16 factor[2][K];
+            for (int f = 0; f < 2; ++f) {
+                base(f, factors.colour_source[f], factors.broadcast_alpha[f], factor[f]);
+                if (factors.colour_source[f] != factors.alpha_source[f] || factors.broadcast_alpha[f]) {
+                    V16 alpha_factor[K];
+                    base(f, factors.alpha_source[f], false, alpha_factor);
+                    for (std::size_t k = 0; k < K; ++k) factor[f][k] = hn::IfThenElse(alpha, alpha_factor[k], factor[f][k]);
+                }
+                for (std::size_t k = 0; k < K; ++k) factor[f][k] = hn::Xor(factor[f][k], factor_complement[f]);
+            }
+            auto apply = [&](BlendEquation equation, V16 (&out)[K]) {
+                switch (equation) {
+                case BlendEquation::Min:
+                    for (std::size_t k = 0; k < K; ++k) out[k] = hn::Min(value[k], framebuffer[k]);
+                    break;
+                case BlendEquation::Max:
+                    for (std::size_t k = 0; k < K; ++k) out[k] = hn::Max(value[k], framebuffer[k]);
+                    break;
+                default:
+                    for (std::size_t k = 0; k < K; ++k)
+                        out[k] = blend_vector<model>(d, equation, value[k], factor[0][k], framebuffer[k], factor[1][k]);
+                    break;
+                }
+            };
+            V16 blended[K];
+            apply(factors.equation[0], blended);
+            if (factors.equation[1] != factors.equation[0]) {
+                V16 alpha_blended[K];
+                apply(factors.equation[1], alpha_blended);
+                for (std::size_t k = 0; k < K; ++k) blended[k] = hn::IfThenElse(alpha, alpha_blended[k], blended[k]);
+            }
+            for (std::size_t k = 0; k < K; ++k) value[k] = blended[k];
+        } else if constexpr (blend == FusedBlend::Add) {
+            for (std::size_t k = 0; k < K; ++k) value[k] = hn::Min(hn::Add(value[k], stored[k]), c255);
+        } else if constexpr (blend == FusedBlend::Over) {
+            for (std::size_t k = 0; k < K; ++k) {
+                const V16 source_alpha = alpha_to_every_lane(d, value[k]);
+                const V16 x = hn::Add(hn::Mul(value[k], source_alpha), hn::Mul(stored[k], hn::Sub(c255, source_alpha)));
+                value[k] = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(d, x);
+            }
+        }
+        for (std::size_t k = 0; k < K; ++k) {
+            if (luminance) value[k] = red_to_green_blue(d, value[k]);
+            if (partial) value[k] = hn::IfThenElse(kept, stored[k], value[k]);
+            hn::StoreU(to_bytes(d8, value[k]), d8, destination + at + k * step);
+        }
+    };
+    std::size_t at = 0;
+    for (; at + 4 * step <= count; at += 4 * step) run(std::integral_constant<std::size_t, 4>{}, at);
+    for (; at + step <= count; at += step) run(std::integral_constant<std::size_t, 1>{}, at);
+    return at / 4;
+}
+
+template <RoundingModel model, FusedBlend blend> std::size_t fused_unit_function(const FusedPixels& pixels) {
+    switch (pixels.unit->rgb_function) {
+    case CombineFunction::Replace: return fused_unit_span<model, CombineFunction::Replace, blend>(pixels);
+    case CombineFunction::Add: return fused_unit_span<model, CombineFunction::Add, blend>(pixels);
+    case CombineFunction::AddSigned: return fused_unit_span<model, CombineFunction::AddSigned, blend>(pixels);
+    case CombineFunction::Subtract: return fused_unit_span<model, CombineFunction::Subtract, blend>(pixels);
+    case CombineFunction::Interpolate: return fused_unit_span<model, CombineFunction::Interpolate, blend>(pixels);
+    case CombineFunction::Dot3Rgb: return fused_unit_span<model, CombineFunction::Dot3Rgb, blend>(pixels);
+    case CombineFunction::Dot3Rgba: return fused_unit_span<model, CombineFunction::Dot3Rgba, blend>(pixels);
+    case CombineFunction::Modulate: break;
+    }
+    return fused_unit_span<model, CombineFunction::Modulate, blend>(pixels);
+}
+
+template <RoundingModel model> std::size_t fused_unit(FusedBlend blend, const FusedPixels& pixels) {
+    switch (blend) {
+    case FusedBlend::General: return fused_unit_function<model, FusedBlend::General>(pixels);
+    case FusedBlend::Add: return fused_unit_function<model, FusedBlend::Add>(pixels);
+    case FusedBlend::Over: return fused_unit_function<model, FusedBlend::Over>(pixels);
+    case FusedBlend::None: break;
+    }
+    return fused_unit_function<model, FusedBlend::None>(pixels);
+}
+#else
+template <RoundingModel model> std::size_t fused_unit(FusedBlend, const FusedPixels&) { return 0; }
+#endif
+
 template <RoundingModel model, bool modulate> std::size_t fused_blend(FusedBlend blend, const FusedPixels& pixels) {
     switch (blend) {
     case FusedBlend::Add: return fused_span<model, modulate, FusedBlend::Add>(pixels);
     case FusedBlend::Over: return fused_span<model, modulate, FusedBlend::Over>(pixels);
+    case FusedBlend::General: return 0; // only with a FusedUnit (fused_unit)
     case FusedBlend::None: break;
     }
     return fused_span<model, modulate, FusedBlend::None>(pixels);
 }
 
 template <RoundingModel model> std::size_t fused_model(FusedBlend blend, const FusedPixels& pixels) {
+    if (pixels.unit) return fused_unit<model>(blend, pixels);
     return pixels.second ? fused_blend<model, true>(blend, pixels) : fused_blend<model, false>(blend, pixels);
 }
 
