@@ -148,6 +148,26 @@ template <RoundingModel model> HWY_INLINE V16 dot3_in_order(D16 d, V16 a0, V16 a
 
 #endif
 
+// 8-bit codes into a float32 framebuffer: each of `count` aligned lanes (a whole number of
+// double vectors) as v/255, or with `add` clamp(v/255 + clamp(f, 0, 1), 0, 1) over the float f
+// stored there, in double and rounded to float once, as blend_float and convert_float
+// (blend.cpp) compute them.
+template <bool add> HWY_INLINE void store_codes_as_floats(const std::uint16_t* codes, std::size_t count, float* floats) {
+    const hn::ScalableTag<double> dd;
+    const hn::Rebind<float, decltype(dd)> df;
+    const hn::Rebind<std::int32_t, decltype(dd)> di;
+    const hn::Rebind<std::uint16_t, decltype(dd)> du;
+    const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0), divisor = hn::Set(dd, 255.0);
+    auto clamp = [&](hn::Vec<decltype(dd)> x) {
+        return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
+    };
+    for (std::size_t j = 0; j < count; j += hn::Lanes(dd)) {
+        auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, codes + j))), divisor);
+        if constexpr (add) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + j)))));
+        hn::StoreU(hn::DemoteTo(df, x), df, floats + j);
+    }
+}
+
 } // namespace passplan::runtime::lanes::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

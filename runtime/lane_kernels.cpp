@@ -395,22 +395,10 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
         }
     } else {
         float* const floats = pixels.floats;
-        const hn::ScalableTag<double> dd;
-        const hn::Rebind<float, decltype(dd)> df;
-        const hn::Rebind<std::int32_t, decltype(dd)> di;
-        const hn::Rebind<std::uint16_t, decltype(dd)> du;
-        const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0), divisor = hn::Set(dd, 255.0);
-        auto clamp = [&](hn::Vec<decltype(dd)> x) {
-            return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
-        };
         HWY_ALIGN std::uint16_t lanes[HWY_MAX_BYTES / 2];
         for (; at + step <= count; at += step) {
             hn::Store(fragment(at), d, lanes);
-            for (std::size_t j = 0; j < step; j += hn::Lanes(dd)) {
-                auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, lanes + j))), divisor);
-                if constexpr (blend == FusedBlend::Add) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + at + j)))));
-                hn::StoreU(hn::DemoteTo(df, x), df, floats + at + j);
-            }
+            store_codes_as_floats<blend == FusedBlend::Add>(lanes, step, floats + at);
         }
     }
     return at / 4;

@@ -269,24 +269,10 @@ HWY_INLINE void program_block(const RegisterProgram& program, Bank& bank, const 
             else hn::StoreU(code, d, words + k * n);
         }
     } else {
-        // Floats: v/255 in double, or clamp(v/255 + clamp(d, 0, 1), 0, 1) for ONE + ONE,
-        // rounded to float once, as blend_float and convert_float (blend.cpp) compute them.
-        auto* floats = static_cast<float*>(destination);
-        const hn::ScalableTag<double> dd;
-        const hn::Rebind<float, decltype(dd)> df;
-        const hn::Rebind<std::int32_t, decltype(dd)> di;
-        const hn::Rebind<std::uint16_t, decltype(dd)> du;
-        const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0), divisor = hn::Set(dd, 255.0);
-        auto clamp = [&](hn::Vec<decltype(dd)> x) {
-            return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
-        };
+        // Floats: v/255, or clamp(v/255 + clamp(d, 0, 1), 0, 1) for ONE + ONE.
         HWY_ALIGN std::uint16_t fragment[block * max_lanes];
         for (std::size_t k = 0; k < block; ++k) hn::Store(value[k], d, fragment + k * n);
-        for (std::size_t j = 0; j < block * n; j += hn::Lanes(dd)) {
-            auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, fragment + j))), divisor);
-            if constexpr (blending) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + j)))));
-            hn::StoreU(hn::DemoteTo(df, x), df, floats + j);
-        }
+        store_codes_as_floats<blending>(fragment, block * n, static_cast<float*>(destination));
     }
 }
 
