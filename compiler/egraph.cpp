@@ -32,26 +32,11 @@ ClassId EGraph::add(Node node) {
     return id;
 }
 
-ClassId EGraph::constant(const ir::Vec4& value) {
-    Node node;
-    node.op = Op::Constant;
-    node.value = value;
-    return add(std::move(node));
-}
+ClassId EGraph::constant(const ir::Vec4& value) { return add(ir::constant_node(value)); }
 
-ClassId EGraph::binary(Op op, ClassId a, ClassId b) {
-    Node node;
-    node.op = op;
-    node.operands = {a, b, 0};
-    return add(std::move(node));
-}
+ClassId EGraph::binary(Op op, ClassId a, ClassId b) { return add(ir::binary_node(op, a, b)); }
 
-ClassId EGraph::lerp(ClassId a, ClassId b, ClassId t) {
-    Node node;
-    node.op = Op::Lerp;
-    node.operands = {a, b, t};
-    return add(std::move(node));
-}
+ClassId EGraph::lerp(ClassId a, ClassId b, ClassId t) { return add(ir::lerp_node(a, b, t)); }
 
 ClassId EGraph::add_graph(const ir::Graph& graph, ir::NodeId node, std::map<ir::NodeId, ClassId>& done) {
     // Ids are topological: adding the nodes below in id order meets every operand first.

@@ -88,25 +88,35 @@ NodeId Graph::primary_color(std::optional<SourceLocation> where) {
     return add(std::move(node), where);
 }
 
-NodeId Graph::constant(Vec4 value, std::optional<SourceLocation> where) {
+Node constant_node(const Vec4& value) {
     Node node;
     node.op = Op::Constant;
     node.value = value;
-    return add(std::move(node), where);
+    return node;
 }
 
-NodeId Graph::binary(Op op, NodeId a, NodeId b, std::optional<SourceLocation> where) {
+Node binary_node(Op op, NodeId a, NodeId b) {
     Node node;
     node.op = op;
     node.operands = {a, b, 0};
-    return add(std::move(node), where);
+    return node;
 }
 
-NodeId Graph::lerp(NodeId a, NodeId b, NodeId t, std::optional<SourceLocation> where) {
+Node lerp_node(NodeId a, NodeId b, NodeId t) {
     Node node;
     node.op = Op::Lerp;
     node.operands = {a, b, t};
-    return add(std::move(node), where);
+    return node;
+}
+
+NodeId Graph::constant(Vec4 value, std::optional<SourceLocation> where) { return add(constant_node(value), where); }
+
+NodeId Graph::binary(Op op, NodeId a, NodeId b, std::optional<SourceLocation> where) {
+    return add(binary_node(op, a, b), where);
+}
+
+NodeId Graph::lerp(NodeId a, NodeId b, NodeId t, std::optional<SourceLocation> where) {
+    return add(lerp_node(a, b, t), where);
 }
 
 NodeId Graph::swizzle(NodeId a, std::array<std::uint8_t, 4> pattern, std::optional<SourceLocation> where) {

@@ -52,6 +52,12 @@ struct Node {
     friend bool operator==(const Node&, const Node&) = default;
 };
 
+// The nodes of a constant, a binary operation and a lerp, as every builder of nodes (the
+// graph's, the rewriter's, the e-graph's) adds them.
+Node constant_node(const Vec4& value);
+Node binary_node(Op op, NodeId a, NodeId b);
+Node lerp_node(NodeId a, NodeId b, NodeId t);
+
 struct NodeHash {
     std::size_t operator()(const Node& node) const;
 };

@@ -279,26 +279,11 @@ NodeId Rewriter::make(Node node) {
     return id;
 }
 
-NodeId Rewriter::constant(const Vec4& value) {
-    Node node;
-    node.op = Op::Constant;
-    node.value = value;
-    return make(std::move(node));
-}
+NodeId Rewriter::constant(const Vec4& value) { return make(ir::constant_node(value)); }
 
-NodeId Rewriter::binary(Op op, NodeId a, NodeId b) {
-    Node node;
-    node.op = op;
-    node.operands = {a, b, 0};
-    return make(std::move(node));
-}
+NodeId Rewriter::binary(Op op, NodeId a, NodeId b) { return make(ir::binary_node(op, a, b)); }
 
-NodeId Rewriter::lerp(NodeId a, NodeId b, NodeId t) {
-    Node node;
-    node.op = Op::Lerp;
-    node.operands = {a, b, t};
-    return make(std::move(node));
-}
+NodeId Rewriter::lerp(NodeId a, NodeId b, NodeId t) { return make(ir::lerp_node(a, b, t)); }
 
 NodeId Rewriter::swizzle(NodeId a, std::array<std::uint8_t, 4> pattern) {
     Node node;
