@@ -1,5 +1,7 @@
 #include "compiler/emit_c.hpp"
 
+#include "compiler/emit_support.hpp"
+
 #include "support/diagnostic.hpp"
 #include "support/identifier.hpp"
 
@@ -23,62 +25,12 @@ bool is_reserved_word(const std::string& name) {
     return words.count(name) > 0;
 }
 
-// Texture names become struct members: anything that is not a C identifier is spelt with '_',
-// and collisions get a number.
-class MemberNames {
-public:
-    std::string add(const std::string& texture) {
-        std::string name;
-        for (char c : texture) name += is_identifier_character(c) ? c : '_';
-        if (!is_identifier(name)) name = "t_" + name; // only a leading digit (or nothing) is left to fix
-        if (is_reserved_word(name)) name += "_";
-        std::string unique = name;
-        for (int suffix = 2; used_.count(unique); ++suffix) unique = name + "_" + std::to_string(suffix);
-        used_.insert(unique);
-        return unique;
-    }
-
-private:
-    std::set<std::string> used_;
-};
-
-// Text that goes inside a /* */ comment.
-std::string comment_text(std::string text) {
-    // Control characters (a NUL above all) become spaces: the comment stays one line of text.
-    for (char& c : text)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = ' ';
-    std::string safe;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        safe += text[i];
-        // Neither an early "*/" nor a trigraph ("??/") may appear.
-        if ((text[i] == '*' && i + 1 < text.size() && text[i + 1] == '/') ||
-            (text[i] == '?' && i + 1 < text.size() && text[i + 1] == '?'))
-            safe += ' ';
-    }
-    return safe;
-}
-
-std::string float_literal(double value) {
-    char text[40];
-    for (int precision = 1; precision <= 9; ++precision) {
-        std::snprintf(text, sizeof text, "%.*g", precision, value);
-        if (float(std::strtod(text, nullptr)) == float(value)) break;
-    }
-    std::string literal = text;
-    if (literal.find_first_of(".e") == std::string::npos) literal += ".0";
-    return literal + "f";
-}
-
 std::string unorm_literal(std::uint8_t value) { return std::to_string(value) + " / 255.0f"; }
 
 std::string hex_literal(std::uint32_t value) {
     char text[16];
     std::snprintf(text, sizeof text, "0x%xu", value);
     return text;
-}
-
-std::string counted(int count, const char* singular, const char* plural) {
-    return std::to_string(count) + " " + (count == 1 ? singular : plural);
 }
 
 std::string gl(std::string_view name) { return "GL_" + std::string(name); }
@@ -241,7 +193,7 @@ private:
     }
 
     void name_members() {
-        MemberNames names;
+        IdentifierNames names(is_reserved_word);
         for (const TextureMember& member : texture_members(plan_)) {
             switch (member.kind) {
             case TextureMember::Kind::Input: member_[member.name] = names.add(member.name); break;

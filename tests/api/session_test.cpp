@@ -429,7 +429,7 @@ TEST(Session, BadProgramsTargetsAndPlansAreLocatedInputErrors) {
         EXPECT_EQ(std::string(error.what()), "<expr>:1:4: error: expected an operand after '+'\nA +\n   ^\n");
     }
     EXPECT_EQ(message_of([] { compile("AB", "nosuch"); }),
-              "unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, mesa-gles11; or give a file "
+              "unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, m3g, mesa-gles11; or give a file "
               "ending in .json)");
     try {
         load_plan("not json", "p.json");

@@ -292,7 +292,7 @@ TEST(AnalyzeCommand, BadInputExitsTwoAndWritesNothing) {
         std::string message;
     };
     const std::vector<Case> cases{
-        {"AB -t nope", "passplan: error: unknown target 'nope' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, mesa-gles11; or "
+        {"AB -t nope", "passplan: error: unknown target 'nope' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, m3g, mesa-gles11; or "
                        "give a file ending in .json)\n"},
         {"AB --optimize fast", "passplan: error: unknown --optimize 'fast' (use time, error or balanced)\n"},
         {"AB --formats rgba9", "passplan: error: unknown framebuffer format 'rgba9' in --formats (use rgba8888, rgb888, "

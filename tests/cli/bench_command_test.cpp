@@ -244,7 +244,7 @@ void expect_input_error(const std::string& name, const std::string& arguments, c
 TEST(BenchCommand, BadFlagsAreInputErrors) {
     expect_input_error("bench-target", "--quick --targets gles11,nosuch",
                        "passplan: error: unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, "
-                       "gles11-ext, mesa-gles11; or give a file ending in .json)\n");
+                       "gles11-ext, m3g, mesa-gles11; or give a file ending in .json)\n");
     expect_input_error("bench-repeat", "--quick --repeat 0",
                        "passplan: error: --repeat must be a whole number from 1 to 1000 (got '0')\n");
     expect_input_error("bench-repeat-huge", "--quick --repeat 1000000000",

@@ -104,6 +104,24 @@ TEST(CompileCommand, CSourceSetsTheCombinersAndTheAdditiveBlend) {
     EXPECT_GT(source.find("glBlendFunc(GL_ONE, GL_ONE);"), source.find("/* pass 2 -> framebuffer"));
 }
 
+TEST(CompileCommand, JavaBuildsTheM3gObjectsInAClassNamedAfterTheFile) {
+    const std::string folder = scratch_directory("compile-java");
+    auto result = run_passplan("compile ABC --target m3g --format java -o " + shell_quote(folder + "/Effect.java"));
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    const std::string source = read_file(folder + "/Effect.java");
+    EXPECT_NE(source.find("public final class Effect {"), std::string::npos) << source;
+    EXPECT_NE(source.find("public static Step[] steps(Image2D A, Image2D B, Image2D C)"), std::string::npos) << source;
+    EXPECT_NE(source.find("compositing.setBlending(CompositingMode.MODULATE);"), std::string::npos) << source;
+    auto to_stdout = run_passplan("compile ABC --target m3g --format java");
+    EXPECT_NE(to_stdout.out.find("public final class PassplanPlan {"), std::string::npos);
+    // GL ES 1.1's plan of AB + CD combines: no M3G class, exit 2, no file.
+    auto refused = run_passplan("compile 'AB + CD' --target gles11 --format java -o " + shell_quote(folder + "/Sum.java"));
+    EXPECT_EQ(refused.exit_status, 2);
+    EXPECT_EQ(refused.err, "passplan: error: step 1 combines unit 0 with GL_COMBINE, which M3G's Texture2D has not; the M3G "
+                           "emitter writes M3G 1.1 calls\n");
+    EXPECT_FALSE(std::filesystem::exists(folder + "/Sum.java"));
+}
+
 TEST(CompileCommand, BadInputExitsTwoWithTheMessageAndNoFile) {
     const std::string folder = scratch_directory("compile-errors");
     const std::string out = " -o " + shell_quote(folder + "/out.txt");
@@ -114,7 +132,7 @@ TEST(CompileCommand, BadInputExitsTwoWithTheMessageAndNoFile) {
     const Case cases[] = {
         {"compile 'A +'", "<expr>:1:4: error: expected an operand after '+'\nA +\n   ^\n"},
         {"compile 'AB' --target nosuch",
-         "passplan: error: unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, mesa-gles11; or give a "
+         "passplan: error: unknown target 'nosuch' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, m3g, mesa-gles11; or give a "
          "file ending in .json)\n"},
         {"compile", "passplan: error: no expression given (pass one, or -f FILE)\n"},
         {"compile 'AB' --bogus",
@@ -130,7 +148,7 @@ TEST(CompileCommand, BadInputExitsTwoWithTheMessageAndNoFile) {
     }
     auto format = run_passplan("compile 'AB' --format yaml" + out);
     EXPECT_EQ(format.exit_status, 2);
-    EXPECT_EQ(format.err, "passplan: --format: yaml not in {text,json,c}\n"
+    EXPECT_EQ(format.err, "passplan: --format: yaml not in {text,json,c,java}\n"
                           "Run 'passplan --help' for the commands and their flags.\n");
     EXPECT_TRUE(std::filesystem::is_empty(folder));
 }

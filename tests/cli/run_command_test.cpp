@@ -318,7 +318,7 @@ TEST(RunCommandErrors, UnknownTarget) {
     const std::string folder = scratch_directory("run-error-target");
     expect_failure(run_failing(folder, "run 'AB'" + gradient_pairs + " --target gles99"),
                    "passplan: error: unknown target 'gles99' (built-in targets: gl11, gl13, gl14, gles11, "
-                   "gles11-ext, mesa-gles11; or give a file ending in .json)\n");
+                   "gles11-ext, m3g, mesa-gles11; or give a file ending in .json)\n");
 }
 
 TEST(RunCommandErrors, UnknownFramebufferFormat) {

@@ -82,6 +82,15 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gl11", "A * color", 1, 0},
     {"gl11", "A + B", 2, 0},
     {"gl11", "0.5A", 1, 0},
+    // m3g: two classic units and five blend presets. ABC multiplies by MODULATE (ZERO,
+    // SRC_COLOR); 2AB doubles by MODULATE_X2 (DST_COLOR, SRC_COLOR), as the units cannot scale.
+    {"m3g", "A", 1, 0},
+    {"m3g", "AB", 1, 0},
+    {"m3g", "A * color", 1, 0},
+    {"m3g", "0.5A", 1, 0},
+    {"m3g", "ABC", 2, 0},
+    {"m3g", "ABCD", 2, 0},
+    {"m3g", "2AB", 2, 0},
 };
 
 std::vector<PassCountRow> es_pass_count_rows() {

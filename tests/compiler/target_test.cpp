@@ -107,8 +107,8 @@ TEST(TargetFile, AnUnreadableFileIsAnInputError) {
     EXPECT_THROW(load_target_file(golden_dir + "/no_such_file.json"), InputError);
 }
 
-TEST(BuiltinTargets, AreTheFiveDocumentedOnes) {
-    EXPECT_EQ(builtin_target_names(), (std::vector<std::string>{"gl11", "gl13", "gl14", "gles11", "gles11-ext", "mesa-gles11"}));
+TEST(BuiltinTargets, AreTheDocumentedOnes) {
+    EXPECT_EQ(builtin_target_names(), (std::vector<std::string>{"gl11", "gl13", "gl14", "gles11", "gles11-ext", "m3g", "mesa-gles11"}));
 }
 
 // The library carries the files' texts; they must be the files in the source tree, and each
@@ -120,6 +120,25 @@ TEST(BuiltinTargets, EmbeddedTextsAreTheSourceFiles) {
         EXPECT_EQ(builtin_target(text.name), load_target_file(path)) << text.name;
         EXPECT_EQ(builtin_target(text.name).name, text.name);
     }
+}
+
+// M3G 1.1: Texture2D's five functions on two units, CompositingMode's presets as M3G
+// implementations on GL set them, and neither stencil nor temporaries.
+TEST(BuiltinTargets, M3gHasTheClassicFunctionsAndTheFiveBlendPresets) {
+    Target target = builtin_target("m3g");
+    EXPECT_EQ(target.texture_units, 2);
+    EXPECT_EQ(target.combiner.kind, CombinerKind::TexEnv);
+    EXPECT_EQ(target.combiner.texenv_modes, (std::vector{TexEnvMode::Replace, TexEnvMode::Modulate, TexEnvMode::Decal,
+                                                         TexEnvMode::Blend, TexEnvMode::Add}));
+    using F = BlendFactor;
+    EXPECT_EQ(target.blend.pairs, (std::vector<std::pair<F, F>>{{F::One, F::Zero}, {F::SrcAlpha, F::OneMinusSrcAlpha},
+                                                               {F::SrcAlpha, F::One}, {F::Zero, F::SrcColor},
+                                                               {F::DstColor, F::SrcColor}}));
+    EXPECT_EQ(target.blend.equations, std::vector{BlendEquation::Add});
+    EXPECT_FALSE(target.allows_blend(F::One, F::One, BlendEquation::Add));
+    EXPECT_FALSE(target.allows_blend(F::DstColor, F::Zero, BlendEquation::Add));
+    EXPECT_EQ(target.framebuffer.stencil_bits, 0);
+    EXPECT_EQ(target.temporaries.max_temporaries, 0);
 }
 
 TEST(BuiltinTargets, Gl11IsOneUnitOfClassicTextureEnvironments) {
@@ -224,7 +243,7 @@ TEST(ResolveTarget, AnUnknownNameListsTheBuiltins) {
         FAIL();
     } catch (const InputError& error) {
         EXPECT_EQ(error.diagnostic().render(),
-                  "passplan: error: unknown target 'gles2' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, mesa-gles11; or give "
+                  "passplan: error: unknown target 'gles2' (built-in targets: gl11, gl13, gl14, gles11, gles11-ext, m3g, mesa-gles11; or give "
                   "a file ending in .json)\n");
     }
 }

@@ -4,6 +4,7 @@
 #include "compiler/bound.hpp"
 #include "compiler/compile.hpp"
 #include "compiler/emit_c.hpp"
+#include "compiler/emit_m3g.hpp"
 #include "compiler/emit_text.hpp"
 #include "compiler/plan_json.hpp"
 #include "compiler/target.hpp"
@@ -75,6 +76,10 @@ Finding check_compiled(const plan::Plan& plan, const std::string& what) {
     } catch (const InputError&) {
     }
     try {
+        plan::emit_m3g(plan); // refuses plans M3G cannot express
+    } catch (const InputError&) {
+    }
+    try {
         compiler::bound_plan(plan);
     } catch (const InputError& error) {
         return what + ": the compiler's plan has no bound:\n" + error.diagnostic().render();
@@ -85,7 +90,8 @@ Finding check_compiled(const plan::Plan& plan, const std::string& what) {
 const compiler::Target& builtin(std::string_view name) {
     static const compiler::Target gles11 = compiler::builtin_target("gles11");
     static const compiler::Target gl13 = compiler::builtin_target("gl13");
-    return name == "gles11" ? gles11 : gl13;
+    static const compiler::Target m3g = compiler::builtin_target("m3g");
+    return name == "gles11" ? gles11 : name == "gl13" ? gl13 : m3g;
 }
 
 } // namespace
@@ -119,7 +125,8 @@ Finding check_compile(std::string_view input) {
     // finishes greedily, the path a large budget reaches only on larger inputs.
     compiler::CompileOptions options;
     options.schedule.search_budget = 2000;
-    for (std::string_view name : {"gles11", "gl13"}) {
+    // m3g: classic modes and blend presets, whose plans the M3G emitter writes.
+    for (std::string_view name : {"gles11", "gl13", "m3g"}) {
         compiler::Compiled compiled;
         try {
             compiled = compiler::compile(input, "<fuzz>", builtin(name), options);
@@ -142,6 +149,10 @@ Finding check_plan(std::string_view input) {
     plan::emit_text(plan);
     try {
         plan::emit_c(plan);
+    } catch (const InputError&) {
+    }
+    try {
+        plan::emit_m3g(plan);
     } catch (const InputError&) {
     }
     try {

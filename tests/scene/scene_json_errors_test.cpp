@@ -160,7 +160,7 @@ TEST(SceneJsonErrors, UnknownNames) {
               "rgb565, rgba4444, rgba5551, l8, a8, rgba16 or float32");
     EXPECT_EQ(header_of(with(R"("objects": [)", R"("target": "gles2", "objects": [)")),
               "s.json:5:13: error: /target: unknown target 'gles2' (built-in targets: gl11, gl13, gl14, gles11, "
-              "gles11-ext, mesa-gles11; or give a file ending in .json)");
+              "gles11-ext, m3g, mesa-gles11; or give a file ending in .json)");
     EXPECT_EQ(header_of(with(R"("objects": [)", R"("target": "mine.json", "objects": [)")),
               "s.json:5:13: error: /target: no such target file 'mine.json' (" + source_dir + "/mine.json)");
     EXPECT_EQ(header_of(with(R"("objects": [)", R"("rounding": "nearest", "objects": [)")),
