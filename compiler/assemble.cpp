@@ -250,6 +250,8 @@ Assembled assemble(const ir::Graph& graph, const Target& target, const Schedule&
             if (copy) assembled.meaning.temporaries.emplace_back(copy->temporary, copy->value);
     }
     record_inputs(plan, target);
+    for (const auto& name : plan.textures)
+        if (graph.rgb_inputs.count(name)) plan.texture_formats[name] = TextureFormat::Rgb;
     return assembled;
 }
 

@@ -27,7 +27,10 @@ std::string_view name_of(ErrorSourceKind kind) {
 }
 
 ErrorBound bound_plan(const plan::Plan& plan, RoundingModel model, PixelFormat format, const BoundFacts& facts) {
-    return bound_interpreter::Interpreter(plan, model, format, facts).run();
+    if (plan.texture_formats.empty()) return bound_interpreter::Interpreter(plan, model, format, facts).run();
+    BoundFacts bound_as_planned = facts; // the plan binds these inputs so, whatever the images are
+    for (const auto& [name, base_format] : plan.texture_formats) bound_as_planned.texture_formats[name] = base_format;
+    return bound_interpreter::Interpreter(plan, model, format, bound_as_planned).run();
 }
 
 namespace {

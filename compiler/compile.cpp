@@ -51,6 +51,9 @@ std::tuple<int, int, int> plan_cost(const plan::Plan& plan) {
 // the target cannot compute it.
 Assembled plan_graph(ir::Graph& g, const Target& target, const CompileOptions& options) {
     const ir::Output output = g.output;
+    // Classic modes pass alpha through a unit whose texture is RGB: the inputs whose alpha
+    // is never read are bound so (GL_COMBINE gains nothing from it).
+    g.rgb_inputs = target.has_combine() ? std::set<std::string>{} : ir::inputs_without_alpha_reads(g);
 
     Scheduler scheduler(g, target, options.schedule);
     auto schedule_group = [&](Scheduler& with, ir::NodeId node, ChannelGroup group, const char* name) {

@@ -263,7 +263,10 @@ private:
         bool any = false;
         for (const auto& texture : plan_.textures) {
             const std::string& member = member_.at(texture);
-            text += "    GLuint " + member + ";" + (member != texture ? " /* " + comment_text(texture) + " */" : "") + "\n";
+            std::string note = member != texture ? comment_text(texture) : "";
+            if (auto format = plan_.texture_formats.find(texture); format != plan_.texture_formats.end())
+                note += (note.empty() ? "" : ", ") + std::string("a ") + gl(name_of(format->second)) + " texture";
+            text += "    GLuint " + member + ";" + (note.empty() ? "" : " /* " + note + " */") + "\n";
             any = true;
         }
         for (const auto& [member, format] : temporaries_) {

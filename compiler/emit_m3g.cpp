@@ -53,6 +53,18 @@ const char* texture_function(TexEnvMode mode) {
     return nullptr;
 }
 
+// Image2D's name of a base format.
+const char* m3g_image_format(TextureFormat format) {
+    switch (format) {
+    case TextureFormat::Alpha: return "ALPHA";
+    case TextureFormat::Luminance: return "LUMINANCE";
+    case TextureFormat::LuminanceAlpha: return "LUMINANCE_ALPHA";
+    case TextureFormat::Rgb: return "RGB";
+    case TextureFormat::Rgba: break;
+    }
+    return "RGBA";
+}
+
 // The CompositingMode preset of one (source, destination) pair, or null.
 const char* blend_preset(BlendFactor source, BlendFactor destination) {
     using F = BlendFactor;
@@ -123,7 +135,14 @@ private:
                 " * across it on every texture unit, using step.appearance. When step.vertexColor is false\n"
                 " * the quad has no colour array and its VertexBuffer's default colour is step.defaultColor;\n"
                 " * when true its vertex colours are the `color` input. For a clear, call\n"
-                " * Graphics3D.clear(step.clear). Inputs are Image2D.RGBA images of power-of-two size.\n";
+                " * Graphics3D.clear(step.clear). Inputs are Image2D images of power-of-two size, RGBA\n"
+                " * unless listed here:\n";
+        bool any = false;
+        for (const auto& [name, format] : plan_.texture_formats) {
+            text += " *   " + comment_text(name, SourceLanguage::Java) + ": Image2D." + m3g_image_format(format) + "\n";
+            any = true;
+        }
+        if (!any) text += " *   (none)\n";
         if (uses_fog(plan_))
             text += " * Where a pass fogs, the quad's vertices lie at the fog coordinate c as their eye distance.\n";
         text += " */\n";

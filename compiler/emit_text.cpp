@@ -235,7 +235,11 @@ std::string header_text(const Plan& plan) {
     if (plan.stencil_bits > 0) buffers += ", stencil " + std::to_string(plan.stencil_bits);
     buffers += ", " + std::string(name_of(plan.rounding)) + " rounding";
     std::string inputs;
-    for (const auto& texture : plan.textures) inputs += (inputs.empty() ? "" : ", ") + texture;
+    for (const auto& texture : plan.textures) {
+        inputs += (inputs.empty() ? "" : ", ") + texture;
+        if (auto format = plan.texture_formats.find(texture); format != plan.texture_formats.end())
+            inputs += " (bound " + std::string(name_of(format->second)) + ")";
+    }
     if (plan.uses_primary_color) inputs += inputs.empty() ? "color" : ", color";
     return pad("expression", label_width) + plan.expression + "\n" +
            pad("target", label_width) + (plan.target.empty() ? "-" : plan.target) + " (" + buffers + ")\n" +

@@ -158,6 +158,37 @@ std::vector<NodeId> live_nodes(const Graph& graph) {
 
 std::vector<NodeId> nodes_below(const Graph& graph, NodeId node) { return reachable_from(graph, {node}); }
 
+std::set<std::string> inputs_without_alpha_reads(const Graph& graph) {
+    std::set<std::string> inputs, alpha_read;
+    if (graph.size() == 0) return inputs;
+    // The channels of each node some output needs, as bits r = 1, g = 2, b = 4, a = 8, swept
+    // from the last node down: operands are added before the nodes that use them.
+    std::vector<std::uint8_t> needed(graph.size(), 0);
+    needed[graph.output.rgb] |= 0x7;
+    needed[graph.output.alpha] |= 0x8;
+    for (NodeId id = NodeId(graph.size()); id-- > 0;) {
+        const Node& node = graph[id];
+        const std::uint8_t mask = needed[id];
+        if (node.op == Op::Texture && mask != 0) {
+            inputs.insert(node.name);
+            if (mask & 0x8) alpha_read.insert(node.name);
+        }
+        if (mask == 0) continue;
+        for (int k = 0; k < arity(node.op); ++k) {
+            std::uint8_t operand = mask;
+            if (node.op == Op::Dot3) operand = 0x7;
+            if (node.op == Op::Swizzle) {
+                operand = 0;
+                for (int c = 0; c < 4; ++c)
+                    if (mask & (1u << c)) operand |= std::uint8_t(1u << node.pattern[std::size_t(c)]);
+            }
+            needed[node.operands[std::size_t(k)]] |= operand;
+        }
+    }
+    for (const auto& name : alpha_read) inputs.erase(name);
+    return inputs;
+}
+
 void fail_at(const Graph& graph, NodeId node, const std::string& message) {
     auto where = graph.location(node);
     if (!where) throw InputError(Diagnostic{graph.source_name, std::nullopt, message, ""});

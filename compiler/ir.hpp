@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -97,6 +98,10 @@ public:
     // caret at a node's source.
     std::string source_name;
     std::string source_text;
+    // Inputs the plan binds as RGB textures (set before planning for classic-mode targets:
+    // inputs whose alpha no output reads). In classic modes such a unit passes the previous
+    // alpha through, whatever its function.
+    std::set<std::string> rgb_inputs;
 
 private:
     std::vector<Node> nodes_;
@@ -109,6 +114,10 @@ std::vector<NodeId> live_nodes(const Graph& graph);
 
 // The node ids reachable from `node`, itself included, in topological order.
 std::vector<NodeId> nodes_below(const Graph& graph, NodeId node);
+
+// The input textures the outputs read only the red, green or blue of: no path from
+// output.alpha, nor through a swizzle or DOT3 from output.rgb, reads their alpha.
+std::set<std::string> inputs_without_alpha_reads(const Graph& graph);
 
 // A diagnostic pointing at a node's source (or at the whole program when it has none).
 [[noreturn]] void fail_at(const Graph& graph, NodeId node, const std::string& message);

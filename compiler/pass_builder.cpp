@@ -207,9 +207,11 @@ bool PassBuilder::build_stages(const PassHalf* rgb, const PassHalf* alpha, const
             // A classic mode sets RGB and alpha together.
             if (rgb_stage && alpha_stage) {
                 if (!(alpha_stage->classic_alpha_modes & classic_mode_bit(*rgb_stage->classic))) return false;
-            } else if (rgb && (alpha || rgb->source_alpha)) {
+            } else if (rgb && (alpha || rgb->source_alpha) &&
+                       !(rgb_stage && graph_.rgb_inputs.count(bound[std::size_t(k)]))) {
                 // One half would need a pass-through, which classic modes lack (an
-                // alpha read as a blend factor counts: REPLACE would overwrite it).
+                // alpha read as a blend factor counts: REPLACE would overwrite it), but for
+                // a texture bound RGB, whose every mode keeps the previous alpha.
                 return false;
             }
             if (!rgb_stage && !alpha_stage) return false;

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <variant>
@@ -200,6 +201,9 @@ struct Plan {
     int stencil_bits = 0;                       // 0: no stencil buffer
     std::vector<std::string> textures;          // inputs the caller binds, by name
     bool uses_primary_color = false;            // whether `color` must be bound
+    // Inputs bound with another base format than RGBA, by name: an input whose alpha the
+    // expression never reads may be bound RGB, so that classic modes pass alpha through.
+    std::map<std::string, TextureFormat> texture_formats;
     std::vector<Step> steps;
 
     friend bool operator==(const Plan&, const Plan&) = default;

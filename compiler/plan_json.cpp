@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <map>
 #include <optional>
 #include <tuple>
 #include <type_traits>
@@ -40,7 +41,11 @@ template <class T> Json value_json(const T& value) {
     else if constexpr (IsOptional<T>::value) return value ? value_json(*value) : Json(nullptr);
     else if constexpr (std::is_same_v<T, Step>)
         return std::visit([](const auto& step) { return step_json(step); }, value);
-    else if constexpr (IsSequence<T>::value) {
+    else if constexpr (std::is_same_v<T, std::map<std::string, TextureFormat>>) {
+        Json json = Json::object();
+        for (const auto& [name, format] : value) json[name] = value_json(format);
+        return json;
+    } else if constexpr (IsSequence<T>::value) {
         Json json = Json::array();
         for (const auto& entry : value) json.push_back(value_json(entry));
         return json;

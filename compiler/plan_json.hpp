@@ -56,6 +56,12 @@ constexpr Field<S, M> object_field(std::string_view name, M S::*member, std::str
     return {name, member, -unbounded, unbounded, what, nullptr};
 }
 
+// A member written only when `written` holds (the reader accepts it always).
+template <class S, class M>
+constexpr Field<S, M> optional_field(std::string_view name, M S::*member, bool (*written)(const S&)) {
+    return {name, member, -unbounded, unbounded, "", written};
+}
+
 // What the writer and the reader ask of a member's type: optional, or a sequence.
 template <class T> struct IsOptional : std::false_type {};
 template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
@@ -165,12 +171,16 @@ template <> struct Fields<Clear> {
                                              field("stencil", &Clear::stencil, 0, max_uint32)};
 };
 
+// Plans that bind every input RGBA leave texture_formats out.
+inline bool has_texture_formats(const Plan& plan) { return !plan.texture_formats.empty(); }
+
 template <> struct Fields<Plan> {
     static constexpr auto table = std::tuple{
         field("version", &Plan::version), field("target", &Plan::target), field("expression", &Plan::expression),
         field("framebuffer", &Plan::framebuffer), field("rounding", &Plan::rounding),
         field("depth_bits", &Plan::depth_bits, 0, 32), field("stencil_bits", &Plan::stencil_bits, 0, 32),
         field("textures", &Plan::textures), field("uses_primary_color", &Plan::uses_primary_color),
+        optional_field("texture_formats", &Plan::texture_formats, &has_texture_formats),
         object_field("steps", &Plan::steps, "a step")};
 };
 

@@ -65,6 +65,10 @@ public:
                 plan.textures = texture_list(root);
                 return true;
             }
+            if (key == "texture_formats") {
+                plan.texture_formats = texture_formats(root, plan.textures);
+                return true;
+            }
             if (key != "steps") return false;
             framebuffer_ = plan.framebuffer;
             inputs_.insert(plan.textures.begin(), plan.textures.end());
@@ -149,8 +153,10 @@ private:
                                           accepted_fields<T>());
             read_object(object, key, out);
         } else {
-            // Lists are read by their struct's reader, which checks their length and entries.
-            static_assert(IsSequence<T>::value, "a plan field of a type the reader does not know");
+            // Lists (and the plan's texture_formats) are read by their struct's reader, which
+            // checks their length and entries.
+            static_assert(IsSequence<T>::value || std::is_same_v<T, std::map<std::string, TextureFormat>>,
+                          "a plan field of a type the reader does not know");
         }
     }
 
@@ -228,6 +234,25 @@ private:
             names.push_back(name);
         }
         return names;
+    }
+
+    // {"C": "RGB", ...}: each name one of the plan's inputs, each value a base format.
+    std::map<std::string, TextureFormat> texture_formats(const JsonObjectReader& root,
+                                                         const std::vector<std::string>& textures) const {
+        std::map<std::string, TextureFormat> formats;
+        const Json* object = root.find("texture_formats");
+        if (!object) return formats;
+        if (!object->is_object())
+            root.fail("texture_formats", "'texture_formats' must be an object of input names and base formats, not " +
+                                             json_type_phrase(*object));
+        const std::string pointer = root.child("texture_formats");
+        for (auto it = object->begin(); it != object->end(); ++it) {
+            const std::string entry = json_pointer_child(pointer, it.key());
+            if (std::find(textures.begin(), textures.end(), it.key()) == textures.end())
+                root.fail_at(entry, "'texture_formats' names '" + it.key() + "', which is not one of the plan's textures");
+            formats[it.key()] = enum_value<TextureFormat>(root, it.value(), entry, it.key());
+        }
+        return formats;
     }
 
     // Temporaries are known before the steps are read so that a read before the write can

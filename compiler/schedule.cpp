@@ -222,6 +222,11 @@ std::vector<Scheduler::Decomposition> Scheduler::decompositions(NodeId node, Cha
             };
             if (has_positive(chosen) && has_positive(rest)) {
                 add(BlendForm::Add, sum(chosen), sum(rest));
+                // Without (ONE, ONE), (SRC_ALPHA, ONE) adds a pass whose alpha is 1, as
+                // units of RGB-bound textures keep a primary alpha of 1 (M3G's ALPHA_ADD).
+                if (group == ChannelGroup::Rgb && !graph_.rgb_inputs.empty() &&
+                    realizations(BlendForm::Add, group, target_).empty())
+                    add(BlendForm::AddTimesSourceAlpha, sum(chosen), sum(rest), graph_.constant(1.0));
                 // F + P·s.aaa: one term scaled by a uniform factor is (SRC_ALPHA, ONE).
                 if (group == ChannelGroup::Rgb && chosen.size() == 1 && chosen[0].second &&
                     graph_[chosen[0].first].op == Op::Multiply) {

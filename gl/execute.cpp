@@ -2,6 +2,7 @@
 
 #include "compiler/base_format.hpp"
 #include "compiler/pixel_format.hpp"
+#include "runtime/binding_check.hpp"
 #include "support/diagnostic.hpp"
 
 #include <GLES/gl.h>
@@ -354,7 +355,9 @@ private:
         for (const std::string& name : plan_.textures) {
             const auto found = bindings_.textures.find(name);
             if (found == bindings_.textures.end()) throw InputError("no binding for texture '" + name + "'");
-            const runtime::Texture& texture = found->second;
+            // Uploaded in the base format the plan binds it as (Plan::texture_formats).
+            std::optional<runtime::Texture> rebased;
+            const runtime::Texture& texture = runtime::as_planned(plan_, name, found->second, rebased);
             if (!geometry_ && (texture.width != width_ || texture.height != height_))
                 throw InputError("texture '" + name + "' is " + std::to_string(texture.width) + "x" +
                                  std::to_string(texture.height) + ", not the framebuffer's size");

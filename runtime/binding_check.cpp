@@ -25,4 +25,13 @@ void check_bindings_cover(const Bindings& bindings, const std::vector<std::strin
         throw InputError(unbound_input_message(*name));
 }
 
+const Texture& as_planned(const plan::Plan& plan, const std::string& name, const Texture& bound,
+                          std::optional<Texture>& storage) {
+    const auto declared = plan.texture_formats.find(name);
+    if (declared == plan.texture_formats.end() || declared->second == bound.base_format) return bound;
+    storage = bound;
+    storage->base_format = declared->second;
+    return *storage;
+}
+
 } // namespace passplan::runtime

@@ -1,7 +1,9 @@
 #pragma once
 // Whether bindings cover what a plan reads, and the one wording of a missing binding that
-// the executor, the references and the checks before a run share.
+// the executor, the references and the checks before a run share; a bound input as the plan
+// binds it.
 
+#include "compiler/plan.hpp"
 #include "runtime/image.hpp"
 
 #include <optional>
@@ -29,5 +31,11 @@ std::string unbound_input_message(std::string_view name);
 // `texture_names` without a texture, or for a missing primary colour when it is needed.
 void check_bindings_cover(const Bindings& bindings, const std::vector<std::string>& texture_names,
                           bool needs_primary_color, bool needs_fog_coordinate = false);
+
+// Input `name`'s texture `bound` as the plan binds it (Plan::texture_formats): `bound`
+// itself, or a copy under the plan's base format, kept in `storage`. The runtime and the GL
+// backend both read inputs through it.
+const Texture& as_planned(const plan::Plan& plan, const std::string& name, const Texture& bound,
+                          std::optional<Texture>& storage);
 
 } // namespace passplan::runtime

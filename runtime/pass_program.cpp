@@ -69,7 +69,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) {
         const auto& stage = pass.stages[unit];
         if (stage.texture.empty()) continue;
-        const Texture& texture = find_texture(stage.texture);
+        const Texture& texture = as_planned(plan, stage.texture, find_texture(stage.texture), rebased_[unit]);
         base_formats[unit] = texture.base_format;
         samples_[unit] = SampleContext{&texture, int(unit)};
         const bool sampled_here = !external || options.window_textures.contains(stage.texture);

@@ -91,6 +91,11 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"m3g", "ABC", 2, 0},
     {"m3g", "ABCD", 2, 0},
     {"m3g", "2AB", 2, 0},
+    // Inputs whose alpha is never read are bound RGB: each unit keeps the primary alpha of
+    // 1, so ALPHA_ADD (SRC_ALPHA, ONE) adds, and the first pass writes the output's alpha.
+    {"m3g", "out.rgb = A + B;", 1, 0},
+    {"m3g", "out.rgb = AB + CD;", 2, 0},
+    {"m3g", "out.rgb = ABC + D;", 3, 0},
 };
 
 std::vector<PassCountRow> es_pass_count_rows() {
@@ -98,7 +103,7 @@ std::vector<PassCountRow> es_pass_count_rows() {
     std::set<std::string> expressions;
     for (const PassCountRow& row : pass_count_rows) {
         if (!expressions.insert(row.expression).second) continue;
-        for (const char* target : {"gles11", "gles11-ext", "mesa-gles11"}) {
+        for (const char* target : {"gles11", "gles11-ext", "mesa-gles11", "m3g"}) {
             const PassCountRow* own = nullptr;
             for (const PassCountRow& other : pass_count_rows)
                 if (std::string_view(other.target) == target && std::string_view(other.expression) == row.expression) own = &other;

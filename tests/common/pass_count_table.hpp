@@ -16,7 +16,8 @@ struct PassCountRow {
 
 extern const std::vector<PassCountRow> pass_count_rows;
 
-// Every expression of the table on every GL ES target (gles11, gles11-ext, mesa-gles11) that
+// Every expression of the table on every GL ES target (gles11, gles11-ext, mesa-gles11, and
+// m3g, whose classic modes and presets are GL ES 1.1's) that
 // compiles it: passes and copies are the table's on a row's own target, −1 elsewhere.
 std::vector<PassCountRow> es_pass_count_rows();
 

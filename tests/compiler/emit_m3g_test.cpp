@@ -154,7 +154,7 @@ std::vector<std::pair<std::string, Plan>> samples() {
     const std::pair<const char*, const char*> expressions[] = {
         {"ProductOfFour", "A*B*C*D"},       {"TwiceAB", "2*A*B"},
         {"RgbSum", "out.rgb = A + B;"},     {"VertexColour", "A*color*B"},
-        {"Decal", "out.rgb = lerp(color, A, A.a);"},
+        {"Decal", "out.rgb = lerp(color, A, A.a);"}, {"SumOfProducts", "out.rgb = AB + CD;"},
     };
     for (const auto& [name, expression] : expressions)
         plans.emplace_back(name, compiler::compile(expression, "<expr>", m3g).plan);

@@ -205,3 +205,29 @@ TEST(Lower, ALongChainOfLetsDoesNotRecurse) {
 
 } // namespace
 } // namespace passplan::compiler
+
+namespace passplan::compiler {
+namespace {
+
+// The inputs whose alpha no output reads: through swizzles, DOT3 (red, green, blue only) and
+// the separate outputs.
+TEST(InputsWithoutAlphaReads, FollowEachOutputsChannels) {
+    auto inputs = [](const std::string& source) { return ir::inputs_without_alpha_reads(lowered(source)); };
+    using Names = std::set<std::string>;
+    EXPECT_EQ(inputs("A*B"), Names{});
+    EXPECT_EQ(inputs("out.rgb = A*B + C*D;"), (Names{"A", "B", "C", "D"}));
+    EXPECT_EQ(inputs("out.rgb = A*B.a;"), Names{"A"});
+    EXPECT_EQ(inputs("out.rgb = A*B.aaa;"), Names{"A"});
+    EXPECT_EQ(inputs("out.rgb = lerp(A, B, C.a);"), (Names{"A", "B"}));
+    EXPECT_EQ(inputs("out.rgb = A.bgr;"), Names{"A"});
+    EXPECT_EQ(inputs("out.rgb = A.abgr;"), Names{}); // red is A's alpha
+    EXPECT_EQ(inputs("out.rgb = A.rgba.gbar;"), Names{}); // blue is A's alpha
+    EXPECT_EQ(inputs("out = dot3(A, B);"), (Names{"A", "B"})); // DOT3 reads red, green and blue
+    EXPECT_EQ(inputs("out.a = A.r;"), Names{"A"});
+    EXPECT_EQ(inputs("out.rgb = A; out.a = B.a;"), Names{"A"});
+    EXPECT_EQ(inputs("let t = A*B; out.rgb = t; out.a = t.g;"), (Names{"A", "B"}));
+    EXPECT_EQ(inputs("let t = A*B; out.rgb = t; out.a = t.a;"), Names{});
+}
+
+} // namespace
+} // namespace passplan::compiler

@@ -351,6 +351,26 @@ TEST(PlanJson, FogRoundTripsAndIsWrittenOnlyWhenOn) {
     EXPECT_EQ(load_error(R"({"version": 1, "steps": [{"kind": "pass", "fog": {"mode": "EXP", "start": 1, "end": 1}}]})"), "");
 }
 
+TEST(PlanJson, TextureFormatsRoundTripAndAreWrittenOnlyWhenSome) {
+    Plan plan;
+    plan.textures = {"A", "B"};
+    EXPECT_EQ(plan_to_json(plan).find("texture_formats"), std::string::npos);
+    plan.texture_formats = {{"A", TextureFormat::Rgb}, {"B", TextureFormat::LuminanceAlpha}};
+    const std::string json = plan_to_json(plan);
+    EXPECT_NE(json.find("\"texture_formats\": {\"A\": \"RGB\", \"B\": \"LUMINANCE_ALPHA\"}"), std::string::npos) << json;
+    EXPECT_EQ(load_plan(json, "p.json"), plan);
+    EXPECT_EQ(load_error(R"({"version": 1, "textures": ["A"], "texture_formats": ["A"]})"),
+              "p.json:1:54: error: 'texture_formats' must be an object of input names and base formats, not an array\n"
+              "{\"version\": 1, \"textures\": [\"A\"], \"texture_formats\": [\"A\"]}\n"
+              "                                                     ^\n");
+    EXPECT_EQ(load_error(R"({"version": 1, "textures": ["A"], "texture_formats": {"B": "RGB"}})"),
+              "p.json:1:60: error: 'texture_formats' names 'B', which is not one of the plan's textures\n"
+              "{\"version\": 1, \"textures\": [\"A\"], \"texture_formats\": {\"B\": \"RGB\"}}\n"
+              "                                                           ^\n");
+    EXPECT_NE(load_error(R"({"version": 1, "textures": ["A"], "texture_formats": {"A": "RGB8"}})").find("unknown"),
+              std::string::npos);
+}
+
 // --- bad plans ---------------------------------------------------------------------------
 
 // Every file in tests/golden/plans/bad/ gives exactly the diagnostic in its .expected file.
@@ -371,12 +391,12 @@ TEST(PlanJson, EveryBadPlanGivesItsGoldenDiagnostic) {
 TEST(PlanJson, UnknownFieldsPointAtTheirName) {
     EXPECT_EQ(load_error("{\"version\": 1,\n \"stpes\": []}"),
               "p.json:2:2: error: unknown field 'stpes' in a plan; did you mean 'steps'? (accepted: version, target, "
-              "expression, framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color or steps)\n"
+              "expression, framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color, texture_formats or steps)\n"
               " \"stpes\": []}\n"
               " ^\n");
     EXPECT_EQ(load_error("{\"version\": 1, \"zzz\": 0}"),
               "p.json:1:16: error: unknown field 'zzz' in a plan (accepted: version, target, expression, "
-              "framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color or steps)\n"
+              "framebuffer, rounding, depth_bits, stencil_bits, textures, uses_primary_color, texture_formats or steps)\n"
               "{\"version\": 1, \"zzz\": 0}\n"
               "               ^\n");
 }

@@ -6,7 +6,9 @@
  * across it on every texture unit, using step.appearance. When step.vertexColor is false
  * the quad has no colour array and its VertexBuffer's default colour is step.defaultColor;
  * when true its vertex colours are the `color` input. For a clear, call
- * Graphics3D.clear(step.clear). Inputs are Image2D.RGBA images of power-of-two size.
+ * Graphics3D.clear(step.clear). Inputs are Image2D images of power-of-two size, RGBA
+ * unless listed here:
+ *   (none)
  */
 import javax.microedition.m3g.Appearance;
 import javax.microedition.m3g.Background;

@@ -1,12 +1,15 @@
 /* out.rgb = (A + B); out.a = 1;
- * passplan plan for target m3g, rgba8888 framebuffer: 2 passes, 2 texture stages.
+ * passplan plan for target m3g, rgba8888 framebuffer: 1 pass, 2 texture stages.
  *
  * steps() returns the plan's steps in order. For a pass, render (immediate mode) one quad
  * covering the viewport at window depth step.windowDepth, with texture coordinates 0..1
  * across it on every texture unit, using step.appearance. When step.vertexColor is false
  * the quad has no colour array and its VertexBuffer's default colour is step.defaultColor;
  * when true its vertex colours are the `color` input. For a clear, call
- * Graphics3D.clear(step.clear). Inputs are Image2D.RGBA images of power-of-two size.
+ * Graphics3D.clear(step.clear). Inputs are Image2D images of power-of-two size, RGBA
+ * unless listed here:
+ *   A: Image2D.RGB
+ *   B: Image2D.RGB
  */
 import javax.microedition.m3g.Appearance;
 import javax.microedition.m3g.Background;
@@ -46,8 +49,8 @@ public final class RgbSum {
     }
 
     public static Step[] steps(Image2D A, Image2D B) {
-        Step[] steps = new Step[2];
-        // pass 1 -> framebuffer: rgb: (A + B)
+        Step[] steps = new Step[1];
+        // pass 1 -> framebuffer: rgb: (A + B); alpha: 1
         {
             Appearance appearance = new Appearance();
             appearance.setTexture(0, texture(B, Texture2D.FUNC_REPLACE));
@@ -56,20 +59,8 @@ public final class RgbSum {
             compositing.setBlending(CompositingMode.REPLACE);
             compositing.setDepthTestEnable(false);
             compositing.setDepthWriteEnable(false);
-            compositing.setAlphaWriteEnable(false);
             appearance.setCompositingMode(compositing);
             steps[0] = new Step(appearance, null, false, 0xFFFFFFFF, 0.0f);
-        }
-        // pass 2 -> framebuffer: alpha: 1
-        {
-            Appearance appearance = new Appearance();
-            CompositingMode compositing = new CompositingMode();
-            compositing.setBlending(CompositingMode.REPLACE);
-            compositing.setDepthTestEnable(false);
-            compositing.setDepthWriteEnable(false);
-            compositing.setColorWriteEnable(false);
-            appearance.setCompositingMode(compositing);
-            steps[1] = new Step(appearance, null, false, 0xFFFFFFFF, 0.0f);
         }
         return steps;
     }
