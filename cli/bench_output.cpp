@@ -45,11 +45,17 @@ std::string render_aligned(const Table& table) {
     for (std::size_t c = 0; c < table.header.size(); ++c) widths[c] = display_width(table.header[c]);
     for (const auto& row : table.rows)
         for (std::size_t c = 0; c < row.size() && c < widths.size(); ++c) widths[c] = std::max(widths[c], display_width(row[c]));
+    // A column of numbers is right-aligned; one name that starts with a digit ("2AB") among
+    // names does not make its column numeric.
+    std::vector<bool> numeric(table.header.size(), true);
+    for (const auto& row : table.rows)
+        for (std::size_t c = 0; c < row.size() && c < numeric.size(); ++c)
+            if (!row[c].empty() && !looks_numeric(row[c])) numeric[c] = false;
     auto line = [&](const std::vector<std::string>& cells, bool header) {
         std::string out;
         for (std::size_t c = 0; c < cells.size(); ++c) {
             const std::string padding(widths[c] - display_width(cells[c]), ' ');
-            const bool right = !header && looks_numeric(cells[c]);
+            const bool right = !header && c < numeric.size() && numeric[c] && looks_numeric(cells[c]);
             std::string cell = right ? padding + cells[c] : cells[c] + (c + 1 < cells.size() ? padding : "");
             out += (c ? "  " : "") + cell;
         }

@@ -15,8 +15,8 @@ struct Table {
     std::vector<std::vector<std::string>> rows;
 };
 
-// Columns padded to their widest cell, two spaces apart; numbers (cells that start with a
-// digit, '-' or '.') right-aligned. Each line ends in a newline.
+// Columns padded to their widest cell, two spaces apart; columns of numbers (cells that
+// start with a digit, '-' or '.') right-aligned. Each line ends in a newline.
 std::string render_aligned(const Table& table);
 // RFC 4180: cells with a comma, quote or newline in double quotes, quotes doubled; CRLF is
 // not used (lines end in '\n').

@@ -74,20 +74,29 @@ Value Interpreter::blend_channel(const plan::BlendState& state, int channel, con
         destination_value = destination_pixel[c];
     }
     // The blender's own rounding: per product (llvmpipe, swrast), once at the end (exact,
-    // truncate), or when storing into the format.
+    // truncate), or when storing into the format. A factor that is ONE or ZERO, or whose
+    // code is surely 255 or 0 (a source alpha of 1), multiplies without rounding.
     double q = 0;
     const double term_q = blend_term_error_lsb(model_) / 255.0;
     const bool min_max = equation == BlendEquation::Min || equation == BlendEquation::Max;
+    auto whole_factor = [&](BlendFactor factor) {
+        if (is_trivial(factor)) return true;
+        const Value value = blend_factor(factor, channel, fragment, destination_pixel, constant);
+        // Only the pipeline's product rounds here; how far the exact factor may be is the
+        // product's error below.
+        return value.pipeline == point(0) || value.pipeline == point(1);
+    };
+    const bool whole_source = whole_factor(source_factor), whole_destination = whole_factor(destination_factor);
     if (format_.is_float) {
         q = float32_store_error;
     } else if (format_.all_8_bit) {
-        // s·255 + d·255 is a whole code: with factors ONE and ZERO nothing rounds.
-        const bool whole = is_trivial(source_factor) && is_trivial(destination_factor);
+        // s·255 + d·255 is a whole code: with factors of 1 and 0 nothing rounds.
+        const bool whole = whole_source && whole_destination;
         q = whole ? 0.0 : blend_finish_error_lsb(model_, dither) / 255.0;
-        if (!min_max) q += term_q * ((is_trivial(source_factor) ? 0 : 1) + (is_trivial(destination_factor) ? 0 : 1));
+        if (!min_max) q += term_q * ((whole_source ? 0 : 1) + (whole_destination ? 0 : 1));
         if (min_max) q = 0; // a whole 8-bit value: nothing to round
     } else if (widened_8_bit) {
-        if (!min_max) q += term_q * ((is_trivial(source_factor) ? 0 : 1) + (is_trivial(destination_factor) ? 0 : 1));
+        if (!min_max) q += term_q * ((whole_source ? 0 : 1) + (whole_destination ? 0 : 1));
         q += store_error(channel, dither);
     } else {
         q = rational_store_error_lsb(model_, dither) / lsb_per_value(format_, channel);

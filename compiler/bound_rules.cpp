@@ -15,6 +15,8 @@ bool clamps_commute(std::span<const SignedOperand> terms) {
             positives_at_most_one = positives_at_most_one && term.value->exact.hi <= 1;
         }
     }
+    // clamp(clamp(x)) = clamp(x): a unit that passes one value on clamps nothing new.
+    if (!negatives && positive == 1) return true;
     if (!negatives) return positives_at_least_zero;
     return positive <= 1 && positives_at_most_one && negatives_at_least_zero;
 }

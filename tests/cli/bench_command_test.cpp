@@ -254,7 +254,7 @@ TEST(BenchCommand, BadFlagsAreInputErrors) {
     expect_input_error("bench-empty-item", "--quick --formats rgba8888,",
                        "passplan: error: --formats has an empty item in 'rgba8888,'\n");
     expect_input_error("bench-suite-name", "--suite nightly",
-                       "passplan: error: unknown bench suite 'nightly' (built-in suites: default; or give a "
+                       "passplan: error: unknown bench suite 'nightly' (built-in suites: default, targets; or give a "
                        "FILE.json)\n");
 }
 

@@ -53,6 +53,34 @@ TEST(Bound, ABPlusCDOnGles11IsTwoProductRoundingsUnderExact) {
     EXPECT_EQ(bound.sources[bound.attribution[1].source].description, "step 2 (pass 2), unit 1: MODULATE rounds");
 }
 
+// M3G adds by ALPHA_ADD (SRC_ALPHA, ONE) with a source alpha of code 255: s·255 + d·255 is a
+// whole code, as ONE, ONE's is, so the bound is gles11's two product roundings.
+TEST(Bound, AnAddBySourceAlphaOfOneRoundsNothing) {
+    const Compiled m3g = compile("out.rgb = AB + CD;", "<expr>", builtin_target("m3g"));
+    const auto& second = std::get<plan::Pass>(m3g.plan.steps[1]);
+    ASSERT_EQ(std::pair(second.blend.source_rgb, second.blend.destination_rgb), std::pair(BlendFactor::SrcAlpha, BlendFactor::One));
+    const ErrorBound bound = bound_plan(m3g.plan, bound_facts_for(m3g.graph, m3g.meaning));
+    ASSERT_EQ(bound.steps.size(), 2u);
+    EXPECT_NEAR(bound.steps[1].bound_lsb, 254.0 / 255.0, 1e-8); // and the vertex alpha's 1 as a constant
+    EXPECT_EQ(bound.steps[1].rounding_steps, 1);
+    // An RGBA input's alpha could be anything: then the product by it rounds.
+    plan::Plan rgba = m3g.plan;
+    rgba.texture_formats.clear();
+    EXPECT_GT(bound_plan(rgba, bound_facts_for(m3g.graph, m3g.meaning)).max_lsb, 1.0);
+}
+
+// dot3(A, B) on a crossbar target is DOT3_RGBA on unit 0 (reading unit 1's texture), then
+// REPLACE(PREVIOUS) on unit 1: the pass-through clamps nothing the DOT3 did not, so the bound
+// is the DOT3's rounding alone, as on gles11 where the DOT3 is the last unit.
+TEST(Bound, APassThroughAfterAClampingUnitClampsNothingNew) {
+    for (const char* target : {"gles11", "gles11-ext"}) {
+        const Compiled compiled = compile("dot3(A, B)", "<expr>", builtin_target(target));
+        const ErrorBound bound = bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning));
+        EXPECT_DOUBLE_EQ(bound.max_lsb, 127.0 / 255.0) << target;
+        EXPECT_EQ(bound.saturation_lsb, 0.0) << target;
+    }
+}
+
 TEST(Bound, APassWhoseExactValueStaysInTheUnitIntervalCannotSaturate) {
     // lerp(A, B, C)·D on gles11: (1 − C)·A, then C·B added by (ONE, ONE), then ×D. Over the
     // plan alone the sum of two products lies in [0, 2]; its meaning, lerp(A, B, C), lies in
