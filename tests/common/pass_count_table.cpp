@@ -82,6 +82,9 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gl11", "A * color", 1, 0},
     {"gl11", "A + B", 2, 0},
     {"gl11", "0.5A", 1, 0},
+    // Bound RGB, A keeps the primary alpha of 1: the first pass also writes the output's alpha.
+    {"gl11", "out.rgb = AB;", 2, 0},
+    {"gl11", "out.rgb = A + B;", 2, 0},
     // m3g: two classic units and five blend presets. ABC multiplies by MODULATE (ZERO,
     // SRC_COLOR); 2AB doubles by MODULATE_X2 (DST_COLOR, SRC_COLOR), as the units cannot scale.
     {"m3g", "A", 1, 0},
