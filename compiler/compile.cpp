@@ -59,8 +59,10 @@ Assembled plan_graph(ir::Graph& g, const Target& target, const CompileOptions& o
     auto schedule_group = [&](Scheduler& with, ir::NodeId node, ChannelGroup group, const char* name) {
         auto schedule = logged(options, name, [&] { return with.schedule(node, group); },
                                [&](const std::optional<Schedule>& result) {
-                                   return describe_schedule(result) +
-                                          (with.search_was_cut() ? " (search budget spent: finished greedily, may not be minimal)" : "");
+                                   return describe_schedule(result) + ", " + std::to_string(with.search_steps()) +
+                                          " search steps" +
+                                          (with.search_was_cut() ? " (search budget spent: finished greedily, may not be minimal)" : "") +
+                                          (result && with.search_gave_up() ? " (search limit reached: the best plan found by then)" : "");
                                });
         if (!schedule) {
             auto [culprit, why] = with.explain_failure(node, group);

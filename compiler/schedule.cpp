@@ -377,6 +377,7 @@ void Scheduler::count_search_step() {
         exhaustive_ = false;
         search_cut_ = true;
     }
+    if (search_steps_ > options_.search_limit) gave_up_ = true;
 }
 
 int Scheduler::passes_lower_bound(NodeId node) {
@@ -456,7 +457,7 @@ std::optional<Scheduler::Partial> Scheduler::with_spill(NodeId node, NodeId spil
 std::optional<Scheduler::Partial> Scheduler::best(NodeId node, ChannelGroup group) {
     auto key = std::make_pair(node, group);
     if (auto found = memo_.find(key); found != memo_.end()) return found->second;
-    if (in_progress_.count(key)) return std::nullopt;
+    if (in_progress_.count(key) || gave_up_) return std::nullopt;
     in_progress_.insert(key);
 
     std::optional<Partial> best_schedule;
@@ -506,6 +507,7 @@ std::optional<Schedule> Scheduler::schedule(NodeId node, ChannelGroup group) {
     exhaustive_ = operation_count(graph_, node) <= options_.exhaustive_operations;
     search_cut_ = false;
     search_steps_ = 0;
+    gave_up_ = false;
     auto flattened = [](const std::optional<Partial>& partial) -> std::optional<Schedule> {
         if (!partial) return std::nullopt;
         return Schedule{partial->steps.flatten(), partial->cost};
@@ -583,6 +585,9 @@ std::optional<Scheduler::Partial> Scheduler::schedule_shared_once(NodeId node, C
 }
 
 std::pair<NodeId, std::string> Scheduler::explain_failure(NodeId node, ChannelGroup group) {
+    if (gave_up_)
+        return {node, "target '" + target_.name + "' found no plan for this expression's " + name_of(group) + " within " +
+                          std::to_string(options_.search_limit) + " search steps"};
     // The first node in topological order that cannot be scheduled has operands that can:
     // it is the smallest subexpression at fault.
     const std::vector<NodeId> order = ir::nodes_below(graph_, node);

@@ -78,6 +78,9 @@ bool cheaper(const ScheduleCost& a, const ScheduleCost& b, ScheduleObjective obj
 struct ScheduleOptions {
     int exhaustive_operations = 12;
     int search_budget = 20000; // steps of the exhaustive search before it turns greedy
+    // Steps of any search before it gives up. Found plans take hundreds or thousands of steps;
+    // a search that cannot succeed may try exponentially many forms of a long product.
+    int search_limit = 200000;
     RangeFacts facts; // what is known of the inputs' values (default: every input in [0,1])
     ScheduleObjective objective = ScheduleObjective::Time;
     // Whether RGB may blend by the pass's own alpha (SRC_ALPHA factors). Such a pass leaves
@@ -104,6 +107,10 @@ public:
     // True when the last schedule() ran out of its search budget and finished greedily: the
     // plan is feasible but may not be the cheapest.
     bool search_was_cut() const { return search_cut_; }
+    // The blends and spills the last schedule() tried.
+    int search_steps() const { return search_steps_; }
+    // Whether the last schedule() stopped at the search limit without a plan.
+    bool search_gave_up() const { return gave_up_; }
 
 private:
     struct Decomposition {
@@ -120,6 +127,7 @@ private:
     bool exhaustive_ = true;
     bool search_cut_ = false;
     int search_steps_ = 0;
+    bool gave_up_ = false;
     // A schedule under search: its steps are shared with the memo's.
     struct Partial {
         StepSequence steps;

@@ -10,6 +10,8 @@
 #include "tests/common/let_chains.hpp"
 #include "tests/common/pass_count_table.hpp"
 
+#include "support/input_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -161,6 +163,26 @@ TEST(Schedule, BlendPresetsAreTheOnlyBlends) {
                   "<expr>:1:1: error: target 'presets' cannot compute this add in rgb with its texture units, blending and "
                   "temporaries\nAB + CD\n^\n");
     }
+}
+
+// A search that cannot succeed stops at the search limit with its own message. The fuzzed
+// product of 3 and 88 textures tried some 10^6 forms and 24 s before it (1.2 GB) on gles11.
+TEST(Schedule, AFailingSearchStopsAtTheSearchLimit) {
+    const std::string source = read_file(std::string(PASSPLAN_SOURCE_DIR) + "/tests/fuzz/regressions/compile/timeout_scaled_long_product.pp");
+    try {
+        compile(source, "p.pp", builtin_target("gles11"));
+        ADD_FAILURE() << "3·G^50… compiled";
+    } catch (const InputError& error) {
+        EXPECT_EQ(error.diagnostic().message,
+                  "target 'gles11' found no plan for this expression's rgb within 200000 search steps");
+    }
+    // The limit is an option. A search that reaches it keeps the best plan found by then
+    // (here after 3 of its 72 steps); one within it plans as before.
+    CompileOptions options;
+    options.schedule.search_limit = 3;
+    EXPECT_GE(plan::summarize(compile("AB + CD + EF + GH", "<expr>", builtin_target("gles11"), options).plan).passes, 4);
+    options.schedule.search_limit = 1000;
+    EXPECT_EQ(plan::summarize(compile("AB + CD + EF + GH", "<expr>", builtin_target("gles11"), options).plan).passes, 4);
 }
 
 TEST(Schedule, GreedyPassesTakeAsManyFactorsAsTheirUnits) {
