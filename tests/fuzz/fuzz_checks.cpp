@@ -125,6 +125,9 @@ Finding check_compile(std::string_view input) {
     // finishes greedily, the path a large budget reaches only on larger inputs.
     compiler::CompileOptions options;
     options.schedule.search_budget = 2000;
+    // And a tenth of the search limit: a search that cannot succeed gives up in seconds
+    // under the sanitizers, not in the 40 s the default limit takes there.
+    options.schedule.search_limit = 20000;
     // m3g: classic modes and blend presets, whose plans the M3G emitter writes.
     for (std::string_view name : {"gles11", "gl13", "m3g"}) {
         compiler::Compiled compiled;
