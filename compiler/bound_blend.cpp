@@ -79,14 +79,13 @@ Value Interpreter::blend_channel(const plan::BlendState& state, int channel, con
     double q = 0;
     const double term_q = blend_term_error_lsb(model_) / 255.0;
     const bool min_max = equation == BlendEquation::Min || equation == BlendEquation::Max;
-    auto whole_factor = [&](BlendFactor factor) {
-        if (is_trivial(factor)) return true;
-        const Value value = blend_factor(factor, channel, fragment, destination_pixel, constant);
-        // Only the pipeline's product rounds here; how far the exact factor may be is the
-        // product's error below.
-        return value.pipeline == point(0) || value.pipeline == point(1);
-    };
-    const bool whole_source = whole_factor(source_factor), whole_destination = whole_factor(destination_factor);
+    const Value source_factor_value = blend_factor(source_factor, channel, fragment, destination_pixel, constant);
+    const Value destination_factor_value =
+        blend_factor(destination_factor, channel, fragment, destination_pixel, constant);
+    // Only the pipeline's product rounds here; how far the exact factor may be is the
+    // product's error below. ONE and ZERO are such factors.
+    auto whole_factor = [](const Value& factor) { return factor.pipeline == point(0) || factor.pipeline == point(1); };
+    const bool whole_source = whole_factor(source_factor_value), whole_destination = whole_factor(destination_factor_value);
     if (format_.is_float) {
         q = float32_store_error;
     } else if (format_.all_8_bit) {
@@ -112,9 +111,6 @@ Value Interpreter::blend_channel(const plan::BlendState& state, int channel, con
         out.pipeline = clamp01(widened(out.pipeline, q));
         return out;
     }
-    const Value source_factor_value = blend_factor(source_factor, channel, fragment, destination_pixel, constant);
-    const Value destination_factor_value =
-        blend_factor(destination_factor, channel, fragment, destination_pixel, constant);
     const Ranges3 source_term = ranges_of_product(fragment[c], source_factor_value);
     const Ranges3 destination_term = ranges_of_product(destination_value, destination_factor_value);
     const ErrorForm source_rounding = product_error(rounding_pair(fragment[c]), rounding_pair(source_factor_value));

@@ -189,7 +189,7 @@ private:
         if (mask[0] != mask[1] || mask[0] != mask[2])
             fail(number, "writes only some of red, green and blue, but M3G's colour write enable covers all three");
 
-        std::string text = "        // pass " + std::to_string(pass_number) + " -> framebuffer: " + line_comment(pass.result) + "\n";
+        std::string text = "        // pass " + std::to_string(pass_number) + " -> framebuffer: " + comment_text(pass.result, SourceLanguage::Java) + "\n";
         text += "        {\n            Appearance appearance = new Appearance();\n";
         for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) text += texture_stage(pass.stages[unit], int(unit), number);
         text += "            CompositingMode compositing = new CompositingMode();\n";
@@ -216,15 +216,13 @@ private:
         auto found = parameter_.find(stage.texture);
         if (found == parameter_.end())
             fail(number, "reads texture '" + stage.texture + "', which the plan does not list in 'textures'");
-        std::string text = "            appearance.setTexture(" + std::to_string(unit) + ", texture(" + found->second + ", " +
-                           function + "));\n";
-        if (stage.mode == TexEnvMode::Blend) {
-            // setBlendColor takes 0xRRGGBB: the classic BLEND mode never reads the constant's alpha.
-            text = "            {\n                Texture2D texture = texture(" + found->second + ", " + function + ");\n" +
-                   "                texture.setBlendColor(" + argb_literal(rgb(stage.constant)) + ");\n" +
-                   "                appearance.setTexture(" + std::to_string(unit) + ", texture);\n            }\n";
-        }
-        return text;
+        const std::string made = "texture(" + found->second + ", " + function + ")";
+        if (stage.mode != TexEnvMode::Blend)
+            return "            appearance.setTexture(" + std::to_string(unit) + ", " + made + ");\n";
+        // setBlendColor takes 0xRRGGBB: the classic BLEND mode never reads the constant's alpha.
+        return "            {\n                Texture2D texture = " + made + ";\n" +
+               "                texture.setBlendColor(" + argb_literal(rgb(stage.constant)) + ");\n" +
+               "                appearance.setTexture(" + std::to_string(unit) + ", texture);\n            }\n";
     }
 
     static const char* preset(const BlendState& blend, int number) {
@@ -300,10 +298,6 @@ private:
                "        }\n";
     }
 
-    static std::string line_comment(const std::string& text) {
-        // The same safety as a block comment's; a line comment also ends at no "*/".
-        return comment_text(text, SourceLanguage::Java);
-    }
 };
 
 } // namespace
