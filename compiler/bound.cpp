@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace passplan::compiler {
 
@@ -64,16 +65,18 @@ void add_step_values(const ir::Graph& graph, const PlanMeaning& meaning, BoundFa
 
 BoundFacts bound_facts_for(const ir::Graph& graph, const PlanMeaning& meaning) {
     BoundFacts facts;
-    double worst = 0;
+    // 0 and 1 are codes 0 and 255 exactly; any other constant is off by what its code
+    // rounds away, plus a margin for the decimal it was written in.
+    std::optional<double> worst;
     for (ir::NodeId id : ir::live_nodes(graph)) {
         if (graph[id].op != ir::Op::Constant) continue;
         for (double value : graph[id].value) {
-            if (value < 0 || value > 1) continue; // a scale, never stored as a code
+            if (value <= 0 || value >= 1) continue; // exact, or a scale never stored as a code
             const double scaled = value * 255.0;
-            worst = std::max(worst, std::fabs(std::floor(scaled + 0.5) - scaled));
+            worst = std::max(worst.value_or(0.0), std::fabs(std::floor(scaled + 0.5) - scaled) + 1e-9);
         }
     }
-    facts.constant_error_lsb = std::min(worst + 1e-9, constant_error_lsb);
+    facts.constant_error_lsb = std::min(worst.value_or(0.0), constant_error_lsb);
     add_step_values(graph, meaning, facts);
     return facts;
 }

@@ -109,8 +109,10 @@ Assembled plan_graph(ir::Graph& g, const Target& target, const CompileOptions& o
 // Expressions with more operations than this are planned as written: an e-graph of a large
 // expression, and a plan for each of its forms, would cost more than the forms save.
 constexpr int max_equality_operations = 32;
-// The forms planned: the output class's nodes, smallest first.
+// The forms planned: the output class's nodes, smallest first; more while the best plan
+// found clamps on the way, as a larger form may be the one that clamps nothing.
 constexpr std::size_t max_equal_forms = 6;
+constexpr std::size_t max_equal_forms_while_clamping = 24;
 // The exhaustive search of each form stops (and finishes greedily) after this many steps.
 constexpr int equal_form_search_budget = 500;
 
@@ -131,8 +133,15 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         return false;
     }
     const bool for_error = options.schedule.objective == ScheduleObjective::Error;
-    // A plan at the lower bound has nothing left to gain in time.
-    if (!for_error && planned && meets(compiled.plan, pass_lower_bound(g, target))) {
+    auto bound_of = [](const plan::Plan& plan, const ir::Graph& graph, const PlanMeaning& meaning) {
+        return bound_plan(plan, bound_facts_for(graph, meaning));
+    };
+    const std::optional<ErrorBound> written =
+        planned ? std::optional(bound_of(compiled.plan, g, compiled.meaning)) : std::nullopt;
+    // A plan at the lower bound that clamps nothing on the way has nothing left to gain in
+    // time: another form could only round less. One that clamps may have an equal form that
+    // does not in as many passes (A − B + ½ as ADD_SIGNED).
+    if (!for_error && written && written->saturation_lsb == 0 && meets(compiled.plan, pass_lower_bound(g, target))) {
         if (options.log) *options.log << "passplan: equality saturation: skipped (the plan meets the lower bound)\n";
         return false;
     }
@@ -147,18 +156,15 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
     std::vector<ir::Node> tops = egraph.nodes(rgb);
     std::stable_sort(tops.begin(), tops.end(),
                      [&](const ir::Node& a, const ir::Node& b) { return terms.size_of(a) < terms.size_of(b); });
-    if (tops.size() > max_equal_forms) tops.erase(tops.begin() + std::ptrdiff_t(max_equal_forms), tops.end());
+    if (tops.size() > max_equal_forms_while_clamping)
+        tops.erase(tops.begin() + std::ptrdiff_t(max_equal_forms_while_clamping), tops.end());
 
     // Forms compare by passes, copies, then bound. A form whose bound is more than one LSB
     // above the written form's is not taken however few its passes: an equal real value is
     // not an equal 8-bit one where a form leaves [0, 1] on the way ((1 − B·C) − (1 − A)
     // equals A − B·C, but its pass computes A − 1 < 0, which the combiner clamps). Where the
     // written form has no plan, a form is taken only if nothing it computes is clamped.
-    auto bound_of = [](const plan::Plan& plan, const ir::Graph& graph, const PlanMeaning& meaning) {
-        return bound_plan(plan, bound_facts_for(graph, meaning));
-    };
-    const std::optional<double> written_bound =
-        planned ? std::optional(bound_of(compiled.plan, g, compiled.meaning).max_lsb) : std::nullopt;
+    const std::optional<double> written_bound = written ? std::optional(written->max_lsb) : std::nullopt;
     // Time: passes, copies, bound, stages. Error (--optimize error): the bound first.
     auto key = [for_error](const plan::Plan& plan, double bound) {
         const auto [passes, copies, stages] = plan_cost(plan);
@@ -172,6 +178,7 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
 
     std::set<std::string> seen{ir::print_output(g)};
     std::size_t tried = 0;
+    bool best_clamps = !written || written->saturation_lsb > 0;
     std::optional<std::string> kept;
     CompileOptions quiet = options;
     quiet.log = nullptr;
@@ -185,6 +192,7 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         form.output = {ids[0], ids[1]};
         const std::string text = ir::print_output(form);
         if (!seen.insert(text).second) continue; // the written form, or one already planned
+        if (tried == max_equal_forms && !best_clamps) break;
         ++tried;
         Assembled planned_form;
         try {
@@ -206,8 +214,11 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         best_key = key(plan, bound);
         compiled = Compiled{std::move(form), std::move(planned_form.plan), std::move(planned_form.meaning)};
         kept = text;
-        // In time, a plan at the lower bound is beaten by none: the rest could only round less.
-        if (!for_error && meets(compiled.plan, pass_lower_bound(compiled.graph, target))) break;
+        best_clamps = form_bound.saturation_lsb > 0;
+        // In time, a plan at the lower bound that clamps nothing is beaten by none: the rest
+        // could only round less.
+        if (!for_error && form_bound.saturation_lsb == 0 && meets(compiled.plan, pass_lower_bound(compiled.graph, target)))
+            break;
     }
     if (options.log) {
         const double elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

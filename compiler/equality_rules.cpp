@@ -191,6 +191,36 @@ void complement_difference(EGraph& egraph, ClassId, const Node& node, Found& equ
             equal.push_back(egraph.binary(Op::Add, complement(egraph, difference.operands[0]), difference.operands[1]));
 }
 
+// (x − y) + c = x + (c − y) for a constant c: the subtrahend moves to the constant, where
+// factoring can reach it (½ − ½·B = ½·(1 − B)). Only constants move: moving every addend
+// would grow each sum of differences by its every regrouping.
+void associate_difference(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add) return;
+    for (int side = 0; side < 2; ++side) {
+        const ClassId z = node.operands[std::size_t(1 - side)];
+        if (!egraph.constant_value(z)) continue;
+        for (const Node& difference : nodes_of(egraph, node.operands[std::size_t(side)], Op::Subtract))
+            equal.push_back(egraph.binary(Op::Add, difference.operands[0], egraph.binary(Op::Subtract, z, difference.operands[1])));
+    }
+}
+
+// (x − y) + z = (x + (1 − y)) − (1 − z): a difference offset by z is a sum of complements
+// less a constant. For z = ½ that is ADD_SIGNED, x + (1 − y) − ½, which clamps once at the
+// end where x − y would clamp at 0 first.
+void signed_offset(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Add) return;
+    for (int side = 0; side < 2; ++side) {
+        const ClassId z = node.operands[std::size_t(1 - side)];
+        if (!egraph.constant_value(z)) continue; // a texture z would take one more unit for 1 − z
+        for (const Node& difference : nodes_of(egraph, node.operands[std::size_t(side)], Op::Subtract)) {
+            if (egraph.constant_value(difference.operands[0])) continue; // 1 − y: its complement is y
+            equal.push_back(egraph.binary(Op::Subtract,
+                                          egraph.binary(Op::Add, difference.operands[0], complement(egraph, difference.operands[1])),
+                                          complement(egraph, z)));
+        }
+    }
+}
+
 // x + (1 − x)·y = lerp(y, 1, x): the screen blend 1 − (1 − A)(1 − B) is one INTERPOLATE.
 void lerp_to_one(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     if (node.op != Op::Add) return;
@@ -260,6 +290,8 @@ constexpr EqualityRule rules[] = {
     {"double-complement", "1 − (1 − x) = x", double_complement},
     {"complement-sum", "1 − (x + y) = (1 − x) − y", complement_sum},
     {"complement-difference", "1 − (x − y) = (1 − x) + y", complement_difference},
+    {"associate-difference", "(x − y) + c = x + (c − y) for a constant c", associate_difference},
+    {"signed-offset", "(x − y) + c = (x + (1 − y)) − (1 − c) for a constant c", signed_offset},
     {"lerp-to-one", "x + (1 − x)·y = lerp(y, 1, x)", lerp_to_one},
     {"reverse-subtraction", "a − b = (1 − b) − (1 − a)", reverse_subtraction},
     {"identities", "x·1 = x, x·0 = 0, x ± 0 = x, x − x = 0, lerp(a, a, t) = a, constants folded", identities},

@@ -34,6 +34,10 @@ namespace passplan::test_support {
 //               1-TEXTURE.a on unit 1, then C.a·B added by (ONE, ONE), in RGB and alpha alike.
 //  (A + B)·½    the halving as weights, ½A + ½B = lerp(A, B, ½): one INTERPOLATE with a
 //               constant weight, where A + B then ×½ takes three stages.
+//  A − B + ½    the signed offset, A + (1 − B) − ½: ADD_SIGNED(A, 1-B), one pass that clamps
+//               once at the end (A − B first would clamp at 0 and lose up to 128 LSB).
+//  (A − B)·½ + ½  the signed difference encoded in [0, 1]: ½A + ½(1 − B) = lerp(1 − B, A, ½),
+//               one INTERPOLATE (as written, A − B clamps and a copy is needed for the rest).
 const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "A", 1, 0},
     {"gles11", "AB", 1, 0},
@@ -67,6 +71,8 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "let t0 = A + B; let t1 = t0*C + t0*D; let t2 = t1*C + t1*D; out = t2;", 3, 0},
     {"gles11", "A.a*B + (1 - A.a)*C", 2, 0},
     {"gles11", "(A + B) * 0.5", 1, 0},
+    {"gles11", "A - B + 0.5", 1, 0},
+    {"gles11", "(A - B)*0.5 + 0.5", 1, 0},
     {"gles11-ext", "ABCD", 1, 0},
     {"gles11-ext", "AB + CD", 2, 0},
     {"gles11-ext", "A - BC", 1, 0},

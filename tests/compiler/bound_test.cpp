@@ -186,7 +186,9 @@ TEST(Bound, ConstantsCountHalfAnLsbUnlessTheGraphSaysLess) {
     const Compiled compiled = compile("lerp(A, B, 0.25)", "<expr>", builtin_target("gles11"));
     EXPECT_NEAR(bound_facts_for(compiled.graph).constant_error_lsb, 0.25, 1e-6);
     EXPECT_GT(bound_plan(compiled.plan).constant_lsb, bound_plan(compiled.plan, bound_facts_for(compiled.graph)).constant_lsb);
-    EXPECT_EQ(bound_facts_for(compile("AB", "<expr>", builtin_target("gles11")).graph).constant_error_lsb, 1e-9);
+    // 0 and 1 are stored exactly (codes 0 and 255): a graph with no other constant has none off.
+    EXPECT_EQ(bound_facts_for(compile("AB", "<expr>", builtin_target("gles11")).graph).constant_error_lsb, 0.0);
+    EXPECT_EQ(bound_facts_for(compile("1 - A*B", "<expr>", builtin_target("gles11")).graph).constant_error_lsb, 0.0);
 }
 
 TEST(Bound, APlanTheRuntimeRejectsIsAnInputError) {

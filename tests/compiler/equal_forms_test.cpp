@@ -2,6 +2,7 @@
 // forms the e-graph holds (factoring a shared value, a chain of them).
 #include "compiler/egraph.hpp"
 
+#include "compiler/bound.hpp"
 #include "compiler/compile.hpp"
 #include "compiler/equality_rules.hpp"
 #include "compiler/rewrite_rules.hpp"
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -160,6 +162,57 @@ TEST(EqualForms, AFormThatClampsOnTheWayIsNotTaken) {
     EXPECT_EQ(summary.passes, 2);
     EXPECT_EQ(summary.copies, 1);
     EXPECT_EQ(expression, "out = (A - (B * C));");
+}
+
+struct FormFound {
+    plan::PlanSummary summary;
+    ErrorBound bound;
+    std::string expression;
+    std::vector<CombineFunction> functions; // the rgb function of each unit of the first pass
+};
+
+FormFound form_found(const std::string& program, const char* target_name, ScheduleObjective objective) {
+    CompileOptions options;
+    options.schedule.objective = objective;
+    const Compiled compiled = compile(program, "<expr>", builtin_target(target_name), options);
+    FormFound found{plan::summarize(compiled.plan), bound_plan(compiled.plan, bound_facts_for(compiled.graph, compiled.meaning)),
+                    compiled.plan.expression, {}};
+    for (const plan::TextureStage& stage : std::get<plan::Pass>(compiled.plan.steps.front()).stages)
+        found.functions.push_back(stage.rgb.function);
+    return found;
+}
+
+// A − B + ½ as written clamps A − B at 0 (up to 128 LSB off). The signed offset
+// A + (1 − B) − ½ is ADD_SIGNED, which clamps once at the end: one pass within ½ LSB, on
+// gles11 (was 2 passes) and on gl13 at the same single pass, in time and in error alike.
+TEST(EqualForms, ASignedOffsetIsAddSignedAndClampsOnlyAtTheEnd) {
+    for (const char* target : {"gles11", "gl13"})
+        for (ScheduleObjective objective : {ScheduleObjective::Time, ScheduleObjective::Error}) {
+            SCOPED_TRACE(target);
+            const FormFound found = form_found("A - B + 0.5", target, objective);
+            EXPECT_EQ(found.summary.passes, 1);
+            EXPECT_EQ(found.summary.copies, 0);
+            EXPECT_EQ(found.bound.saturation_lsb, 0.0);
+            EXPECT_NEAR(found.bound.max_lsb, 0.5, 1e-9);
+            EXPECT_NE(std::find(found.functions.begin(), found.functions.end(), CombineFunction::AddSigned),
+                      found.functions.end())
+                << found.expression;
+        }
+}
+
+// (A − B)·½ + ½, a signed difference encoded in [0, 1] (emboss bump mapping's form), is
+// ½A + ½(1 − B) = lerp(1 − B, A, ½): one INTERPOLATE by a constant ½, which clamps nothing.
+// As written it takes 2 passes and a copy, and clamps A − B at 0 (128 LSB).
+TEST(EqualForms, ASignedDifferenceHalvedIsOneInterpolate) {
+    const FormFound found = form_found("(A - B)*0.5 + 0.5", "gles11", ScheduleObjective::Time);
+    EXPECT_EQ(found.summary.passes, 1);
+    EXPECT_EQ(found.summary.copies, 0);
+    EXPECT_EQ(found.bound.saturation_lsb, 0.0);
+    // One rounding (127/255 LSB) and the constant ½ stored as 128/255 (½ LSB of weight).
+    EXPECT_NEAR(found.bound.max_lsb, 127.0 / 255.0 + 0.5, 1e-9);
+    EXPECT_NE(std::find(found.functions.begin(), found.functions.end(), CombineFunction::Interpolate),
+              found.functions.end())
+        << found.expression;
 }
 
 TEST(EqualForms, VerboseReportsTheEGraph) {

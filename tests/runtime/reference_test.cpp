@@ -48,15 +48,16 @@ TEST(ReferenceExact, MissingBindingIsAnInputError) {
 }
 
 TEST(ReferenceClamped, ClampsWhereThePlanClampsAndNeverRounds) {
-    // (A + B)·C on gles11: pass 1 holds A + B, clamped to 1; pass 2 multiplies by C.
-    auto compiled = compiler::compile("(A + B)C", "<expr>", compiler::builtin_target("gles11"));
-    Bindings bindings = bind({{"A", solid_color_texture({204, 204, 204, 255}, 1, 1)},
-                              {"B", solid_color_texture({153, 153, 153, 255}, 1, 1)},
+    // A + B − C on gles11: pass 1 holds A − C, clamped to 0; pass 2 adds B.
+    auto compiled = compiler::compile("A + B - C", "<expr>", compiler::builtin_target("gles11"));
+    ASSERT_EQ(compiled.plan.expression, "out = ((A + B) - C);");
+    Bindings bindings = bind({{"A", solid_color_texture({51, 51, 51, 255}, 1, 1)},
+                              {"B", solid_color_texture({204, 204, 204, 255}, 1, 1)},
                               {"C", solid_color_texture({128, 128, 128, 255}, 1, 1)}});
     ImageF clamped = reference_clamped(compiled.plan, bindings, 1, 1);
     ImageF exact = reference_exact(compiled.graph, bindings, 1, 1);
-    EXPECT_DOUBLE_EQ(clamped.at(0, 0, 0), 128.0 / 255.0);                     // min(1, 1.4)·128/255
-    EXPECT_DOUBLE_EQ(exact.at(0, 0, 0), (204.0 + 153.0) / 255.0 * 128.0 / 255.0); // 1.4·128/255
+    EXPECT_DOUBLE_EQ(clamped.at(0, 0, 0), 204.0 / 255.0);                 // max(0, 51 − 128) + 204
+    EXPECT_DOUBLE_EQ(exact.at(0, 0, 0), (51.0 + 204.0 - 128.0) / 255.0);  // 127/255
 }
 
 TEST(ReferenceClamped, KeepsTheRealValueThatRoundingWouldLose) {
