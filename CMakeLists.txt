@@ -95,6 +95,11 @@ target_sources(passplan_compiler PRIVATE ${builtin_targets_cpp})
 
 passplan_library(runtime runtime)
 target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support PRIVATE hwy::hwy ${CMAKE_DL_LIBS})
+# The portable fallback of the SIMD kernels is Highway's one-lane HWY_SCALAR (the per-pixel
+# formulas) with every compiler, never the emulated 128-bit EMU128: GCC before 12.3 cannot
+# build EMU128, and clang's build of it takes over 10 minutes under the sanitizers, for an
+# instruction set no x86-64 or ARMv8 machine runs (SSSE3 and NEON are everywhere).
+target_compile_definitions(passplan_runtime PRIVATE HWY_BROKEN_EMU128=1)
 # The image library (OpenImageIO) is a module the runtime loads on first use
 # (runtime/image_codec.hpp), so that a program which reads and writes no image does not load
 # it at start.

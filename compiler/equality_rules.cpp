@@ -221,6 +221,30 @@ void signed_offset(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     }
 }
 
+// (c·x)·y = c·(x·y) and c·(d·x) = (c·d)·x for constants c and d: a scale leaves a product
+// for the combiner's own scale at the end, where 2A·2B would clamp 2A first, and scales that
+// cancel fold away ((2A·B)·½ = A·B).
+void hoist_scale(EGraph& egraph, ClassId, const Node& node, Found& equal) {
+    if (node.op != Op::Multiply) return;
+    for (int side = 0; side < 2; ++side) {
+        const ClassId y = node.operands[std::size_t(1 - side)];
+        const auto y_constant = egraph.constant_value(y);
+        for (const Node& scaled : nodes_of(egraph, node.operands[std::size_t(side)], Op::Multiply))
+            for (int k = 0; k < 2; ++k) {
+                const ClassId c = scaled.operands[std::size_t(k)], x = scaled.operands[std::size_t(1 - k)];
+                const auto c_constant = egraph.constant_value(c);
+                if (!c_constant || egraph.constant_value(x)) continue;
+                if (y_constant) {
+                    ir::Vec4 product;
+                    for (std::size_t channel = 0; channel < 4; ++channel) product[channel] = (*c_constant)[channel] * (*y_constant)[channel];
+                    equal.push_back(egraph.binary(Op::Multiply, egraph.constant(product), x));
+                } else {
+                    equal.push_back(egraph.binary(Op::Multiply, c, egraph.binary(Op::Multiply, x, y)));
+                }
+            }
+    }
+}
+
 // x + (1 − x)·y = lerp(y, 1, x): the screen blend 1 − (1 − A)(1 − B) is one INTERPOLATE.
 void lerp_to_one(EGraph& egraph, ClassId, const Node& node, Found& equal) {
     if (node.op != Op::Add) return;
@@ -292,6 +316,7 @@ constexpr EqualityRule rules[] = {
     {"complement-difference", "1 − (x − y) = (1 − x) + y", complement_difference},
     {"associate-difference", "(x − y) + c = x + (c − y) for a constant c", associate_difference},
     {"signed-offset", "(x − y) + c = (x + (1 − y)) − (1 − c) for a constant c", signed_offset},
+    {"hoist-scale", "(c·x)·y = c·(x·y), (c·x)·d = (c·d)·x for constants c, d", hoist_scale},
     {"lerp-to-one", "x + (1 − x)·y = lerp(y, 1, x)", lerp_to_one},
     {"reverse-subtraction", "a − b = (1 − b) − (1 − a)", reverse_subtraction},
     {"identities", "x·1 = x, x·0 = 0, x ± 0 = x, x − x = 0, lerp(a, a, t) = a, constants folded", identities},

@@ -142,8 +142,8 @@ template <RoundingModel model> HWY_INLINE V16 dot3_in_order(D16 d, V16 a0, V16 a
     } else {
         pairs = hn::ReorderWidenMulAccumulate(d32, first, hn::And(second, colour), hn::Zero(d32), unused);
     }
-    // x86 sums each pair of products into one lane; other targets (EMU128) leave the odd
-    // products in the second accumulator, which RearrangeToOddPlusEven adds back.
+    // x86 sums each pair of products into one lane; other targets (Highway's EMU128 for one)
+    // leave the odd products in the second accumulator, which RearrangeToOddPlusEven adds back.
     pairs = hn::RearrangeToOddPlusEven(pairs, unused);
     const auto result = dot3_finish<model>(d32, hn::Add(pairs, hn::Shuffle2301(pairs)), shift);
     return hn::BitCast(d, hn::Or(result, hn::ShiftLeft<16>(result)));

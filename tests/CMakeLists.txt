@@ -32,6 +32,11 @@ foreach(folder support grammar compiler runtime raster scene api analysis gl gl_
   add_executable(${folder}_tests ${sources})
   target_link_libraries(${folder}_tests PRIVATE passplan_test_common ${library_of_${folder}} GTest::gtest_main)
   passplan_warnings(${folder}_tests)
+  if(PASSPLAN_SANITIZE)
+    # Property tests draw fewer cases under the sanitizers (10× slower): there they look for
+    # memory and undefined-behaviour errors on the same paths; the counts are the normal build's.
+    target_compile_definitions(${folder}_tests PRIVATE PASSPLAN_SANITIZED_TESTS=1)
+  endif()
   set(environment "")
   if(folder MATCHES "^gl")
     # The GL programs keep Mesa's driver loaded to the end, with its threads; LeakSanitizer's

@@ -38,6 +38,7 @@ namespace passplan::test_support {
 //               once at the end (A − B first would clamp at 0 and lose up to 128 LSB).
 //  (A − B)·½ + ½  the signed difference encoded in [0, 1]: ½A + ½(1 − B) = lerp(1 − B, A, ½),
 //               one INTERPOLATE (as written, A − B clamps and a copy is needed for the rest).
+//  2A·2B        the scales hoisted, 4·(A·B): MODULATE with scale 4 on unit 1, one pass.
 const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "A", 1, 0},
     {"gles11", "AB", 1, 0},
@@ -73,6 +74,7 @@ const std::vector<PassCountRow> pass_count_rows = {
     {"gles11", "(A + B) * 0.5", 1, 0},
     {"gles11", "A - B + 0.5", 1, 0},
     {"gles11", "(A - B)*0.5 + 0.5", 1, 0},
+    {"gles11", "(2*A)*(2*B)", 1, 0},
     {"gles11-ext", "ABCD", 1, 0},
     {"gles11-ext", "AB + CD", 2, 0},
     {"gles11-ext", "A - BC", 1, 0},

@@ -215,6 +215,20 @@ TEST(EqualForms, ASignedDifferenceHalvedIsOneInterpolate) {
         << found.expression;
 }
 
+// 2A·2B as written doubles A first, which clamps for A > ½ (255 LSB). Hoisted, 4·(A·B) is one
+// MODULATE with the combiner's scale 4, rounded once; (2A·B)·½ folds its scales to A·B.
+TEST(EqualForms, ScalesLeaveProductsForTheCombinersScale) {
+    const FormFound doubled = form_found("(2*A)*(2*B)", "gles11", ScheduleObjective::Time);
+    EXPECT_EQ(doubled.summary.passes, 1);
+    EXPECT_EQ(doubled.expression, "out = ((A * B) * 4);");
+    EXPECT_EQ(doubled.bound.saturation_lsb, 0.0);
+    EXPECT_NEAR(doubled.bound.max_lsb, 127.0 / 255.0, 1e-9);
+    const FormFound cancelled = form_found("(A*2)*B*0.5", "gles11", ScheduleObjective::Time);
+    EXPECT_EQ(cancelled.summary.passes, 1);
+    EXPECT_EQ(cancelled.expression, "out = (A * B);");
+    EXPECT_NEAR(cancelled.bound.max_lsb, 127.0 / 255.0, 1e-9);
+}
+
 TEST(EqualForms, VerboseReportsTheEGraph) {
     std::ostringstream log;
     CompileOptions options;
