@@ -29,6 +29,9 @@ include(cmake/Warnings.cmake)
 if(PASSPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Reports need file and line only: line tables instead of full debug information compile
+  # and link the sanitizer build faster.
+  add_compile_options($<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
 endif()
 if(PASSPLAN_FUZZ)
   # libFuzzer's coverage instrumentation in every library; only the fuzz targets link
@@ -100,6 +103,11 @@ target_link_libraries(passplan_runtime PUBLIC passplan_compiler passplan_support
 # build EMU128, and clang's build of it takes over 10 minutes under the sanitizers, for an
 # instruction set no x86-64 or ARMv8 machine runs (SSSE3 and NEON are everywhere).
 target_compile_definitions(passplan_runtime PRIVATE HWY_BROKEN_EMU128=1)
+if(PASSPLAN_SANITIZE)
+  # Under ASan and UBSan, clang-14 optimises the kernels' inlined blocks of vectors for ten
+  # minutes at -O2 and three at -O1, the level the sanitizers advise for their reports.
+  set_source_files_properties(runtime/lane_kernels.cpp runtime/register_kernels.cpp PROPERTIES COMPILE_OPTIONS -O1)
+endif()
 # The image library (OpenImageIO) is a module the runtime loads on first use
 # (runtime/image_codec.hpp), so that a program which reads and writes no image does not load
 # it at start.

@@ -59,20 +59,20 @@ GLenum source_enum(const plan::CombineArgument& argument) {
     return GLenum(argument.source);
 }
 
-// Texels in the layout glTexImage2D reads for the base format, rows bottom-up (window order)
+// Texels in the layout glTexImage2D reads for `base_format`, rows bottom-up (window order)
 // or, with top_row_first, as the image stores them.
-std::vector<std::uint8_t> upload_bytes(const runtime::Texture& texture, int& components, bool top_row_first) {
-    components = texture.base_format == TextureFormat::Rgba          ? 4
-                 : texture.base_format == TextureFormat::Rgb         ? 3
-                 : texture.base_format == TextureFormat::LuminanceAlpha ? 2
-                                                                     : 1;
+std::vector<std::uint8_t> upload_bytes(const runtime::Texture& texture, TextureFormat base_format, bool top_row_first) {
+    const int components = base_format == TextureFormat::Rgba             ? 4
+                           : base_format == TextureFormat::Rgb            ? 3
+                           : base_format == TextureFormat::LuminanceAlpha ? 2
+                                                                          : 1;
     std::vector<std::uint8_t> bytes;
     bytes.reserve(std::size_t(texture.width) * std::size_t(texture.height) * std::size_t(components));
     for (int index = 0; index < texture.height; ++index) {
         const int row = top_row_first ? index : texture.height - 1 - index;
         for (int x = 0; x < texture.width; ++x) {
             const Rgba8& texel = texture.at(x, row);
-            switch (texture.base_format) {
+            switch (base_format) {
             case TextureFormat::Rgba: bytes.insert(bytes.end(), texel.begin(), texel.end()); break;
             case TextureFormat::Rgb: bytes.insert(bytes.end(), texel.begin(), texel.begin() + 3); break;
             case TextureFormat::LuminanceAlpha: bytes.insert(bytes.end(), {texel[0], texel[3]}); break;
@@ -355,16 +355,15 @@ private:
         for (const std::string& name : plan_.textures) {
             const auto found = bindings_.textures.find(name);
             if (found == bindings_.textures.end()) throw InputError("no binding for texture '" + name + "'");
+            const runtime::Texture& texture = found->second;
             // Uploaded in the base format the plan binds it as (Plan::texture_formats).
-            std::optional<runtime::Texture> rebased;
-            const runtime::Texture& texture = runtime::as_planned(plan_, name, found->second, rebased);
+            const TextureFormat base_format = runtime::planned_base_format(plan_, name, texture);
             if (!geometry_ && (texture.width != width_ || texture.height != height_))
                 throw InputError("texture '" + name + "' is " + std::to_string(texture.width) + "x" +
                                  std::to_string(texture.height) + ", not the framebuffer's size");
-            int components = 0;
             // A plan's quad has t = 0 at the bottom, window row 0; a scene's coordinates put
             // t = 0 at the texture's first, top row.
-            const std::vector<std::uint8_t> bytes = upload_bytes(texture, components, geometry_ != nullptr);
+            const std::vector<std::uint8_t> bytes = upload_bytes(texture, base_format, geometry_ != nullptr);
             textures_[name] = new_texture();
             const TextureSampling* sampling = nullptr;
             if (geometry_)
@@ -376,7 +375,7 @@ private:
                 glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_enum(sampling->sampler.wrap_s));
                 glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap_enum(sampling->sampler.wrap_t));
             }
-            const GLenum format = GLenum(texture.base_format);
+            const GLenum format = GLenum(base_format);
             glTexImage2D(GL_TEXTURE_2D, 0, GLint(format), texture.width, texture.height, 0, format, GL_UNSIGNED_BYTE,
                          bytes.data());
             // The levels the scene gives or passplan generated, not GL_GENERATE_MIPMAP's: the
@@ -384,8 +383,7 @@ private:
             if (!sampling) continue;
             GLint level = 0;
             for (const runtime::Texture& mipmap : sampling->mipmaps) {
-                int level_components = 0;
-                const std::vector<std::uint8_t> level_bytes = upload_bytes(mipmap, level_components, true);
+                const std::vector<std::uint8_t> level_bytes = upload_bytes(mipmap, base_format, true);
                 glTexImage2D(GL_TEXTURE_2D, ++level, GLint(format), mipmap.width, mipmap.height, 0, format,
                              GL_UNSIGNED_BYTE, level_bytes.data());
             }

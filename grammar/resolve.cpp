@@ -311,6 +311,7 @@ private:
                      "(...)'",
                  name.length);
         }
+        if (name.text == fog_coordinate_name) fail_reserved(name);
         fail(name.offset,
              "undeclared name '" + name.text + "': declare a texture with 'texture " + name.text +
                  ";' or bind it with 'let " + name.text + " = ...;'",
@@ -326,6 +327,7 @@ private:
         if (is_function_name(name.text)) {
             fail(name.offset, "'" + name.text + "' is the name of a function", name.length);
         }
+        if (name.text == fog_coordinate_name) fail_reserved(name);
         std::optional<std::size_t> earlier;
         if (auto texture = textures_.find(name.text); texture != textures_.end())
             earlier = texture->second;
@@ -335,6 +337,16 @@ private:
             fail(name.offset, "'" + name.text + "' is already defined (at " + place(*earlier) + ")",
                  name.length);
         }
+    }
+
+    // The fog coordinate is bound by that name beside the textures (--bind fog_coordinate=…),
+    // so no texture or binding of the program may take it.
+    static constexpr std::string_view fog_coordinate_name = "fog_coordinate";
+    [[noreturn]] void fail_reserved(const syntax::Identifier& name) const {
+        fail(name.offset,
+             "'fog_coordinate' is reserved for the fog's eye distance (bound with --bind fog_coordinate=...); "
+             "choose another name",
+             name.length);
     }
 
     Built deeper(ast::Expression expression, int depth, std::size_t offset) {

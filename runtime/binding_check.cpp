@@ -25,13 +25,9 @@ void check_bindings_cover(const Bindings& bindings, const std::vector<std::strin
         throw InputError(unbound_input_message(*name));
 }
 
-const Texture& as_planned(const plan::Plan& plan, const std::string& name, const Texture& bound,
-                          std::optional<Texture>& storage) {
+TextureFormat planned_base_format(const plan::Plan& plan, const std::string& name, const Texture& bound) {
     const auto declared = plan.texture_formats.find(name);
-    if (declared == plan.texture_formats.end() || declared->second == bound.base_format) return bound;
-    storage = bound;
-    storage->base_format = declared->second;
-    return *storage;
+    return declared == plan.texture_formats.end() ? bound.base_format : declared->second;
 }
 
 } // namespace passplan::runtime

@@ -32,10 +32,9 @@ std::string unbound_input_message(std::string_view name);
 void check_bindings_cover(const Bindings& bindings, const std::vector<std::string>& texture_names,
                           bool needs_primary_color, bool needs_fog_coordinate = false);
 
-// Input `name`'s texture `bound` as the plan binds it (Plan::texture_formats): `bound`
-// itself, or a copy under the plan's base format, kept in `storage`. The runtime and the GL
-// backend both read inputs through it.
-const Texture& as_planned(const plan::Plan& plan, const std::string& name, const Texture& bound,
-                          std::optional<Texture>& storage);
+// The base format input `name` is read as (Plan::texture_formats): the plan's, or the bound
+// texture's own. The texels are the same either way; the runtime and the GL backend both
+// read inputs by it.
+TextureFormat planned_base_format(const plan::Plan& plan, const std::string& name, const Texture& bound);
 
 } // namespace passplan::runtime

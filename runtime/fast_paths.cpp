@@ -395,7 +395,7 @@ std::optional<Stage> find_byte_fast_path(const PassShape& shape, Framebuffer& fr
     if (*blend == FastBlend::Over && !over_as_modelled) return std::nullopt;
     if (units.empty() || units.size() > 2) return std::nullopt;
     for (std::size_t unit = 0; unit < units.size(); ++unit)
-        if (!textures[unit] || textures[unit]->base_format != TextureFormat::Rgba) return std::nullopt;
+        if (!textures[unit] || shape.base_formats[unit] != TextureFormat::Rgba) return std::nullopt;
     if (!replaces_with_texture(units[0])) return std::nullopt;
     const bool modulate = units.size() == 2;
     bool previous_first = true;

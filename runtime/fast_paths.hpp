@@ -55,6 +55,7 @@ struct PassShape {
     const plan::Pass* pass = nullptr;
     std::span<const UnitProgram> units;       // resolved, unit 0 first
     std::span<const Texture* const> textures; // per unit, null without texture
+    std::span<const std::optional<TextureFormat>> base_formats; // per unit, as the plan binds it
     RoundingModel model = RoundingModel::Exact;
     bool dither = false;
     bool tests_active = false; // scissor, alpha, stencil or depth test in effect

@@ -69,12 +69,12 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
     for (std::size_t unit = 0; unit < pass.stages.size(); ++unit) {
         const auto& stage = pass.stages[unit];
         if (stage.texture.empty()) continue;
-        const Texture& texture = as_planned(plan, stage.texture, find_texture(stage.texture), rebased_[unit]);
-        base_formats[unit] = texture.base_format;
+        const Texture& texture = find_texture(stage.texture);
+        const TextureFormat base_format = planned_base_format(plan, stage.texture, texture);
+        base_formats[unit] = base_format;
         samples_[unit] = SampleContext{&texture, int(unit)};
         const bool sampled_here = !external || options.window_textures.contains(stage.texture);
-        stages_.push_back({sampled_here ? sample_stage(texture.base_format) : texel_format_stage(texture.base_format),
-                           &samples_[unit]});
+        stages_.push_back({sampled_here ? sample_stage(base_format) : texel_format_stage(base_format), &samples_[unit]});
     }
     primary_ = resolve_primary(plan, pass, bindings, framebuffer, options.inputs);
     // The primary colour is loaded only when read: as unit 0's PREVIOUS, as PRIMARY_COLOR,
@@ -186,6 +186,7 @@ PassProgram::PassProgram(const plan::Plan& plan, const plan::Pass& pass, int pas
         shape.pass = &pass;
         shape.units = std::span<const UnitProgram>(units_.data(), pass.stages.size());
         shape.textures = std::span<const Texture* const>(unit_textures.data(), pass.stages.size());
+        shape.base_formats = base_formats;
         shape.model = options.model;
         shape.dither = options.dither;
         shape.tests_active = may_discard_;

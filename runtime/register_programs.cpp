@@ -83,7 +83,7 @@ std::optional<Stage> find_register_program(const PassShape& shape, Framebuffer& 
         context.unit_textures[unit] = shape.textures[unit];
         if (shape.textures[unit]) {
             program.sampled |= 1u << unit;
-            program.texel_formats[unit] = shape.textures[unit]->base_format;
+            program.texel_formats[unit] = *shape.base_formats[unit];
         }
         reads_primary = reads_primary || unit_reads(source, ArgumentSourceKind::Primary) ||
                         (unit == 0 && unit_reads(source, ArgumentSourceKind::Previous));

@@ -260,6 +260,13 @@ TEST(Diagnostics, NamesDefinedTwiceOrReserved) {
               "<expr>:1:5: error: 'min' is the name of a function\n"
               "let min = A; A\n"
               "    ^\n");
+    const std::string reserved = "error: 'fog_coordinate' is reserved for the fog's eye distance (bound with "
+                                 "--bind fog_coordinate=...); choose another name\n";
+    EXPECT_EQ(diagnostic_of("texture fog_coordinate; A*fog_coordinate"),
+              "<expr>:1:9: " + reserved + "texture fog_coordinate; A*fog_coordinate\n        ^\n");
+    EXPECT_EQ(diagnostic_of("let fog_coordinate = A; A"),
+              "<expr>:1:5: " + reserved + "let fog_coordinate = A; A\n    ^\n");
+    EXPECT_EQ(diagnostic_of("A*fog_coordinate"), "<expr>:1:3: " + reserved + "A*fog_coordinate\n  ^\n");
     EXPECT_EQ(diagnostic_of("let out = A; A"),
               "<expr>:1:5: error: expected a name after 'let': 'out' is a reserved word\n"
               "let out = A; A\n"
