@@ -13,6 +13,7 @@
 #include "runtime/framebuffer.hpp"
 #include "runtime/procedural.hpp"
 #include "support/diagnostic.hpp"
+#include "tests/common/fog_state.hpp"
 #include "tests/common/random_plans.hpp"
 
 #include <gtest/gtest.h>
@@ -165,15 +166,7 @@ inline void expect_random_plans_match(Device& device, RoundingModel model, int p
 
 // --- fog ----------------------------------------------------------------------------------
 
-inline plan::FogState fog_of(FogMode mode, double start, double end, double density, plan::Rgba8 colour) {
-    plan::FogState fog;
-    fog.mode = mode;
-    fog.start = start;
-    fog.end = end;
-    fog.density = density;
-    fog.color = colour;
-    return fog;
-}
+using test_support::fog_of;
 
 // One pass, REPLACE(A) of noise or (without a unit) a glColor, fogged with `fog`; column x has
 // fog coordinate x/255, so every code of c meets 64 colours.

@@ -4,6 +4,7 @@
 #include "runtime/framebuffer.hpp"
 #include "runtime/reference.hpp"
 #include "support/diagnostic.hpp"
+#include "tests/common/fog_state.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,15 +28,7 @@ Texture constant_coordinate(int code) {
     return texture_of(1, 1, [&](int, int) { return Rgba8{std::uint8_t(code), 0, 0, 255}; });
 }
 
-plan::FogState fog_of(FogMode mode, double start, double end, double density, Rgba8 colour) {
-    plan::FogState fog;
-    fog.mode = mode;
-    fog.start = start;
-    fog.end = end;
-    fog.density = density;
-    fog.color = colour;
-    return fog;
-}
+using test_support::fog_of;
 
 // One pass without units: the primary colour, fogged.
 plan::Plan fogged_colour_plan(const plan::FogState& fog, Rgba8 colour, RoundingModel model = RoundingModel::Exact) {
