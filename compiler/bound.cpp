@@ -67,16 +67,16 @@ BoundFacts bound_facts_for(const ir::Graph& graph, const PlanMeaning& meaning) {
     BoundFacts facts;
     // 0 and 1 are codes 0 and 255 exactly; any other constant is off by what its code
     // rounds away, plus a margin for the decimal it was written in.
-    std::optional<double> worst;
+    double worst = 0;
     for (ir::NodeId id : ir::live_nodes(graph)) {
         if (graph[id].op != ir::Op::Constant) continue;
         for (double value : graph[id].value) {
             if (value <= 0 || value >= 1) continue; // exact, or a scale never stored as a code
             const double scaled = value * 255.0;
-            worst = std::max(worst.value_or(0.0), std::fabs(std::floor(scaled + 0.5) - scaled) + 1e-9);
+            worst = std::max(worst, std::fabs(std::floor(scaled + 0.5) - scaled) + 1e-9);
         }
     }
-    facts.constant_error_lsb = std::min(worst.value_or(0.0), constant_error_lsb);
+    facts.constant_error_lsb = std::min(worst, constant_error_lsb);
     add_step_values(graph, meaning, facts);
     return facts;
 }

@@ -164,7 +164,6 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
     // not an equal 8-bit one where a form leaves [0, 1] on the way ((1 − B·C) − (1 − A)
     // equals A − B·C, but its pass computes A − 1 < 0, which the combiner clamps). Where the
     // written form has no plan, a form is taken only if nothing it computes is clamped.
-    const std::optional<double> written_bound = written ? std::optional(written->max_lsb) : std::nullopt;
     // Time: passes, copies, bound, stages. Error (--optimize error): the bound first.
     auto key = [for_error](const plan::Plan& plan, double bound) {
         const auto [passes, copies, stages] = plan_cost(plan);
@@ -173,7 +172,7 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         return for_error ? Key(lsb, passes, copies, stages) : Key(passes, copies, lsb, stages);
     };
     std::optional<decltype(key(compiled.plan, 0.0))> best_key;
-    if (planned) best_key = key(compiled.plan, *written_bound);
+    if (written) best_key = key(compiled.plan, written->max_lsb);
     constexpr double bound_slack_lsb = 1.0;
 
     std::set<std::string> seen{ir::print_output(g)};
@@ -209,7 +208,7 @@ bool try_equal_forms(Compiled& compiled, bool planned, const Target& target, con
         }
         const ErrorBound form_bound = bound_of(plan, form, planned_form.meaning);
         const double bound = form_bound.max_lsb;
-        if (written_bound ? bound > *written_bound + bound_slack_lsb : form_bound.saturation_lsb > 0) continue;
+        if (written ? bound > written->max_lsb + bound_slack_lsb : form_bound.saturation_lsb > 0) continue;
         if (best_key && key(plan, bound) >= *best_key) continue;
         best_key = key(plan, bound);
         compiled = Compiled{std::move(form), std::move(planned_form.plan), std::move(planned_form.meaning)};

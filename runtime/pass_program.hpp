@@ -81,8 +81,6 @@ public:
 
 private:
     std::array<SampleContext, max_texture_units> samples_{};
-    // Inputs the plan binds with another base format (Plan::texture_formats): the bound
-    // texels under the plan's format, which every stage and fast path then reads.
     PrimaryContext primary_;
     std::array<UnitProgram, max_texture_units> units_;
     int unit_count_ = 0;

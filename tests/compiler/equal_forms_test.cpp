@@ -182,6 +182,16 @@ FormFound form_found(const std::string& program, const char* target_name, Schedu
     return found;
 }
 
+// One pass, no copy, no clamp on the way, within `bound` LSB, with `function` on a unit.
+void expect_one_clamp_free_pass(const FormFound& found, CombineFunction function, double bound) {
+    EXPECT_EQ(found.summary.passes, 1);
+    EXPECT_EQ(found.summary.copies, 0);
+    EXPECT_EQ(found.bound.saturation_lsb, 0.0);
+    EXPECT_NEAR(found.bound.max_lsb, bound, 1e-9);
+    EXPECT_NE(std::find(found.functions.begin(), found.functions.end(), function), found.functions.end())
+        << found.expression;
+}
+
 // A − B + ½ as written clamps A − B at 0 (up to 128 LSB off). The signed offset
 // A + (1 − B) − ½ is ADD_SIGNED, which clamps once at the end: one pass within ½ LSB, on
 // gles11 (was 2 passes) and on gl13 at the same single pass, in time and in error alike.
@@ -189,14 +199,7 @@ TEST(EqualForms, ASignedOffsetIsAddSignedAndClampsOnlyAtTheEnd) {
     for (const char* target : {"gles11", "gl13"})
         for (ScheduleObjective objective : {ScheduleObjective::Time, ScheduleObjective::Error}) {
             SCOPED_TRACE(target);
-            const FormFound found = form_found("A - B + 0.5", target, objective);
-            EXPECT_EQ(found.summary.passes, 1);
-            EXPECT_EQ(found.summary.copies, 0);
-            EXPECT_EQ(found.bound.saturation_lsb, 0.0);
-            EXPECT_NEAR(found.bound.max_lsb, 0.5, 1e-9);
-            EXPECT_NE(std::find(found.functions.begin(), found.functions.end(), CombineFunction::AddSigned),
-                      found.functions.end())
-                << found.expression;
+            expect_one_clamp_free_pass(form_found("A - B + 0.5", target, objective), CombineFunction::AddSigned, 0.5);
         }
 }
 
@@ -204,15 +207,9 @@ TEST(EqualForms, ASignedOffsetIsAddSignedAndClampsOnlyAtTheEnd) {
 // ½A + ½(1 − B) = lerp(1 − B, A, ½): one INTERPOLATE by a constant ½, which clamps nothing.
 // As written it takes 2 passes and a copy, and clamps A − B at 0 (128 LSB).
 TEST(EqualForms, ASignedDifferenceHalvedIsOneInterpolate) {
-    const FormFound found = form_found("(A - B)*0.5 + 0.5", "gles11", ScheduleObjective::Time);
-    EXPECT_EQ(found.summary.passes, 1);
-    EXPECT_EQ(found.summary.copies, 0);
-    EXPECT_EQ(found.bound.saturation_lsb, 0.0);
     // One rounding (127/255 LSB) and the constant ½ stored as 128/255 (½ LSB of weight).
-    EXPECT_NEAR(found.bound.max_lsb, 127.0 / 255.0 + 0.5, 1e-9);
-    EXPECT_NE(std::find(found.functions.begin(), found.functions.end(), CombineFunction::Interpolate),
-              found.functions.end())
-        << found.expression;
+    expect_one_clamp_free_pass(form_found("(A - B)*0.5 + 0.5", "gles11", ScheduleObjective::Time),
+                               CombineFunction::Interpolate, 127.0 / 255.0 + 0.5);
 }
 
 // 2A·2B as written doubles A first, which clamps for A > ½ (255 LSB). Hoisted, 4·(A·B) is one
