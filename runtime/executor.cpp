@@ -104,10 +104,9 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
     const int tile_size = options.tile_size;
     const std::size_t tile_count = std::size_t((framebuffer.height + tile_size - 1) / tile_size);
     ThreadPool& pool = shared_pool(resolved_thread_count(options.threads));
-    // Each worker has its own span and counts what it stores; the sums do not depend on
+    // Each worker has its thread's span and counts what it stores; the sums do not depend on
     // which worker ran which tile.
     struct WorkerState {
-        std::unique_ptr<SpanState> span = std::make_unique<SpanState>();
         std::uint64_t fragments_written = 0;
         std::uint64_t spans = 0;
     };
@@ -137,7 +136,7 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
                 const CompiledStep& step = steps[index];
                 if (step.pass) {
                     worker.fragments_written += run_full_screen(*step.pass, framebuffer, tile.x0, tile.y0, tile.x1,
-                                                                tile.y1, *worker.span, worker.spans);
+                                                                tile.y1, thread_span(), worker.spans);
                 } else if (step.temporary) {
                     copy_rows_to_texture(framebuffer, *step.temporary, model, tile.y0, tile.y1);
                 } else {

@@ -151,6 +151,21 @@ template <RoundingModel model> HWY_INLINE V16 dot3_in_order(D16 d, V16 a0, V16 a
 
 #endif
 
+// v/255 in double for codes v of 0 to 255, as the division rounds it. Where the instruction set
+// has fused multiply-add this is v·h + v·l, with h + l equal to 1/255 to 106 bits, rounded once:
+// it equals the quotient for each of the 256 codes (a property of these two constants, worked
+// out exactly when they were chosen), at a fraction of a division's cost. Elsewhere it is the
+// division. tests/runtime/fast_paths_test.cpp checks the stored floats of every code and of
+// every sum of two codes on every instruction set.
+template <class D> HWY_INLINE hn::Vec<D> codes_over_255(D dd, hn::Vec<D> v) {
+#if HWY_NATIVE_FMA
+    const auto high = hn::Set(dd, 0x1.0101010101010p-8), low = hn::Set(dd, 0x1.0101010101010p-64);
+    return hn::MulAdd(v, high, hn::Mul(v, low));
+#else
+    return hn::Div(v, hn::Set(dd, 255.0));
+#endif
+}
+
 // 8-bit codes into a float32 framebuffer: each of `count` aligned lanes (a whole number of
 // double vectors) as v/255, or with `add` clamp(v/255 + clamp(f, 0, 1), 0, 1) over the float f
 // stored there, in double and rounded to float once, as blend_float and convert_float
@@ -160,12 +175,12 @@ template <bool add> HWY_INLINE void store_codes_as_floats(const std::uint16_t* c
     const hn::Rebind<float, decltype(dd)> df;
     const hn::Rebind<std::int32_t, decltype(dd)> di;
     const hn::Rebind<std::uint16_t, decltype(dd)> du;
-    const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0), divisor = hn::Set(dd, 255.0);
+    const auto zero = hn::Zero(dd), one = hn::Set(dd, 1.0);
     auto clamp = [&](hn::Vec<decltype(dd)> x) {
         return hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
     };
     for (std::size_t j = 0; j < count; j += hn::Lanes(dd)) {
-        auto x = hn::Div(hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, codes + j))), divisor);
+        auto x = codes_over_255(dd, hn::PromoteTo(dd, hn::PromoteTo(di, hn::Load(du, codes + j))));
         if constexpr (add) x = clamp(hn::Add(x, clamp(hn::PromoteTo(dd, hn::LoadU(df, floats + j)))));
         hn::StoreU(hn::DemoteTo(df, x), df, floats + j);
     }

@@ -64,6 +64,15 @@ struct SpanState {
     alignas(64) std::uint8_t alive[span_capacity]; // 0 once a test discards the fragment
 };
 
+// The calling thread's span, made once per thread and kept. A span is about 50 KB: making and
+// zeroing one for every execution cost a light pass at 1024² several per cent of its time.
+// A thread works on one tile at a time and every stage writes the lanes it reads, so one span
+// a thread serves the executor and the scene renderer alike.
+inline SpanState& thread_span() {
+    thread_local const std::unique_ptr<SpanState> span = std::make_unique<SpanState>();
+    return *span;
+}
+
 using StageFunction = void (*)(SpanState& span, const void* context);
 
 struct Stage {

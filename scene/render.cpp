@@ -212,7 +212,6 @@ public:
         constexpr int band_rows = DepthTiles::tile_size;
         const std::size_t band_count = std::size_t((scene_.height + band_rows - 1) / band_rows);
         struct Worker {
-            std::unique_ptr<runtime::SpanState> span = std::make_unique<runtime::SpanState>();
             std::vector<FragmentCounters> objects;
         };
         std::vector<Worker> workers(std::size_t(pool.size()));
@@ -222,7 +221,7 @@ public:
             const int y0 = int(band) * band_rows, y1 = std::min(y0 + band_rows, scene_.height);
             for (const Item& item : items) {
                 if (const auto* draw = std::get_if<DrawItem>(&item)) {
-                    draw_pass(*draw, y0, y1, framebuffer, tiles.get(), visible, *worker.span,
+                    draw_pass(*draw, y0, y1, framebuffer, tiles.get(), visible, runtime::thread_span(),
                               worker.objects[draw->pass->object]);
                 } else if (const auto* copy = std::get_if<CopyItem>(&item)) {
                     const int first = std::max(y0, copy->rows.y0), last = std::min(y1, copy->rows.y1);

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -184,6 +185,44 @@ TEST_F(FastPaths, ShapesIntoOtherFormatsMatchTheGeneralPathOnEveryInstructionSet
                             ASSERT_EQ(fast.framebuffer.color_float, general.framebuffer.color_float) << where;
                         }
                     }
+    lanes::use_instruction_set(-1);
+}
+
+// The fused stores into float32 compute v/255 without a division where the machine has
+// fused multiply-add: every code v, and every code added onto every stored v'/255, gives the
+// float of the double arithmetic, on every instruction set.
+TEST(FusedFloatStores, EveryCodeAndEverySumOfTwoCodesIsTheDoubleArithmeticRoundedOnce) {
+    Bindings bindings;
+    for (const char* name : {"A", "B"}) {
+        Texture& texture = bindings.textures[name];
+        texture.width = texture.height = 256;
+        texture.base_format = TextureFormat::Rgba;
+        texture.texels.resize(256 * 256);
+        // A's code is the column, B's the row: the pixels hold every pair of codes.
+        for (int y = 0; y < 256; ++y)
+            for (int x = 0; x < 256; ++x)
+                for (int c = 0; c < 4; ++c) texture.texels[std::size_t(y * 256 + x)][std::size_t(c)] = std::uint8_t(name[0] == 'A' ? x : y);
+    }
+    plan::Pass first = shaped_pass(false, 0);
+    plan::Pass second = shaped_pass(false, 1);
+    second.stages[0].texture = "B";
+    plan::Plan plan;
+    plan.steps = {first, second};
+    const std::vector<std::string> sets = lanes::instruction_sets();
+    for (int set = 0; set < int(sets.size()); ++set) {
+        lanes::use_instruction_set(set);
+        Framebuffer framebuffer = make_framebuffer(256, 256, PixelFormat::Float32);
+        const ExecuteCounters counters = execute(plan, bindings, framebuffer, {});
+        EXPECT_EQ(counters.fast_path_passes, 2) << sets[std::size_t(set)];
+        int mismatches = 0;
+        for (int y = 0; y < 256; ++y)
+            for (int x = 0; x < 256; ++x) {
+                const float expected = float(std::min(double(y) / 255.0 + double(float(double(x) / 255.0)), 1.0));
+                for (int c = 0; c < 4; ++c)
+                    mismatches += framebuffer.color_float[std::size_t((y * 256 + x) * 4 + c)] != expected;
+            }
+        EXPECT_EQ(mismatches, 0) << sets[std::size_t(set)];
+    }
     lanes::use_instruction_set(-1);
 }
 
