@@ -44,21 +44,35 @@ ThreadPool::~ThreadPool() {
     for (std::thread& worker : workers_) worker.join();
 }
 
+bool ThreadPool::take(int worker, std::size_t& index) {
+    Share& own = shares_[std::size_t(worker)];
+    if (own.next < own.end) {
+        index = own.next++;
+        return true;
+    }
+    Share* largest = nullptr;
+    for (Share& share : shares_)
+        if (share.next < share.end && (!largest || share.end - share.next > largest->end - largest->next))
+            largest = &share;
+    if (!largest) return false;
+    index = --largest->end; // from the back: its owner keeps streaming from the front
+    return true;
+}
+
 void ThreadPool::run_indices(const std::function<void(std::size_t, int)>& body, int worker) {
     const InsideLoop inside;
     for (;;) {
         std::size_t index = 0;
         {
             std::lock_guard lock(mutex_);
-            if (next_ >= count_) return;
-            index = next_++;
+            if (!take(worker, index)) return;
         }
         try {
             body(index, worker);
         } catch (...) {
             std::lock_guard lock(mutex_);
             if (!failure_) failure_ = std::current_exception();
-            next_ = count_; // start nothing more
+            for (Share& share : shares_) share.next = share.end; // start nothing more
         }
     }
 }
@@ -95,8 +109,10 @@ void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::s
     {
         std::lock_guard lock(mutex_);
         body_ = &body;
-        count_ = count;
-        next_ = 0;
+        // Thread t's share is [count·t/n, count·(t + 1)/n).
+        const std::size_t threads = std::size_t(size());
+        shares_.resize(threads);
+        for (std::size_t t = 0; t < threads; ++t) shares_[t] = {count * t / threads, count * (t + 1) / threads};
         failure_ = nullptr;
         ++generation_;
     }

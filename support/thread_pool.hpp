@@ -5,6 +5,12 @@
 // each index's work independent of the others (the executor's tiles are bands of rows) and
 // keep per-worker scratch indexed by the `worker` argument.
 //
+// Each thread starts with its own contiguous share of the indices and runs it in order; a
+// thread whose share is done takes the last index of the largest share left. Neighbouring
+// indices are neighbouring memory for the executor, so each thread streams through one region
+// (which the hardware prefetchers follow) instead of every other band of rows, and a thread
+// held up by other work still has its share finished by the others.
+//
 // shared_pool(n) gives one pool per thread count for the whole process, created on first
 // use; a pool of 1 thread runs everything on the caller, with no thread at all.
 
@@ -50,6 +56,7 @@ public:
 private:
     void work(int worker);
     void run_indices(const std::function<void(std::size_t, int)>& body, int worker);
+    bool take(int worker, std::size_t& index); // under mutex_
 
     std::vector<std::thread> workers_;
     std::mutex loop_mutex_; // one parallel_for at a time
@@ -57,8 +64,10 @@ private:
     std::condition_variable start_;
     std::condition_variable done_;
     const std::function<void(std::size_t, int)>* body_ = nullptr;
-    std::size_t count_ = 0;
-    std::size_t next_ = 0;
+    struct Share {
+        std::size_t next = 0, end = 0; // the indices [next, end) not yet started
+    };
+    std::vector<Share> shares_; // one a thread, worker order
     std::size_t generation_ = 0;
     int busy_ = 0;
     bool stopping_ = false;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <numeric>
 #include <stdexcept>
@@ -24,6 +25,40 @@ TEST(ThreadPool, RunsEveryIndexOnceOnWorkersInRange) {
             for (std::size_t index = 0; index < count; ++index) EXPECT_EQ(runs[index].load(), 1) << index;
             EXPECT_TRUE(worker_in_range.load());
         }
+    }
+}
+
+// Thread t's share is [count·t/n, count·(t + 1)/n): each thread runs the indices of its own
+// share that it gets in increasing order, and takes another share's from its back, so every
+// share is started at its front by its owner or finished at its back by the others.
+TEST(ThreadPool, EachThreadRunsItsShareInOrderAndOthersTakeFromItsBack) {
+    for (int threads : {2, 3, 8}) {
+        ThreadPool pool(threads);
+        constexpr std::size_t count = 997;
+        std::vector<std::vector<std::size_t>> ran(static_cast<std::size_t>(threads)); // by each worker, in order
+        pool.parallel_for(count, [&](std::size_t index, int worker) { ran[std::size_t(worker)].push_back(index); });
+        auto share_of = [&](std::size_t index) {
+            int t = 0;
+            while (index >= count * std::size_t(t + 1) / std::size_t(threads)) ++t;
+            return t;
+        };
+        std::size_t total = 0;
+        for (int worker = 0; worker < threads; ++worker) {
+            std::vector<std::size_t> own;
+            std::vector<std::vector<std::size_t>> taken(static_cast<std::size_t>(threads));
+            for (std::size_t index : ran[std::size_t(worker)]) {
+                const int share = share_of(index);
+                (share == worker ? own : taken[std::size_t(share)]).push_back(index);
+            }
+            EXPECT_TRUE(std::is_sorted(own.begin(), own.end())) << threads << " threads, worker " << worker;
+            if (!own.empty()) {
+                EXPECT_EQ(own.front(), count * std::size_t(worker) / std::size_t(threads));
+            }
+            for (const std::vector<std::size_t>& from : taken)
+                EXPECT_TRUE(std::is_sorted(from.rbegin(), from.rend())) << threads << " threads, worker " << worker;
+            total += ran[std::size_t(worker)].size();
+        }
+        EXPECT_EQ(total, count);
     }
 }
 
