@@ -572,10 +572,14 @@ std::size_t fused_unit_span(const FusedPixels& pixels) {
                 continue;
             }
             const int colour = unit.colour_source[j], alpha_source = unit.alpha_source[j];
-            for (std::size_t k = 0; k < K; ++k) a[j][k] = colour == 2 ? constant[j] : sources[colour][k];
+            // Chosen by value, not by indexing `sources` with the source: an index that is not
+            // a constant would keep the sources in memory rather than in registers.
+            auto source = [&](int which, std::size_t k) {
+                return which == 0 ? sources[0][k] : which == 1 ? sources[1][k] : constant[j];
+            };
+            for (std::size_t k = 0; k < K; ++k) a[j][k] = source(colour, k);
             if (alpha_source != colour)
-                for (std::size_t k = 0; k < K; ++k)
-                    a[j][k] = hn::IfThenElse(alpha, alpha_source == 2 ? constant[j] : sources[alpha_source][k], a[j][k]);
+                for (std::size_t k = 0; k < K; ++k) a[j][k] = hn::IfThenElse(alpha, source(alpha_source, k), a[j][k]);
             for (std::size_t k = 0; k < K; ++k) a[j][k] = hn::Xor(a[j][k], complement[j]);
         }
         V16 value[K];
