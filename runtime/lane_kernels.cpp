@@ -377,15 +377,19 @@ template <RoundingModel model, bool modulate, FusedBlend blend> std::size_t fuse
         std::uint8_t* const destination = pixels.destination;
         std::uint16_t levels[HWY_MAX_BYTES / 2 + 4];
         for (std::size_t k = 0; k < std::size(levels); ++k) levels[k] = pixels.levels[k % 4];
+        // A channel the format does not store (no levels) keeps its byte: the store skips it.
+        std::uint8_t written[HWY_MAX_BYTES / 2 + 4];
+        for (std::size_t k = 0; k < std::size(written); ++k) written[k] = pixels.levels[k % 4] ? 0xFF : 0;
         const V16 whole_pixels = hn::LoadU(d, levels); // every vector's, when `step` is a multiple of 4
+        const auto whole_written = hn::MaskFromVec(hn::LoadU(d8, written));
         for (; at + step <= count; at += step) {
             const V16 max = step % 4 == 0 ? whole_pixels : hn::LoadU(d, levels + at % 4);
-            const V16 stored = hn::PromoteTo(d, hn::LoadU(d8, destination + at));
             V16 code = divide_255<model == RoundingModel::Truncate ? RoundingModel::Truncate : RoundingModel::Exact>(
                 d, hn::Mul(fragment(at), max));
-            if constexpr (blend == FusedBlend::Add) code = hn::Min(max, hn::Add(stored, code));
-            code = hn::IfThenElse(hn::Eq(max, hn::Zero(d)), stored, code); // a channel not stored keeps its byte
-            hn::StoreU(to_bytes(d8, code), d8, destination + at);
+            if constexpr (blend == FusedBlend::Add)
+                code = hn::Min(max, hn::Add(hn::PromoteTo(d, hn::LoadU(d8, destination + at)), code));
+            hn::BlendedStore(to_bytes(d8, code), step % 4 == 0 ? whole_written : hn::MaskFromVec(hn::LoadU(d8, written + at % 4)),
+                             d8, destination + at);
         }
     } else if (pixels.words) {
         std::uint16_t* const words = pixels.words;
