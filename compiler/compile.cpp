@@ -8,6 +8,7 @@
 #include "compiler/lower_bound.hpp"
 #include "compiler/print_ir.hpp"
 #include "compiler/simplify.hpp"
+#include "compiler/sync_order.hpp"
 #include "grammar/parse.hpp"
 #include "grammar/printer.hpp"
 
@@ -249,6 +250,7 @@ Compiled compile_graph(ir::Graph graph, const Target& target, const CompileOptio
     bool replaced = false;
     replaced = try_equal_forms(compiled, !failure, target, options);
     if (failure && !replaced) std::rethrow_exception(failure);
+    order_for_sync(compiled.plan, compiled.meaning);
     ir::Graph& g = compiled.graph;
     if (options.log) *options.log << "passplan: " << describe_against(compiled.plan, pass_lower_bound(g, target)) << "\n";
     if (compiled.plan.steps.size() > plan::max_plan_steps)
