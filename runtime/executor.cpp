@@ -135,8 +135,9 @@ ExecuteCounters execute(const plan::Plan& plan, const Bindings& bindings, Frameb
             for (std::size_t index = begin; index < end; ++index) {
                 const CompiledStep& step = steps[index];
                 if (step.pass) {
+                    const SpanLease lease;
                     worker.fragments_written += run_full_screen(*step.pass, framebuffer, tile.x0, tile.y0, tile.x1,
-                                                                tile.y1, thread_span(), worker.spans);
+                                                                tile.y1, lease.span(), worker.spans);
                 } else if (step.temporary) {
                     copy_rows_to_texture(framebuffer, *step.temporary, model, tile.y0, tile.y1);
                 } else {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <span>
 
@@ -218,6 +219,21 @@ std::uint64_t alive_count(const SpanState& span) {
 std::uint64_t run_full_screen(const PassProgram& program, const Framebuffer& framebuffer, int x0, int y0, int x1,
                               int y1, SpanState& span, std::uint64_t& spans) {
     std::uint64_t written = 0;
+    if (program.fused() && x0 == 0 && x1 == framebuffer.width &&
+        std::int64_t(y1 - y0) * framebuffer.width <= std::numeric_limits<int>::max()) {
+        // Whole rows are contiguous in the framebuffer and in the textures a fused pass reads
+        // (each as large as the framebuffer): the tile's rows are one run of memory, and one
+        // call. It counts a span a row, as row by row, so that the counters do not depend on
+        // the tile size.
+        span.row = y0;
+        span.window_y = framebuffer.height - 1 - y0;
+        span.x = 0;
+        span.count = (y1 - y0) * framebuffer.width;
+        span.first_pixel = std::size_t(y0) * std::size_t(framebuffer.width);
+        program.run(span);
+        spans += std::uint64_t(y1 - y0);
+        return std::uint64_t(span.count);
+    }
     for (int y = y0; y < y1; ++y) {
         span.row = y;
         span.window_y = framebuffer.height - 1 - y;

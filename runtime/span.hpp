@@ -64,14 +64,44 @@ struct SpanState {
     alignas(64) std::uint8_t alive[span_capacity]; // 0 once a test discards the fragment
 };
 
-// The calling thread's span, made once per thread and kept. A span is about 50 KB: making and
-// zeroing one for every execution cost a light pass at 1024² several per cent of its time.
-// A thread works on one tile at a time and every stage writes the lanes it reads, so one span
-// a thread serves the executor and the scene renderer alike.
-inline SpanState& thread_span() {
-    thread_local const std::unique_ptr<SpanState> span = std::make_unique<SpanState>();
-    return *span;
-}
+// The calling thread's span while the lease lives: made once per thread and kept, since a
+// span is about 50 KB and making and zeroing one for every execution cost a light pass at
+// 1024² several per cent of its time. A thread works on one tile at a time and every stage
+// writes the lanes it reads, so one span a thread serves the executor and the scene renderer;
+// a lease taken while the thread's span is leased (an execution nested in another on the same
+// thread) gets a span of its own.
+class SpanLease {
+public:
+    SpanLease() {
+        Kept& kept = thread_kept();
+        if (!kept.leased) {
+            kept.leased = true;
+            span_ = kept.span.get();
+        } else {
+            own_ = std::make_unique<SpanState>();
+            span_ = own_.get();
+        }
+    }
+    ~SpanLease() {
+        if (!own_) thread_kept().leased = false;
+    }
+    SpanLease(const SpanLease&) = delete;
+    SpanLease& operator=(const SpanLease&) = delete;
+
+    SpanState& span() const { return *span_; }
+
+private:
+    struct Kept {
+        std::unique_ptr<SpanState> span = std::make_unique<SpanState>();
+        bool leased = false;
+    };
+    static Kept& thread_kept() {
+        thread_local Kept kept;
+        return kept;
+    }
+    std::unique_ptr<SpanState> own_;
+    SpanState* span_ = nullptr;
+};
 
 using StageFunction = void (*)(SpanState& span, const void* context);
 

@@ -221,7 +221,8 @@ public:
             const int y0 = int(band) * band_rows, y1 = std::min(y0 + band_rows, scene_.height);
             for (const Item& item : items) {
                 if (const auto* draw = std::get_if<DrawItem>(&item)) {
-                    draw_pass(*draw, y0, y1, framebuffer, tiles.get(), visible, runtime::thread_span(),
+                    const runtime::SpanLease lease;
+                    draw_pass(*draw, y0, y1, framebuffer, tiles.get(), visible, lease.span(),
                               worker.objects[draw->pass->object]);
                 } else if (const auto* copy = std::get_if<CopyItem>(&item)) {
                     const int first = std::max(y0, copy->rows.y0), last = std::min(y1, copy->rows.y1);

@@ -73,7 +73,7 @@ TEST(Executor, ProductEnumeratesAllPairs) {
     EXPECT_EQ(counters.stage_evaluations, 2u * 65536u);
     EXPECT_EQ(counters.tiles, 16u);
     EXPECT_EQ(counters.fast_path_passes, 1);
-    EXPECT_EQ(counters.spans, 256u); // a fused pass takes whole rows
+    EXPECT_EQ(counters.spans, 256u); // a fused pass runs whole tiles and counts a span a row
 }
 
 Plan two_pass_sum() {
