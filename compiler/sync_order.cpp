@@ -123,24 +123,22 @@ void order_for_sync(plan::Plan& plan, PlanMeaning& meaning) {
         }
     };
     search(search, 0);
-    if (best.size() != last) return;
-    order = best;
-    order.push_back(last);
+    // The planned order is the first the search finds and wins every tie, so a best order
+    // in plan order (or none, past the budget) leaves the plan as it is.
+    if (best.size() != last || std::is_sorted(best.begin(), best.end())) return;
+    best.push_back(last);
 
-    plan::Plan reordered = plan;
-    reordered.steps.clear();
-    PlanMeaning meant;
-    for (std::size_t p : order)
+    std::vector<plan::Step> ordered_steps;
+    std::vector<StepMeaning> ordered_meanings;
+    for (std::size_t p : best)
         for (std::size_t i = pieces[p].begin; i < pieces[p].end; ++i) {
-            reordered.steps.push_back(steps[i]);
-            meant.steps.push_back(meaning.steps[i]);
+            ordered_steps.push_back(std::move(plan.steps[i]));
+            ordered_meanings.push_back(meaning.steps[i]);
         }
+    plan.steps = std::move(ordered_steps);
     // meaning.temporaries keeps the copy order of the plan as planned, which the dependencies
     // of the new order respect too: the bound reads the same facts.
-    meant.temporaries = meaning.temporaries;
-    if (copies_read_at_once(reordered) >= copies_read_at_once(plan)) return;
-    plan = std::move(reordered);
-    meaning = std::move(meant);
+    meaning.steps = std::move(ordered_meanings);
 }
 
 } // namespace passplan::compiler

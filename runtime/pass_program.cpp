@@ -219,35 +219,31 @@ std::uint64_t alive_count(const SpanState& span) {
 std::uint64_t run_full_screen(const PassProgram& program, const Framebuffer& framebuffer, int x0, int y0, int x1,
                               int y1, SpanState& span, std::uint64_t& spans) {
     std::uint64_t written = 0;
-    if (program.fused() && x0 == 0 && x1 == framebuffer.width &&
-        std::int64_t(y1 - y0) * framebuffer.width <= std::numeric_limits<int>::max()) {
-        // Whole rows are contiguous in the framebuffer and in the textures a fused pass reads
-        // (each as large as the framebuffer): the tile's rows are one run of memory, and one
-        // call. It counts a span a row, as row by row, so that the counters do not depend on
-        // the tile size.
-        span.row = y0;
-        span.window_y = framebuffer.height - 1 - y0;
-        span.x = 0;
-        span.count = (y1 - y0) * framebuffer.width;
-        span.first_pixel = std::size_t(y0) * std::size_t(framebuffer.width);
-        program.run(span);
-        spans += std::uint64_t(y1 - y0);
-        return std::uint64_t(span.count);
+    if (program.fused()) {
+        // A fused stage works on memory, not lanes, and writes every fragment. Whole rows are
+        // one run of memory in the framebuffer and in the textures it reads (each as large as
+        // the framebuffer), so one call takes as many of a tile's rows as a span's count can
+        // hold: in practice the tile. It counts a span a row, so that the counters do not
+        // depend on the tile size.
+        const int width = x1 - x0;
+        const int rows_per_call =
+            x0 == 0 && x1 == framebuffer.width ? std::max(1, std::numeric_limits<int>::max() / std::max(width, 1)) : 1;
+        for (int y = y0, rows = 0; y < y1; y += rows) {
+            rows = std::min(rows_per_call, y1 - y);
+            span.row = y;
+            span.window_y = framebuffer.height - 1 - y;
+            span.x = x0;
+            span.count = rows * width;
+            span.first_pixel = std::size_t(y) * std::size_t(framebuffer.width) + std::size_t(x0);
+            program.run(span);
+            written += std::uint64_t(span.count);
+            spans += std::uint64_t(rows);
+        }
+        return written;
     }
     for (int y = y0; y < y1; ++y) {
         span.row = y;
         span.window_y = framebuffer.height - 1 - y;
-        if (program.fused()) {
-            // A fused stage works on memory, not lanes: a whole row is one span, and every
-            // fragment is written.
-            span.x = x0;
-            span.count = x1 - x0;
-            span.first_pixel = std::size_t(y) * std::size_t(framebuffer.width) + std::size_t(x0);
-            program.run(span);
-            written += std::uint64_t(span.count);
-            ++spans;
-            continue;
-        }
         for (int x = x0; x < x1; x += span_capacity) {
             span.x = x;
             span.count = std::min(span_capacity, x1 - x);
